@@ -1,0 +1,3 @@
+from eggscene.cli import main
+
+raise SystemExit(main())

@@ -1,0 +1,22 @@
+"""Shapes as meshes: pure numpy, no GL.
+
+`build` imports each shape's module only when a scene draws it, so an egg-only scene never
+imports (or builds) the teapot.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+import numpy as np
+
+from eggscene.mesh import Mesh
+from eggscene.scene import Shape
+
+
+def build(shape: Shape, dtype: type = np.float32) -> Mesh:
+    """The mesh of `shape` in object space, as the renderer uploads it."""
+    module = importlib.import_module(f"eggscene.geometry.{shape.kind}")
+    if shape.kind == "teapot":
+        return module.mesh(shape.resolution, size=shape.size, normals=shape.normals, dtype=dtype)
+    return module.mesh(shape.resolution, normals=shape.normals, dtype=dtype)

@@ -1,0 +1,61 @@
+"""4x4 matrices for the scene graph and the camera (column vectors, OpenGL conventions).
+
+Pure numpy: the renderer, the CPU reference and the tools share them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def translate(offset: np.ndarray | tuple[float, float, float]) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, 3] = offset
+    return m
+
+
+def scale(factors: np.ndarray | tuple[float, float, float]) -> np.ndarray:
+    return np.diag([*np.asarray(factors, dtype=np.float64), 1.0])
+
+
+def rotate(axis: np.ndarray | tuple[float, float, float], angle: float) -> np.ndarray:
+    """Rotation by `angle` radians about `axis` (right-handed), as glRotate does in degrees."""
+    a = np.asarray(axis, dtype=np.float64)
+    a = a / np.linalg.norm(a)
+    x, y, z = a
+    c, s = np.cos(angle), np.sin(angle)
+    k = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    m = np.eye(4)
+    m[:3, :3] = c * np.eye(3) + s * k + (1 - c) * np.outer(a, a)
+    return m
+
+
+def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """World -> eye space, as gluLookAt."""
+    eye, target, up = (np.asarray(v, dtype=np.float64) for v in (eye, target, up))
+    f = target - eye
+    f /= np.linalg.norm(f)
+    s = np.cross(f, up)
+    s /= np.linalg.norm(s)
+    u = np.cross(s, f)
+    m = np.eye(4)
+    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+    m[:3, 3] = -m[:3, :3] @ eye
+    return m
+
+
+def perspective(fov_y: float, aspect: float, near: float, far: float) -> np.ndarray:
+    """Eye -> clip space, as gluPerspective with `fov_y` in radians."""
+    f = 1.0 / np.tan(fov_y / 2)
+    m = np.zeros((4, 4))
+    m[0, 0] = f / aspect
+    m[1, 1] = f
+    m[2, 2] = (far + near) / (near - far)
+    m[2, 3] = 2 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m
+
+
+def normal_matrix(model_view: np.ndarray) -> np.ndarray:
+    """The 3x3 inverse transpose that carries normals as `model_view` carries points."""
+    return np.linalg.inv(model_view[:3, :3]).T

@@ -1,0 +1,1 @@
+"""Subcommands of the `eggscene` command line, one module each."""

@@ -1,0 +1,49 @@
+"""Arguments and loading shared by the subcommands that take a scene."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from eggscene.errors import SceneError
+from eggscene.loader import load_scene
+from eggscene.scene import Scene
+
+
+def add_scene_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scene", help="a scene file (YAML, see SCENE_FORMAT.md)")
+    add_set_argument(parser)
+
+
+def add_set_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY.PATH=VALUE",
+        help="override a value, e.g. lights.blue.orbit.azimuth=90 (value parsed as YAML; "
+        "repeatable)",
+    )
+
+
+def load_or_report(path: str, overrides: list[str]) -> Scene | None:
+    """The scene at `path`, or None after printing its problems to stderr."""
+    try:
+        return load_scene(path, overrides=overrides)
+    except SceneError as error:
+        print(error, file=sys.stderr)
+        return None
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """`WxH` -> (W, H), for --size."""
+    try:
+        w, h = (int(part) for part in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT, e.g. 800x600, not {text!r}"
+        ) from None
+    if not (16 <= w <= 8192 and 16 <= h <= 8192):
+        raise argparse.ArgumentTypeError(f"size {w}x{h} out of range: each side 16..8192")
+    return w, h

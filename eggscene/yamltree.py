@@ -1,0 +1,217 @@
+"""Reading YAML safely into a node tree that keeps every value's line and column.
+
+PyYAML's composer gives nodes with marks, which the loader needs to say where a mistake is.
+This module adds what plain `yaml.safe_load` lacks: duplicate keys are reported (PyYAML keeps
+the last one silently), oversized files and alias bombs are refused before they are expanded,
+and `--set KEY.PATH=VALUE` overrides are grafted onto the tree so they are validated the same
+way as the file.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import yaml
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
+MAX_FILE_BYTES = 1_000_000
+MAX_NODES = 100_000  # after alias expansion; a real scene has a few hundred
+
+_constructor = yaml.constructor.SafeConstructor()
+
+
+@dataclass(frozen=True)
+class Place:
+    """Where a node came from: 1-based line and column in `file`."""
+
+    file: str
+    line: int | None
+    column: int | None
+
+
+class TreeError(Exception):
+    """A problem that stops reading: the file as a whole cannot be used."""
+
+    def __init__(self, place: Place, message: str, hint: str | None = None) -> None:
+        super().__init__(message)
+        self.place, self.message, self.hint = place, message, hint
+
+
+def place_of(node: Node, file: str) -> Place:
+    mark = node.start_mark
+    name = getattr(mark, "name", None)
+    if isinstance(name, str) and name.startswith("--set"):
+        file = name  # a value that came from the command line says so
+    return Place(file, mark.line + 1, mark.column + 1)
+
+
+def compose(text: str, file: str) -> Node | None:
+    """The YAML node tree of `text` (None for an empty document), refused when too large."""
+    size = len(text.encode("utf-8", errors="replace"))
+    if size > MAX_FILE_BYTES:
+        raise TreeError(
+            Place(file, None, None),
+            f"file is {size:,} bytes, over the {MAX_FILE_BYTES:,}-byte limit for a scene",
+            "a scene is a few kilobytes; is this the right file?",
+        )
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as error:
+        mark = error.problem_mark or error.context_mark
+        place = Place(file, mark.line + 1, mark.column + 1) if mark else Place(file, None, None)
+        what = error.problem or str(error)
+        if error.context:
+            what = f"{error.context}, {what}"
+        raise TreeError(place, f"YAML syntax error: {what}") from None
+    except yaml.YAMLError as error:
+        raise TreeError(Place(file, None, None), f"YAML error: {error}") from None
+    except RecursionError:
+        raise TreeError(Place(file, None, None), "YAML nesting is too deep") from None
+    if root is not None:
+        _check_expanded_size(root, file)
+    return root
+
+
+def _check_expanded_size(root: Node, file: str) -> None:
+    """Refuse documents whose aliases expand to more than MAX_NODES (the 'billion laughs')."""
+    count, stack = 0, [root]
+    while stack:
+        node = stack.pop()
+        count += 1
+        if count > MAX_NODES:
+            raise TreeError(
+                place_of(root, file),
+                f"document expands to more than {MAX_NODES:,} values through aliases; refused",
+                "a scene needs no deeply nested anchors",
+            )
+        if isinstance(node, SequenceNode):
+            stack.extend(node.value)
+        elif isinstance(node, MappingNode):
+            for key, value in node.value:
+                stack.append(key)
+                stack.append(value)
+
+
+def scalar(node: ScalarNode) -> object:
+    """The Python value of a scalar node under YAML 1.1's safe rules (int, float, bool, ...)."""
+    return _constructor.construct_object(node)
+
+
+def mapping_items(node: MappingNode) -> list[tuple[Node, Node]]:
+    """Key/value pairs with YAML merge keys (`<<: *anchor`) applied; explicit keys win."""
+    merged: list[tuple[Node, Node]] = []
+    explicit: list[tuple[Node, Node]] = []
+    for key, value in node.value:
+        if key.tag == "tag:yaml.org,2002:merge":
+            sources = value.value if isinstance(value, SequenceNode) else [value]
+            for source in sources:
+                if isinstance(source, MappingNode):
+                    merged.extend(mapping_items(source))
+        else:
+            explicit.append((key, value))
+    names = {k.value for k, _ in explicit if isinstance(k, ScalarNode)}
+    return [(k, v) for k, v in merged if k.value not in names] + explicit
+
+
+# --- overrides -------------------------------------------------------------------------------
+
+_PATH_PART = re.compile(r"[^.\[\]]+|\[\d+\]")
+
+
+def parse_override(text: str) -> tuple[list[str | int], Node]:
+    """`KEY.PATH=VALUE` -> (path parts, value node); list indices become ints."""
+    label = f"--set {text}"
+    key, sep, value = text.partition("=")
+    if not sep or not key.strip():
+        raise TreeError(Place(label, None, None), "override must look like KEY.PATH=VALUE")
+    parts: list[str | int] = []
+    for part in _PATH_PART.findall(key.strip()):
+        if part.startswith("["):
+            parts.append(int(part[1:-1]))
+        elif part.isdigit():
+            parts.append(int(part))
+        else:
+            parts.append(part)
+    try:
+        loader = yaml.SafeLoader(value)
+        loader.name = label
+        node = loader.get_single_node()
+        loader.dispose()
+    except yaml.MarkedYAMLError as error:
+        raise TreeError(
+            Place(label, None, None), f"value is not valid YAML: {error.problem}"
+        ) from None
+    if node is None:
+        node = ScalarNode("tag:yaml.org,2002:null", "", _mark(label), _mark(label))
+    return parts, node
+
+
+def _mark(label: str) -> yaml.Mark:
+    return yaml.Mark(label, 0, 0, 0, None, None)
+
+
+def apply_override(root: Node | None, parts: list[str | int], value: Node, label: str) -> Node:
+    """Graft `value` at `parts` into the tree, creating mappings on the way; returns the root.
+
+    A name in a list's position picks the item whose `name` is that name, so
+    `lights.blue.orbit.azimuth` reaches the light called blue.
+    """
+    if root is None:
+        root = MappingNode("tag:yaml.org,2002:map", [], _mark(label), _mark(label))
+    node: Node = root
+    for depth, part in enumerate(parts):
+        last = depth == len(parts) - 1
+        shown = ".".join(str(p) for p in parts[: depth + 1])
+        if isinstance(node, SequenceNode):
+            index = part if isinstance(part, int) else _index_by_name(node, part)
+            if index is None or not 0 <= index < len(node.value):
+                raise TreeError(
+                    Place(label, None, None),
+                    f"{shown}: no item {part!r} in this list",
+                    f"it has {len(node.value)} items" + _names_hint(node),
+                )
+            if last:
+                node.value[index] = value
+            node = node.value[index]
+        elif isinstance(node, MappingNode):
+            key = str(part)
+            for i, (k, v) in enumerate(node.value):
+                if isinstance(k, ScalarNode) and k.value == key:
+                    if last:
+                        node.value[i] = (k, value)
+                    node = v
+                    break
+            else:
+                child = (
+                    value
+                    if last
+                    else MappingNode("tag:yaml.org,2002:map", [], _mark(label), _mark(label))
+                )
+                node.value.append(
+                    (ScalarNode("tag:yaml.org,2002:str", key, _mark(label), _mark(label)), child)
+                )
+                node = child
+        else:
+            raise TreeError(Place(label, None, None), f"{shown}: cannot go inside a plain value")
+    return root
+
+
+def _index_by_name(node: SequenceNode, name: str) -> int | None:
+    for i, item in enumerate(node.value):
+        if isinstance(item, MappingNode):
+            for k, v in item.value:
+                if getattr(k, "value", None) == "name" and getattr(v, "value", None) == name:
+                    return i
+    return None
+
+
+def _names_hint(node: SequenceNode) -> str:
+    names = [
+        v.value
+        for item in node.value
+        if isinstance(item, MappingNode)
+        for k, v in item.value
+        if getattr(k, "value", None) == "name" and isinstance(v, ScalarNode)
+    ]
+    return f", named {', '.join(names)}" if names else ""

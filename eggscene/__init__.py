@@ -20,9 +20,7 @@ __all__ = ["SceneError", "load_scene", "load_scene_text", "render"]
 __version__ = "0.1.0"
 
 
-def render(
-    scene: Scene, size: tuple[int, int] | None = None, time: float = 0.0
-) -> np.ndarray:
+def render(scene: Scene, size: tuple[int, int] | None = None, time: float = 0.0) -> np.ndarray:
     """Draw `scene` offscreen; (H, W, 3) uint8, top row first. See `eggscene.headless`."""
     from eggscene.headless import render as _render
 

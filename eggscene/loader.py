@@ -124,7 +124,8 @@ def load_scene_text(
     scene = reader.scene(root, default_title, source)
     problems += reader.problems
     if problems:
-        raise SceneError(sorted(problems, key=_reading_order))
+        labels = [f"--set {o}" for o in overrides]
+        raise SceneError(sorted(problems, key=lambda p: _reading_order(p, labels)))
     return scene
 
 
@@ -133,9 +134,10 @@ def _tree_problem(error: yamltree.TreeError) -> Problem:
     return Problem(p.file, p.line, p.column, "", error.message, error.hint)
 
 
-def _reading_order(p: Problem) -> tuple:
-    # Values from --set come after the file's own lines.
-    return (p.file.startswith("--set"), p.line or 0, p.column or 0)
+def _reading_order(p: Problem, labels: list[str]) -> tuple:
+    # The file's problems by line, then those of each --set in command-line order.
+    where = labels.index(p.file) + 1 if p.file in labels else 0
+    return (where, p.line or 0, p.column or 0)
 
 
 def _close(word: str, choices: Sequence[str]) -> str | None:

@@ -1,0 +1,435 @@
+"""The scene format (SCENE_FORMAT.md): defaults, every rule, and each error with its place."""
+
+from __future__ import annotations
+
+import math
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from eggscene import SceneError, load_scene, load_scene_text
+from eggscene.scene import Attenuation, Material
+
+MINIMAL = """\
+objects:
+  - {name: egg, shape: egg}
+lights:
+  - {name: key, position: [0, 0, 10]}
+"""
+
+
+def load(text: str, *overrides: str):
+    return load_scene_text(textwrap.dedent(text), name="s.yaml", overrides=overrides)
+
+
+def problems(text: str, *overrides: str) -> list[str]:
+    with pytest.raises(SceneError) as info:
+        load(text, *overrides)
+    return [str(p) for p in info.value.problems]
+
+
+def only_problem(text: str, *overrides: str) -> str:
+    found = problems(text, *overrides)
+    assert len(found) == 1, found
+    return found[0]
+
+
+# --- defaults ---------------------------------------------------------------------------------
+
+
+def test_minimal_scene_gets_every_default():
+    scene = load(MINIMAL)
+    assert scene.window.size == (800, 800)
+    assert scene.window.background == (0, 0, 0)
+    assert scene.camera.eye == (0, 0, 20) and scene.camera.up == (0, 1, 0)
+    assert scene.camera.fov_y == pytest.approx(math.radians(70))
+    assert (scene.camera.near, scene.camera.far) == (1, 100)
+    lighting = scene.lighting
+    assert (lighting.model, lighting.shading, lighting.viewer) == ("phong", "phong", "local")
+    assert lighting.global_ambient == (0, 0, 0) and lighting.attenuate_ambient is False
+    egg = scene.objects[0]
+    assert egg.shape.resolution == 64 and egg.shape.normals == "analytic"
+    assert egg.material == Material()  # OpenGL's default material
+    assert egg.material.diffuse == (0.8, 0.8, 0.8) and egg.material.ambient == (0.2, 0.2, 0.2)
+    light = scene.lights[0]
+    assert light.diffuse == light.specular == (1, 1, 1)
+    assert light.ambient == (0, 0, 0)
+    assert light.attenuation == Attenuation(1, 0, 0) and light.enabled
+
+
+def test_title_defaults_to_the_file_name(tmp_path: Path):
+    path = tmp_path / "my_scene.yaml"
+    path.write_text(MINIMAL)
+    assert load_scene(path).title == "my_scene"
+
+
+def test_teapot_defaults_follow_freeglut():
+    scene = load("objects: [{shape: teapot}]\n")
+    shape = scene.objects[0].shape
+    assert (shape.resolution, shape.size) == (8, 1.0)
+
+
+def test_angles_in_files_are_degrees_and_radians_inside():
+    scene = load(
+        """
+        lights:
+          - orbit: {radius: 10, azimuth: 90, elevation: -45}
+        objects:
+          - {shape: egg, rotation: {axis: [1, 0, 0], angle: 180}, spin: {speed: 30}}
+        """
+    )
+    orbit = scene.lights[0].orbit
+    assert orbit.azimuth == pytest.approx(math.pi / 2)
+    assert orbit.elevation == pytest.approx(-math.pi / 4)
+    assert scene.objects[0].rotation.angle == pytest.approx(math.pi)
+    assert scene.objects[0].spin.speed == pytest.approx(math.radians(30))
+
+
+def test_orbit_light_position_follows_the_exercise_formula():
+    scene = load("lights: [{orbit: {radius: 2, azimuth: 90, elevation: 0, center: [1, 1, 1]}}]")
+    assert scene.lights[0].world_position() == pytest.approx([1, 1, 3])
+
+
+def test_color_sets_diffuse_and_specular():
+    light = load("lights: [{color: [0, 0, 1]}]").lights[0]
+    assert light.diffuse == light.specular == (0, 0, 1)
+    light = load("lights: [{diffuse: [1, 0, 0], specular: [0, 1, 0]}]").lights[0]
+    assert (light.diffuse, light.specular) == ((1, 0, 0), (0, 1, 0))
+
+
+def test_materials_resolve_by_name_or_inline():
+    scene = load(
+        """
+        materials:
+          gold: {diffuse: [1, 0.8, 0], shininess: 50}
+        objects:
+          - {shape: egg, material: gold}
+          - {shape: egg, material: {specular: [1, 1, 1]}}
+        """
+    )
+    first, second = scene.objects
+    assert first.material.diffuse == (1, 0.8, 0) and first.material.shininess == 50
+    assert first.material.name == "gold"
+    assert second.material.specular == (1, 1, 1) and second.material.diffuse == (0.8, 0.8, 0.8)
+
+
+def test_fixed_function_preset_and_override_beside_it():
+    lighting = load("lighting: {preset: fixed-function}").lighting
+    assert (lighting.model, lighting.shading, lighting.viewer) == ("blinn", "gouraud", "infinite")
+    assert lighting.global_ambient == (0.2, 0.2, 0.2) and lighting.attenuate_ambient
+    assert lighting.shininess(Material(shininess=500)) == 128
+    lighting = load("lighting: {preset: fixed-function, shading: phong}").lighting
+    assert lighting.shading == "phong" and lighting.model == "blinn"
+    assert load("{}").lighting.shininess(Material(shininess=500)) == 500
+
+
+def test_scale_number_or_three_numbers():
+    a, b = load("objects: [{shape: egg, scale: 2}, {shape: egg, scale: [1, 2, 3]}]").objects
+    assert a.scale == (2, 2, 2) and b.scale == (1, 2, 3)
+
+
+def test_children_compose_with_their_parent():
+    scene = load(
+        """
+        objects:
+          - name: group
+            position: [1, 0, 0]
+            children:
+              - {name: egg, shape: egg, position: [0, 2, 0]}
+        """
+    )
+    (item,) = scene.draw_items()
+    assert item.node.name == "egg"
+    assert item.model_matrix[:3, 3] == pytest.approx([1, 2, 0])
+
+
+def test_yaml_anchors_and_merge_keys_work():
+    scene = load(
+        """
+        lights:
+          - &base {name: a, color: [1, 0, 0], attenuation: {linear: 0.05}}
+          - {<<: *base, name: b}
+        """
+    )
+    assert [light.name for light in scene.lights] == ["a", "b"]
+    assert scene.lights[1].attenuation.linear == 0.05
+
+
+# --- errors: each with file, line, column and key path -----------------------------------------
+
+
+def test_unknown_key_says_where_and_suggests():
+    message = only_problem(
+        """\
+        lights:
+          - name: a
+            atenuation: {constant: 1}
+        """
+    )
+    assert message == "s.yaml:3:5: lights[0].atenuation: unknown key (did you mean 'attenuation'?)"
+
+
+def test_unknown_top_level_key_lists_known_keys_when_nothing_is_close():
+    message = only_problem("zzz: 1\n")
+    assert message.startswith("s.yaml:1:1: zzz: unknown key (known keys here: title, window")
+
+
+def test_duplicate_keys_are_reported_with_the_first_place():
+    message = only_problem("title: a\ntitle: b\n")
+    assert message == (
+        "s.yaml:2:1: title: duplicate key (first given at line 1; YAML would keep only the last)"
+    )
+
+
+def test_duplicate_material_names_are_reported():
+    message = only_problem("materials:\n  m: {}\n  m: {}\n")
+    assert message.startswith("s.yaml:3:3: materials.m: duplicate key")
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("window: {size: [8, 800]}", "s.yaml:1:17: window.size[0]: 8 is out of range"),
+        ("window: {size: [800]}", "s.yaml:1:16: window.size: expected a list of 2 numbers"),
+        ("window: {background: [2, 0, 0]}", "s.yaml:1:23: window.background[0]: 2 is out of"),
+        ("camera: {fov_y: 180}", "s.yaml:1:17: camera.fov_y: 180 is out of range (must be > 0"),
+        ("camera: {near: 0}", "s.yaml:1:16: camera.near: 0 is out of range (must be > 0)"),
+        ("camera: {near: 5, far: 2}", "s.yaml:1:24: camera.far: far (2) must be greater than"),
+        ("camera: {up: [0, 0, 1]}", "s.yaml:1:14: camera.up: up is parallel to the view"),
+        ("camera: {eye: [0, 0, 0]}", "s.yaml:1:15: camera.eye: eye and target are the same"),
+        ("camera: {eye: [0, 0, .nan]}", "s.yaml:1:22: camera.eye[2]: expected a finite number"),
+        ("camera: {eye: [0, 0, .inf]}", "s.yaml:1:22: camera.eye[2]: expected a finite number"),
+        ("camera: {eye: [0, 0, '1']}", "s.yaml:1:22: camera.eye[2]: expected a number, got '1'"),
+        ("camera: {eye: [0, 0, yes]}", "s.yaml:1:22: camera.eye[2]: expected a number, got true"),
+        (
+            "lighting: {model: phongg}",
+            "s.yaml:1:19: lighting.model: 'phongg' is not allowed (did you mean 'phong'?)",
+        ),
+        (
+            "lighting: {shading: smooth}",
+            "s.yaml:1:21: lighting.shading: 'smooth' is not allowed (one of: phong, gouraud, flat)",
+        ),
+        (
+            "lighting: {attenuate_ambient: 1}",
+            "s.yaml:1:31: lighting.attenuate_ambient: expected true or false",
+        ),
+        ("lighting: {preset: opengl}", "s.yaml:1:20: lighting.preset: 'opengl' is not allowed"),
+        ("materials: {m: {shininess: -1}}", "s.yaml:1:28: materials.m.shininess: -1 is out of"),
+        ("materials: {m: {diffuse: [1, -1, 0]}}", "s.yaml:1:30: materials.m.diffuse[1]: -1 is"),
+        ("materials: {m: [1, 2]}", "s.yaml:1:16: materials.m: expected a mapping"),
+        ("objects: [{shape: cube}]", "s.yaml:1:19: objects[0].shape: 'cube' is not allowed"),
+        (
+            "objects: [{shape: egg, resolution: 63}]",
+            "s.yaml:1:36: objects[0].resolution: 63 is odd",
+        ),
+        (
+            "objects: [{shape: egg, resolution: 4096}]",
+            "s.yaml:1:36: objects[0].resolution: 4096 is out of range (must be >= 4 and <= 2048)",
+        ),
+        (
+            "objects: [{shape: egg, resolution: 2.5}]",
+            "s.yaml:1:36: objects[0].resolution: expected an integer",
+        ),
+        ("objects: [{shape: teapot, resolution: 1}]", "s.yaml:1:39: objects[0].resolution: 1 is"),
+        ("objects: [{shape: egg, size: 2}]", "s.yaml:1:30: objects[0].size: egg takes no size"),
+        ("objects: [{shape: egg, normals: smooth}]", "s.yaml:1:33: objects[0].normals: 'smooth'"),
+        (
+            "objects: [{shape: egg, material: gld}]",
+            "s.yaml:1:34: objects[0].material: unknown material 'gld' (no materials are defined)",
+        ),
+        ("objects: [{shape: egg, scale: 0}]", "s.yaml:1:31: objects[0].scale: a scale must not"),
+        ("objects: [{shape: egg, scale: [1, 0, 1]}]", "s.yaml:1:31: objects[0].scale: a scale"),
+        (
+            "objects: [{shape: egg, rotation: {axis: [0, 0, 0]}}]",
+            "s.yaml:1:41: objects[0].rotation.axis: axis must not be zero",
+        ),
+        ("objects: [{resolution: 8}]", "s.yaml:1:24: objects[0].resolution: only a node with a"),
+        ("objects: {a: 1}", "s.yaml:1:10: objects: expected a list, got a mapping"),
+        (
+            "lights: [{attenuation: {constant: 0}}]",
+            "s.yaml:1:24: lights[0].attenuation: constant, linear and quadratic are all 0",
+        ),
+        (
+            "lights: [{attenuation: {linear: -1}}]",
+            "s.yaml:1:33: lights[0].attenuation.linear: -1 is out of range",
+        ),
+        ("lights: [{orbit: {radius: 0}}]", "s.yaml:1:27: lights[0].orbit.radius: 0 is out of"),
+        (
+            "lights: [{position: [0, 0, 1], orbit: {radius: 1}}]",
+            "s.yaml:1:39: lights[0].orbit: give either position or orbit, not both",
+        ),
+        (
+            "lights: [{color: [1, 1, 1], diffuse: [1, 0, 0]}]",
+            "s.yaml:1:38: lights[0].diffuse: give either color or diffuse, not both",
+        ),
+        (
+            "lights: [{position: [0, 0, 1], control: {button: left}}]",
+            "s.yaml:1:41: lights[0].control: only an orbit light can be controlled",
+        ),
+        (
+            "lights: [{orbit: {radius: 1}, control: {button: top}}]",
+            "s.yaml:1:49: lights[0].control.button: 'top' is not allowed",
+        ),
+        ("lights: [{enabled: maybe}]", "s.yaml:1:20: lights[0].enabled: expected true or false"),
+        ("title: [a]", "s.yaml:1:8: title: expected a non-empty string"),
+    ],
+)
+def test_each_bad_value_is_located_and_explained(text: str, expected: str):
+    assert only_problem(text + "\n").startswith(expected)
+
+
+def test_more_than_eight_lights():
+    text = "lights:\n" + "".join(f"  - {{name: l{i}}}\n" for i in range(9))
+    assert only_problem(text).startswith("s.yaml:2:3: lights: 9 lights, at most 8")
+
+
+def test_duplicate_names():
+    found = problems("lights: [{name: a}, {name: a}]\nobjects: [{name: e, shape: egg}, {name: e}]")
+    assert any(
+        "lights[1].name: light name 'a' is used twice (also at lights[0].name)" in p for p in found
+    )
+    assert any("objects[1].name: object name 'e' is used twice" in p for p in found)
+
+
+def test_two_controls_on_one_button():
+    message = only_problem(
+        """\
+        camera: {control: {button: left}}
+        lights:
+          - {orbit: {radius: 5}, control: {button: left}}
+        """
+    )
+    assert message == (
+        "s.yaml:3:44: lights[0].control.button: the left button is already bound "
+        "(by camera.control.button; one control per button)"
+    )
+
+
+def test_three_mistakes_give_three_located_messages():
+    found = problems(
+        """\
+        camera: {fov_y: 0}
+        lights:
+          - {name: a, colour: [1, 1, 1]}
+        objects:
+          - {shape: egg, resolution: 7}
+        """
+    )
+    assert [p.split(": ")[0] for p in found] == ["s.yaml:1:17", "s.yaml:3:15", "s.yaml:5:30"]
+
+
+def test_yaml_syntax_error_names_line_and_column():
+    message = only_problem("lights:\n  - {name: a\n")
+    assert message.startswith("s.yaml:3:1: YAML syntax error")
+
+
+def test_empty_file_and_not_a_mapping():
+    assert only_problem("").startswith("s.yaml: file is empty")
+    assert only_problem("# just a comment\n").startswith("s.yaml: file is empty")
+    assert only_problem("[1, 2]").startswith("s.yaml:1:1: expected a mapping")
+    assert only_problem("just text").startswith("s.yaml:1:1: expected a mapping")
+
+
+def test_unsafe_tags_are_not_executed():
+    message = only_problem("title: !!python/object/apply:os.system ['echo hacked']\n")
+    assert message.startswith("s.yaml:1:8: title: expected a non-empty string")
+
+
+def test_huge_file_is_refused_before_parsing(tmp_path: Path):
+    path = tmp_path / "big.yaml"
+    path.write_text("# " + "x" * 1_100_000 + "\n")
+    with pytest.raises(SceneError, match="over the 1,000,000-byte limit"):
+        load_scene(path)
+
+
+def test_alias_bomb_is_refused():
+    lines = ["a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]"]
+    for i in range(1, 9):
+        prev, name = chr(96 + i), chr(97 + i)
+        lines.append(f"{name}: &{name} [{', '.join(['*' + prev] * 10)}]")
+    with pytest.raises(SceneError, match="expands to more than 100,000 values"):
+        load("\n".join(lines))
+
+
+def test_missing_and_unreadable_files(tmp_path: Path):
+    with pytest.raises(SceneError, match="no such file"):
+        load_scene(tmp_path / "nope.yaml")
+    bad = tmp_path / "latin1.yaml"
+    bad.write_bytes(b"title: caf\xe9\n")
+    with pytest.raises(SceneError, match="not UTF-8"):
+        load_scene(bad)
+
+
+def test_error_is_a_distinct_exception_carrying_the_problems():
+    with pytest.raises(SceneError) as info:
+        load("camera: {near: -1, far: -2}")
+    error = info.value
+    assert not isinstance(error, ValueError)
+    assert len(error.problems) == 2
+    assert str(error) == "\n".join(str(p) for p in error.problems)
+    assert error.problems[0].line == 1 and error.problems[0].path == "camera.near"
+
+
+# --- --set overrides ---------------------------------------------------------------------------
+
+
+TWO = """\
+lights:
+  - {name: blue, color: [0, 0, 1], orbit: {radius: 10, azimuth: 45}}
+  - {name: yellow, color: [1, 1, 0], orbit: {radius: 12}}
+objects: [{name: egg, shape: egg}]
+"""
+
+
+def test_override_by_name_and_by_index():
+    scene = load(
+        TWO, "lights.blue.orbit.azimuth=90", "lights[1].orbit.radius=3", "objects.0.resolution=16"
+    )
+    assert scene.lights[0].orbit.azimuth == pytest.approx(math.pi / 2)
+    assert scene.lights[1].orbit.radius == 3
+    assert scene.objects[0].shape.resolution == 16
+
+
+def test_override_adds_missing_keys_and_parses_yaml_values():
+    scene = load(TWO, "lighting.model=blinn", "window.background=[0.5, 0.5, 0.5]")
+    assert scene.lighting.model == "blinn"
+    assert scene.window.background == (0.5, 0.5, 0.5)
+
+
+def test_override_values_are_validated_like_the_file():
+    found = problems(TWO, "lights.blue.orbit.radius=-2", "objects.0.resolution=abc")
+    assert found == [
+        "--set lights.blue.orbit.radius=-2:1:1: lights[0].orbit.radius: -2 is out of range "
+        "(must be > 0)",
+        "--set objects.0.resolution=abc:1:1: objects[0].resolution: expected an integer, got 'abc'",
+    ]
+
+
+def test_override_to_a_missing_item_names_the_items():
+    assert only_problem(TWO, "lights.green.color=[0, 1, 0]") == (
+        "--set lights.green.color=[0, 1, 0]: lights.green: no item 'green' in this list "
+        "(it has 2 items, named blue, yellow)"
+    )
+
+
+def test_malformed_override():
+    assert "KEY.PATH=VALUE" in only_problem(TWO, "lights.blue")
+    assert "not valid YAML" in only_problem(TWO, "title=[a")
+
+
+def test_override_errors_and_file_errors_come_together():
+    found = problems("camera: {fov_y: 0}\n", "camera.near=-1")
+    assert [p.split(":")[0] for p in found] == ["s.yaml", "--set camera.near=-1"]
+
+
+# --- the result is frozen ---------------------------------------------------------------------
+
+
+def test_scene_is_immutable():
+    scene = load(MINIMAL)
+    with pytest.raises(AttributeError):
+        scene.title = "x"  # type: ignore[misc]
+    with pytest.raises(AttributeError):
+        scene.lights[0].orbit = None  # type: ignore[misc]
+    assert isinstance(scene.objects, tuple) and isinstance(scene.lights, tuple)

@@ -1,0 +1,49 @@
+"""The frozen scene model: transforms of the scene graph, spin, lights' world positions."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from eggscene.scene import Attenuation, Light, Node, Orbit, Rotation, Scene, Shape, Spin
+
+EGG = Shape("egg", 16)
+
+
+def test_node_transform_is_translate_rotate_spin_scale():
+    node = Node(
+        "n",
+        EGG,
+        position=(1, 2, 3),
+        rotation=Rotation((0, 0, 1), math.pi / 2),
+        scale=(2, 2, 2),
+        spin=Spin((0, 0, 1), math.pi / 2),
+    )
+    m = node.local_matrix(time=1.0)  # rotation + one second of spin: 180 degrees about z
+    assert (m @ [1, 0, 0, 1])[:3] == pytest.approx([-1, 2, 3])
+
+
+def test_spin_at_time_zero_is_identity():
+    node = Node("n", EGG, spin=Spin((0, 1, 0), 1.0))
+    assert np.allclose(node.local_matrix(0.0), np.eye(4))
+
+
+def test_draw_items_only_shapes_and_shapes_deduplicated():
+    scene = Scene("s", objects=(Node("g", children=(Node("a", EGG), Node("b", EGG))),))
+    assert [i.node.name for i in scene.draw_items()] == ["a", "b"]
+    assert scene.shapes() == {EGG}
+
+
+def test_light_world_position_and_enabled():
+    fixed = Light("f", position=(1, 2, 3))
+    orbiting = Light("o", orbit=Orbit(5, 0, 0), position=None, enabled=False)
+    assert fixed.world_position() == pytest.approx([1, 2, 3])
+    assert orbiting.world_position() == pytest.approx([5, 0, 0])
+    assert Scene("s", lights=(fixed, orbiting)).enabled_lights == (fixed,)
+
+
+def test_attenuation_factor_of_the_exercise():
+    assert Attenuation(1, 0.05, 0.001).factor(10) == pytest.approx(1 / 1.6)
+    assert Attenuation().is_none and not Attenuation(1, 0.05, 0).is_none

@@ -1,0 +1,41 @@
+#version 330 core
+// The vertex stage of the lit program. Positions and normals arrive in object space; the
+// fragment stage (or, with gouraud shading, this stage) lights them in eye space.
+
+layout(location = 0) in vec3 a_position;  // object space
+layout(location = 1) in vec3 a_normal;    // object space, unit (or zero: see safe_math)
+
+uniform mat4 u_model_view;     // object -> eye space
+uniform mat4 u_projection;     // eye -> clip space
+uniform mat3 u_normal_matrix;  // inverse transpose of u_model_view's 3x3: normals to eye space
+
+#if defined(SHADING_GOURAUD)
+#include <safe_math>
+#include <material_pars>
+#include <lights_pars>
+#include <lighting>
+out vec3 v_color;  // lit colour of this vertex, clamped as OpenGL clamps it
+#else
+out vec3 v_position;  // eye space
+#if defined(SHADING_PHONG)
+out vec3 v_normal;    // eye space, not normalised: the fragment stage normalises
+#endif
+#endif
+
+void main()
+{
+    vec4 p = u_model_view * vec4(a_position, 1.0);  // eye space
+    gl_Position = u_projection * p;                 // clip space
+#if defined(SHADING_GOURAUD)
+    vec3 n = safe_normalize(u_normal_matrix * a_normal);  // eye space
+    v_color = shade(p.xyz, n);
+#if defined(CLAMP_OUTPUT)
+    v_color = clamp(v_color, 0.0, 1.0);  // per vertex, before interpolation, as OpenGL does
+#endif
+#else
+    v_position = p.xyz;
+#if defined(SHADING_PHONG)
+    v_normal = u_normal_matrix * a_normal;
+#endif
+#endif
+}

@@ -1,0 +1,38 @@
+// Normalisation and powers that never produce NaN or infinity.
+//
+// GLSL's normalize(v) divides by length(v): NaN when v = 0, and dot(v, v) overflows float32
+// when a component passes ~1.8e19 (a light on a huge orbit). Scaling by the largest
+// component first keeps dot(u, u) in [1, 3] for any finite, non-zero v.
+
+// Unit vector along `v` and its length; the zero vector and length 0 when v = 0.
+vec3 direction_and_length(vec3 v, out float len)
+{
+    float m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+    if (m == 0.0) {
+        len = 0.0;
+        return vec3(0.0);
+    }
+    vec3 u = v / m;      // largest component is +-1
+    float k = length(u); // in [1, sqrt(3)]
+    len = m * k;
+    return u / k;
+}
+
+// `v` made unit length; zero stays zero (a zero normal lights nothing, a zero half vector
+// gives N.H = 0).
+vec3 safe_normalize(vec3 v)
+{
+    float len;
+    return direction_and_length(v, len);
+}
+
+// x^n for the specular term, with 0^0 = 1 as OpenGL's fixed-function lighting defines it
+// (GLSL's pow(0, 0) is undefined) and x <= 0 giving 0 for n > 0 (pow(x, n) is undefined
+// for x < 0).
+float specular_power(float x, float n)
+{
+    if (n == 0.0) {
+        return 1.0;
+    }
+    return x > 0.0 ? pow(x, n) : 0.0;
+}

@@ -8,7 +8,6 @@ raises one `SceneError` carrying them all. Nothing after it touches raw YAML.
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -36,6 +35,7 @@ from eggscene.scene import (
     Window,
 )
 from eggscene.scene import Node as SceneNode
+from eggscene.validate import Validator, close_match, describe, fmt
 
 MAX_LIGHTS = 8
 MAX_DEPTH = 32  # scene-graph nesting
@@ -47,14 +47,6 @@ FIXED_FUNCTION = {
     "global_ambient": (0.2, 0.2, 0.2),
     "attenuate_ambient": True,
 }
-
-
-class _Missing:
-    def __repr__(self) -> str:
-        return "<missing>"
-
-
-MISSING = _Missing()
 
 
 def load_scene(path: str | Path, overrides: Sequence[str] = ()) -> Scene:
@@ -140,181 +132,16 @@ def _reading_order(p: Problem, labels: list[str]) -> tuple:
     return (where, p.line or 0, p.column or 0)
 
 
-def _close(word: str, choices: Sequence[str]) -> str | None:
-    match = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    return f"did you mean {match[0]!r}?" if match else None
-
-
 def _radians(degrees: float) -> float:
     return math.radians(degrees)
 
 
-class _Reader:
+class _Reader(Validator):
     """Walks the node tree once, building the scene and collecting problems."""
 
     def __init__(self, file: str) -> None:
-        self.file = file
-        self.problems: list[Problem] = []
+        super().__init__(file)
         self.buttons: dict[str, str] = {}  # button -> key path of its binding
-
-    # --- reporting -------------------------------------------------------------------------
-
-    def error(self, node: Node | None, path: str, message: str, hint: str | None = None) -> None:
-        if node is None:
-            self.problems.append(Problem(self.file, None, None, path, message, hint))
-            return
-        place = yamltree.place_of(node, self.file)
-        self.problems.append(Problem(place.file, place.line, place.column, path, message, hint))
-
-    # --- generic readers -------------------------------------------------------------------
-
-    def mapping(self, node: Node, path: str, keys: Sequence[str]) -> dict[str, Node] | None:
-        """The entries of a mapping node, after reporting duplicate and unknown keys."""
-        if not isinstance(node, MappingNode):
-            self.error(
-                node, path, f"expected a mapping with keys {', '.join(keys)}, got {_describe(node)}"
-            )
-            return None
-        seen: dict[str, Node] = {}
-        for key, value in yamltree.mapping_items(node):
-            if not isinstance(key, ScalarNode):
-                self.error(key, path, "a key must be a plain name")
-                continue
-            k = key.value
-            where = f"{path}.{k}" if path else k
-            if k in seen:
-                first = yamltree.place_of(seen[k], self.file)
-                self.error(
-                    key,
-                    where,
-                    "duplicate key",
-                    f"first given at line {first.line}; YAML would keep only the last",
-                )
-            elif k not in keys:
-                self.error(
-                    key,
-                    where,
-                    "unknown key",
-                    _close(k, keys) or f"known keys here: {', '.join(keys)}",
-                )
-            seen[k] = value
-        return {k: v for k, v in seen.items() if k in keys}
-
-    def value(self, node: Node | None) -> object:
-        if node is None:
-            return MISSING
-        if isinstance(node, ScalarNode):
-            try:
-                return yamltree.scalar(node)
-            except Exception:  # an unknown or malformed tag: report as a type error
-                return node
-        return node
-
-    def number(
-        self,
-        node: Node | None,
-        path: str,
-        default: float,
-        *,
-        low: float = -math.inf,
-        high: float = math.inf,
-        low_open: bool = False,
-        high_open: bool = False,
-        integer: bool = False,
-    ) -> float:
-        v = self.value(node)
-        if v is MISSING:
-            return default
-        kind = "an integer" if integer else "a number"
-        if (
-            isinstance(v, bool)
-            or not isinstance(v, int | float)
-            or (integer and isinstance(v, float) and not v.is_integer())
-        ):
-            self.error(node, path, f"expected {kind}, got {_describe(node)}")
-            return default
-        if not math.isfinite(v):
-            self.error(node, path, f"expected a finite number, got {v}")
-            return default
-        too_low = v <= low if low_open else v < low
-        too_high = v >= high if high_open else v > high
-        if too_low or too_high:
-            self.error(
-                node,
-                path,
-                f"{_fmt(v)} is out of range",
-                _range_hint(low, high, low_open, high_open),
-            )
-            return default
-        return int(v) if integer else float(v)
-
-    def boolean(self, node: Node | None, path: str, default: bool) -> bool:
-        v = self.value(node)
-        if v is MISSING:
-            return default
-        if not isinstance(v, bool):
-            self.error(node, path, f"expected true or false, got {_describe(node)}")
-            return default
-        return v
-
-    def text(self, node: Node | None, path: str, default: str | None) -> str | None:
-        v = self.value(node)
-        if v is MISSING:
-            return default
-        if not isinstance(v, str) or not v.strip():
-            self.error(node, path, f"expected a non-empty string, got {_describe(node)}")
-            return default
-        return v
-
-    def choice(self, node: Node | None, path: str, choices: Sequence[str], default: str) -> str:
-        v = self.value(node)
-        if v is MISSING:
-            return default
-        if not isinstance(v, str) or v not in choices:
-            hint = (
-                _close(v, choices) if isinstance(v, str) else None
-            ) or f"one of: {', '.join(choices)}"
-            self.error(node, path, f"{_describe(node)} is not allowed", hint)
-            return default
-        return v
-
-    def numbers(
-        self, node: Node | None, path: str, count: int, default: tuple, **limits: float | bool
-    ) -> tuple:
-        if node is None:
-            return default
-        if not isinstance(node, SequenceNode) or len(node.value) != count:
-            self.error(node, path, f"expected a list of {count} numbers, got {_describe(node)}")
-            return default
-        values = tuple(
-            self.number(item, f"{path}[{i}]", default[i], **limits)
-            for i, item in enumerate(node.value)
-        )
-        return values
-
-    def rgb(self, node: Node | None, path: str, default: tuple, high: float = math.inf) -> tuple:
-        return self.numbers(node, path, 3, default, low=0.0, high=high)
-
-    def vec3(self, node: Node | None, path: str, default: tuple) -> tuple:
-        return self.numbers(node, path, 3, default)
-
-    def axis(self, node: Node | None, path: str, default: tuple) -> tuple:
-        axis = self.vec3(node, path, default)
-        if node is not None and all(c == 0 for c in axis):
-            self.error(node, path, "axis must not be zero", "e.g. [0, 1, 0]")
-            return default
-        return axis
-
-    def items(self, node: Node | None, path: str) -> list[tuple[str, Node]]:
-        if node is None:
-            return []
-        v = self.value(node)
-        if v is None:
-            return []
-        if not isinstance(node, SequenceNode):
-            self.error(node, path, f"expected a list, got {_describe(node)}")
-            return []
-        return [(f"{path}[{i}]", item) for i, item in enumerate(node.value)]
 
     def bind(self, node: Node | None, path: str, button: str) -> None:
         """Record a mouse binding; a second binding of the same button is an error."""
@@ -327,16 +154,6 @@ class _Reader:
             )
         else:
             self.buttons[button] = path
-
-    def unique(
-        self, names: dict[str, str], name: str, node: Node | None, path: str, what: str
-    ) -> None:
-        if name in names:
-            self.error(node, path, f"{what} name {name!r} is used twice", f"also at {names[name]}")
-        else:
-            names[name] = path
-
-    # --- sections --------------------------------------------------------------------------
 
     def scene(self, root: Node | None, default_title: str, source: Path | None) -> Scene:
         if root is None:
@@ -398,7 +215,7 @@ class _Reader:
             self.error(
                 m["far"],
                 "camera.far",
-                f"far ({_fmt(far)}) must be greater than near ({_fmt(near)})",
+                f"far ({fmt(far)}) must be greater than near ({fmt(near)})",
             )
         view = tuple(e - t for e, t in zip(eye, target, strict=True))
         if all(c == 0 for c in view):
@@ -478,7 +295,7 @@ class _Reader:
             self.error(
                 node,
                 "materials",
-                f"expected a mapping from names to materials, got {_describe(node)}",
+                f"expected a mapping from names to materials, got {describe(node)}",
             )
             return {}
         out: dict[str, Material] = {}
@@ -640,10 +457,10 @@ class _Reader:
             return self.material(node, path, None)
         name = self.value(node)
         if not isinstance(name, str):
-            self.error(node, path, f"expected a material name or a mapping, got {_describe(node)}")
+            self.error(node, path, f"expected a material name or a mapping, got {describe(node)}")
             return Material()
         if name not in materials:
-            hint = _close(name, list(materials)) or (
+            hint = close_match(name, list(materials)) or (
                 f"defined: {', '.join(materials)}" if materials else "no materials are defined"
             )
             self.error(node, path, f"unknown material {name!r}", hint)
@@ -786,39 +603,6 @@ class _Reader:
             elevation=_radians(self.number(m.get("elevation"), f"{path}.elevation", 0.0)),
             center=self.vec3(m.get("center"), f"{path}.center", (0.0, 0.0, 0.0)),
         )
-
-
-def _describe(node: Node | None) -> str:
-    if isinstance(node, MappingNode):
-        return "a mapping"
-    if isinstance(node, SequenceNode):
-        return f"a list of {len(node.value)}"
-    if isinstance(node, ScalarNode):
-        try:
-            v = yamltree.scalar(node)
-        except Exception:
-            return f"{node.tag} {node.value!r}"
-        if v is None:
-            return "nothing (null)"
-        if isinstance(v, bool):
-            return f"{str(v).lower()} (a boolean)"
-        if isinstance(v, int | float):
-            return f"{_fmt(v)} (a number)"
-        return repr(v)
-    return "nothing"
-
-
-def _fmt(v: float) -> str:
-    return f"{v:g}" if isinstance(v, float) else str(v)
-
-
-def _range_hint(low: float, high: float, low_open: bool, high_open: bool) -> str:
-    parts = []
-    if low > -math.inf:
-        parts.append(f"{'>' if low_open else '>='} {_fmt(low)}")
-    if high < math.inf:
-        parts.append(f"{'<' if high_open else '<='} {_fmt(high)}")
-    return "must be " + " and ".join(parts)
 
 
 def _cross(a: tuple, b: tuple) -> tuple:

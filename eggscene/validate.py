@@ -1,0 +1,239 @@
+"""Generic readers for YAML nodes: each checks one kind of value and reports where it is wrong.
+
+The scene loader is built from these. A reader never raises: it records a `Problem` with the
+node's line and column and returns the default, so one pass finds every mistake in a file.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Sequence
+
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
+from eggscene import yamltree
+from eggscene.errors import Problem
+
+
+class _Missing:
+    def __repr__(self) -> str:
+        return "<missing>"
+
+
+MISSING = _Missing()
+
+
+def close_match(word: str, choices: Sequence[str]) -> str | None:
+    match = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    return f"did you mean {match[0]!r}?" if match else None
+
+
+class Validator:
+    """Reads values out of a node tree, collecting problems instead of raising."""
+
+    def __init__(self, file: str) -> None:
+        self.file = file
+        self.problems: list[Problem] = []
+
+    # --- reporting -------------------------------------------------------------------------
+
+    def error(self, node: Node | None, path: str, message: str, hint: str | None = None) -> None:
+        if node is None:
+            self.problems.append(Problem(self.file, None, None, path, message, hint))
+            return
+        place = yamltree.place_of(node, self.file)
+        self.problems.append(Problem(place.file, place.line, place.column, path, message, hint))
+
+    # --- generic readers -------------------------------------------------------------------
+
+    def mapping(self, node: Node, path: str, keys: Sequence[str]) -> dict[str, Node] | None:
+        """The entries of a mapping node, after reporting duplicate and unknown keys."""
+        if not isinstance(node, MappingNode):
+            self.error(
+                node, path, f"expected a mapping with keys {', '.join(keys)}, got {describe(node)}"
+            )
+            return None
+        seen: dict[str, Node] = {}
+        for key, value in yamltree.mapping_items(node):
+            if not isinstance(key, ScalarNode):
+                self.error(key, path, "a key must be a plain name")
+                continue
+            k = key.value
+            where = f"{path}.{k}" if path else k
+            if k in seen:
+                first = yamltree.place_of(seen[k], self.file)
+                self.error(
+                    key,
+                    where,
+                    "duplicate key",
+                    f"first given at line {first.line}; YAML would keep only the last",
+                )
+            elif k not in keys:
+                self.error(
+                    key,
+                    where,
+                    "unknown key",
+                    close_match(k, keys) or f"known keys here: {', '.join(keys)}",
+                )
+            seen[k] = value
+        return {k: v for k, v in seen.items() if k in keys}
+
+    def value(self, node: Node | None) -> object:
+        if node is None:
+            return MISSING
+        if isinstance(node, ScalarNode):
+            try:
+                return yamltree.scalar(node)
+            except Exception:  # an unknown or malformed tag: report as a type error
+                return node
+        return node
+
+    def number(
+        self,
+        node: Node | None,
+        path: str,
+        default: float,
+        *,
+        low: float = -math.inf,
+        high: float = math.inf,
+        low_open: bool = False,
+        high_open: bool = False,
+        integer: bool = False,
+    ) -> float:
+        v = self.value(node)
+        if v is MISSING:
+            return default
+        kind = "an integer" if integer else "a number"
+        if (
+            isinstance(v, bool)
+            or not isinstance(v, int | float)
+            or (integer and isinstance(v, float) and not v.is_integer())
+        ):
+            self.error(node, path, f"expected {kind}, got {describe(node)}")
+            return default
+        if not math.isfinite(v):
+            self.error(node, path, f"expected a finite number, got {v}")
+            return default
+        too_low = v <= low if low_open else v < low
+        too_high = v >= high if high_open else v > high
+        if too_low or too_high:
+            self.error(
+                node,
+                path,
+                f"{fmt(v)} is out of range",
+                range_hint(low, high, low_open, high_open),
+            )
+            return default
+        return int(v) if integer else float(v)
+
+    def boolean(self, node: Node | None, path: str, default: bool) -> bool:
+        v = self.value(node)
+        if v is MISSING:
+            return default
+        if not isinstance(v, bool):
+            self.error(node, path, f"expected true or false, got {describe(node)}")
+            return default
+        return v
+
+    def text(self, node: Node | None, path: str, default: str | None) -> str | None:
+        v = self.value(node)
+        if v is MISSING:
+            return default
+        if not isinstance(v, str) or not v.strip():
+            self.error(node, path, f"expected a non-empty string, got {describe(node)}")
+            return default
+        return v
+
+    def choice(self, node: Node | None, path: str, choices: Sequence[str], default: str) -> str:
+        v = self.value(node)
+        if v is MISSING:
+            return default
+        if not isinstance(v, str) or v not in choices:
+            hint = (
+                close_match(v, choices) if isinstance(v, str) else None
+            ) or f"one of: {', '.join(choices)}"
+            self.error(node, path, f"{describe(node)} is not allowed", hint)
+            return default
+        return v
+
+    def numbers(
+        self, node: Node | None, path: str, count: int, default: tuple, **limits: float | bool
+    ) -> tuple:
+        if node is None:
+            return default
+        if not isinstance(node, SequenceNode) or len(node.value) != count:
+            self.error(node, path, f"expected a list of {count} numbers, got {describe(node)}")
+            return default
+        values = tuple(
+            self.number(item, f"{path}[{i}]", default[i], **limits)
+            for i, item in enumerate(node.value)
+        )
+        return values
+
+    def rgb(self, node: Node | None, path: str, default: tuple, high: float = math.inf) -> tuple:
+        return self.numbers(node, path, 3, default, low=0.0, high=high)
+
+    def vec3(self, node: Node | None, path: str, default: tuple) -> tuple:
+        return self.numbers(node, path, 3, default)
+
+    def axis(self, node: Node | None, path: str, default: tuple) -> tuple:
+        axis = self.vec3(node, path, default)
+        if node is not None and all(c == 0 for c in axis):
+            self.error(node, path, "axis must not be zero", "e.g. [0, 1, 0]")
+            return default
+        return axis
+
+    def items(self, node: Node | None, path: str) -> list[tuple[str, Node]]:
+        if node is None:
+            return []
+        v = self.value(node)
+        if v is None:
+            return []
+        if not isinstance(node, SequenceNode):
+            self.error(node, path, f"expected a list, got {describe(node)}")
+            return []
+        return [(f"{path}[{i}]", item) for i, item in enumerate(node.value)]
+
+    def unique(
+        self, names: dict[str, str], name: str, node: Node | None, path: str, what: str
+    ) -> None:
+        if name in names:
+            self.error(node, path, f"{what} name {name!r} is used twice", f"also at {names[name]}")
+        else:
+            names[name] = path
+
+    # --- sections --------------------------------------------------------------------------
+
+
+def describe(node: Node | None) -> str:
+    if isinstance(node, MappingNode):
+        return "a mapping"
+    if isinstance(node, SequenceNode):
+        return f"a list of {len(node.value)}"
+    if isinstance(node, ScalarNode):
+        try:
+            v = yamltree.scalar(node)
+        except Exception:
+            return f"{node.tag} {node.value!r}"
+        if v is None:
+            return "nothing (null)"
+        if isinstance(v, bool):
+            return f"{str(v).lower()} (a boolean)"
+        if isinstance(v, int | float):
+            return f"{fmt(v)} (a number)"
+        return repr(v)
+    return "nothing"
+
+
+def fmt(v: float) -> str:
+    return f"{v:g}" if isinstance(v, float) else str(v)
+
+
+def range_hint(low: float, high: float, low_open: bool, high_open: bool) -> str:
+    parts = []
+    if low > -math.inf:
+        parts.append(f"{'>' if low_open else '>='} {fmt(low)}")
+    if high < math.inf:
+        parts.append(f"{'<' if high_open else '<='} {fmt(high)}")
+    return "must be " + " and ".join(parts)

@@ -184,8 +184,11 @@ def _make_context(width: int, height: int) -> None:
             raise RuntimeError("eglInitialize failed")
         # The surfaceless platform has no window configs (the default surface type).
         attribs = (EGL.EGLint * 5)(
-            EGL.EGL_SURFACE_TYPE, EGL.EGL_PBUFFER_BIT,
-            EGL.EGL_RENDERABLE_TYPE, EGL.EGL_OPENGL_BIT, EGL.EGL_NONE,
+            EGL.EGL_SURFACE_TYPE,
+            EGL.EGL_PBUFFER_BIT,
+            EGL.EGL_RENDERABLE_TYPE,
+            EGL.EGL_OPENGL_BIT,
+            EGL.EGL_NONE,
         )
         config, count = EGL.EGLConfig(), EGL.EGLint()
         EGL.eglChooseConfig(display, attribs, ctypes.pointer(config), 1, ctypes.pointer(count))
@@ -249,8 +252,11 @@ def _draw(req: Mapping[str, np.ndarray]) -> np.ndarray:
         light = GL.GL_LIGHT0 + i
         # Transformed by the modelview now loaded: the position is in world space.
         GL.glLightfv(light, GL.GL_POSITION, tuple(float(c) for c in req[f"light{i}_position"]))
-        for key, name in (("ambient", GL.GL_AMBIENT), ("diffuse", GL.GL_DIFFUSE),
-                          ("specular", GL.GL_SPECULAR)):
+        for key, name in (
+            ("ambient", GL.GL_AMBIENT),
+            ("diffuse", GL.GL_DIFFUSE),
+            ("specular", GL.GL_SPECULAR),
+        ):
             GL.glLightfv(light, name, _rgba(req[f"light{i}_{key}"]))
         c, lin, q = (float(v) for v in req[f"light{i}_attenuation"])
         GL.glLightf(light, GL.GL_CONSTANT_ATTENUATION, c)
@@ -262,8 +268,12 @@ def _draw(req: Mapping[str, np.ndarray]) -> np.ndarray:
     GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
     for i in range(int(req["item_count"])):
         GL.glLoadMatrixd(np.ascontiguousarray((view @ req[f"item{i}_model"]).T))
-        for key, name in (("ambient", GL.GL_AMBIENT), ("diffuse", GL.GL_DIFFUSE),
-                          ("specular", GL.GL_SPECULAR), ("emission", GL.GL_EMISSION)):
+        for key, name in (
+            ("ambient", GL.GL_AMBIENT),
+            ("diffuse", GL.GL_DIFFUSE),
+            ("specular", GL.GL_SPECULAR),
+            ("emission", GL.GL_EMISSION),
+        ):
             GL.glMaterialfv(GL.GL_FRONT_AND_BACK, name, _rgba(req[f"item{i}_{key}"]))
         GL.glMaterialf(GL.GL_FRONT_AND_BACK, GL.GL_SHININESS, float(req[f"item{i}_shininess"]))
         positions = np.ascontiguousarray(req[f"item{i}_positions"], dtype=np.float32)

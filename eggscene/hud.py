@@ -1,0 +1,79 @@
+"""The HUD's text, from the app's state: plain strings, so it is tested without a window.
+
+Angles are shown in degrees (radians inside, see STYLE.md): azimuth in [0, 360), elevation
+in (-180, 180], so that a light below the equator reads -10 rather than 350.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from eggscene.controllers import SceneControls
+from eggscene.input import KEYS
+
+
+@dataclass(frozen=True)
+class View:
+    """What the window shows besides the scene: the toggles and the polygon mode."""
+
+    paused: bool = False
+    markers: bool = True
+    normals: bool = False
+    polygon_mode: str = "fill"
+
+
+def degrees(angle: float) -> float:
+    """Radians -> degrees in [0, 360)."""
+    return math.degrees(angle) % 360.0
+
+
+def signed_degrees(angle: float) -> float:
+    """Radians -> degrees in (-180, 180]."""
+    d = degrees(angle)
+    return d - 360.0 if d > 180.0 else d
+
+
+def orbit_text(azimuth: float, elevation: float, radius: float) -> str:
+    return (
+        f"az {degrees(azimuth):6.1f}\N{DEGREE SIGN}  el {signed_degrees(elevation):6.1f}"
+        f"\N{DEGREE SIGN}  r {radius:.2f}"
+    )
+
+
+def frame_text(seconds: float | None) -> str:
+    if not seconds or seconds <= 0:
+        return "frame --"
+    return f"frame {seconds * 1000:5.1f} ms ({1 / seconds:4.0f} fps)"
+
+
+def hud_lines(
+    controls: SceneControls,
+    frame_seconds: float | None,
+    view: View,
+    bindings: Sequence[str] = (),
+) -> list[str]:
+    """The HUD, one string per line: title, lights, camera, frame time, bindings, keys."""
+    scene = controls.scene
+    lines = [scene.title]
+    width = max((len(light.name) for light in scene.lights), default=0)
+    for light in scene.lights:
+        name = light.name.ljust(width)
+        off = "" if light.enabled else "  (off)"
+        c = controls.lights.get(light.name)
+        if c is not None:
+            lines.append(f"{name}  {orbit_text(c.azimuth, c.elevation, c.radius)}{off}")
+        else:
+            x, y, z = light.world_position()
+            lines.append(f"{name}  fixed at ({x:g}, {y:g}, {z:g}){off}")
+    lines.append(f"{'camera'.ljust(width)}  {orbit_text(*controls.camera.angles())}")
+    state = [view.polygon_mode]
+    if view.paused:
+        state.append("paused")
+    lines.append(f"{frame_text(frame_seconds)}  {', '.join(state)}")
+    lines.append("")
+    lines.extend(bindings)
+    keys = [f"{key.shown} {key.help}" for key in KEYS]
+    lines.extend("  ".join(keys[i : i + 5]) for i in range(0, len(keys), 5))
+    return lines

@@ -57,5 +57,8 @@ def perspective(fov_y: float, aspect: float, near: float, far: float) -> np.ndar
 
 
 def normal_matrix(model_view: np.ndarray) -> np.ndarray:
-    """The 3x3 inverse transpose that carries normals as `model_view` carries points."""
-    return np.linalg.inv(model_view[:3, :3]).T
+    """The 3x3 inverse transpose that carries normals as `model_view` carries points.
+
+    C-contiguous, so that code handing its memory to OpenGL sees rows, not columns.
+    """
+    return np.ascontiguousarray(np.linalg.inv(model_view[:3, :3]).T)

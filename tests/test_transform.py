@@ -39,3 +39,8 @@ def test_normal_matrix_keeps_normals_perpendicular_under_non_uniform_scale():
     t = m[:3, :3] @ tangent
     n = transform.normal_matrix(m) @ normal
     assert abs(t @ n) < 1e-12
+
+
+def test_normal_matrix_is_c_contiguous_for_upload():
+    m = transform.rotate((0, 1, 0), 0.5)
+    assert transform.normal_matrix(m).flags.c_contiguous

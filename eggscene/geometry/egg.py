@@ -43,13 +43,15 @@ def position(u: ArrayLike, v: ArrayLike, dtype: DTypeLike = np.float64) -> np.nd
     ----------
     u, v : array_like, broadcastable, in [0, 1]
         Surface parameters; rounded to `dtype` first, as a GPU attribute would be.
-    dtype : float32 or float64
+    dtype : float32 or float64, or complex64 / complex128
+        The complex types evaluate the same (analytic) formulas at complex parameters, for
+        complex-step derivatives: Im position(u + ih, v) / h is dr/du to full precision.
 
     Returns
     -------
     (..., 3) array of `dtype`, object space; the broadcast shape of `u` and `v`, then xyz.
     """
-    dtype = _float_dtype(dtype)
+    dtype = _float_dtype(dtype, complex_ok=True)
     u = np.asarray(u, dtype=dtype)
     v = np.asarray(v, dtype=dtype)
     m, s = _factors(u)
@@ -178,7 +180,7 @@ def _sincospi(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     v is reduced exactly to t = v - k/2 with |t| <= 1/4 before multiplying by pi, so the
     results keep their relative precision where they are small (v near 0, 1/2, 1).
     """
-    k = np.rint(2 * v)
+    k = np.rint(2 * v.real)  # .real: complex v (complex step) is reduced by its real part
     t = v - k / 2  # exact: k / 2 is 0 or within a factor 2 of v (Sterbenz)
     theta = np.pi * t
     sin_t, cos_t = np.sin(theta), np.cos(theta)
@@ -211,8 +213,10 @@ def _check_resolution(resolution: object) -> int:
     return int(resolution)
 
 
-def _float_dtype(dtype: DTypeLike) -> np.dtype:
+def _float_dtype(dtype: DTypeLike, complex_ok: bool = False) -> np.dtype:
     dtype = np.dtype(dtype)
-    if dtype not in (np.float32, np.float64):
-        raise ValueError(f"dtype must be float32 or float64, got {dtype}")
+    allowed = (np.float32, np.float64) + ((np.complex64, np.complex128) if complex_ok else ())
+    if dtype not in allowed:
+        names = "float32, float64, complex64 or complex128" if complex_ok else "float32 or float64"
+        raise ValueError(f"dtype must be {names}, got {dtype}")
     return dtype

@@ -62,14 +62,10 @@ def fixed_function_gl():
 
 
 @pytest.fixture(scope="module")
-def gpu():
-    """The headless GL context the GPU renderer draws in (skips with the reason without it)."""
+def gpu(gl_context):
+    """`eggscene.headless`, in the shared headless context (conftest skips without one)."""
     from eggscene import headless
 
-    try:
-        headless.ensure_context()
-    except headless.HeadlessUnavailable as error:
-        pytest.skip(f"no headless OpenGL for the GPU renderer: {error}")
     return headless
 
 
@@ -137,7 +133,7 @@ def test_fixed_function_matches_the_reference(fixed_function_gl, name):
 # --- the GPU renderer's preset against fixed-function ---------------------------------------
 
 
-@pytest.mark.parametrize("name", [pytest.param("teapot", marks=needs_teapot), "egg_yellow"])
+@pytest.mark.parametrize("name", FF_SCENES)
 def test_preset_on_the_gpu_matches_fixed_function(fixed_function_gl, gpu, name):
     scene = preset_scene(name)
     old = render_fixed_function(scene, SIZE)

@@ -129,14 +129,10 @@ SEEDS = {  # file name: animation time (egg_yellow spins)
 
 
 @pytest.fixture(scope="module")
-def gpu():
-    """The headless GL context the GPU renderer draws in (skips with the reason without it)."""
+def gpu(gl_context):
+    """`eggscene.headless`, in the shared headless context (conftest skips without one)."""
     from eggscene import headless
 
-    try:
-        headless.ensure_context()
-    except headless.HeadlessUnavailable as error:
-        pytest.skip(f"no headless OpenGL for the GPU renderer: {error}")
     return headless
 
 

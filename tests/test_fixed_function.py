@@ -143,3 +143,14 @@ def test_preset_on_the_gpu_matches_fixed_function(fixed_function_gl, gpu, name):
     report(f"GPU preset vs fixed-function: {name}", mean, worst, int(interior.sum()))
     assert interior.sum() > 300
     assert mean <= MEAN_LIMIT and worst <= MAX_LIMIT
+
+
+@needs_teapot
+def test_preset_comparison_can_fail(fixed_function_gl, gpu):
+    # The exercise's own teapot.yaml (phong model, per-fragment shading) is visibly not what
+    # OpenGL 1.x drew: the comparison above must be able to tell.
+    scene = load_scene(SCENES / "teapot.yaml")
+    old = render_fixed_function(preset_scene("teapot"), SIZE)
+    new = gpu.render(scene, SIZE)
+    interior = reference.render_frame(scene, SIZE).interior
+    assert interior_error(new, old, interior)[1] > 10 * MAX_LIMIT

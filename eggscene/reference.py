@@ -255,11 +255,8 @@ def render_frame(
             if lighting.shading == "gouraud":
                 # Lit and clamped per vertex, then interpolated, as GL_SMOOTH does.
                 lo, hi = offsets[index], offsets[index + 1]
-                vertex_color = np.zeros((len(positions), 3))
-                vertex_color[lo:hi] = shade(
-                    positions[lo:hi], normals[lo:hi], material, lights, lighting
-                )
-                rgb = np.sum(w[sel] * vertex_color[corners[sel]], axis=1)
+                vertex_color = shade(positions[lo:hi], normals[lo:hi], material, lights, lighting)
+                rgb = np.sum(w[sel] * vertex_color[corners[sel] - lo], axis=1)
             elif lighting.shading == "phong":
                 normal = np.sum(w[sel] * normals[corners[sel]], axis=1)
                 rgb = shade(point[sel], normal, material, lights, lighting)

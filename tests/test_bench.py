@@ -1,0 +1,55 @@
+"""`python -m tools.bench --quick` produces every figure (no timing is asserted)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).parent.parent
+
+
+def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
+    out = tmp_path / "bench.json"
+    result = subprocess.run(
+        [sys.executable, "-m", "tools.bench", "--quick", "--json", str(out)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stderr
+    data = json.loads(out.read_text())
+    assert data["skipped"] == {}
+    machine = data["machine"]
+    for key in ("cpu", "cores", "python", "numpy", "pyglet", "gl_renderer", "gl_version"):
+        assert machine[key]
+    names = {row["name"] for row in data["results"]}
+    expected = {
+        "two_lights 800x800: vs empty frame",
+        "two_lights 800x800: vs pyrender",
+        "teapot 800x800: vs empty frame",
+        "teapot 800x800: vs pyrender",
+        "egg 64: vs cos/sin floor",
+        "egg 64: vs per-vertex loop",
+        "egg 256: vs cos/sin floor",
+        "egg 256: vs per-vertex loop",
+        "teapot 8 (default)",
+        "eggscene check two_lights (cold process)",
+        "eggscene render two_lights 800x800 (cold process)",
+        "file written -> new scene drawn (0.25 s polling)",
+    }
+    assert expected <= names, expected - names
+    for row in data["results"]:
+        timing = row["timing"]
+        assert timing["median"] > 0 and timing["p25"] <= timing["median"] <= timing["p75"]
+        if row["baseline_timing"] is not None:
+            assert row["ratio"] == timing["median"] / row["baseline_timing"]["median"]
+        pyrender = row["name"].endswith("vs pyrender")
+        assert row["baseline_timing"] is not None or not pyrender or "skipped" in row["extra"]
+    by_name = {row["name"]: row for row in data["results"]}
+    drag = next(r for n, r in by_name.items() if n.startswith("drag: frame"))
+    assert drag["extra"]["uploads"] == 0, "moving a light must update uniforms only"
+    assert by_name["eggscene check two_lights (cold process)"]["met"], "check imported pyglet"
+    assert "ratio = this figure's median / its baseline's median" in result.stdout

@@ -1,0 +1,572 @@
+"""Benchmarks: each figure the median of repeated runs after a warm-up, with its spread, as a
+ratio to a baseline measured in the same run.
+
+    python -m tools.bench            # the full run (a few minutes on 2 cores)
+    python -m tools.bench --quick    # a short version (what the tests run)
+    python -m tools.bench --json results.json
+
+Sections: headless frames (against an empty frame and, when installed, pyrender), mesh
+building (against a per-vertex Python loop and a cos/sin floor), interaction (a simulated
+drag), start-up (cold processes) and live reload. Timings are wall clock; no figure here is a
+pass/fail test, the goals are printed beside them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENES = ROOT / "scenes"
+
+
+@dataclass
+class Timing:
+    """Seconds per run: median and quartiles over `runs` runs after the warm-up."""
+
+    median: float
+    p25: float
+    p75: float
+    runs: int
+
+    @property
+    def spread(self) -> str:
+        return f"±{(self.p75 - self.p25) / 2 / self.median:.0%}" if self.median else ""
+
+
+@dataclass
+class Result:
+    section: str
+    name: str
+    timing: Timing
+    baseline: str | None = None
+    baseline_timing: Timing | None = None
+    goal: str | None = None
+    met: bool | None = None
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def ratio(self) -> float | None:
+        """How many times the baseline's time this takes (< 1: faster than the baseline)."""
+        if self.baseline_timing is None or not self.baseline_timing.median:
+            return None
+        return self.timing.median / self.baseline_timing.median
+
+
+def measure(fn: Callable[[], object], runs: int, warmup: int = 2) -> Timing:
+    for _ in range(warmup):
+        fn()
+    samples = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        fn()
+        samples.append(time.perf_counter() - start)
+    q = statistics.quantiles(samples, n=4) if len(samples) > 1 else samples * 3
+    return Timing(statistics.median(samples), q[0], q[2], runs)
+
+
+# --- the machine ------------------------------------------------------------------------------
+
+
+def machine() -> dict[str, str]:
+    import pyglet
+
+    info = {
+        "machine": platform.machine(),
+        "cpu": _cpu_model(),
+        "cores": str(os.cpu_count()),
+        "system": platform.platform(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "pyglet": pyglet.version,
+    }
+    try:
+        from eggscene import headless
+
+        headless.ensure_context()
+        from pyglet.gl import gl_info
+
+        info["gl_renderer"] = gl_info.get_renderer()
+        info["gl_version"] = gl_info.get_version_string()
+    except Exception as error:  # headless sections are skipped below with the reason
+        info["gl_renderer"] = f"unavailable: {error}"
+    return info
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+# --- mesh building ----------------------------------------------------------------------------
+
+
+def egg_by_loop(n: int) -> tuple[list, list, list]:
+    """The egg built as the exercise's C program does: a loop over the grid, the expanded
+    polynomials and the raw cross-product normal, normalised per vertex. The baseline."""
+    pts, nrm, tris = [], [], []
+    for i in range(n + 1):
+        u = i / n
+        for j in range(n + 1):
+            v = j / n
+            c, s = math.cos(math.pi * v), math.sin(math.pi * v)
+            f = -90 * u**5 + 225 * u**4 - 270 * u**3 + 180 * u**2 - 45 * u
+            pts.append((f * c, 160 * u**4 - 320 * u**3 + 160 * u**2, f * s))
+            fu = -450 * u**4 + 900 * u**3 - 810 * u**2 + 360 * u - 45
+            xu, xv = fu * c, math.pi * (-f) * s
+            yu = 640 * u**3 - 960 * u**2 + 320 * u
+            zu, zv = fu * s, -math.pi * (-f) * c
+            nx, ny, nz = yu * zv, zu * xv - xu * zv, -yu * xv
+            length = math.sqrt(nx * nx + ny * ny + nz * nz) or 1.0
+            nrm.append((nx / length, ny / length, nz / length))
+    for i in range(n):
+        for j in range(n):
+            a = i * (n + 1) + j
+            tris.append((a, a + n + 1, a + 1))
+            tris.append((a + 1, a + n + 1, a + n + 2))
+    return pts, nrm, tris
+
+
+def trig_floor(n: int) -> None:
+    """The bare cost of cos and sin of pi v over the same (n + 1)^2 grid, in float32."""
+    v = np.linspace(0, 1, n + 1, dtype=np.float32)
+    grid = np.broadcast_to(v, (n + 1, n + 1)) * np.float32(np.pi)
+    np.cos(grid)
+    np.sin(grid)
+
+
+def bench_meshes(quick: bool) -> list[Result]:
+    from eggscene.geometry import egg, teapot
+
+    runs = 3 if quick else 9
+    results = []
+    sizes = (64, 256) if quick else (64, 256, 1024)
+    for n in sizes:
+        ours = measure(lambda n=n: egg.mesh(n), runs)
+        floor = measure(lambda n=n: trig_floor(n), runs)
+        results.append(
+            Result(
+                "mesh",
+                f"egg {n}: vs cos/sin floor",
+                ours,
+                "cos/sin floor",
+                floor,
+                "within 4x the floor",
+                ours.median <= 4 * floor.median,
+            )
+        )
+        if n <= 256:
+            loop = measure(lambda n=n: egg_by_loop(n), 1 if (quick or n > 64) else 3, warmup=0)
+            results.append(
+                Result(
+                    "mesh",
+                    f"egg {n}: vs per-vertex loop",
+                    ours,
+                    "per-vertex Python loop",
+                    loop,
+                    ">= 100x faster at 256" if n == 256 else None,
+                    loop.median >= 100 * ours.median if n == 256 else None,
+                )
+            )
+    pot = measure(lambda: teapot.mesh(8), runs)
+    floor = measure(lambda: trig_floor(8 * 6), runs)  # 32 patches of 8x8: about a 48^2 grid
+    results.append(Result("mesh", "teapot 8 (default)", pot, "cos/sin floor, 48^2 grid", floor))
+    return results
+
+
+# --- headless frames --------------------------------------------------------------------------
+
+PYRENDER_SCRIPT = r"""
+import json, os, sys, time, statistics
+os.environ["PYOPENGL_PLATFORM"] = "egl"
+import numpy as np, pyrender, trimesh
+data = np.load(sys.argv[1])
+w, h, runs = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+mesh = trimesh.Trimesh(data["positions"], data["triangles"], vertex_normals=data["normals"],
+                       process=False)
+material = pyrender.MetallicRoughnessMaterial(baseColorFactor=[1, 1, 1, 1])
+scene = pyrender.Scene(ambient_light=[0.1, 0.1, 0.1], bg_color=[0, 0, 0, 1])
+scene.add(pyrender.Mesh.from_trimesh(mesh, material=material, smooth=True), pose=data["model"])
+scene.add(pyrender.PerspectiveCamera(yfov=float(data["fov_y"]), aspectRatio=w / h),
+          pose=data["camera"])
+for position, color in zip(data["light_positions"], data["light_colors"]):
+    pose = np.eye(4); pose[:3, 3] = position
+    scene.add(pyrender.PointLight(color=color, intensity=100.0), pose=pose)
+renderer = pyrender.OffscreenRenderer(w, h)
+for _ in range(3):
+    renderer.render(scene, flags=pyrender.RenderFlags.SKIP_CULL_FACES)
+samples = []
+for _ in range(runs):
+    t = time.perf_counter()
+    color, depth = renderer.render(scene, flags=pyrender.RenderFlags.SKIP_CULL_FACES)
+    samples.append(time.perf_counter() - t)
+q = statistics.quantiles(samples, n=4)
+print(json.dumps({"median": statistics.median(samples), "p25": q[0], "p75": q[2],
+                  "runs": runs, "mean_pixel": float(color.mean())}))
+"""
+
+
+def pyrender_frame(scene_path: Path, size: tuple[int, int], runs: int, python: str) -> Timing | str:
+    """pyrender's OffscreenRenderer drawing our scene's triangles and lights, in a child
+    process of `python` (its PyOpenGL EGL context must not meet pyglet's, and its pinned
+    PyOpenGL may live in another venv); a reason string when it is not there."""
+    probe = subprocess.run([python, "-c", "import pyrender"], capture_output=True, text=True)
+    if probe.returncode != 0:
+        return f"pyrender not importable by {python} (pip install pyrender, or --pyrender-python)"
+    from eggscene import geometry, load_scene
+
+    scene = load_scene(scene_path)
+    (item,) = scene.draw_items()[:1]
+    mesh = geometry.build(item.node.shape)
+    with tempfile.TemporaryDirectory() as tmp:
+        data = Path(tmp) / "scene.npz"
+        camera = np.linalg.inv(scene.camera.view_matrix())  # pyrender takes the camera's pose
+        np.savez(
+            data,
+            positions=mesh.positions,
+            normals=mesh.normals,
+            triangles=mesh.triangles,
+            model=item.model_matrix,
+            camera=camera,
+            fov_y=scene.camera.fov_y,
+            light_positions=[light.world_position() for light in scene.enabled_lights],
+            light_colors=[light.diffuse for light in scene.enabled_lights],
+        )
+        out = subprocess.run(
+            [python, "-c", PYRENDER_SCRIPT, str(data), str(size[0]), str(size[1]), str(runs)],
+            capture_output=True,
+            text=True,
+        )
+    if out.returncode != 0:
+        return f"pyrender failed: {out.stderr.strip().splitlines()[-1:]}"
+    d = json.loads(out.stdout.strip().splitlines()[-1])
+    return Timing(d["median"], d["p25"], d["p75"], d["runs"])
+
+
+def bench_frames(quick: bool, pyrender_python: str = sys.executable) -> list[Result]:
+    from pyglet import gl
+
+    from eggscene import headless, load_scene
+
+    size = (800, 800)
+    runs = 10 if quick else 60
+    results = []
+    target = headless.Offscreen(size)
+
+    def empty() -> None:
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, target.fbo)
+        gl.glClearColor(0, 0, 0, 1)
+        gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, 0)
+        target.read()
+
+    empty_timing = measure(empty, runs)
+    for name in ("two_lights", "teapot"):
+        path = SCENES / f"{name}.yaml"
+        scene = load_scene(path)
+        renderer = headless.shared_renderer(scene)
+
+        def frame(renderer=renderer) -> None:
+            target.draw(renderer)
+            target.read()
+
+        ours = measure(frame, runs, warmup=3)
+        results.append(
+            Result(
+                "frames",
+                f"{name} 800x800: vs empty frame",
+                ours,
+                "clear + read back an empty frame",
+                empty_timing,
+                "within 1.5x the empty frame",
+                ours.median <= 1.5 * empty_timing.median,
+                {"fps": 1 / ours.median},
+            )
+        )
+        peer = pyrender_frame(path, size, runs, pyrender_python)
+        if isinstance(peer, Timing):
+            results.append(
+                Result(
+                    "frames",
+                    f"{name} 800x800: vs pyrender",
+                    ours,
+                    "pyrender OffscreenRenderer, same triangles",
+                    peer,
+                    ">= 2x pyrender's rate",
+                    2 * ours.median <= peer.median,
+                    {"fps": 1 / ours.median, "pyrender_fps": 1 / peer.median},
+                )
+            )
+        else:
+            results.append(
+                Result("frames", f"{name} 800x800: vs pyrender", ours, extra={"skipped": peer})
+            )
+    target.close()
+    return results
+
+
+# --- start-up ---------------------------------------------------------------------------------
+
+
+def _eggscene_command() -> list[str]:
+    return [sys.executable, "-m", "eggscene"]
+
+
+def bench_startup(quick: bool) -> list[Result]:
+    runs = 3 if quick else 10
+    scene = str(SCENES / "two_lights.yaml")
+    python = measure(lambda: subprocess.run([sys.executable, "-c", "pass"], check=True), runs, 1)
+
+    def check() -> None:
+        subprocess.run([*_eggscene_command(), "check", scene], check=True, capture_output=True)
+
+    results = [
+        Result(
+            "startup",
+            "eggscene check two_lights (cold process)",
+            measure(check, runs, 1),
+            "python -c pass",
+            python,
+        )
+    ]
+    probe = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "import sys; from eggscene.cli import main; "
+            f"main(['check', {scene!r}]); print('pyglet' in sys.modules)",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    imported = probe.stdout.strip().splitlines()[-1] == "True"
+    results[0].goal, results[0].met = "check never imports pyglet", not imported
+    with tempfile.TemporaryDirectory() as tmp:
+        out = str(Path(tmp) / "out.png")
+
+        def render() -> None:
+            subprocess.run(
+                [*_eggscene_command(), "render", scene, "-o", out], check=True, capture_output=True
+            )
+
+        results.append(
+            Result(
+                "startup",
+                "eggscene render two_lights 800x800 (cold process)",
+                measure(render, runs, 1),
+                "python -c pass",
+                python,
+            )
+        )
+    return results
+
+
+# --- interaction and reload -------------------------------------------------------------------
+
+
+def bench_interaction(quick: bool) -> list[Result]:
+    """A drag of 1000 motion events on two_lights through the input layer, a frame drawn after
+    each; uploads counted. The app does the same per event and per frame."""
+    from pyglet import gl
+
+    from eggscene import headless, load_scene
+    from eggscene.controllers import SceneControls
+    from eggscene.input import InputMap
+
+    scene = load_scene(SCENES / "two_lights.yaml")
+    size = (800, 800)
+    events = 100 if quick else 1000
+    target = headless.Offscreen(size)
+    renderer = headless.shared_renderer(scene)
+    controls = SceneControls.from_scene(scene)
+    inputs = InputMap(controls)
+    target.draw(renderer)  # warm: program and meshes exist before the drag
+    uploads_before = renderer.upload_count
+    event_times, frame_times = [], []
+    for i in range(events):
+        start = time.perf_counter()
+        inputs.drag(3.0, 1.0 if i % 2 else -1.0, ("left",) if i % 4 < 2 else ("right",))
+        positions = controls.light_positions()
+        mid = time.perf_counter()
+        target.draw(renderer, light_positions=positions)
+        gl.glFinish()  # the frame, not just its submission
+        end = time.perf_counter()
+        event_times.append(mid - start)
+        frame_times.append(end - mid)
+    uploads = renderer.upload_count - uploads_before
+    target.close()
+
+    def timing(samples: list[float]) -> Timing:
+        q = statistics.quantiles(samples, n=4)
+        return Timing(statistics.median(samples), q[0], q[2], len(samples))
+
+    return [
+        Result(
+            "interaction",
+            f"drag: Python time per motion event ({events} events)",
+            timing(event_times),
+        ),
+        Result(
+            "interaction",
+            "drag: frame with moved lights, 800x800 (draw + glFinish)",
+            timing(frame_times),
+            goal="no vertex-buffer uploads while dragging",
+            met=uploads == 0,
+            extra={"uploads": uploads},
+        ),
+    ]
+
+
+def bench_reload(quick: bool) -> list[Result]:
+    """Time from writing a changed scene file to the new scene drawn and read back, through
+    the app's reloader (which polls every 0.25 s: that interval bounds the latency)."""
+    from eggscene import headless, load_scene
+    from eggscene.reload import SceneReloader
+
+    runs = 3 if quick else 10
+    text = (SCENES / "two_lights.yaml").read_text()
+    target = headless.Offscreen((800, 800))
+    samples = []
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "scene.yaml"
+        path.write_text(text)
+        reloader = SceneReloader(path, load_scene(path))
+        renderer = headless.shared_renderer(reloader.scene)
+        for i in range(runs):
+            colour = "[1, 0, 0]" if i % 2 == 0 else "[1, 1, 0]"
+            start = time.perf_counter()
+            path.write_text(text.replace("color: [1, 1, 0]", f"color: {colour}"))
+            while (event := reloader.poll()) is None:
+                time.sleep(0.005)
+            renderer.set_scene(event.scene)
+            target.draw(renderer)
+            target.read()
+            samples.append(time.perf_counter() - start)
+    target.close()
+    q = statistics.quantiles(samples, n=4) if len(samples) > 1 else samples * 3
+    return [
+        Result(
+            "reload",
+            "file written -> new scene drawn (0.25 s polling)",
+            Timing(statistics.median(samples), q[0], q[2], runs),
+            goal="within about half a second",
+            met=statistics.median(samples) <= 0.5,
+        )
+    ]
+
+
+# --- the command line -------------------------------------------------------------------------
+
+SECTIONS = {
+    "frames": bench_frames,
+    "mesh": bench_meshes,
+    "interaction": bench_interaction,
+    "startup": bench_startup,
+    "reload": bench_reload,
+}
+GL_SECTIONS = {"frames", "interaction", "reload"}
+
+
+def _ms(seconds: float) -> str:
+    return f"{seconds * 1e3:9.3f} ms"
+
+
+def format_table(info: dict[str, str], results: list[Result], skipped: dict[str, str]) -> str:
+    lines = ["eggscene benchmarks", *(f"  {k}: {v}" for k, v in info.items()), ""]
+    lines.append(
+        f"{'section':<12} {'figure':<58} {'median':>12} {'spread':>6} {'ratio':>9}  baseline / goal"
+    )
+    for r in results:
+        ratio = f"{r.ratio:8.3g}x" if r.ratio is not None else ""
+        base = r.baseline or ""
+        if r.baseline_timing is not None:
+            base += f" ({_ms(r.baseline_timing.median).strip()})"
+        if r.goal:
+            base += f"; goal: {r.goal}: {'met' if r.met else 'MISSED'}"
+        extra = ", ".join(
+            f"{k} {v:.3g}" if isinstance(v, float) else f"{k} {v}" for k, v in r.extra.items()
+        )
+        if extra:
+            base += f" [{extra}]"
+        lines.append(
+            f"{r.section:<12} {r.name:<58} {_ms(r.timing.median)} "
+            f"{r.timing.spread:>6} {ratio:>9}  {base}"
+        )
+    for section, why in skipped.items():
+        lines.append(f"{section:<12} skipped: {why}")
+    lines.append("")
+    lines.append("ratio = this figure's median / its baseline's median, both measured in this run")
+    return "\n".join(lines)
+
+
+def to_json(info: dict[str, str], results: list[Result], skipped: dict[str, str]) -> dict:
+    rows = []
+    for r in results:
+        row = asdict(r)
+        row["ratio"] = r.ratio
+        rows.append(row)
+    return {"machine": info, "results": rows, "skipped": skipped}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m tools.bench",
+        description=__doc__.split("\n\n")[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--quick", action="store_true", help="a short run (fewer repeats)")
+    parser.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+    parser.add_argument(
+        "--only",
+        action="append",
+        choices=sorted(SECTIONS),
+        help="run only these sections (repeatable)",
+    )
+    parser.add_argument(
+        "--pyrender-python",
+        default=sys.executable,
+        metavar="PYTHON",
+        help="the interpreter that has pyrender (its pins clash with the test "
+        "extra, so it may live in a venv of its own); default: this one",
+    )
+    args = parser.parse_args(argv)
+    info = machine()
+    gl_ok = not info["gl_renderer"].startswith("unavailable")
+    results: list[Result] = []
+    skipped: dict[str, str] = {}
+    for name in args.only or list(SECTIONS):
+        if name in GL_SECTIONS and not gl_ok:
+            skipped[name] = info["gl_renderer"]
+            continue
+        print(f"bench: {name} ...", file=sys.stderr, flush=True)
+        if name == "frames":
+            results += bench_frames(args.quick, args.pyrender_python)
+        else:
+            results += SECTIONS[name](args.quick)
+    print(format_table(info, results, skipped))
+    if args.json:
+        Path(args.json).write_text(json.dumps(to_json(info, results, skipped), indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

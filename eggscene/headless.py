@@ -34,6 +34,15 @@ class HeadlessUnavailable(RuntimeError):
     windowing was set up without headless mode first)."""
 
 
+def select_headless() -> bool:
+    """Choose pyglet's headless (EGL) mode, if pyglet's OpenGL is not loaded yet; whether
+    headless mode is now chosen. No context is created (see `ensure_context`)."""
+    if "pyglet.gl" not in sys.modules and "pyglet.window" not in sys.modules:
+        pyglet.options["headless"] = True
+        pyglet.options["shadow_window"] = False  # no context until one is asked for
+    return bool(pyglet.options["headless"])
+
+
 def ensure_context() -> None:
     """Make an OpenGL context current: the existing one, or a new headless (EGL) one.
 
@@ -45,13 +54,10 @@ def ensure_context() -> None:
     global _window
     if "pyglet.gl" in sys.modules and pyglet.gl.current_context is not None:
         return
-    if "pyglet.window" not in sys.modules:
-        pyglet.options["headless"] = True
-        pyglet.options["shadow_window"] = False
-    elif not pyglet.options["headless"]:
+    if not select_headless():
         raise HeadlessUnavailable(
-            "pyglet.window was imported before headless mode was chosen; import "
-            "eggscene.headless (or call ensure_context) first"
+            "pyglet's OpenGL was loaded before headless mode was chosen; call "
+            "eggscene.headless.select_headless() before importing pyglet.gl or pyglet.window"
         )
     try:
         window = importlib.import_module("pyglet.window")

@@ -223,6 +223,7 @@ class Renderer:
     ----------
     scene : what to draw; `set_scene` replaces it
     chunks : GLSL chunk texts by name that replace the shipped ones (tests, experiments)
+    meshes : meshes to draw for some shapes instead of building them (tests)
     clamp_output : False leaves out the final clamp to [0, 1] (NaN diagnostics only)
 
     Attributes
@@ -237,6 +238,7 @@ class Renderer:
         scene: Scene,
         chunks: Mapping[str, str] | None = None,
         clamp_output: bool = True,
+        meshes: Mapping[Shape, Mesh] | None = None,
     ) -> None:
         if pyglet.gl.current_context is None:
             raise RuntimeError("Renderer needs a current OpenGL context (a window or headless)")
@@ -244,6 +246,7 @@ class Renderer:
         self.upload_count = 0
         self._chunks = dict(chunks) if chunks else None
         self._clamp_output = clamp_output
+        self._given_meshes = dict(meshes or {})
         self._programs: dict[ProgramKey, LitProgram] = {}
         self._meshes: dict[Shape, GpuMesh] = {}
         self.set_scene(scene)
@@ -271,7 +274,9 @@ class Renderer:
         self.program_for(key)
         shapes = scene.shapes()
         for shape in shapes - self._meshes.keys():
-            self._meshes[shape] = GpuMesh(geometry.build(shape, np.float32))
+            given = self._given_meshes.get(shape)
+            mesh = given if given is not None else geometry.build(shape, np.float32)
+            self._meshes[shape] = GpuMesh(mesh)
             self.upload_count += GpuMesh.uploads
         for shape in self._meshes.keys() - shapes:
             self._meshes.pop(shape).delete()

@@ -1,0 +1,47 @@
+"""`eggscene render SCENE -o OUT.png`: draw a scene headless (EGL) and write a PNG."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from eggscene.commands.common import add_scene_argument, load_or_report, parse_size
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_scene_argument(parser)
+    parser.add_argument("-o", "--output", required=True, metavar="OUT.png", help="PNG to write")
+    parser.add_argument(
+        "--size", type=parse_size, metavar="WxH", help="image size (default: the window size)"
+    )
+    parser.add_argument(
+        "--time", type=float, default=0.0, metavar="T", help="animation time in seconds"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    scene = load_or_report(args.scene, args.overrides)
+    if scene is None:
+        return 1
+    # Imported here: loading pyglet is only worth it once the scene is known to be good.
+    from PIL import Image
+
+    from eggscene.headless import HeadlessUnavailable, render
+    from eggscene.program import ShaderError
+
+    try:
+        image = render(scene, size=args.size, time=args.time)
+    except HeadlessUnavailable as error:
+        print(f"eggscene render: no offscreen OpenGL: {error}", file=sys.stderr)
+        return 1
+    except ShaderError as error:
+        print(f"eggscene render: {error}", file=sys.stderr)
+        return 1
+    try:
+        Image.fromarray(image).save(args.output, format="PNG")
+    except OSError as error:
+        print(f"eggscene render: cannot write {args.output}: {error}", file=sys.stderr)
+        return 1
+    height, width = image.shape[:2]
+    print(f"{args.output}: {width}x{height}")
+    return 0

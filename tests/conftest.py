@@ -1,0 +1,57 @@
+"""Shared fixtures: a headless OpenGL context, and meshes and scenes that tests can reason
+about analytically (a sphere of radius 5 at the origin, seen from (0, 0, 20))."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from eggscene import headless
+from eggscene.mesh import Mesh
+
+# Before any test module imports pyglet.gl (eggscene.renderer does): GL tests run headless.
+headless.select_headless()
+
+
+@pytest.fixture(scope="session")
+def gl_context() -> None:
+    """A current headless (EGL) OpenGL 3.3 context for the whole session.
+
+    Skips the test, with the reason, only when no such context can be created here.
+    """
+    try:
+        headless.ensure_context()
+    except headless.HeadlessUnavailable as error:
+        pytest.skip(f"no headless OpenGL context (EGL): {error}")
+
+
+def uv_sphere(radius: float = 5.0, stacks: int = 64, slices: int = 128) -> Mesh:
+    """A UV sphere around the origin with its poles on the z axis, so that the pole (0, 0, r)
+    is a vertex facing a camera on +z; normals exact (p / r); triangles counter-clockwise
+    from outside. Rotating it about z by a multiple of 2 pi / slices maps it to itself."""
+    theta = np.linspace(0.0, np.pi, stacks + 1)  # from +z
+    phi = np.linspace(0.0, 2 * np.pi, slices + 1)
+    t, p = np.meshgrid(theta, phi, indexing="ij")  # (stacks + 1, slices + 1)
+    normals = np.stack([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], axis=-1)
+    normals = normals.reshape(-1, 3)
+    normals[np.abs(normals) < 1e-15] = 0.0
+    index = np.arange((stacks + 1) * (slices + 1)).reshape(stacks + 1, slices + 1)
+    a, b = index[:-1, :-1], index[1:, :-1]
+    c, d = index[1:, 1:], index[:-1, 1:]
+    triangles = np.concatenate(
+        [np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)]
+    )
+    # Drop the degenerate triangles at the poles (two equal corners).
+    p0, p1, p2 = (normals[triangles[:, i]] for i in range(3))
+    keep = np.linalg.norm(np.cross(p1 - p0, p2 - p0), axis=1) > 1e-12
+    return Mesh(
+        (normals * radius).astype(np.float32),
+        normals.astype(np.float32),
+        triangles[keep].astype(np.uint32),
+    )
+
+
+@pytest.fixture(scope="session")
+def sphere() -> Mesh:
+    """uv_sphere(): radius 5, 64 stacks, 128 slices."""
+    return uv_sphere()

@@ -406,3 +406,18 @@ def test_interior_excludes_silhouettes_and_self_occlusion():
     for dy in range(3):
         for dx in range(3):
             assert cov[dy : dy + h, dx : dx + w][frame.interior].all()
+
+
+def test_chunked_rasterisation_gives_the_same_fragments(monkeypatch):
+    # Small chunks force the depth test across chunks (draw order, strict less) to decide.
+    mesh = uv_sphere(32, 16, 3.0)
+    camera = Camera(eye=(0.5, 1.0, 9.0))
+    mv = camera.view_matrix()
+    eye = mesh.positions.astype(np.float64) @ mv[:3, :3].T + mv[:3, 3]
+    clip = np.column_stack([eye, np.ones(len(eye))]) @ camera.projection_matrix(1.0).T
+    whole = raster.rasterize(clip, mesh.triangles, (64, 64))
+    monkeypatch.setattr(raster, "CHUNK_CANDIDATES", 50)
+    chunked = raster.rasterize(clip, mesh.triangles, (64, 64))
+    np.testing.assert_array_equal(chunked.pixel, whole.pixel)
+    np.testing.assert_array_equal(chunked.triangle, whole.triangle)
+    np.testing.assert_allclose(chunked.weights, whole.weights)

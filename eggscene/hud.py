@@ -48,13 +48,27 @@ def frame_text(seconds: float | None) -> str:
     return f"frame {seconds * 1000:5.1f} ms ({1 / seconds:4.0f} fps)"
 
 
+def pack(items: Sequence[str], columns: int, sep: str = "  ") -> list[str]:
+    """`items` joined by `sep` into as few lines of at most `columns` characters as fit
+    (an item longer than a line gets a line of its own)."""
+    lines: list[str] = []
+    for item in items:
+        if lines and len(lines[-1]) + len(sep) + len(item) <= columns:
+            lines[-1] += sep + item
+        else:
+            lines.append(item)
+    return lines
+
+
 def hud_lines(
     controls: SceneControls,
     frame_seconds: float | None,
     view: View,
     bindings: Sequence[str] = (),
+    columns: int = 80,
 ) -> list[str]:
-    """The HUD, one string per line: title, lights, camera, frame time, bindings, keys."""
+    """The HUD, one string per line: title, lights, camera, frame time, then the mouse
+    bindings and the keys packed into lines of at most `columns` characters."""
     scene = controls.scene
     lines = [scene.title]
     width = max((len(light.name) for light in scene.lights), default=0)
@@ -73,7 +87,6 @@ def hud_lines(
         state.append("paused")
     lines.append(f"{frame_text(frame_seconds)}  {', '.join(state)}")
     lines.append("")
-    lines.extend(bindings)
-    keys = [f"{key.shown} {key.help}" for key in KEYS]
-    lines.extend("  ".join(keys[i : i + 5]) for i in range(0, len(keys), 5))
+    lines.extend(pack(bindings, columns))
+    lines.extend(pack([f"{key.shown} {key.help}" for key in KEYS], columns))
     return lines

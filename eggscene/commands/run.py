@@ -1,0 +1,69 @@
+"""`eggscene run SCENE [--set ...]`: open a window on the scene; the mouse moves the lights.
+
+pyglet opens the display as soon as `pyglet.window` is imported and then fails with a long
+traceback, so the display is looked for first (DISPLAY / WAYLAND_DISPLAY on Linux and the
+BSDs); pyglet's own NoSuchDisplayException is still caught for a DISPLAY that names no
+server. Either way the user gets one line and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from eggscene.commands.common import add_scene_argument, load_or_report
+
+EXIT_NO_DISPLAY = 2
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_scene_argument(parser)
+
+
+def no_display_message(detail: str = "") -> str:
+    """The one line printed when there is no screen to open a window on."""
+    where = f" ({detail})" if detail else ""
+    return (
+        f"eggscene run: no display to open a window on{where}; draw to a file with "
+        "`eggscene render SCENE -o out.png`, or run on a virtual screen: "
+        "`xvfb-run eggscene run SCENE`"
+    )
+
+
+def display_missing(environ: os._Environ | dict[str, str] = os.environ) -> str | None:
+    """Why there is surely no display here, or None if there may be one.
+
+    Only X11/Wayland platforms say so through the environment; macOS and Windows always
+    have a display as far as this check can tell.
+    """
+    x11 = sys.platform.startswith(("linux", "freebsd", "openbsd", "netbsd"))
+    if x11 and not environ.get("DISPLAY") and not environ.get("WAYLAND_DISPLAY"):
+        return "DISPLAY and WAYLAND_DISPLAY are not set"
+    return None
+
+
+def _is_no_display(error: BaseException) -> bool:
+    """pyglet has two NoSuchDisplayException classes (pyglet.window's and the X11 one)."""
+    return any(cls.__name__ == "NoSuchDisplayException" for cls in type(error).__mro__)
+
+
+def run(args: argparse.Namespace) -> int:
+    reason = display_missing()
+    if reason:
+        print(no_display_message(reason), file=sys.stderr)
+        return EXIT_NO_DISPLAY
+    scene = load_or_report(args.scene, args.overrides)
+    if scene is None:
+        return 1
+    try:
+        from eggscene import app
+
+        return app.run(Path(args.scene), scene, args.overrides)
+    except Exception as error:
+        if _is_no_display(error):
+            shown = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+            print(no_display_message(f"cannot connect to {shown!r}"), file=sys.stderr)
+            return EXIT_NO_DISPLAY
+        raise

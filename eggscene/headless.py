@@ -14,6 +14,7 @@ from __future__ import annotations
 import ctypes
 import importlib
 import sys
+import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -59,24 +60,32 @@ def ensure_context() -> None:
             "pyglet's OpenGL was loaded before headless mode was chosen; call "
             "eggscene.headless.select_headless() before importing pyglet.gl or pyglet.window"
         )
-    try:
-        window = importlib.import_module("pyglet.window")
-        _window = window.Window(width=16, height=16, visible=False)
-        _window.switch_to()
-        from pyglet.gl import gl_info
-
-        if not gl_info.have_version(3, 3):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            _window = _create_window()
+        except HeadlessUnavailable:
+            raise
+        except Exception as error:  # pyglet raises many kinds when EGL is missing or fails
+            notes = [str(w.message) for w in caught]
+            reason = "; ".join([str(error).strip() or type(error).__name__, *notes])
             raise HeadlessUnavailable(
-                f"OpenGL {'.'.join(map(str, gl_info.get_version()))} from "
-                f"{gl_info.get_renderer()}; 3.3 is needed"
-            )
-    except HeadlessUnavailable:
-        raise
-    except Exception as error:  # pyglet raises many kinds when EGL is missing or fails
-        reason = str(error).strip() or type(error).__name__
+                f"cannot create an offscreen OpenGL context through EGL ({reason})"
+            ) from error
+
+
+def _create_window() -> object:
+    """A hidden 16 x 16 headless window: its context is the one we draw with."""
+    window = importlib.import_module("pyglet.window").Window(width=16, height=16, visible=False)
+    window.switch_to()
+    from pyglet.gl import gl_info
+
+    if not gl_info.have_version(3, 3):
         raise HeadlessUnavailable(
-            f"cannot create an offscreen OpenGL context through EGL ({reason})"
-        ) from error
+            f"OpenGL {'.'.join(map(str, gl_info.get_version()))} from "
+            f"{gl_info.get_renderer()}; 3.3 is needed"
+        )
+    return window
 
 
 def shared_renderer(scene: Scene, clamp_output: bool = True) -> Renderer:

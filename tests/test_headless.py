@@ -1,0 +1,328 @@
+"""Offscreen rendering, the float target, the no-NaN cases, and the two commands.
+
+The no-NaN cases draw into an RGBA32F target with the program's final clamp left out
+(`clamp_output=False`), because a clamp hides NaN on llvmpipe (its min / max return the
+non-NaN operand); `test_the_nan_check_can_fail` shows that an unguarded chunk does put NaN
+in those pixels, so the checks are not vacuous.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import uv_sphere
+from PIL import Image
+
+from eggscene import headless
+from eggscene.loader import load_scene
+from eggscene.mesh import Mesh
+from eggscene.program import _chunk_file
+from eggscene.scene import (
+    Attenuation,
+    Camera,
+    Light,
+    Lighting,
+    Material,
+    Node,
+    Orbit,
+    Scene,
+    Shape,
+    Window,
+)
+
+Renderer = pytest.importorskip(
+    "eggscene.renderer", reason="pyglet's OpenGL (EGL) cannot be loaded here"
+).Renderer
+
+ROOT = Path(__file__).resolve().parents[1]
+SIZE = (48, 48)
+SPHERE = Shape("sphere", 32)
+SHINY = Material(ambient=(0.2, 0.2, 0.2), diffuse=(0.7, 0.6, 0.5), specular=(1, 1, 1), shininess=20)
+ATTENUATION = Attenuation(1.0, 0.05, 0.001)
+SHADINGS = [
+    ("phong", "phong"),
+    ("phong", "blinn"),
+    ("gouraud", "phong"),
+    ("gouraud", "blinn"),
+    ("flat", "phong"),
+]
+
+
+def scene_of(
+    lights: tuple[Light, ...],
+    shape: Shape = SPHERE,
+    material: Material = SHINY,
+    camera: Camera | None = None,
+    position: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    **lighting: object,
+) -> Scene:
+    return Scene(
+        title="nan",
+        window=Window(SIZE, (0.0, 0.0, 0.0)),
+        camera=camera or Camera(eye=(0.0, 0.0, 20.0)),
+        lighting=Lighting(**lighting),
+        objects=(Node("thing", shape=shape, material=material, position=position),),
+        lights=lights,
+    )
+
+
+@pytest.fixture(scope="module")
+def float_target(gl_context: None) -> headless.Offscreen:
+    with headless.Offscreen(SIZE, float_target=True) as target:
+        yield target
+
+
+def draw_float(
+    target: headless.Offscreen, scene: Scene, mesh: Mesh | None = None, **renderer: object
+) -> np.ndarray:
+    """(H, W, 3) float32 as the program wrote it, without the final clamp."""
+    meshes = {SPHERE: mesh if mesh is not None else uv_sphere(5.0, 32, 64)}
+    r = Renderer(scene, clamp_output=False, meshes=meshes, **renderer)
+    try:
+        target.draw(r)
+        return target.read()
+    finally:
+        r.delete()
+
+
+def covered(image: np.ndarray) -> np.ndarray:
+    return image.sum(axis=2) > 0
+
+
+# ---- render(): shape, orientation, size ------------------------------------------------------
+
+
+def test_render_returns_rgb_uint8_top_row_first(gl_context):
+    # The egg stands on y = 0 with its top at y = 10; seen from (0, 0, 20) it fills the
+    # upper half of the picture, so row 0 (the top) must be nearer to it than the last row.
+    egg = Shape("egg", 16)
+    light = Light("l", position=(0.0, 0.0, 20.0))
+    image = headless.render(scene_of((light,), shape=egg), size=(40, 30))
+    assert image.shape == (30, 40, 3) and image.dtype == np.uint8
+    rows = np.nonzero(covered(image).any(axis=1))[0]
+    assert rows.max() < 15 and rows.min() > 0  # the upper half only
+
+
+def test_render_default_size_is_the_window_size(gl_context):
+    scene = replace(scene_of((), shape=Shape("egg", 8)), window=Window((24, 20), (1.0, 0.0, 0.0)))
+    image = headless.render(scene)
+    assert image.shape == (20, 24, 3)
+    assert np.array_equal(image[0, 0], [255, 0, 0])
+
+
+def test_offscreen_reused_for_many_frames(gl_context):
+    scene = scene_of((Light("l", position=(0.0, 0.0, 20.0)),), shape=Shape("egg", 8))
+    with headless.Offscreen((32, 32)) as target:
+        frames = []
+        for x in (-20.0, 0.0, 20.0):
+            target.draw(scene, light_positions={"l": (x, 0.0, 10.0)})
+            frames.append(target.read())
+    assert not np.array_equal(frames[0], frames[2])
+    moved = replace(scene, lights=(Light("l", position=(0.0, 0.0, 10.0)),))
+    assert np.array_equal(frames[1], headless.render(moved, (32, 32)))
+
+
+def test_float_target_keeps_values_above_one(gl_context):
+    glowing = replace(SHINY, emission=(2.0, 0.5, 0.0))
+    scene = scene_of((), shape=Shape("egg", 8), material=glowing)
+    image = headless.render_float(scene, SIZE)
+    assert image.dtype == np.float32
+    lit = image[covered(image)]
+    assert np.allclose(lit, [2.0, 0.5, 0.0])  # ke alone: no lights, no global ambient
+    clamped = headless.render_float(scene, SIZE, clamp=True)
+    assert np.allclose(clamped[covered(clamped)], [1.0, 0.5, 0.0])
+
+
+# ---- no NaN or infinity reaches a pixel -------------------------------------------------------
+
+
+@pytest.mark.parametrize(("shading", "model"), SHADINGS)
+def test_shininess_zero_is_a_specular_factor_of_one(float_target, shading, model):
+    # 0^0 = 1 as OpenGL defines it: wherever N.L > 0 the whole ks * Is is added.
+    light = Light("l", specular=(1.0, 1.0, 1.0), diffuse=(0, 0, 0), position=(0.0, 0.0, 40.0))
+    dull = replace(SHINY, shininess=0.0, ambient=(0.0, 0.0, 0.0))
+    image = draw_float(
+        float_target, scene_of((light,), material=dull, shading=shading, model=model)
+    )
+    assert np.isfinite(image).all()
+    assert np.allclose(image[24, 24], 1.0, atol=1e-5)  # ks * Is, no diffuse, no ambient
+
+
+@pytest.mark.parametrize(("shading", "model"), SHADINGS)
+@pytest.mark.parametrize("constant", [1.0, 0.0])
+def test_light_at_the_surface(float_target, shading, model, constant):
+    # The light exactly at the pole vertex (0, 0, 5) that the centre pixel shows: d = 0 and
+    # L is undefined there; with constant = 0 the formula's att is infinite too.
+    attenuation = Attenuation(constant, 1.0, 0.0)
+    light = Light("l", ambient=(0.1, 0.1, 0.1), attenuation=attenuation, position=(0.0, 0.0, 5.0))
+    for attenuate_ambient in (False, True):
+        scene = scene_of(
+            (light,), shading=shading, model=model, attenuate_ambient=attenuate_ambient
+        )
+        image = draw_float(float_target, scene)
+        assert np.isfinite(image).all()
+        assert covered(image).sum() > 100
+
+
+@pytest.mark.parametrize(("shading", "model"), SHADINGS)
+def test_light_inside_the_egg_lights_only_its_ambient(gl_context, shading, model):
+    # The egg spans y = -5..5 around the origin, so a light at the origin is inside it: the
+    # outer surface faces away from it (N.L < 0) and only ka * Ia is left, a uniform colour.
+    light = Light("l", ambient=(0.25, 0.25, 0.25), attenuation=ATTENUATION, position=(0, 0, 0))
+    scene = scene_of(
+        (light,), shape=Shape("egg", 32), position=(0.0, -5.0, 0.0), shading=shading, model=model
+    )
+    image = headless.render_float(scene, SIZE)
+    assert np.isfinite(image).all()
+    assert np.allclose(image[covered(image)], 0.2 * 0.25, atol=1e-6)
+
+
+@pytest.mark.parametrize(("shading", "model"), SHADINGS)
+@pytest.mark.parametrize("radius", [1e6, 1e20, 1e30, 1e300])
+def test_huge_orbits(float_target, shading, model, radius):
+    # 1e20: d * d overflows float32 (att -> 0); 1e300: beyond float32, clipped on upload.
+    lights = (
+        Light("near", orbit=Orbit(radius, 0.3, 0.2), attenuation=ATTENUATION),
+        Light("far", orbit=Orbit(radius, 2.0, -0.4)),  # unattenuated: a light at infinity
+    )
+    image = draw_float(float_target, scene_of(lights, shading=shading, model=model))
+    assert np.isfinite(image).all()
+    # The unattenuated light still lights the side facing it (x < 0 at azimuth 2 rad).
+    assert image[24, 18].sum() > image[24, 30].sum() + 0.1
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud"])
+def test_zero_length_normals_light_only_ambient_and_emission(float_target, shading):
+    sphere = uv_sphere(5.0, 32, 64)
+    flat = Mesh(sphere.positions, np.zeros_like(sphere.normals), sphere.triangles)
+    light = Light("l", ambient=(0.5, 0.5, 0.5), position=(0.0, 0.0, 20.0))
+    glow = replace(SHINY, emission=(0.0, 0.0, 0.25))
+    scene = scene_of((light,), material=glow, shading=shading, global_ambient=(0.5, 0, 0))
+    image = draw_float(float_target, scene, mesh=flat)
+    assert np.isfinite(image).all()
+    # ke + ka * Ga + ka * Ia = (0, 0, 0.25) + 0.2 * (0.5, 0, 0) + 0.2 * 0.5
+    assert np.allclose(image[covered(image)], [0.2, 0.1, 0.35], atol=1e-6)
+
+
+@pytest.mark.parametrize(("shading", "model"), SHADINGS)
+def test_back_faces_are_lit_one_sided(float_target, shading, model):
+    # The camera inside the sphere sees only back faces. One-sided lighting keeps their
+    # (outward) normals, as OpenGL's default does, so a light at the centre lights nothing
+    # but its ambient term, and a light outside lights the inside where it faces outwards.
+    inside = Camera(eye=(0.0, 0.0, 0.0), target=(0.0, 0.0, -1.0), near=0.1)
+    centre = Light("c", ambient=(0.5, 0.5, 0.5), position=(0.0, 0.0, 0.0))
+    image = draw_float(
+        float_target, scene_of((centre,), camera=inside, shading=shading, model=model)
+    )
+    assert np.isfinite(image).all()
+    assert covered(image).all()
+    assert np.allclose(image, 0.1, atol=1e-6)  # ka * Ia everywhere
+    behind = Light("b", diffuse=(1, 1, 1), specular=(0, 0, 0), position=(0.0, 0.0, -30.0))
+    image = draw_float(
+        float_target, scene_of((behind,), camera=inside, shading=shading, model=model)
+    )
+    assert np.isfinite(image).all()
+    # The far wall (-z) has outward normals towards the light: lit by its diffuse term,
+    # kd * Id * N.L with N.L ~ 1 straight ahead.
+    assert np.allclose(image[24, 24], SHINY.diffuse, atol=0.01)
+
+
+def test_the_nan_check_can_fail(float_target):
+    """A NaN the program makes reaches the float pixels, so the isfinite checks above can
+    fail.
+
+    The NaN here is the textbook v / length(v) of a zero normal, added to the colour (the
+    lighting itself gates everything on N.L > 0, which a NaN fails)."""
+    line = "    frag_color = vec4(color, 1.0);"
+    assert line in _chunk_file("lit_fragment")
+    broken = _chunk_file("lit_fragment").replace(
+        line, "    frag_color = vec4(color + v_normal / length(v_normal), 1.0);"
+    )
+    sphere = uv_sphere(5.0, 32, 64)
+    zero = Mesh(sphere.positions, np.zeros_like(sphere.normals), sphere.triangles)
+    scene = scene_of((Light("l", position=(0.0, 0.0, 20.0)),))
+    assert np.isfinite(draw_float(float_target, scene, mesh=zero)).all()
+    image = draw_float(float_target, scene, mesh=zero, chunks={"lit_fragment": broken})
+    assert np.isnan(image[covered(np.nan_to_num(image, nan=1.0))]).any()
+
+
+# ---- the commands -----------------------------------------------------------------------------
+
+
+def run_eggscene(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "eggscene", *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        env={**os.environ, **(env or {})},
+        timeout=120,
+    )
+
+
+def test_render_command_writes_the_png(gl_context, tmp_path):
+    out = tmp_path / "two.png"
+    result = run_eggscene("render", "scenes/two_lights.yaml", "-o", str(out), "--size", "64x48")
+    assert result.returncode == 0, result.stderr
+    image = np.asarray(Image.open(out))
+    assert image.shape == (48, 64, 3)
+    expected = headless.render(load_scene(ROOT / "scenes/two_lights.yaml"), (64, 48))
+    assert np.array_equal(image, expected)
+
+
+def test_render_command_time_and_set(gl_context, tmp_path):
+    out = tmp_path / "moved.png"
+    args = ["--size", "32x32", "--set", "lights.blue.orbit.azimuth=135", "--time", "0.5"]
+    result = run_eggscene("render", "scenes/two_lights.yaml", "-o", str(out), *args)
+    assert result.returncode == 0, result.stderr
+    scene = load_scene(ROOT / "scenes/two_lights.yaml", overrides=["lights.blue.orbit.azimuth=135"])
+    assert np.array_equal(np.asarray(Image.open(out)), headless.render(scene, (32, 32), 0.5))
+
+
+def test_render_command_without_egl_says_so_in_one_line(tmp_path):
+    # glvnd finds no EGL vendor library: no EGL implementation at all.
+    env = {"__EGL_VENDOR_LIBRARY_FILENAMES": str(tmp_path / "none.json")}
+    out = tmp_path / "x.png"
+    result = run_eggscene("render", "scenes/two_lights.yaml", "-o", str(out), env=env)
+    assert result.returncode == 1
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "no offscreen OpenGL" in lines[0], result.stderr
+    assert "Traceback" not in result.stderr and not out.exists()
+
+
+def test_render_command_reports_scene_errors(tmp_path):
+    result = run_eggscene("render", "scenes/two_lights.yaml", "-o", str(tmp_path / "x.png"),
+                          "--set", "lights.blue.color=[2, 0]")  # fmt: skip
+    assert result.returncode == 1 and "Traceback" not in result.stderr
+
+
+def test_shader_command_prints_the_program_without_gl():
+    result = run_eggscene("shader", "scenes/two_lights.yaml", "--preprocessed")
+    assert result.returncode == 0, result.stderr
+    assert "#define NUM_POINT_LIGHTS 2" in result.stdout
+    assert "---- vertex shader ----" in result.stdout
+    assert "---- fragment shader ----" in result.stdout
+    assert "u_ke" not in result.stdout  # no emission in that scene
+    assert "#if" not in result.stdout
+
+
+def test_egg_scene_never_imports_the_teapot(gl_context):
+    code = (
+        "import sys\n"
+        "from eggscene.headless import render\n"
+        "from eggscene.loader import load_scene\n"
+        "render(load_scene('scenes/two_lights.yaml'), (16, 16))\n"
+        "assert 'eggscene.geometry.egg' in sys.modules\n"
+        "print('eggscene.geometry.teapot' in sys.modules)\n"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "False"

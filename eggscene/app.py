@@ -117,6 +117,7 @@ class SceneWindow(pyglet.window.Window):
             width=max(width - 2 * MARGIN, 16), anchor_y="bottom", color=ERROR_COLOR,
         )  # fmt: skip
         self._errors_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
+        self._error_text = ""
         pyglet.clock.schedule(self.update)
 
     # -- state ------------------------------------------------------------------------------
@@ -158,16 +159,18 @@ class SceneWindow(pyglet.window.Window):
         print(f"{self.path}: reloaded", file=self.out, flush=True)
 
     def _failed(self, failure: Failed, what: str) -> None:
-        message = f"{self.path} {what}; still showing the last good scene:\n{failure}"
-        print(message, file=self.err, flush=True)
-        self._set_errors(message)
+        print(f"{self.path} {what}; still showing the last good scene:\n{failure}",
+              file=self.err, flush=True)  # fmt: skip
+        self._set_errors(f"The scene {what}; showing the last good one:\n{failure}")
 
     def _set_errors(self, text: str) -> None:
-        self._errors.text = text
+        self._error_text = text
         self._layout_errors()
 
     def _layout_errors(self) -> None:
         self._errors.width = max(self.width - 2 * MARGIN, 16)
+        columns = int((self.width - 2 * MARGIN) // self._char_width)
+        self._errors.text = hud.wrap(self._error_text, columns) if self._error_text else ""
         height = self._errors.content_height if self._errors.text else 0
         self._errors_back.position = (0, 0)
         self._errors_back.width, self._errors_back.height = self.width, height + 2 * MARGIN

@@ -7,6 +7,7 @@ in (-180, 180], so that a light below the equator reads -10 rather than 350.
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -58,6 +59,16 @@ def pack(items: Sequence[str], columns: int, sep: str = "  ") -> list[str]:
         else:
             lines.append(item)
     return lines
+
+
+def wrap(text: str, columns: int) -> str:
+    """`text` with each line broken to at most `columns` characters, inside words if need
+    be: error lines start with a file path, which has no spaces to break at."""
+    width = max(columns, 8)
+    return "\n".join(
+        "\n".join(textwrap.wrap(line, width, break_on_hyphens=False) or [""])
+        for line in text.splitlines()
+    )
 
 
 def hud_lines(

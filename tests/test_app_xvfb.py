@@ -1,0 +1,371 @@
+"""`eggscene run` on a real (virtual) screen: Xvfb, real X input through xdotool, real grabs.
+
+Each test starts `eggscene run` as its own process on a copy of scenes/two_lights.yaml, at
+400 x 400, turns the HUD and the markers off (H, L) so that a picture is the lit egg alone,
+and grabs the window from the X server with Pillow (what is on the screen, not what the app
+says it drew).
+
+Why the channels can be told apart: the blue light is (0, 0, 1) and the yellow one (1, 1, 0),
+and each adds only its 0.1 ambient to the other's channels. So the blue channel is the blue
+light's picture (plus a constant) and the red channel the yellow light's: moving the blue
+light must leave the red channel exactly as it was, and the other way round.
+
+Skipped only when the Xvfb binary is missing (CI installs xvfb, xdotool and x11-utils).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from eggscene.loader import load_scene
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENE = ROOT / "scenes" / "two_lights.yaml"
+SIZE = 400
+XVFB = shutil.which("Xvfb")
+XDOTOOL = shutil.which("xdotool")
+AMBIENT = 51  # two lights' ambient 0.1 on ka = 1: 0.2 * 255 in every channel of the egg
+
+# -- the screen ---------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def xdisplay() -> Iterator[str]:
+    """A fresh Xvfb server, 1024x768x24, on a display number it picks itself (-displayfd)."""
+    if XVFB is None:
+        pytest.skip("Xvfb is not installed (apt install xvfb): no X screen to open the app on")
+    if XDOTOOL is None:
+        pytest.fail("xdotool is not installed (apt install xdotool); Xvfb is, so this is a bug")
+    from PIL import features
+
+    if not features.check("xcb"):
+        pytest.fail("Pillow was built without XCB: ImageGrab cannot read the X screen")
+    read, write = os.pipe()
+    server = subprocess.Popen(
+        [XVFB, "-displayfd", str(write), "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+        pass_fds=(write,),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
+    os.close(write)
+    number = b""
+    deadline = time.monotonic() + 20
+    while not number.endswith(b"\n") and time.monotonic() < deadline:
+        chunk = os.read(read, 16)
+        if not chunk:
+            break
+        number += chunk
+    os.close(read)
+    if not number.strip():
+        server.kill()
+        pytest.fail(f"Xvfb did not start: {server.communicate()[1].decode(errors='replace')}")
+    try:
+        yield f":{int(number)}"
+    finally:
+        server.terminate()
+        server.wait(10)
+
+
+class App:
+    """One `eggscene run` process and its window on the Xvfb display."""
+
+    def __init__(self, display: str, scene: Path, logs: Path) -> None:
+        self.display, self.scene = display, scene
+        self.env = {**os.environ, "DISPLAY": display}
+        self.env.pop("WAYLAND_DISPLAY", None)
+        self.stdout_path, self.stderr_path = logs / "app.out", logs / "app.err"
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "eggscene", "run", str(scene),
+             "--set", f"window.size=[{SIZE},{SIZE}]"],
+            cwd=ROOT, env=self.env,
+            stdout=self.stdout_path.open("w"), stderr=self.stderr_path.open("w"),
+        )  # fmt: skip
+        title = load_scene(scene).title
+        try:
+            found = self.xdotool("search", "--sync", "--onlyvisible", "--name", re.escape(title))
+        except subprocess.TimeoutExpired:
+            pytest.fail(f"no window within 30 s; stderr:\n{self.stderr()}")
+        self.window = found.split()[0]
+        geometry = dict(
+            line.split("=")
+            for line in self.xdotool("getwindowgeometry", "--shell", self.window).split()
+        )
+        self.x, self.y = int(geometry["X"]), int(geometry["Y"])
+        assert (int(geometry["WIDTH"]), int(geometry["HEIGHT"])) == (SIZE, SIZE)
+        self.wait_for(lambda image: (image.max(axis=2) > AMBIENT - 5).sum() > 2000, "the egg")
+        self.xdotool("mousemove", "--window", self.window, SIZE // 2, SIZE // 2)
+        self.xdotool("windowfocus", "--sync", self.window)
+
+    def xdotool(self, *args: object) -> str:
+        return subprocess.run(
+            [XDOTOOL, *map(str, args)], env=self.env, capture_output=True, text=True,
+            check=True, timeout=30,
+        ).stdout  # fmt: skip
+
+    def grab(self) -> np.ndarray:
+        """(H, W, 3) int of the window as the X server shows it."""
+        from PIL import ImageGrab
+
+        box = (self.x, self.y, self.x + SIZE, self.y + SIZE)
+        image = ImageGrab.grab(bbox=box, xdisplay=self.display).convert("RGB")
+        return np.asarray(image).astype(int)
+
+    def wait_for(
+        self, condition: Callable[[np.ndarray], bool], what: str, timeout: float = 10
+    ) -> np.ndarray:
+        """The first grab that meets `condition` and that the next grab equals (the frame
+        has settled), failing after `timeout` seconds."""
+        deadline = time.monotonic() + timeout
+        previous = None
+        while time.monotonic() < deadline:
+            assert self.process.poll() is None, f"the app exited; stderr:\n{self.stderr()}"
+            image = self.grab()
+            if previous is not None and np.array_equal(image, previous) and condition(image):
+                return image
+            previous = image
+            time.sleep(0.05)
+        pytest.fail(f"the window did not show {what} within {timeout} s; stderr:\n{self.stderr()}")
+
+    def key(self, name: str) -> None:
+        self.xdotool("key", "--clearmodifiers", name)
+
+    def drag(self, button: int, dx: int, dy: int, steps: int = 12) -> None:
+        """Press `button` in the middle of the window, move by (dx, dy) in steps, release."""
+        moves: list[object] = []
+        for _ in range(steps):
+            moves += ["mousemove_relative", "--", dx // steps, dy // steps, "sleep", "0.02"]
+        self.xdotool(
+            "mousemove", "--window", self.window, SIZE // 2, SIZE // 2,
+            "mousedown", button, "sleep", "0.05", *moves, "mouseup", button,
+        )  # fmt: skip
+
+    def stderr(self) -> str:
+        return self.stderr_path.read_text()
+
+    def stdout(self) -> str:
+        return self.stdout_path.read_text()
+
+    def close(self) -> None:
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait(10)
+
+
+@pytest.fixture
+def scene_copy(tmp_path: Path) -> Path:
+    path = tmp_path / "two_lights.yaml"
+    shutil.copy(SCENE, path)
+    return path
+
+
+@pytest.fixture
+def app(xdisplay: str, scene_copy: Path, tmp_path: Path) -> Iterator[App]:
+    """The app on the copy, with the HUD and the light markers turned off."""
+    running = App(xdisplay, scene_copy, tmp_path)
+    try:
+        with_hud = running.grab()
+        assert _text_pixels(with_hud) > 200, "the HUD is on at start"
+        running.key("h")
+        running.key("l")
+        running.wait_for(lambda image: _text_pixels(image) == 0, "the HUD turned off")
+        marker = _screen_point(scene_copy, "blue")
+        running.wait_for(lambda image: image[marker][2] < AMBIENT, "the blue marker gone")
+        yield running
+    finally:
+        running.close()
+
+
+# -- what a picture shows ------------------------------------------------------------------
+
+
+def _screen_point(scene_path: Path, light: str) -> tuple[int, int]:
+    """(row, column) where the file's `light` is projected in the window."""
+    scene = load_scene(scene_path)
+    (position,) = (x.world_position() for x in scene.lights if x.name == light)
+    clip = scene.camera.projection_matrix(1.0) @ scene.camera.view_matrix() @ [*position, 1]
+    x, y = clip[:2] / clip[3]
+    return int((1 - y) / 2 * SIZE), int((x + 1) / 2 * SIZE)
+
+
+def _text_pixels(image: np.ndarray) -> int:
+    """Light grey-to-white pixels in the top left quarter: the HUD's text (the egg is never
+    white there: its top is lit by one light at a time)."""
+    corner = image[: SIZE // 4, : SIZE // 2]
+    return int(((corner.min(axis=2) > 150) & (np.ptp(corner, axis=2) < 40)).sum())
+
+
+def _error_mask(image: np.ndarray) -> np.ndarray:
+    """Where the error text's red (255, 110, 110) is: red well above green, green = blue
+    (the lit egg's yellow has green = red, its blue has red = green)."""
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    return (r > 150) & (g < 0.75 * r) & (np.abs(g - b) < 30)
+
+
+def _error_pixels(image: np.ndarray) -> int:
+    return int(_error_mask(image).sum())
+
+
+def _error_top(image: np.ndarray) -> int:
+    """The first row with error text in it."""
+    rows = np.nonzero(_error_mask(image).any(axis=1))[0]
+    return int(rows[0]) if rows.size else SIZE
+
+
+def _highlight(channel: np.ndarray) -> np.ndarray:
+    """(row, column) centroid of the brightest part (the top 5 % of the lit range) of one
+    channel: that light's highlight."""
+    peak = channel.max()
+    assert peak > AMBIENT + 60, "the light lights nothing in view"
+    rows, cols = np.nonzero(channel >= peak - 0.05 * (peak - AMBIENT))
+    return np.array([rows.mean(), cols.mean()])
+
+
+BLUE, RED, GREEN = 2, 0, 1
+
+
+def test_left_drag_moves_the_blue_light_only(app: App):
+    before = app.grab()
+    app.drag(1, 120, 0)  # 120 px at 0.5 deg/px: azimuth 45 -> 105 degrees
+    after = app.wait_for(lambda image: not np.array_equal(image, before), "the drag")
+    moved = _highlight(after[..., BLUE]) - _highlight(before[..., BLUE])
+    # Azimuth grows from +x towards +z (the camera): the light passes in front of the egg
+    # from its right to its left, and its highlight follows.
+    assert moved[1] < -15, f"blue highlight moved by {moved} px (row, column)"
+    assert np.array_equal(after[..., RED], before[..., RED]), "the yellow light moved"
+
+    app.key("r")
+    app.wait_for(lambda image: np.array_equal(image, before), "the reset scene")
+
+
+def test_right_drag_moves_the_yellow_light_only(app: App):
+    before = app.grab()
+    app.drag(3, -120, 0)  # azimuth 200 -> 140 degrees: from behind the egg to its front left
+    after = app.wait_for(lambda image: not np.array_equal(image, before), "the drag")
+    moved = _highlight(after[..., RED]) - _highlight(before[..., RED])
+    assert np.hypot(*moved) > 5, f"yellow highlight moved by {moved} px"
+    lit_before = (before[..., RED] > AMBIENT + 20).sum()
+    lit_after = (after[..., RED] > AMBIENT + 20).sum()
+    assert lit_after > 1.5 * lit_before, "the yellow light did not come round to the front"
+    assert np.array_equal(after[..., BLUE], before[..., BLUE]), "the blue light moved"
+
+
+def test_vertical_drag_raises_the_light(app: App):
+    before = app.grab()
+    app.drag(1, 0, -60)  # the pointer up 60 px (X's y grows downward): elevation 20 -> 50
+    after = app.wait_for(lambda image: not np.array_equal(image, before), "the drag")
+    moved = _highlight(after[..., BLUE]) - _highlight(before[..., BLUE])
+    assert moved[0] < -5, f"blue highlight moved by {moved} px (row, column)"
+
+
+def test_middle_drag_orbits_the_camera_and_scroll_zooms(app: App):
+    before = app.grab()
+    app.drag(2, 80, 0)
+    turned = app.wait_for(lambda image: not np.array_equal(image, before), "the camera orbit")
+    assert not np.array_equal(turned[..., RED], before[..., RED])
+    assert not np.array_equal(turned[..., BLUE], before[..., BLUE])
+    egg = (turned.max(axis=2) > 20).sum()
+    app.xdotool("click", "--repeat", 3, "--delay", 30, 4)  # wheel up: towards the target
+    nearer = app.wait_for(lambda image: (image.max(axis=2) > 20).sum() > 1.3 * egg, "a zoom")
+    assert (nearer.max(axis=2) > 20).sum() < SIZE * SIZE
+
+
+def test_editing_the_colour_shows_within_two_seconds(app: App, scene_copy: Path):
+    before = app.grab()
+    yellow_lit = before[..., RED] > AMBIENT + 60
+    assert yellow_lit.sum() > 100 and (before[..., GREEN][yellow_lit] > AMBIENT + 40).all()
+    text = scene_copy.read_text()
+    assert text.count("color: [1, 1, 0]") == 1
+    start = time.monotonic()
+    scene_copy.write_text(text.replace("color: [1, 1, 0]", "color: [1, 0, 0]"))
+    after = app.wait_for(
+        lambda image: (image[..., GREEN][yellow_lit] <= AMBIENT + 3).all(), "red", timeout=2
+    )
+    assert time.monotonic() - start < 2
+    assert np.array_equal(after[..., RED], before[..., RED]), "red is as yellow's red was"
+    assert "reloaded" in app.stdout()
+
+
+def test_a_broken_file_keeps_the_last_good_scene_until_fixed(app: App, scene_copy: Path):
+    good = scene_copy.read_text()
+    before = app.grab()
+    broken = good.replace("    color: [1, 1, 0]", "    colr: [1, 1, 0]")
+    line = broken.splitlines().index("    colr: [1, 1, 0]") + 1
+    scene_copy.write_text(broken)
+    shown = app.wait_for(lambda image: _error_pixels(image) > 50, "the error", timeout=3)
+    assert app.process.poll() is None
+    assert f"{scene_copy}:{line}:5: lights[1].colr: unknown key" in app.stderr()
+    # Above the error text (and its backing, a margin below the text's top) the scene is
+    # the last good one, egg included.
+    top = slice(0, _error_top(shown) - 12)
+    egg_bottom = np.nonzero(before.max(axis=(1, 2)) > 0)[0][-1]
+    assert top.stop > egg_bottom and np.array_equal(shown[top], before[top])
+
+    scene_copy.write_text("lights: [\n  {name: a\n")  # not even YAML
+    time.sleep(1.0)
+    assert app.process.poll() is None
+    assert re.search(rf"{re.escape(str(scene_copy))}:\d+:\d+: ", app.stderr().split("colr")[-1])
+    assert np.array_equal(app.grab()[top], before[top])
+
+    scene_copy.write_text(good)
+    app.wait_for(lambda image: np.array_equal(image, before), "the error cleared", timeout=3)
+
+
+def test_s_saves_the_window_as_a_png_beside_the_scene(app: App, scene_copy: Path):
+    from PIL import Image
+
+    before = app.grab()
+    app.key("s")
+    deadline = time.monotonic() + 5
+    while not (saved := sorted(scene_copy.parent.glob("two_lights-*.png"))):
+        assert time.monotonic() < deadline, f"no screenshot; stderr:\n{app.stderr()}"
+        time.sleep(0.05)
+    time.sleep(0.2)  # let the writer finish
+    image = np.asarray(Image.open(saved[0]).convert("RGB")).astype(int)
+    assert image.shape == (SIZE, SIZE, 3)
+    assert np.abs(image - before).max() <= 1, "the PNG is what the screen shows"
+
+
+def test_hud_and_markers_come_back(app: App, scene_copy: Path):
+    app.key("h")
+    app.key("l")
+    marker = _screen_point(scene_copy, "yellow")
+    image = app.wait_for(
+        lambda image: _text_pixels(image) > 200 and image[marker][0] > 200, "HUD and markers"
+    )
+    r, g, b = image[marker]
+    assert r > 200 and g > 200 and b < 60, "the yellow light's marker is yellow"
+
+
+def test_escape_quits(app: App):
+    app.key("Escape")
+    assert app.process.wait(10) == 0
+
+
+@pytest.mark.parametrize("display", [None, ":4093"], ids=["unset", "no-server"])
+def test_no_display_is_one_line_and_status_2(display: str | None):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    if display is not None:
+        assert not Path(f"/tmp/.X11-unix/X{display[1:]}").exists()
+        env["DISPLAY"] = display
+    result = subprocess.run(
+        [sys.executable, "-m", "eggscene", "run", str(SCENE)],
+        env=env, capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and "no display" in lines[0]
+    assert "eggscene render" in lines[0] and "xvfb-run" in lines[0]

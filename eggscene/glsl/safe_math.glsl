@@ -26,6 +26,7 @@ vec3 safe_normalize(vec3 v)
     return direction_and_length(v, len);
 }
 
+#if defined(USE_SPECULAR)
 // x^n for the specular term, with 0^0 = 1 as OpenGL's fixed-function lighting defines it
 // (GLSL's pow(0, 0) is undefined) and x <= 0 giving 0 for n > 0 (pow(x, n) is undefined
 // for x < 0).
@@ -36,3 +37,4 @@ float specular_power(float x, float n)
     }
     return x > 0.0 ? pow(x, n) : 0.0;
 }
+#endif

@@ -1,0 +1,166 @@
+"""What every tool prints: plain-text tables, JSON, optional matplotlib plots, progress.
+
+Kept apart from the numerics so that each tool is: parse arguments, call the library, hand
+the rows to these helpers, set the exit code.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import math
+import sys
+import time
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any, TextIO
+
+PLOT_HINT = "pip install 'eggscene[plot]' (or: pip install matplotlib)"
+
+
+def add_output_arguments(parser: argparse.ArgumentParser) -> None:
+    """--json [FILE], --plot FILE.png and --quiet, the same for every tool."""
+    parser.add_argument(
+        "--json",
+        metavar="FILE",
+        nargs="?",
+        const="-",
+        default=None,
+        help="write the results as JSON to FILE ('-' or no FILE: stdout, instead of the table)",
+    )
+    parser.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        default=None,
+        help=f"draw the results with matplotlib into FILE.png (needs the plot extra: {PLOT_HINT})",
+    )
+    parser.add_argument(
+        "--quiet",
+        action="store_true",
+        help="no progress on stderr",
+    )
+
+
+def have_matplotlib() -> bool:
+    """Whether matplotlib can be imported (the optional `plot` extra)."""
+    return importlib.util.find_spec("matplotlib") is not None
+
+
+def check_plot_available(args: argparse.Namespace, parser: argparse.ArgumentParser) -> None:
+    """Fail early, with the fix, when --plot is asked for without matplotlib."""
+    if args.plot is not None and not have_matplotlib():
+        parser.error(f"--plot needs matplotlib, which is not installed: {PLOT_HINT}")
+
+
+def pyplot() -> Any:
+    """matplotlib.pyplot on the Agg backend (no display needed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def fmt(value: object, digits: int = 2) -> str:
+    """A table cell: floats in short scientific notation, None as '-', the rest as str."""
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if value == 0:
+            return "0"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        if 1e-3 <= abs(value) < 1e5:
+            return f"{value:.{digits + 1}g}"
+        return f"{value:.{digits}e}"
+    return str(value)
+
+
+def table(headers: Sequence[str], rows: Iterable[Sequence[object]], digits: int = 2) -> str:
+    """A plain-text table, columns padded to their widest cell; numbers right-aligned."""
+    body = [[fmt(c, digits) for c in row] for row in rows]
+    numeric = [
+        all(_numeric(row[i]) for row in body) if body else False for i in range(len(headers))
+    ]
+    widths = [max([len(h)] + [len(row[i]) for row in body]) for i, h in enumerate(headers)]
+
+    def line(cells: Sequence[str]) -> str:
+        return "  ".join(
+            c.rjust(w) if num else c.ljust(w)
+            for c, w, num in zip(cells, widths, numeric, strict=True)
+        ).rstrip()
+
+    return "\n".join([line(headers), line(["-" * w for w in widths])] + [line(r) for r in body])
+
+
+def _numeric(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return cell in ("-", "nan", "inf", "-inf")
+    return True
+
+
+def write_json(data: object, destination: str) -> None:
+    """`data` as indented JSON to `destination` ('-' is stdout); NaN and inf become null."""
+    text = json.dumps(_jsonable(data), indent=2, allow_nan=False)
+    if destination == "-":
+        sys.stdout.write(text + "\n")
+    else:
+        Path(destination).write_text(text + "\n")
+
+
+def _jsonable(value: object) -> object:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if hasattr(value, "item"):  # numpy scalars
+        return _jsonable(value.item())
+    return value
+
+
+class Progress:
+    """'tool: step i/n: what' on stderr: rewritten in place on a terminal, every few seconds
+    otherwise (so that a CI log shows a long run is alive), nothing when `quiet`."""
+
+    def __init__(
+        self, name: str, total: int, quiet: bool = False, stream: TextIO | None = None
+    ) -> None:
+        self.name, self.total, self.quiet = name, max(total, 1), quiet
+        self.stream = stream or sys.stderr
+        self.count = 0
+        self._tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self._last = 0.0
+        self._start = time.perf_counter()
+
+    def step(self, what: str) -> None:
+        """One more step done (or starting): `what` it is."""
+        self.count += 1
+        if self.quiet:
+            return
+        now = time.perf_counter()
+        text = f"{self.name}: {self.count}/{self.total} {what}"
+        if self._tty:
+            self.stream.write("\r\x1b[K" + text)
+            self.stream.flush()
+        elif now - self._last >= 2.0 or self.count in (1, self.total):
+            self.stream.write(text + "\n")
+            self._last = now
+
+    def done(self) -> None:
+        """Finish the line with the elapsed time."""
+        if self.quiet:
+            return
+        elapsed = time.perf_counter() - self._start
+        end = "\r\x1b[K" if self._tty else ""
+        self.stream.write(f"{end}{self.name}: done, {self.count} steps in {elapsed:.1f} s\n")
+        self.stream.flush()

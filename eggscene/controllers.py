@@ -63,7 +63,6 @@ class CameraOrbit:
         radius, azimuth, elevation = orbit_angles(self.basis.T @ offset)
         radians_per_pixel = math.radians(camera.control.degrees_per_pixel if camera.control else 0)
         self.orbit = OrbitController(radius, azimuth, elevation, radians_per_pixel)
-        self.file_values = (azimuth, elevation, radius)  # what `reset` returns to
 
     def drag(self, dx: float, dy: float) -> None:
         """Turn the camera as if grabbing the scene: dx > 0 (right) turns the scene right,
@@ -124,6 +123,10 @@ def _file_values(light: Light) -> tuple[float, float, float]:
     return o.azimuth, o.elevation, o.radius
 
 
+def _camera_place(camera: Camera) -> tuple:
+    return camera.eye, camera.target, camera.up
+
+
 @dataclass
 class SceneControls:
     """Every controller of one scene: `lights` by name (orbit lights only) and the camera."""
@@ -142,7 +145,11 @@ class SceneControls:
     def reloaded(self, scene: Scene) -> SceneControls:
         """The controls of the reloaded `scene`, keeping the current angles of each light that
         still exists (and of the camera) unless the file changed them; `reset` goes to the
-        new file's values."""
+        new file's values.
+
+        Per light, each of azimuth, elevation and radius is kept unless its value in the file
+        changed, so that editing the radius does not undo a drag.
+        """
         new = SceneControls.from_scene(scene)
         before = {light.name: light for light in self.scene.lights}
         for light in scene.lights:
@@ -151,10 +158,11 @@ class SceneControls:
                 continue
             _carry(self.lights[light.name], new.lights[light.name], _file_values(old),
                    _file_values(light))  # fmt: skip
-        old_camera, new_camera = self.scene.camera, scene.camera
-        if (old_camera.target, old_camera.up) == (new_camera.target, new_camera.up):
-            _carry(self.camera.orbit, new.camera.orbit, self.camera.file_values,
-                   new.camera.file_values)  # fmt: skip
+        # The camera's place is one key (eye): edited, it applies whole; else it stays.
+        if _camera_place(self.scene.camera) == _camera_place(scene.camera):
+            o = self.camera.orbit
+            new.camera.orbit.azimuth, new.camera.orbit.elevation = o.azimuth, o.elevation
+            new.camera.orbit.radius = o.radius
         return new
 
     def reset(self) -> None:

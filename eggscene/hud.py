@@ -46,7 +46,7 @@ def orbit_text(azimuth: float, elevation: float, radius: float) -> str:
 def frame_text(seconds: float | None) -> str:
     if not seconds or seconds <= 0:
         return "frame --"
-    return f"frame {seconds * 1000:5.1f} ms ({1 / seconds:4.0f} fps)"
+    return f"frame {seconds * 1000:.1f} ms ({1 / seconds:.0f} fps)"
 
 
 def pack(items: Sequence[str], columns: int, sep: str = "  ") -> list[str]:

@@ -1,0 +1,41 @@
+"""docs/gallery/: the four seed scenes as `eggscene render` draws them, re-rendered and
+compared with the committed pictures.
+
+Regenerate with `eggscene render scenes/NAME.yaml -o docs/gallery/NAME.png` after a change
+that is meant to change the pictures.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from eggscene import headless
+from eggscene.loader import load_scene
+
+ROOT = Path(__file__).resolve().parents[1]
+# name -> the exercise's figure it reproduces
+GALLERY = {
+    "teapot": "Fig. 1",
+    "egg_no_normals": "Fig. 3",
+    "egg_yellow": "Fig. 4",
+    "two_lights": "Fig. 6-7",
+}
+
+
+@pytest.mark.parametrize("name", sorted(GALLERY))
+def test_gallery_picture_is_what_the_renderer_draws(gl_context, name):
+    expected = np.asarray(Image.open(ROOT / "docs" / "gallery" / f"{name}.png").convert("RGB"))
+    scene = load_scene(ROOT / "scenes" / f"{name}.yaml")
+    got = headless.render(scene)
+    assert got.shape == expected.shape
+    difference = np.abs(got.astype(np.int16) - expected.astype(np.int16)).max(axis=2)
+    # Other drivers rasterise silhouettes and round a little differently: allow a few
+    # levels everywhere and a few edge pixels more, nothing else.
+    assert difference.mean() < 0.5, f"mean difference {difference.mean():.3f} levels"
+    assert (difference > 4).mean() < 0.002, f"{(difference > 4).sum()} pixels off by > 4"
+    # The picture is not empty: the object is drawn and lit.
+    assert (expected.sum(axis=2) > 0).mean() > 0.05

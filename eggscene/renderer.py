@@ -9,6 +9,9 @@ benchmark can assert it.
 Light positions are world space; `draw` moves them to eye space with the view matrix only
 (float64, on the CPU), so they stay put when an object spins or the camera moves. Normals go
 through the normal matrix, the inverse transpose of the model-view matrix's 3x3.
+
+Importing this module imports `pyglet.gl`, which fixes pyglet's windowing mode: for
+headless use call `eggscene.headless.select_headless()` (or `ensure_context()`) first.
 """
 
 from __future__ import annotations

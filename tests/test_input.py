@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import subprocess
 import sys
 from pathlib import Path
 
@@ -135,5 +136,10 @@ def test_the_issues_keys_are_all_bound():
     assert {ACTIONS[k] for k in ("W", "P", "F")} == {"line", "point", "fill"}  # renderer's modes
 
 
-def test_input_imports_no_pyglet():
-    assert "pyglet.window" not in sys.modules or "eggscene.app" in sys.modules
+def test_the_app_state_imports_no_pyglet():
+    """Bindings, controllers, HUD text and reload run (and are tested) without a window."""
+    code = (
+        "import sys, eggscene.input, eggscene.controllers, eggscene.hud, eggscene.reload\n"
+        "assert not [m for m in sys.modules if m.split('.')[0] == 'pyglet'], 'pyglet imported'"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)

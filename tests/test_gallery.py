@@ -17,19 +17,27 @@ from eggscene import headless
 from eggscene.loader import load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
-# name -> the exercise's figure it reproduces
+# picture -> (the exercise's figure it reproduces, scene file, --set overrides)
+MOVED = (
+    "lights.blue.orbit.azimuth=140",
+    "lights.blue.orbit.elevation=50",
+    "lights.yellow.orbit.azimuth=330",
+    "lights.yellow.orbit.elevation=10",
+)
 GALLERY = {
-    "teapot": "Fig. 1",
-    "egg_no_normals": "Fig. 3",
-    "egg_yellow": "Fig. 4",
-    "two_lights": "Fig. 6-7",
+    "teapot": ("Fig. 1", "teapot", ()),
+    "egg_no_normals": ("Fig. 3", "egg_no_normals", ()),
+    "egg_yellow": ("Fig. 4", "egg_yellow", ()),
+    "two_lights": ("Fig. 6", "two_lights", ()),
+    "two_lights_moved": ("Fig. 7", "two_lights", MOVED),
 }
 
 
 @pytest.mark.parametrize("name", sorted(GALLERY))
 def test_gallery_picture_is_what_the_renderer_draws(gl_context, name):
     expected = np.asarray(Image.open(ROOT / "docs" / "gallery" / f"{name}.png").convert("RGB"))
-    scene = load_scene(ROOT / "scenes" / f"{name}.yaml")
+    _, scene_name, overrides = GALLERY[name]
+    scene = load_scene(ROOT / "scenes" / f"{scene_name}.yaml", overrides=overrides)
     got = headless.render(scene)
     assert got.shape == expected.shape
     difference = np.abs(got.astype(np.int16) - expected.astype(np.int16)).max(axis=2)

@@ -1,0 +1,406 @@
+"""Run the pipeline's extreme cases and report each as pass/fail with its measured figure.
+
+    python -m tools.stiff                 # every case, headless (EGL)
+    python -m tools.stiff --quick         # smaller images and resolutions (the tests' run)
+    python -m tools.stiff --case shininess --json out.json
+
+Each rendered case is drawn headless twice: into an RGBA8 target (the picture) and into an
+RGBA32F one without the final clamp (`headless.render_float`), where a NaN or infinity the
+lighting produced would show. It passes when nothing raised, no pixel of the float image is
+NaN, and on chosen pixels the picture matches the formula (`eggscene.reference`, float64) to
+within `MAX_LEVELS` of 255. The chosen pixels are the interior ones (away from silhouettes)
+where the reference image is smooth (no neighbour more than `SMOOTH_LEVELS` away), since a
+highlight one pixel wide or a jump of a saturated colour says more about where a pixel centre
+falls than about the arithmetic. Two cases need no GL: float32 geometry at the polynomial's
+roots, and orbit positions at and beyond the poles of the light's sphere.
+
+Exit status: 0 when every case passes, 1 otherwise, 2 on a usage error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from eggscene import headless, numerics, reference
+from eggscene.geometry import egg
+from eggscene.loader import load_scene_text
+from eggscene.orbit import orbit_position
+from eggscene.scene import Scene
+from tools import _report
+
+MAX_LEVELS = 2.0
+"""Largest allowed |picture - formula| on a chosen pixel, levels of 255 (as the GPU-vs-
+reference tests: float32 against float64, plus the 8-bit rounding)."""
+
+SMOOTH_LEVELS = 8.0
+"""A pixel is chosen only where the reference differs from each 4-neighbour by at most this."""
+
+MAX_CHOSEN = 400
+
+
+@dataclass
+class Result:
+    """One case: whether it passed, its headline figure, and the details."""
+
+    group: str
+    name: str
+    passed: bool
+    figure: str
+    details: dict = field(default_factory=dict)
+    seconds: float = 0.0
+
+
+# ------------------------------------------------------------------------------ scenes
+
+MATERIAL = {"ambient": [0.3, 0.3, 0.3], "diffuse": [0.6, 0.5, 0.4], "specular": [0.8, 0.8, 0.8],
+            "shininess": 30}  # fmt: skip
+KEY_LIGHT = {"name": "key", "color": [1, 1, 1], "ambient": [0.1, 0.1, 0.1],
+             "position": [6, 8, 12]}  # fmt: skip
+EGG_AT = [0, -5, 0]  # the egg's bottom pole; it spans y in [-5, 5], centred on the origin
+
+
+def scene_dict(
+    size: int,
+    shape: dict | None = None,
+    material: dict | None = None,
+    lights: list[dict] | None = None,
+    lighting: dict | None = None,
+) -> dict:
+    """A scene file's contents: the egg (or `shape`) seen from +z, one light by default."""
+    node = {"name": "obj", "shape": "egg", "resolution": 64, "material": "m",
+            "position": EGG_AT}  # fmt: skip
+    node.update(shape or {})
+    return {
+        "title": "stiff",
+        "window": {"size": [size, size]},
+        "camera": {"eye": [0, 0, 14], "fov_y": 50},
+        "lighting": lighting or {},
+        "materials": {"m": {**MATERIAL, **(material or {})}},
+        "objects": [node],
+        "lights": lights or [KEY_LIGHT],
+    }
+
+
+def load(contents: dict) -> Scene:
+    """Through the loader, as a user's file would go: the limits are the format's."""
+    return load_scene_text(yaml.safe_dump(contents, sort_keys=False), name="<stiff>")
+
+
+def light(**keys: object) -> dict:
+    """The key light with `keys` replaced; `orbit` replaces its fixed position."""
+    out = {**KEY_LIGHT, **keys}
+    if "orbit" in keys:
+        out.pop("position")
+    return out
+
+
+def _surface_point(u: float, v: float) -> list[float]:
+    """World position of egg (u, v), the egg placed at `EGG_AT`."""
+    return [float(c) for c in egg.position(u, v) + np.asarray(EGG_AT, dtype=float)]
+
+
+def cases(quick: bool) -> dict[str, list[tuple[str, Callable[[], dict]]]]:
+    """Every case by group: (name, a function returning the scene file's contents)."""
+    size = 64 if quick else 128
+    high_egg = 512 if quick else 2048
+    high_teapot = 64 if quick else 256
+    on_surface = _surface_point(0.75, 0.5)  # a grid vertex facing the camera (resolution % 4)
+    out: dict[str, list[tuple[str, Callable[[], dict]]]] = {
+        "resolution": [
+            (f"egg resolution {high_egg}",
+             lambda: scene_dict(size, {"resolution": high_egg})),
+            (f"teapot resolution {high_teapot}",
+             lambda: scene_dict(size, {"shape": "teapot", "resolution": high_teapot,
+                                       "size": 3.5, "position": [0, 0, 0]})),
+        ],
+        "shininess": [
+            (f"shininess {n}", lambda n=n: scene_dict(size, material={"shininess": n}))
+            for n in (0, 1, 128, 10000)
+        ],
+        "attenuation": [
+            (f"attenuation {c}/{lin}/{q}",
+             lambda c=c, lin=lin, q=q: scene_dict(size, lights=[light(attenuation={
+                 "constant": c, "linear": lin, "quadratic": q})]))
+            for c, lin, q in ((1e-12, 0, 0), (0, 0, 1e-12), (0, 1e-12, 0), (1e6, 1e6, 1e6),
+                              (0, 1, 0), (0, 0, 1e6))
+        ],
+        "light place": [
+            ("light on the surface",
+             lambda: scene_dict(size, lights=[light(position=on_surface)])),
+            ("light on the surface, constant 0",
+             lambda: scene_dict(size, lights=[light(position=on_surface, attenuation={
+                 "constant": 0, "linear": 1, "quadratic": 0})])),
+            ("light inside the egg", lambda: scene_dict(size, lights=[light(position=[0, 0, 0])])),
+            ("light at radius 1e6",
+             lambda: scene_dict(size, lights=[light(orbit={"radius": 1e6, "azimuth": 90,
+                                                           "elevation": 20})])),
+        ],
+        "elevation": [
+            (f"orbit elevation {e}",
+             lambda e=e: scene_dict(size, lights=[light(orbit={"radius": 12, "azimuth": 90,
+                                                               "elevation": e})]))
+            for e in (90, -90, 135, 270, 450)
+        ],
+        "colour": [
+            ("light colour 1000",
+             lambda: scene_dict(size, lights=[light(color=[1000, 1000, 1000])])),
+            ("ambient 50, emission 20",
+             lambda: scene_dict(size, material={"emission": [20, 20, 20]},
+                                lights=[light(ambient=[50, 50, 50])])),
+            ("colour 1000, gouraud",
+             lambda: scene_dict(size, lights=[light(color=[1000, 1000, 1000])],
+                                lighting={"shading": "gouraud"})),
+        ],
+    }  # fmt: skip
+    return out
+
+
+# ------------------------------------------------------------------------------ checks
+
+
+def chosen_pixels(frame: reference.Frame) -> np.ndarray:
+    """(H, W) bool: interior pixels where the reference image is smooth (see module doc)."""
+    levels = frame.color * 255
+    smooth = np.ones(levels.shape[:2], dtype=bool)
+    pad = np.pad(levels, ((1, 1), (1, 1), (0, 0)), mode="edge")
+    h, w = smooth.shape
+    for dy, dx in ((0, 1), (0, -1), (1, 0), (-1, 0)):
+        neighbour = pad[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w]
+        smooth &= np.abs(neighbour - levels).max(axis=-1) <= SMOOTH_LEVELS
+    chosen = frame.interior & smooth
+    where = np.flatnonzero(chosen)
+    if where.size > MAX_CHOSEN:  # spread evenly over the picture
+        keep = where[np.linspace(0, where.size - 1, MAX_CHOSEN).astype(int)]
+        chosen = np.zeros(chosen.size, dtype=bool)
+        chosen[keep] = True
+        chosen = chosen.reshape(h, w)
+    return chosen
+
+
+def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict]:
+    """Draw `scene` headless (RGBA8 and unclamped RGBA32F) and hold it to the formula; with
+    `save`, write the picture and the reference side by side to that PNG."""
+    size = scene.window.size
+    image = headless.render(scene, size)
+    picture = image.astype(np.float64)
+    raw = headless.render_float(scene, size, clamp=False)
+    frame = reference.render_frame(scene, size)
+    chosen = chosen_pixels(frame)
+    nan = int(np.isnan(raw).any(axis=-1).sum())
+    inf = int(np.isinf(raw).any(axis=-1).sum())
+    error = np.abs(picture - frame.color * 255)[chosen]
+    worst = float(error.max()) if error.size else float("nan")
+    details = {
+        "nan_pixels": nan,
+        "inf_pixels": inf,
+        "covered_pixels": int(frame.covered.sum()),
+        "chosen_pixels": int(chosen.sum()),
+        "max_levels": worst,
+        "mean_levels": float(error.mean()) if error.size else float("nan"),
+        "float_max": float(np.nanmax(np.where(np.isinf(raw), np.nan, raw))),
+        "picture_mean": float(picture.mean()),
+    }
+    if save:
+        from PIL import Image
+
+        expected = np.round(frame.color * 255).astype(np.uint8)
+        Image.fromarray(np.concatenate([image, expected], axis=1)).save(save)
+    passed = nan == 0 and error.size > 0 and worst <= MAX_LEVELS
+    figure = f"max |gpu - formula| {worst:.2f} levels on {chosen.sum()} px; NaN px {nan}"
+    if inf:
+        figure += f"; inf px {inf}"
+    if error.size == 0:
+        figure += "; no pixel to check"
+    return passed, figure, details
+
+
+def check_float32_roots() -> tuple[bool, str, dict]:
+    """float32 positions and normals at the float32 neighbours of u = 0, 1/2, 1."""
+    f32 = np.float32
+    u = []
+    for root in (0.0, 0.5, 1.0):
+        x = f32(root)
+        for direction in (-np.inf, np.inf):
+            y = x
+            for _ in range(8):  # the nearest floats, one ulp at a time
+                y = np.nextafter(y, f32(direction))
+                u.append(y)
+        u += [f32(root + s * 10.0**-k) for k in range(1, 16) for s in (1, -1)]
+    u = np.array([x for x in u if 0 <= x <= 1], dtype=f32)
+    v = np.random.default_rng(0).random(u.size).astype(f32)
+    n = egg.normal(u, v, f32)
+    p = egg.position(u, v, f32)
+    ref = numerics.exact_egg(u.astype(float), v.astype(float))
+    bad = numerics.classify(n, ref)
+    angle = numerics.angle_to_reference(n, ref.pair)
+    length = np.abs(np.linalg.norm(n.astype(float), axis=-1) - 1)
+    p64 = egg.position(u.astype(float), v.astype(float))
+    eps, tiny = float(np.finfo(f32).eps), float(np.finfo(f32).smallest_normal)
+    pos_ulps = np.max(np.abs(p - p64) / (eps * np.abs(p64) + tiny))
+    failed = {k: int(m.sum()) for k, m in bad.items()}
+    limit = numerics.tolerance(f32)
+    passed = not any(failed.values()) and bool(np.all(np.isfinite(p))) and angle.max() <= limit
+    passed &= bool(length.max() <= 2 * eps)
+    figure = (f"max angle {angle.max() / eps:.2f} ulps (tol {numerics.ANALYTIC_TOLERANCE_ULPS}), "
+              f"position {pos_ulps:.1f} ulps, {u.size} points")  # fmt: skip
+    return passed, figure, {"points": int(u.size), "max_angle": float(angle.max()),
+                            "failures": failed, "max_length_error": float(length.max()),
+                            "max_position_ulps": float(pos_ulps)}  # fmt: skip
+
+
+def check_orbit_poles() -> tuple[bool, str, dict]:
+    """Orbit positions at elevation +-90 and beyond: on the sphere, and 450 is 90."""
+    radius = 1e6
+    worst_radius, worst_wrap = 0.0, 0.0
+    for az in np.radians([0.0, 45.0, 90.0, 200.0]):
+        for el in (90.0, -90.0, 135.0, 270.0, 450.0, -450.0):
+            p = orbit_position(radius, az, math.radians(el))
+            worst_radius = max(worst_radius, abs(np.linalg.norm(p) - radius) / radius)
+            same = orbit_position(radius, az, math.radians(el - 360.0))
+            worst_wrap = max(worst_wrap, float(np.linalg.norm(p - same)) / radius)
+    top = orbit_position(radius, 0.3, math.radians(90.0))
+    off_axis = float(np.hypot(top[0], top[2])) / radius
+    passed = worst_radius < 1e-15 and worst_wrap < 1e-14 and off_axis < 1e-15
+    figure = (f"|p| - R {worst_radius:.1e} R, el vs el-360 {worst_wrap:.1e} R, "
+              f"off-axis at 90: {off_axis:.1e} R")  # fmt: skip
+    return passed, figure, {"radius_error": worst_radius, "wrap_error": worst_wrap,
+                            "off_axis_at_90": off_axis}  # fmt: skip
+
+
+def run(
+    quick: bool = False,
+    groups: Sequence[str] | None = None,
+    progress: _report.Progress | None = None,
+    images: str | None = None,
+) -> list[Result]:
+    """Run the cases of `groups` (default all); never raises for a case, it fails instead.
+    With `images` (a directory), each rendered case's picture | reference is saved there."""
+    plan: list[tuple[str, str, Callable[[], tuple[bool, str, dict]]]] = []
+    wanted = set(groups) if groups else None
+    if wanted is None or "geometry" in wanted:
+        plan.append(("geometry", "float32 near the roots", check_float32_roots))
+    if wanted is None or "elevation" in wanted:
+        plan.append(("elevation", "orbit positions at the poles", check_orbit_poles))
+    for group, items in cases(quick).items():
+        if wanted is not None and group not in wanted:
+            continue
+        for name, make in items:
+            save = None
+            if images:
+                slug = "".join(c if c.isalnum() else "_" for c in name).strip("_")
+                save = str(Path(images) / f"{slug}.png")
+            plan.append((group, name, lambda m=make, s=save: check_render(load(m()), s)))
+    results = []
+    for group, name, check in plan:
+        if progress:
+            progress.step(name)
+        start = time.perf_counter()
+        try:
+            passed, figure, details = check()
+        except headless.HeadlessUnavailable:
+            raise
+        except Exception as error:  # a crash is this case's failure, not the tool's
+            passed, figure = False, f"raised {type(error).__name__}: {error}"
+            details = {"traceback": traceback.format_exc()}
+        results.append(Result(group, name, bool(passed), figure, details,
+                              time.perf_counter() - start))  # fmt: skip
+    return results
+
+
+GROUPS = ("geometry", "resolution", "shininess", "attenuation", "light place", "elevation",
+          "colour")  # fmt: skip
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="python -m tools.stiff",
+        description="Render the extreme cases headless (float32 at the roots, resolution 2048, "
+        "shininess 0..10000, attenuation limits, lights on / inside / far from the egg, orbit "
+        "poles, colours far above 1) and check them: no NaN, the formula at chosen pixels.",
+        epilog="Exit status 1 when a case fails.",
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="64x64 images, egg 512 and teapot 64 instead of 2048 and 256",
+    )
+    p.add_argument(
+        "--case",
+        dest="groups",
+        action="append",
+        choices=GROUPS,
+        help="only this group (repeatable)",
+    )
+    p.add_argument("--images", metavar="DIR",
+                   help="save each rendered case as DIR/CASE.png: picture | formula")  # fmt: skip
+    _report.add_output_arguments(p)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the cases, print the table (or JSON); 1 if any case fails."""
+    p = parser()
+    args = p.parse_args(argv)
+    _report.check_plot_available(args, p)
+    try:
+        headless.ensure_context()
+    except headless.HeadlessUnavailable as error:
+        print(f"tools.stiff: {error}", file=sys.stderr)
+        return 1
+    groups = args.groups or None
+    total = sum(len(v) for k, v in cases(args.quick).items() if not groups or k in groups)
+    total += sum(1 for g in ("geometry", "elevation") if not groups or g in groups)
+    progress = _report.Progress("stiff", total, quiet=args.quiet)
+    if args.images:
+        Path(args.images).mkdir(parents=True, exist_ok=True)
+    results = run(args.quick, groups, progress, args.images)
+    progress.done()
+    failed = [r for r in results if not r.passed]
+
+    if args.json is not None:
+        _report.write_json({"tool": "stiff", "quick": args.quick, "max_levels": MAX_LEVELS,
+                            "results": [r.__dict__ for r in results], "failed": len(failed),
+                            "ok": not failed}, args.json)  # fmt: skip
+    if args.json != "-":
+        print(_report.table(
+            ["group", "case", "result", "figure", "s"],
+            [[r.group, r.name, "pass" if r.passed else "FAIL", r.figure, round(r.seconds, 2)]
+             for r in results],
+        ))  # fmt: skip
+        print(f"\n{len(results) - len(failed)} of {len(results)} cases pass"
+              + (": " + ", ".join(r.name for r in failed) if failed else ""))  # fmt: skip
+    if args.plot:
+        plot(results, args.plot)
+    return 1 if failed else 0
+
+
+def plot(results: Sequence[Result], path: str) -> None:
+    """The rendered cases' worst error on chosen pixels against the limit, one bar each."""
+    plt = _report.pyplot()
+    rendered = [r for r in results if "max_levels" in r.details]
+    fig, ax = plt.subplots(figsize=(10, 0.3 * len(rendered) + 1.5))
+    values = [r.details["max_levels"] for r in rendered]
+    colors = ["C2" if r.passed else "C3" for r in rendered]
+    ax.barh([r.name for r in rendered], values, color=colors)
+    ax.axvline(MAX_LEVELS, color="k", ls="--", label=f"limit {MAX_LEVELS} levels")
+    ax.invert_yaxis()
+    ax.set(xlabel="max |GPU - formula| on chosen pixels (levels of 255)",
+           title="tools.stiff: extreme cases (green: pass)")  # fmt: skip
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -79,14 +79,14 @@ def xdisplay() -> Iterator[str]:
 class App:
     """One `eggscene run` process and its window on the Xvfb display."""
 
-    def __init__(self, display: str, scene: Path, logs: Path) -> None:
+    def __init__(self, display: str, scene: Path, logs: Path, *overrides: str) -> None:
         self.display, self.scene = display, scene
         self.env = {**os.environ, "DISPLAY": display}
         self.env.pop("WAYLAND_DISPLAY", None)
         self.stdout_path, self.stderr_path = logs / "app.out", logs / "app.err"
         self.process = subprocess.Popen(
             [sys.executable, "-m", "eggscene", "run", str(scene),
-             "--set", f"window.size=[{SIZE},{SIZE}]"],
+             "--set", f"window.size=[{SIZE},{SIZE}]", *(f"--set={o}" for o in overrides)],
             cwd=ROOT, env=self.env,
             stdout=self.stdout_path.open("w"), stderr=self.stderr_path.open("w"),
         )  # fmt: skip
@@ -102,7 +102,9 @@ class App:
         )
         self.x, self.y = int(geometry["X"]), int(geometry["Y"])
         assert (int(geometry["WIDTH"]), int(geometry["HEIGHT"])) == (SIZE, SIZE)
-        self.wait_for(lambda image: (image.max(axis=2) > AMBIENT - 5).sum() > 2000, "the egg")
+        self.wait_for(
+            lambda image: (image.max(axis=2) > AMBIENT - 5).sum() > 2000, "the egg", settled=False
+        )
         self.xdotool("mousemove", "--window", self.window, SIZE // 2, SIZE // 2)
         self.xdotool("windowfocus", "--sync", self.window)
 
@@ -121,16 +123,21 @@ class App:
         return np.asarray(image).astype(int)
 
     def wait_for(
-        self, condition: Callable[[np.ndarray], bool], what: str, timeout: float = 10
+        self,
+        condition: Callable[[np.ndarray], bool],
+        what: str,
+        timeout: float = 10,
+        settled: bool = True,
     ) -> np.ndarray:
-        """The first grab that meets `condition` and that the next grab equals (the frame
-        has settled), failing after `timeout` seconds."""
+        """The first grab that meets `condition` and (if `settled`) that the next grab
+        equals, failing after `timeout` seconds."""
         deadline = time.monotonic() + timeout
         previous = None
         while time.monotonic() < deadline:
             assert self.process.poll() is None, f"the app exited; stderr:\n{self.stderr()}"
             image = self.grab()
-            if previous is not None and np.array_equal(image, previous) and condition(image):
+            same = previous is not None and np.array_equal(image, previous)
+            if (same or not settled) and condition(image):
                 return image
             previous = image
             time.sleep(0.05)
@@ -173,10 +180,13 @@ def scene_copy(tmp_path: Path) -> Path:
 
 
 @pytest.fixture
-def app(xdisplay: str, scene_copy: Path, tmp_path: Path) -> Iterator[App]:
-    """The app on the copy, with the HUD and the light markers turned off."""
-    running = App(xdisplay, scene_copy, tmp_path)
-    try:
+def start_app(xdisplay: str, scene_copy: Path, tmp_path: Path) -> Iterator[Callable[..., App]]:
+    """start_app(*overrides): the app on the copy, with the HUD and the markers turned off."""
+    started: list[App] = []
+
+    def start(*overrides: str) -> App:
+        running = App(xdisplay, scene_copy, tmp_path, *overrides)
+        started.append(running)
         with_hud = running.grab()
         assert _text_pixels(with_hud) > 200, "the HUD is on at start"
         running.key("h")
@@ -184,9 +194,18 @@ def app(xdisplay: str, scene_copy: Path, tmp_path: Path) -> Iterator[App]:
         running.wait_for(lambda image: _text_pixels(image) == 0, "the HUD turned off")
         marker = _screen_point(scene_copy, "blue")
         running.wait_for(lambda image: image[marker][2] < AMBIENT, "the blue marker gone")
-        yield running
+        return running
+
+    try:
+        yield start
     finally:
-        running.close()
+        for running in started:
+            running.close()
+
+
+@pytest.fixture
+def app(start_app: Callable[..., App]) -> App:
+    return start_app()
 
 
 # -- what a picture shows ------------------------------------------------------------------
@@ -348,6 +367,50 @@ def test_hud_and_markers_come_back(app: App, scene_copy: Path):
     )
     r, g, b = image[marker]
     assert r > 200 and g > 200 and b < 60, "the yellow light's marker is yellow"
+
+
+def test_wireframe_points_filled_and_normals(start_app: Callable[..., App]):
+    app = start_app("objects.egg.resolution=8")  # coarse: its wireframe has holes to see
+    filled = app.grab()
+
+    def lit(image: np.ndarray) -> int:
+        return int((image.max(axis=2) > 20).sum())
+
+    app.key("w")
+    wire = app.wait_for(lambda image: lit(image) < 0.9 * lit(filled), "the wireframe")
+    app.key("p")
+    points = app.wait_for(lambda image: lit(image) < 0.8 * lit(wire), "the points")
+    assert lit(points) > 20  # a pixel per vertex seen: 8 x 8 of them, half in front
+    app.key("f")
+    app.wait_for(lambda image: np.array_equal(image, filled), "the filled egg")
+    app.key("n")
+    outside = filled.max(axis=2) <= 20  # the normals stick out of the silhouette
+
+    def sticking_out(image: np.ndarray) -> int:
+        return int((image.max(axis=2)[outside] > 20).sum())
+
+    app.wait_for(lambda image: sticking_out(image) > 20, "the normals")
+    app.key("n")
+    app.wait_for(lambda image: np.array_equal(image, filled), "the normals gone")
+
+
+def test_space_pauses_and_resumes_the_spin(xdisplay: str, scene_copy: Path, tmp_path: Path):
+    spinning = App(xdisplay, scene_copy, tmp_path, "objects.egg.spin={axis: [0, 0, 1], speed: 90}")
+    try:
+        spinning.key("h")  # the HUD's frame time changes every frame too
+        time.sleep(0.3)
+        first = spinning.grab()
+        spinning.wait_for(lambda image: not np.array_equal(image, first), "a spin", settled=False)
+        spinning.key("space")
+        paused = spinning.wait_for(lambda image: True, "the spin paused")
+        time.sleep(0.5)
+        assert np.array_equal(spinning.grab(), paused)
+        spinning.key("space")
+        spinning.wait_for(
+            lambda image: not np.array_equal(image, paused), "the spin again", settled=False
+        )
+    finally:
+        spinning.close()
 
 
 def test_escape_quits(app: App):

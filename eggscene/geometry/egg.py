@@ -155,15 +155,32 @@ def mesh(resolution: int, normals: str = "analytic", dtype: DTypeLike = np.float
     index[half + 1 : n, :n] = apex + 1 + np.arange(ring, dtype=np.uint32).reshape(half - 1, n)
     index[:, n] = index[::-1, 0]  # (u, 1) is (1 - u, 0)
 
-    # r_u x r_v points outward on u < 1/2 and inward on u > 1/2, so the cells of the second
-    # half run the other way round (c01 and c10 swapped) to stay counter-clockwise outside.
+    # Two triangles per cell, (c00, b, c11) and (c00, c11, d). r_u x r_v points outward on
+    # u < 1/2 and inward on u > 1/2, so the second half runs the other way round (b and d
+    # swapped) to stay counter-clockwise seen from outside. Filled in place: this is most of
+    # the build's time, and np.where / stack / boolean filtering cost four times as much.
     c00, c10, c11, c01 = index[:-1, :-1], index[1:, :-1], index[1:, 1:], index[:-1, 1:]
-    lower = (np.arange(n) < half)[:, None]
-    b, d = np.where(lower, c10, c01), np.where(lower, c01, c10)
-    triangles = np.stack([c00, b, c11, c00, c11, d], axis=-1).reshape(-1, 3)
-    # A cell touching a pole has two welded corners: one of its triangles is degenerate.
-    t0, t1, t2 = triangles.T
-    triangles = triangles[(t0 != t1) & (t1 != t2) & (t2 != t0)]
+    cells = np.empty((n, n, 2, 3), dtype=np.uint32)
+    lower, upper = slice(0, half), slice(half, n)
+    cells[:, :, :, 0] = c00[:, :, None]
+    cells[:, :, 0, 2] = c11
+    cells[:, :, 1, 1] = c11
+    cells[lower, :, 0, 1] = c10[lower]
+    cells[lower, :, 1, 2] = c01[lower]
+    cells[upper, :, 0, 1] = c01[upper]
+    cells[upper, :, 1, 2] = c10[upper]
+    # A cell touching a pole has two welded corners, so one of its triangles is degenerate:
+    # rows 0 and N - 1 keep only their first triangle, rows N/2 - 1 and N/2 their second.
+    triangles = np.concatenate(
+        [
+            cells[0, :, 0],
+            cells[1 : half - 1].reshape(-1, 3),
+            cells[half - 1, :, 1],
+            cells[half, :, 1],
+            cells[half + 1 : n - 1].reshape(-1, 3),
+            cells[n - 1, :, 0],
+        ]
+    )
 
     return with_normal_mode(Mesh(positions, vertex_normals, triangles), normals)
 

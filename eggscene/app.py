@@ -12,6 +12,7 @@ one first.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from collections.abc import Sequence
@@ -118,7 +119,9 @@ class SceneWindow(pyglet.window.Window):
         )  # fmt: skip
         self._errors_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
         self._error_text = ""
-        pyglet.clock.schedule(self.update)
+        self.frame_interval = refresh_interval(self)
+        # At the frame rate, not `schedule`'s every loop turn, which would spin a core.
+        pyglet.clock.schedule_interval(self.update, self.frame_interval)
 
     # -- state ------------------------------------------------------------------------------
 
@@ -177,13 +180,13 @@ class SceneWindow(pyglet.window.Window):
 
     # -- events -----------------------------------------------------------------------------
 
-    def on_mouse_drag(self, x: int, y: int, dx: int, dy: int, buttons: int, modifiers: int):
+    def on_mouse_drag(self, x: int, y: int, dx: int, dy: int, buttons: int, modifiers: int) -> None:
         self.input.drag(dx, dy, [name for bit, name in MOUSE_BUTTONS if buttons & bit])
 
-    def on_mouse_scroll(self, x: int, y: int, scroll_x: float, scroll_y: float):
+    def on_mouse_scroll(self, x: int, y: int, scroll_x: float, scroll_y: float) -> None:
         self.input.scroll(scroll_y)
 
-    def on_key_press(self, symbol: int, modifiers: int):
+    def on_key_press(self, symbol: int, modifiers: int) -> bool:
         action = KEY_ACTIONS.get(symbol)
         if action == "quit":
             self.close()
@@ -204,19 +207,20 @@ class SceneWindow(pyglet.window.Window):
         return pyglet.event.EVENT_HANDLED
 
     def _set_view(self, **changes: object) -> None:
-        self.state = hud.View(**{**self.state.__dict__, **changes})
+        self.state = dataclasses.replace(self.state, **changes)
 
-    def on_resize(self, width: int, height: int):
+    def on_resize(self, width: int, height: int) -> None:
         super().on_resize(width, height)
-        self._layout_errors()
+        if hasattr(self, "_errors"):  # some platforms resize inside Window.__init__
+            self._layout_errors()
 
-    def on_close(self):
+    def on_close(self) -> None:
         super().on_close()
         pyglet.app.exit()
 
     # -- drawing ----------------------------------------------------------------------------
 
-    def on_draw(self):
+    def on_draw(self) -> None:
         now = time.perf_counter()
         if self._last_draw is not None:
             dt = now - self._last_draw
@@ -302,5 +306,5 @@ def refresh_interval(window: pyglet.window.Window) -> float:
 def run(path: Path, scene: Scene, overrides: Sequence[str] = ()) -> int:
     """Open the window on `scene` (loaded from `path`) and run until it is closed."""
     window = SceneWindow(path, scene, overrides)
-    pyglet.app.run(refresh_interval(window))
+    pyglet.app.run(window.frame_interval)
     return 0

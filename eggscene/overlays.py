@@ -125,7 +125,9 @@ class Overlays:
                 self._octahedron.draw(gl.GL_TRIANGLES)
             program.stop()
 
-    def draw_normals(self, scene: Scene, time: float, view: np.ndarray, projection: np.ndarray):
+    def draw_normals(
+        self, scene: Scene, time: float, view: np.ndarray, projection: np.ndarray
+    ) -> None:
         """Each vertex normal as a short segment, coloured by its world direction (n/2 + 1/2)."""
         program = self._normals
         with _depth_tested():

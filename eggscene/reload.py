@@ -118,6 +118,10 @@ class SceneReloader:
         except SceneError as error:
             self.problems = error.problems
             return Failed(error.problems)
+        except Exception as error:  # a loader bug must not end the app; report it as such
+            message = f"could not load ({type(error).__name__}: {error}); this is a bug"
+            self.problems = (Problem(str(self.path), None, None, "", message),)
+            return Failed(self.problems)
         self._previous, self.scene = self.scene, scene
         self.problems = ()
         return Reloaded(scene)

@@ -158,3 +158,19 @@ def test_reject_goes_back_to_the_scene_before(scene_file: Path, clock: Clock):
     failed = r.reject("ShaderError: the driver said no")
     assert r.scene is good
     assert "ShaderError" in str(failed) and r.problems == failed.problems
+
+
+def test_a_loader_bug_is_reported_not_raised(scene_file: Path, clock: Clock):
+    good = load_scene(scene_file)
+
+    def broken_loader(path: Path, overrides: object) -> None:
+        raise ValueError("unexpected")
+
+    r = SceneReloader(
+        scene_file, good, watcher=FileWatcher(scene_file, clock=clock), loader=broken_loader
+    )
+    scene_file.write_text(scene_file.read_text() + "\n")
+    clock.tick()
+    result = r.poll()
+    assert isinstance(result, Failed) and "ValueError: unexpected" in str(result)
+    assert r.scene is good

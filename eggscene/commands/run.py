@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 
 from eggscene.commands.common import add_scene_argument, load_or_report
@@ -32,7 +33,7 @@ def no_display_message(detail: str = "") -> str:
     )
 
 
-def display_missing(environ: os._Environ | dict[str, str] = os.environ) -> str | None:
+def display_missing(environ: Mapping[str, str] = os.environ) -> str | None:
     """Why there is surely no display here, or None if there may be one.
 
     Only X11/Wayland platforms say so through the environment; macOS and Windows always

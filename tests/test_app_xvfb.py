@@ -303,7 +303,10 @@ def test_middle_drag_orbits_the_camera_and_scroll_zooms(app: App):
 
 
 def test_editing_the_colour_shows_within_two_seconds(app: App, scene_copy: Path):
-    before = app.grab()
+    """...and the blue light, dragged before the edit, stays where the drag left it."""
+    start_picture = app.grab()
+    app.drag(1, 60, 0)
+    before = app.wait_for(lambda image: not np.array_equal(image, start_picture), "the drag")
     yellow_lit = before[..., RED] > AMBIENT + 60
     assert yellow_lit.sum() > 100 and (before[..., GREEN][yellow_lit] > AMBIENT + 40).all()
     text = scene_copy.read_text()
@@ -315,6 +318,7 @@ def test_editing_the_colour_shows_within_two_seconds(app: App, scene_copy: Path)
     )
     assert time.monotonic() - start < 2
     assert np.array_equal(after[..., RED], before[..., RED]), "red is as yellow's red was"
+    assert np.array_equal(after[..., BLUE], before[..., BLUE]), "the blue light was put back"
     assert "reloaded" in app.stdout()
 
 

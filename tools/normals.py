@@ -451,7 +451,12 @@ def plot(rows: Sequence[Row], path: str) -> None:
         ax_h.set(
             xlabel="step h",
             ylabel="median angle to exact normal (rad)",
-            title=f"{surface}: error against step (dashed: float32)",
+            title=f"{surface}: error against step"
+            + (
+                " (dashed: float32)"
+                if any(r.surface == surface and r.dtype == "float32" for r in rows)
+                else ""
+            ),
         )
         ax_h.invert_xaxis()
         note = " (each evaluation is teapot.evaluate)" if surface == "teapot" else ""

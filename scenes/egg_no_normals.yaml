@@ -18,7 +18,7 @@ materials:
 objects:
   - name: egg
     shape: egg
-    resolution: 64
+    resolution: 128
     normals: none
     material: white
     position: [0, -5, 0]

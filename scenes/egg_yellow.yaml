@@ -17,7 +17,7 @@ objects:
     children:
       - name: egg
         shape: egg
-        resolution: 64
+        resolution: 128
         normals: analytic
         material: white_shiny
         position: [0, -5, 0]

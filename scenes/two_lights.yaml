@@ -24,7 +24,7 @@ materials:
 objects:
   - name: egg
     shape: egg
-    resolution: 64
+    resolution: 128   # the smallest within 0.5 levels of the limit (python -m tools.convergence)
     normals: analytic
     material: white_shiny
     position: [0, -5, 0]

@@ -18,11 +18,14 @@ class Mesh:
     positions : (V, 3) float array, object space
     normals : (V, 3) float array, object space, unit length
     triangles : (T, 3) uint32, counter-clockwise seen from outside
+    closed : the triangles enclose a volume (watertight, consistently wound), so from any
+        point outside it the back faces are hidden behind front faces and may be culled
     """
 
     positions: np.ndarray
     normals: np.ndarray
     triangles: np.ndarray
+    closed: bool = False
 
     @property
     def vertex_count(self) -> int:
@@ -54,11 +57,11 @@ def with_normal_mode(mesh: Mesh, mode: str) -> Mesh:
     if mode == "none":
         normals = np.zeros_like(mesh.positions)
         normals[:, 2] = 1
-        return Mesh(mesh.positions, normals, mesh.triangles)
+        return Mesh(mesh.positions, normals, mesh.triangles, mesh.closed)
     if mode == "faceted":
         flat = mesh.triangles.reshape(-1)
         positions = mesh.positions[flat]
         normals = np.repeat(mesh.face_normals(), 3, axis=0).astype(dtype)
         triangles = np.arange(flat.size, dtype=np.uint32).reshape(-1, 3)
-        return Mesh(positions, normals, triangles)
+        return Mesh(positions, normals, triangles, mesh.closed)
     raise ValueError(f"unknown normals mode {mode!r}; expected one of {NORMAL_MODES}")

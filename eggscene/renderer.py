@@ -119,6 +119,9 @@ class GpuMesh:
         )  # (V, 6)
         indices = np.ascontiguousarray(mesh.triangles, dtype=np.uint32)  # (T, 3)
         self.index_count = int(indices.size)
+        self.closed = mesh.closed
+        p = mesh.positions.astype(np.float64)
+        self.bounds = np.stack([p.min(axis=0), p.max(axis=0)])  # (2, 3) object space
         ids = (gl.GLuint * 2)()
         vao = gl.GLuint()
         gl.glGenVertexArrays(1, ctypes.byref(vao))
@@ -191,6 +194,7 @@ class _SavedState:
         self.clear_color = (gl.GLfloat * 4)()
         gl.glGetFloatv(gl.GL_COLOR_CLEAR_VALUE, self.clear_color)
         self.depth_test = gl.glIsEnabled(gl.GL_DEPTH_TEST)
+        self.cull_face = gl.glIsEnabled(gl.GL_CULL_FACE)
         self.ints = {}
         for name in (gl.GL_DEPTH_FUNC, gl.GL_CURRENT_PROGRAM, gl.GL_VERTEX_ARRAY_BINDING):
             value = gl.GLint()
@@ -205,10 +209,29 @@ class _SavedState:
         gl.glViewport(*self.viewport)
         gl.glClearColor(*self.clear_color)
         (gl.glEnable if self.depth_test else gl.glDisable)(gl.GL_DEPTH_TEST)
+        (gl.glEnable if self.cull_face else gl.glDisable)(gl.GL_CULL_FACE)
         gl.glDepthFunc(self.ints[gl.GL_DEPTH_FUNC])
         gl.glUseProgram(self.ints[gl.GL_CURRENT_PROGRAM])
         gl.glBindVertexArray(self.ints[gl.GL_VERTEX_ARRAY_BINDING])
         gl.glPolygonMode(gl.GL_FRONT_AND_BACK, self.polygon_mode)
+
+
+def _near_plane_reach(projection: np.ndarray) -> float:
+    """How far from the eye the near plane's rectangle reaches (its corner distance), read
+    off a perspective projection: near = P23 / (P22 - 1), tan(fov / 2) = 1 / P11."""
+    p = projection
+    near = p[2, 3] / (p[2, 2] - 1.0)
+    return float(abs(near) * np.sqrt(1.0 + 1.0 / p[1, 1] ** 2 + 1.0 / p[0, 0] ** 2))
+
+
+def _eye_outside(bounds: np.ndarray, model: np.ndarray, eye: np.ndarray, margin: float) -> bool:
+    """Whether the world-space `eye` is more than `margin` outside the world-space box around
+    the object-space `bounds` moved by `model`: then nothing the near plane cuts off can
+    open a closed mesh to the eye, and its back faces are all hidden."""
+    corners = np.array(np.meshgrid(*bounds.T, indexing="ij")).reshape(3, -1).T  # (8, 3)
+    world = corners @ model[:3, :3].T + model[:3, 3]
+    low, high = world.min(axis=0) - margin, world.max(axis=0) + margin
+    return bool(np.any(eye < low) or np.any(eye > high))
 
 
 def _normal_matrix(model_view: np.ndarray) -> np.ndarray:
@@ -247,6 +270,7 @@ class Renderer:
             raise RuntimeError("Renderer needs a current OpenGL context (a window or headless)")
         self.context = pyglet.gl.current_context
         self.upload_count = 0
+        self.culled_draws = 0  # objects drawn with back faces culled in the last frame
         self._chunks = dict(chunks) if chunks else None
         self._clamp_output = clamp_output
         self._given_meshes = dict(meshes or {})
@@ -329,8 +353,11 @@ class Renderer:
         polygon_mode : 'fill', 'line' or 'point'
         clear : clear colour (to the scene's background) and depth first
 
-        GL state that `draw` changes (viewport, clear colour, depth test and function,
-        polygon mode, program, vertex array) is restored before it returns.
+        A closed mesh (the egg) is drawn with its back faces culled when the eye is outside
+        its box, where that changes no pixel; otherwise nothing is culled.
+
+        GL state that `draw` changes (viewport, clear colour, depth test and function, face
+        culling, polygon mode, program, vertex array) is restored before it returns.
         """
         width, height = size
         scene = self.scene
@@ -356,12 +383,28 @@ class Renderer:
             lit.vec3("u_light_diffuse", self._lights.diffuse)
             lit.vec3("u_light_specular", self._lights.specular)
             lit.vec3("u_light_attenuation", self._lights.attenuation)
+            gl.glCullFace(gl.GL_BACK)
+            gl.glFrontFace(gl.GL_CCW)
+            eye = np.linalg.inv(view)[:3, 3]  # world space
+            reach = _near_plane_reach(projection)
+            self.culled_draws = 0
             for item in scene.draw_items(time):
                 model_view = view @ item.model_matrix  # object -> eye space
+                mesh = self._meshes[item.node.shape]
+                # Culling a closed mesh seen from outside changes no pixel and halves
+                # llvmpipe's frame (the back faces are never shaded); wireframe and points
+                # show every edge, as in the earlier labs.
+                cull = (
+                    mesh.closed
+                    and polygon_mode == "fill"
+                    and _eye_outside(mesh.bounds, item.model_matrix, eye, reach)
+                )
+                (gl.glEnable if cull else gl.glDisable)(gl.GL_CULL_FACE)
+                self.culled_draws += cull
                 lit.matrix("u_model_view", model_view.astype(np.float32))
                 lit.matrix("u_normal_matrix", _normal_matrix(model_view))
                 self._set_material(lit, item.node.material)
-                self._meshes[item.node.shape].draw()
+                mesh.draw()
 
     def _set_material(self, lit: LitProgram, material: Material) -> None:
         lit.vec3("u_ka", _rgb(material.ambient))

@@ -407,3 +407,9 @@ def test_bad_resolution_is_rejected(resolution):
 
 def test_numpy_integer_resolution_is_accepted():
     assert egg.mesh(np.int64(4)).vertex_count == 10
+
+
+def test_egg_mesh_is_marked_closed_in_every_normal_mode():
+    # The renderer culls back faces only of meshes that say they are closed.
+    for mode in ("analytic", "none", "faceted"):
+        assert egg.mesh(8, normals=mode).closed

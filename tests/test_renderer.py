@@ -488,3 +488,58 @@ def test_compile_error_names_the_chunk_with_numbered_lines(gl_context, sphere):
     assert "u_no_such_uniform" in message
     assert f"> {fault} |     vec3 color = u_ka * u_no_such_uniform;" in message
     assert f"  {fault - 1} | " in message and f"  {fault + 1} | " in message
+
+
+# ---- back-face culling of closed meshes: faster, and no pixel changes -------------------------
+
+
+def _culled_and_open(
+    gl_context, target, camera: Camera, culled: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The same sphere drawn as a closed mesh (culled where exact) and as an open one;
+    `culled`: how many draws the closed one is expected to cull."""
+    from pyglet import gl
+
+    closed = uv_sphere()
+    opened = Mesh(closed.positions, closed.normals, closed.triangles, closed=False)
+    closed = Mesh(closed.positions, closed.normals, closed.triangles, closed=True)
+    scene = replace(make_scene(), camera=camera)
+    images = []
+    for mesh in (closed, opened):
+        renderer = Renderer(scene, meshes={SPHERE: mesh})
+        try:
+            images.append(draw(renderer, target, scene))
+            assert renderer.culled_draws == (culled if mesh.closed else 0)
+        finally:
+            renderer.delete()
+    assert not gl.glIsEnabled(gl.GL_CULL_FACE), "draw restores the culling state"
+    return images[0], images[1]
+
+
+def test_culling_a_closed_mesh_seen_from_outside_changes_no_pixel(gl_context, target):
+    culled, full = _culled_and_open(gl_context, target, Camera(eye=(3.0, 4.0, 20.0)), 1)
+    assert (culled.sum(axis=2) > 0).mean() > 0.05
+    assert np.array_equal(culled, full)
+
+
+def test_no_culling_when_the_eye_is_inside_a_closed_mesh(gl_context, target):
+    # From inside the sphere only back faces face the eye: culled, nothing would show.
+    culled, full = _culled_and_open(gl_context, target, Camera(eye=(0.0, 0.0, 1.0)), 0)
+    assert (full.sum(axis=2) > 0).mean() > 0.9
+    assert np.array_equal(culled, full)
+
+
+def test_near_plane_reach_and_the_outside_test():
+    from eggscene.renderer import _eye_outside, _near_plane_reach
+    from eggscene.transform import perspective
+
+    # 90 degrees, aspect 1: the near rectangle's corner is near * sqrt(3) from the eye.
+    assert _near_plane_reach(perspective(math.pi / 2, 1.0, 2.0, 100.0)) == pytest.approx(
+        2 * math.sqrt(3)
+    )
+    bounds = np.array([[-1.0, -1.0, -1.0], [1.0, 1.0, 1.0]])
+    model = np.eye(4)
+    model[:3, 3] = (10.0, 0.0, 0.0)  # the box spans x in [9, 11]
+    assert _eye_outside(bounds, model, np.array([0.0, 0.0, 0.0]), margin=1.0)
+    assert not _eye_outside(bounds, model, np.array([8.5, 0.0, 0.0]), margin=1.0)
+    assert not _eye_outside(bounds, model, np.array([10.0, 0.0, 0.0]), margin=0.0)

@@ -532,7 +532,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         import mpmath  # noqa: F401
     except ImportError:
-        p.error("the exact references need mpmath: pip install mpmath (or eggscene[test])")
+        p.error("the exact references need mpmath: pip install mpmath (or eggscene[tools])")
 
     samples = []
     if args.surface in ("egg", "all"):

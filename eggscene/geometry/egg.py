@@ -182,7 +182,7 @@ def mesh(resolution: int, normals: str = "analytic", dtype: DTypeLike = np.float
         ]
     )
 
-    return with_normal_mode(Mesh(positions, vertex_normals, triangles), normals)
+    return with_normal_mode(Mesh(positions, vertex_normals, triangles, closed=True), normals)
 
 
 def _factors(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

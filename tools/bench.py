@@ -184,6 +184,7 @@ def bench_meshes(quick: bool) -> list[Result]:
                     loop,
                     ">= 100x faster at 256" if n == 256 else None,
                     loop.median >= 100 * ours.median if n == 256 else None,
+                    {"times_faster": loop.median / ours.median},
                 )
             )
     pot = measure(lambda: teapot.mesh(8), runs)

@@ -262,7 +262,12 @@ def render_frame(
                 rgb = shade(point[sel], normal, material, lights, lighting)
             else:
                 a, b, c = (positions[corners[sel, i]] for i in range(3))
-                rgb = shade(point[sel], np.cross(b - a, c - a), material, lights, lighting)
+                # The face normal of the counter-clockwise winding in object space: a
+                # mirroring model-view (negative scale) reverses the winding in eye space.
+                face = np.cross(b - a, c - a)
+                if np.linalg.det((view @ item.model_matrix)[:3, :3]) < 0:
+                    face = -face
+                rgb = shade(point[sel], face, material, lights, lighting)
             color[frags.pixel[sel]] = rgb
         item_img[frags.pixel] = frag_item
         tri_img[frags.pixel] = frags.triangle - np.asarray(tri_offsets)[frag_item]

@@ -196,7 +196,12 @@ class _SavedState:
         self.depth_test = gl.glIsEnabled(gl.GL_DEPTH_TEST)
         self.cull_face = gl.glIsEnabled(gl.GL_CULL_FACE)
         self.ints = {}
-        for name in (gl.GL_DEPTH_FUNC, gl.GL_CURRENT_PROGRAM, gl.GL_VERTEX_ARRAY_BINDING):
+        for name in (
+            gl.GL_DEPTH_FUNC,
+            gl.GL_CURRENT_PROGRAM,
+            gl.GL_VERTEX_ARRAY_BINDING,
+            gl.GL_FRONT_FACE,
+        ):
             value = gl.GLint()
             gl.glGetIntegerv(name, ctypes.byref(value))
             self.ints[name] = value.value
@@ -211,6 +216,7 @@ class _SavedState:
         (gl.glEnable if self.depth_test else gl.glDisable)(gl.GL_DEPTH_TEST)
         (gl.glEnable if self.cull_face else gl.glDisable)(gl.GL_CULL_FACE)
         gl.glDepthFunc(self.ints[gl.GL_DEPTH_FUNC])
+        gl.glFrontFace(self.ints[gl.GL_FRONT_FACE])
         gl.glUseProgram(self.ints[gl.GL_CURRENT_PROGRAM])
         gl.glBindVertexArray(self.ints[gl.GL_VERTEX_ARRAY_BINDING])
         gl.glPolygonMode(gl.GL_FRONT_AND_BACK, self.polygon_mode)
@@ -384,13 +390,17 @@ class Renderer:
             lit.vec3("u_light_specular", self._lights.specular)
             lit.vec3("u_light_attenuation", self._lights.attenuation)
             gl.glCullFace(gl.GL_BACK)
-            gl.glFrontFace(gl.GL_CCW)
             eye = np.linalg.inv(view)[:3, 3]  # world space
             reach = _near_plane_reach(projection)
             self.culled_draws = 0
             for item in scene.draw_items(time):
                 model_view = view @ item.model_matrix  # object -> eye space
                 mesh = self._meshes[item.node.shape]
+                # A mirroring transform (negative scale) turns the triangles' counter-clockwise
+                # winding clockwise on screen: the front faces (for culling and for flat
+                # shading's gl_FrontFacing) are then the clockwise ones.
+                mirrored = np.linalg.det(model_view[:3, :3]) < 0
+                gl.glFrontFace(gl.GL_CW if mirrored else gl.GL_CCW)
                 # Culling a closed mesh seen from outside changes no pixel and halves
                 # llvmpipe's frame (the back faces are never shaded); wireframe and points
                 # show every edge, as in the earlier labs.

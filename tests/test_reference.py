@@ -346,6 +346,32 @@ def test_flat_shading_uses_the_face_normal_not_the_vertex_normals():
     np.testing.assert_allclose(flat.color[both], phong_true.color[both], atol=1e-12)
 
 
+def test_flat_shading_under_a_mirroring_transform_keeps_the_outward_face_normal():
+    # scale (-1, 1, 1) reverses the triangles' winding in eye space; the face normal must
+    # still be the object's outward one, as with the mirror applied to the mesh itself.
+    mesh = quad(4.0)
+    flip = np.array([-1.0, 1.0, 1.0])
+    mirrored = Mesh(mesh.positions * flip, mesh.normals * flip, mesh.triangles[:, ::-1].copy())
+    lighting = Lighting(shading="flat")
+
+    def frame(node: Node, shape_mesh: Mesh) -> reference.Frame:
+        scene = Scene(
+            "test",
+            window=Window(size=(64, 64)),
+            camera=Camera(eye=(0, 0, 10), fov_y=math.radians(60)),
+            lighting=lighting,
+            objects=(node,),
+            lights=(Light("key", position=(3.0, 2.0, 6.0)),),
+        )
+        return reference.render_frame(scene, meshes={SHAPE: shape_mesh})
+
+    through_node = frame(Node("object", SHAPE, SHINY, scale=(-1.0, 1.0, 1.0)), mesh)
+    in_mesh = frame(Node("object", SHAPE, SHINY), mirrored)
+    both = through_node.interior & in_mesh.interior
+    assert both.sum() > 100 and in_mesh.color[both].max() > 0.5
+    np.testing.assert_allclose(through_node.color[both], in_mesh.color[both], atol=1e-12)
+
+
 def test_gouraud_clamps_each_vertex_before_interpolating():
     # Left vertices face the light and are over-exposed (kd = 3 clamps to 1); right ones face
     # away (0). Halfway the colour is 0.5; clamping after interpolation would give 1.

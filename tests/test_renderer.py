@@ -543,3 +543,36 @@ def test_near_plane_reach_and_the_outside_test():
     assert _eye_outside(bounds, model, np.array([0.0, 0.0, 0.0]), margin=1.0)
     assert not _eye_outside(bounds, model, np.array([8.5, 0.0, 0.0]), margin=1.0)
     assert not _eye_outside(bounds, model, np.array([10.0, 0.0, 0.0]), margin=0.0)
+
+
+# ---- a mirroring transform (negative scale) -------------------------------------------------
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])
+def test_negative_scale_draws_as_the_mirrored_mesh(gl_context, target, shading):
+    # scale (-1, 1, 1) reverses the winding on screen. Drawn through the node's matrix, the
+    # closed sphere must look exactly as the same mirror applied to the mesh itself (points
+    # and normals negated in x, triangles re-wound counter-clockwise) with no transform: not
+    # culled away (the front faces are now the clockwise ones) and, with flat shading, not
+    # lit from inside.
+    base = uv_sphere()
+    closed = Mesh(base.positions, base.normals, base.triangles, closed=True)
+    flip = np.array([-1.0, 1.0, 1.0], dtype=np.float32)
+    mirrored = Mesh(
+        base.positions * flip, base.normals * flip, base.triangles[:, ::-1].copy(), closed=True
+    )
+    mirror_shape = Shape("mirrored sphere", 64)
+    through_node = make_scene(
+        node=Node("ball", shape=SPHERE, material=MATERIAL, scale=(-1.0, 1.0, 1.0)),
+        shading=shading,
+    )
+    in_mesh = make_scene(node=Node("ball", shape=mirror_shape, material=MATERIAL), shading=shading)
+    renderer = Renderer(through_node, meshes={SPHERE: closed, mirror_shape: mirrored})
+    try:
+        got = draw(renderer, target, through_node)
+        assert renderer.culled_draws == 1
+        expected = draw(renderer, target, in_mesh)
+    finally:
+        renderer.delete()
+    assert (expected.sum(axis=2) > 0).mean() > 0.05
+    assert np.abs(got - expected).max() <= 1.0

@@ -4,7 +4,8 @@
 // triangle's plane and their cross product is the plane's normal. That cross product faces
 // the viewer; on a back face (the triangle is seen from behind) it is negated, so the result
 // is always the normal of the triangle's counter-clockwise winding, Mesh.face_normals(),
-// in eye space, whichever side is seen. Each derivative is scaled by its largest component
+// in eye space, whichever side is seen (the renderer sets glFrontFace to clockwise for a
+// mirroring model-view, so this holds under a negative scale too). Each derivative is scaled by its largest component
 // first so that the cross product of tiny derivatives (a small, distant triangle) does not
 // underflow to zero.
 

@@ -28,6 +28,7 @@ from eggscene.mesh import Mesh
 from eggscene.scene import RGB, Attenuation, Light, Lighting, Material, Scene, Shape
 
 MAX_LIGHTS = 8
+MIN_ATTENUATION_DENOMINATOR = 1e-6  # as lights_pars.glsl: att is at most 1e6
 
 
 @dataclass(frozen=True, eq=False)
@@ -107,7 +108,11 @@ def shade(
         to_light = np.asarray(light.position, dtype=np.float64) - p  # eye space
         d = np.linalg.norm(to_light, axis=1)
         l_dir = to_light / np.where(d > 0, d, 1.0)[:, None]
-        att = np.asarray(light.attenuation.factor(d), dtype=np.float64)[:, None]
+        a = light.attenuation
+        # The shader's cap (lights_pars.glsl): with constant 0 and the light at the point,
+        # att is 1e6, not inf, so that att * 0 is 0, not NaN.
+        denominator = a.constant + a.linear * d + a.quadratic * d * d
+        att = 1.0 / np.maximum(denominator, MIN_ATTENUATION_DENOMINATOR)[:, None]
         n_dot_l = np.einsum("ij,ij->i", n, l_dir)
         lit = (n_dot_l > 0)[:, None]
         if lighting.model == "phong":

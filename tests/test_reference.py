@@ -161,6 +161,18 @@ def test_light_behind_the_surface_leaves_only_ambient_and_emission():
     np.testing.assert_allclose(out[0], [0.1 + 0.05 + 0.1, 0.1 + 0.1, 0.15 + 0.1], rtol=1e-14)
 
 
+def test_light_at_the_point_with_constant_zero_is_capped_not_nan():
+    # att = 1 / (0 + 1 * 0) is infinite; the shader caps it at 1e6 (lights_pars.glsl) and
+    # L = 0 there, so only the (attenuated) ambient term remains: no NaN, as on the GPU.
+    light = eye_light((0.0, 0.0, -5.0), ambient=(1e-7, 1e-7, 1e-7), att=Attenuation(0.0, 1.0, 0.0))
+    material = Material(ambient=WHITE, diffuse=WHITE, specular=WHITE, shininess=10)
+    point, normal = np.array([[0.0, 0.0, -5.0]]), np.array([[0.0, 0.0, 1.0]])
+    for attenuate_ambient, expected in ((False, 1e-7), (True, 0.1)):
+        lighting = Lighting(attenuate_ambient=attenuate_ambient)
+        color = shade(point, normal, material, [light], lighting)
+        np.testing.assert_allclose(color, expected, rtol=1e-9)
+
+
 def test_attenuate_ambient_scales_only_the_light_ambient():
     material = Material(ambient=(0.8, 0.8, 0.8), diffuse=BLACK, specular=BLACK)
     light = eye_light((0, 0, 0), ambient=(0.5, 0.5, 0.5), att=EXERCISE_ATT)

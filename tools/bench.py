@@ -188,8 +188,8 @@ def bench_meshes(quick: bool) -> list[Result]:
                 )
             )
     pot = measure(lambda: teapot.mesh(8), runs)
-    floor = measure(lambda: trig_floor(8 * 6), runs)  # 32 patches of 8x8: about a 48^2 grid
-    results.append(Result("mesh", "teapot 8 (default)", pot, "cos/sin floor, 48^2 grid", floor))
+    # No floor: the teapot evaluates Bernstein polynomials, not cos and sin.
+    results.append(Result("mesh", "teapot 8 (default)", pot))
     return results
 
 
@@ -200,7 +200,9 @@ import json, os, sys, time, statistics
 os.environ["PYOPENGL_PLATFORM"] = "egl"
 import numpy as np, pyrender, trimesh
 data = np.load(sys.argv[1])
-w, h, runs = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+w, h, runs, cull = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5] == "cull"
+# Cull back faces exactly where eggscene does (closed meshes), so neither draws more.
+flags = pyrender.RenderFlags.NONE if cull else pyrender.RenderFlags.SKIP_CULL_FACES
 mesh = trimesh.Trimesh(data["positions"], data["triangles"], vertex_normals=data["normals"],
                        process=False)
 material = pyrender.MetallicRoughnessMaterial(baseColorFactor=[1, 1, 1, 1])
@@ -213,11 +215,11 @@ for position, color in zip(data["light_positions"], data["light_colors"]):
     scene.add(pyrender.PointLight(color=color, intensity=100.0), pose=pose)
 renderer = pyrender.OffscreenRenderer(w, h)
 for _ in range(3):
-    renderer.render(scene, flags=pyrender.RenderFlags.SKIP_CULL_FACES)
+    renderer.render(scene, flags=flags)
 samples = []
 for _ in range(runs):
     t = time.perf_counter()
-    color, depth = renderer.render(scene, flags=pyrender.RenderFlags.SKIP_CULL_FACES)
+    color, depth = renderer.render(scene, flags=flags)
     samples.append(time.perf_counter() - t)
 q = statistics.quantiles(samples, n=4)
 print(json.dumps({"median": statistics.median(samples), "p25": q[0], "p75": q[2],
@@ -228,7 +230,12 @@ print(json.dumps({"median": statistics.median(samples), "p25": q[0], "p75": q[2]
 def pyrender_frame(scene_path: Path, size: tuple[int, int], runs: int, python: str) -> Timing | str:
     """pyrender's OffscreenRenderer drawing our scene's triangles and lights, in a child
     process of `python` (its PyOpenGL EGL context must not meet pyglet's, and its pinned
-    PyOpenGL may live in another venv); a reason string when it is not there."""
+    PyOpenGL may live in another venv); a reason string when it is not there.
+
+    Culling matches ours. What pyrender always does and we do not: 4x multisampling, a
+    metallic-roughness shader instead of Phong, and reading back the depth buffer too; the
+    comparison is of the two tools as a user gets them.
+    """
     probe = subprocess.run([python, "-c", "import pyrender"], capture_output=True, text=True)
     if probe.returncode != 0:
         return f"pyrender not importable by {python} (pip install pyrender, or --pyrender-python)"
@@ -252,7 +259,16 @@ def pyrender_frame(scene_path: Path, size: tuple[int, int], runs: int, python: s
             light_colors=[light.diffuse for light in scene.enabled_lights],
         )
         out = subprocess.run(
-            [python, "-c", PYRENDER_SCRIPT, str(data), str(size[0]), str(size[1]), str(runs)],
+            [
+                python,
+                "-c",
+                PYRENDER_SCRIPT,
+                str(data),
+                str(size[0]),
+                str(size[1]),
+                str(runs),
+                "cull" if mesh.closed else "no-cull",
+            ],
             capture_output=True,
             text=True,
         )

@@ -41,9 +41,11 @@ def test_gallery_picture_is_what_the_renderer_draws(gl_context, name):
     got = headless.render(scene)
     assert got.shape == expected.shape
     difference = np.abs(got.astype(np.int16) - expected.astype(np.int16)).max(axis=2)
-    # Other drivers rasterise silhouettes and round a little differently: allow a few
-    # levels everywhere and a few edge pixels more, nothing else.
-    assert difference.mean() < 0.5, f"mean difference {difference.mean():.3f} levels"
-    assert (difference > 4).mean() < 0.002, f"{(difference > 4).sum()} pixels off by > 4"
-    # The picture is not empty: the object is drawn and lit.
-    assert (expected.sum(axis=2) > 0).mean() > 0.05
+    # Judged over the object, not the black background that would dilute a drift: other
+    # drivers rasterise silhouettes and round a little differently, so a few levels
+    # everywhere and a few edge pixels more, nothing else.
+    drawn = (expected.sum(axis=2) > 0) | (got.sum(axis=2) > 0)
+    assert drawn.mean() > 0.05, "the object is drawn and lit"
+    on_object = difference[drawn]
+    assert on_object.mean() < 0.5, f"mean difference {on_object.mean():.3f} levels on the object"
+    assert (on_object > 4).mean() < 0.01, f"{(on_object > 4).sum()} object pixels off by > 4"

@@ -35,7 +35,7 @@ SIZE = (96, 96)
 # Levels of 255 over interior pixels: float32 on the GPU against float64, plus the 8-bit
 # rounding of the GPU image (up to 0.5 by itself).
 MEAN_LIMIT, MAX_LIMIT = 0.5, 2.0
-# Flat shading jumps across triangle edges; a float32 rasteriser with snapped vertices may give
+# Flat shading (and faceted normals) jump across triangle edges; a float32 rasteriser with snapped vertices may give
 # pixels this close to an edge to the neighbouring triangle.
 FLAT_EDGE_MARGIN = 0.05  # pixels
 
@@ -118,7 +118,22 @@ OPTIONS: dict[str, Scene] = {
     "rotated, non-uniformly scaled node": egg_scene(
         rotation=Rotation(axis=(1.0, 0.0, 0.0), angle=math.radians(30)), scale=(1.0, 0.7, 1.3)
     ),
+    "mirrored node (negative scale)": egg_scene(
+        rotation=Rotation(axis=(0.0, 1.0, 0.0), angle=math.radians(40)), scale=(-1.0, 1.0, 1.0)
+    ),
+    "fixed-function preset, shininess above its limit": egg_scene(
+        Lighting(model="blinn", shading="gouraud", viewer="infinite",
+                 global_ambient=(0.2, 0.2, 0.2), attenuate_ambient=True,
+                 preset="fixed-function", shininess_limit=128.0),  # fmt: skip
+        material=dataclasses.replace(GREYISH, shininess=500.0),
+        lights=(dataclasses.replace(KEY_LIGHT, attenuation=EXERCISE_ATT),),
+    ),
 }
+# The shapes' normal modes (SCENE_FORMAT.md, objects.normals), on the same egg.
+for _mode in ("none", "faceted"):
+    _scene = egg_scene()
+    _node = dataclasses.replace(_scene.objects[0], shape=dataclasses.replace(EGG, normals=_mode))
+    OPTIONS[f"normals: {_mode}"] = dataclasses.replace(_scene, objects=(_node,))
 
 SEEDS = {  # file name: animation time (egg_yellow spins)
     "teapot": 0.0,
@@ -152,7 +167,8 @@ def compare(gpu, scene: Scene, time: float, label: str, table) -> tuple[float, f
     image = gpu.render(scene, SIZE, time)
     frame = reference.render_frame(scene, SIZE, time)
     mask = frame.interior
-    if scene.lighting.shading == "flat":
+    faceted = any(item.node.shape.normals == "faceted" for item in scene.draw_items(time))
+    if scene.lighting.shading == "flat" or faceted:  # the colour jumps at triangle edges
         mask = mask & (frame.edge_distance > FLAT_EDGE_MARGIN)
     assert image.shape == frame.color.shape and image.dtype == np.uint8
     assert mask.sum() > 300, f"{label}: only {mask.sum()} interior pixels to compare"

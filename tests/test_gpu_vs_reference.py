@@ -35,8 +35,8 @@ SIZE = (96, 96)
 # Levels of 255 over interior pixels: float32 on the GPU against float64, plus the 8-bit
 # rounding of the GPU image (up to 0.5 by itself).
 MEAN_LIMIT, MAX_LIMIT = 0.5, 2.0
-# Flat shading (and faceted normals) jump across triangle edges; a float32 rasteriser with snapped vertices may give
-# pixels this close to an edge to the neighbouring triangle.
+# Flat shading and faceted normals jump across triangle edges; a float32 rasteriser with
+# snapped vertices may give pixels this close to an edge to the neighbouring triangle.
 FLAT_EDGE_MARGIN = 0.05  # pixels
 
 EXERCISE_ATT = Attenuation(1.0, 0.05, 0.001)
@@ -122,9 +122,15 @@ OPTIONS: dict[str, Scene] = {
         rotation=Rotation(axis=(0.0, 1.0, 0.0), angle=math.radians(40)), scale=(-1.0, 1.0, 1.0)
     ),
     "fixed-function preset, shininess above its limit": egg_scene(
-        Lighting(model="blinn", shading="gouraud", viewer="infinite",
-                 global_ambient=(0.2, 0.2, 0.2), attenuate_ambient=True,
-                 preset="fixed-function", shininess_limit=128.0),  # fmt: skip
+        Lighting(
+            model="blinn",
+            shading="gouraud",
+            viewer="infinite",
+            global_ambient=(0.2, 0.2, 0.2),
+            attenuate_ambient=True,
+            preset="fixed-function",
+            shininess_limit=128.0,
+        ),
         material=dataclasses.replace(GREYISH, shininess=500.0),
         lights=(dataclasses.replace(KEY_LIGHT, attenuation=EXERCISE_ATT),),
     ),

@@ -18,9 +18,8 @@ from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
-from eggscene.scene import Scene
+from eggscene.scene import MAX_LIGHTS, Scene
 
-MAX_POINT_LIGHTS = 8
 SHADINGS = ("phong", "gouraud", "flat")
 MODELS = ("phong", "blinn")
 VIEWERS = ("local", "infinite")
@@ -66,9 +65,9 @@ class ProgramKey:
     clamp_output: bool = True
 
     def __post_init__(self) -> None:
-        if not 0 <= self.num_point_lights <= MAX_POINT_LIGHTS:
+        if not 0 <= self.num_point_lights <= MAX_LIGHTS:
             raise ValueError(
-                f"{self.num_point_lights} point lights; between 0 and {MAX_POINT_LIGHTS} allowed"
+                f"{self.num_point_lights} point lights; between 0 and {MAX_LIGHTS} allowed"
             )
         _check_choice("shading", self.shading, SHADINGS)
         if self.specular is None or self.num_point_lights == 0:

@@ -25,9 +25,8 @@ import numpy as np
 
 from eggscene import raster, transform
 from eggscene.mesh import Mesh
-from eggscene.scene import RGB, Attenuation, Light, Lighting, Material, Scene, Shape
+from eggscene.scene import MAX_LIGHTS, RGB, Attenuation, Light, Lighting, Material, Scene, Shape
 
-MAX_LIGHTS = 8
 MIN_ATTENUATION_DENOMINATOR = 1e-6  # as lights_pars.glsl: att is at most 1e6
 
 

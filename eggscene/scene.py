@@ -18,6 +18,7 @@ Vec3 = tuple[float, float, float]
 RGB = tuple[float, float, float]
 
 BUTTONS = ("left", "middle", "right")
+MAX_LIGHTS = 8  # as OpenGL 1.x guarantees; the loader, the program and the reference obey it
 SHAPES = ("egg", "teapot")
 
 

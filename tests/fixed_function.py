@@ -31,9 +31,8 @@ from pathlib import Path
 import numpy as np
 
 from eggscene.mesh import Mesh
-from eggscene.scene import Scene, Shape
+from eggscene.scene import MAX_LIGHTS, Scene, Shape
 
-MAX_LIGHTS = 8
 # Exit status of the child when no compatibility context can be made (a skip, not a failure).
 EXIT_NO_CONTEXT = 3
 

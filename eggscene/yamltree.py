@@ -21,6 +21,21 @@ MAX_NODES = 100_000  # after alias expansion; a real scene has a few hundred
 _constructor = yaml.constructor.SafeConstructor()
 
 
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader, except that `1e-3` and `2.5e3` are numbers, as in YAML 1.2.
+
+    YAML 1.1 (PyYAML) reads a float only with a dot and a signed exponent (`1.0e-3`), so a
+    student's `quadratic: 1e-3` would be the string '1e-3' and get "expected a number".
+    """
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+    list("-+0123456789"),
+)
+
+
 @dataclass(frozen=True)
 class Place:
     """Where a node came from: 1-based line and column in `file`."""
@@ -56,7 +71,7 @@ def compose(text: str, file: str) -> Node | None:
             "a scene is a few kilobytes; is this the right file?",
         )
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        root = yaml.compose(text, Loader=_Loader)
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         place = Place(file, mark.line + 1, mark.column + 1) if mark else Place(file, None, None)
@@ -64,6 +79,14 @@ def compose(text: str, file: str) -> Node | None:
         if error.context:
             what = f"{error.context}, {what}"
         raise TreeError(place, f"YAML syntax error: {what}") from None
+    except yaml.reader.ReaderError as error:  # a character YAML forbids; no mark, a position
+        before = text[: error.position]
+        place = Place(file, before.count("\n") + 1, len(before) - before.rfind("\n"))
+        raise TreeError(
+            place,
+            f"character U+{error.character:04X} is not allowed in YAML",
+            "delete it; control characters cannot appear in a YAML file",
+        ) from None
     except yaml.YAMLError as error:
         raise TreeError(Place(file, None, None), f"YAML error: {error}") from None
     except RecursionError:
@@ -133,8 +156,10 @@ def parse_override(text: str) -> tuple[list[str | int], Node]:
             parts.append(int(part))
         else:
             parts.append(part)
+    if not parts:
+        raise TreeError(Place(label, None, None), f"{key.strip()!r} names no key to set")
     try:
-        loader = yaml.SafeLoader(value)
+        loader = _Loader(value)
         loader.name = label
         node = loader.get_single_node()
         loader.dispose()
@@ -142,6 +167,9 @@ def parse_override(text: str) -> tuple[list[str | int], Node]:
         raise TreeError(
             Place(label, None, None), f"value is not valid YAML: {error.problem}"
         ) from None
+    except yaml.YAMLError as error:  # e.g. a control character (ReaderError has no mark)
+        what = str(error).splitlines()[0]
+        raise TreeError(Place(label, None, None), f"value is not valid YAML: {what}") from None
     if node is None:
         node = ScalarNode("tag:yaml.org,2002:null", "", _mark(label), _mark(label))
     return parts, node
@@ -155,10 +183,13 @@ def apply_override(root: Node | None, parts: list[str | int], value: Node, label
     """Graft `value` at `parts` into the tree, creating mappings on the way; returns the root.
 
     A name in a list's position picks the item whose `name` is that name, so
-    `lights.blue.orbit.azimuth` reaches the light called blue.
+    `lights.blue.orbit.azimuth` reaches the light called blue. The mappings and lists on the
+    way are copied, not changed: one of them may be an alias (`*p`) shared with other places,
+    which must keep the file's value.
     """
     if root is None:
         root = MappingNode("tag:yaml.org,2002:map", [], _mark(label), _mark(label))
+    root = _unshared(root)
     node: Node = root
     for depth, part in enumerate(parts):
         last = depth == len(parts) - 1
@@ -173,13 +204,15 @@ def apply_override(root: Node | None, parts: list[str | int], value: Node, label
                 )
             if last:
                 node.value[index] = value
+            else:
+                node.value[index] = _unshared(node.value[index])
             node = node.value[index]
         elif isinstance(node, MappingNode):
             key = str(part)
             for i, (k, v) in enumerate(node.value):
                 if isinstance(k, ScalarNode) and k.value == key:
-                    if last:
-                        node.value[i] = (k, value)
+                    v = value if last else _unshared(v)
+                    node.value[i] = (k, v)
                     node = v
                     break
             else:
@@ -195,6 +228,15 @@ def apply_override(root: Node | None, parts: list[str | int], value: Node, label
         else:
             raise TreeError(Place(label, None, None), f"{shown}: cannot go inside a plain value")
     return root
+
+
+def _unshared(node: Node) -> Node:
+    """A shallow copy of a mapping or list node (its items still shared); others as they are."""
+    if isinstance(node, MappingNode | SequenceNode):
+        return type(node)(
+            node.tag, list(node.value), node.start_mark, node.end_mark, node.flow_style
+        )
+    return node
 
 
 def _index_by_name(node: SequenceNode, name: str) -> int | None:

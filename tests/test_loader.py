@@ -433,3 +433,41 @@ def test_scene_is_immutable():
     with pytest.raises(AttributeError):
         scene.lights[0].orbit = None  # type: ignore[misc]
     assert isinstance(scene.objects, tuple) and isinstance(scene.lights, tuple)
+
+
+# --- found by review: each of these failed before its fix ---------------------------------------
+
+
+def test_exponent_notation_is_a_number_as_in_yaml_1_2():
+    """PyYAML (YAML 1.1) reads 1e-3 as the string '1e-3'; a scene reads it as 0.001."""
+    light = load(
+        "lights: [{attenuation: {linear: 5E-2, quadratic: 1e-3}, ambient: [1e0, 0, 2.5e-1]}]"
+    )
+    assert (light := light.lights[0]).attenuation == Attenuation(1, 0.05, 0.001)
+    assert light.ambient == (1, 0, 0.25)
+    assert only_problem("camera: {fov_y: 1e400}") == (
+        "s.yaml:1:17: camera.fov_y: expected a finite number, got inf"
+    )
+    assert "expected a number, got '1e3'" in only_problem("camera: {fov_y: '1e3'}")
+    assert load(TWO, "lights.blue.orbit.radius=2e1").lights[0].orbit.radius == 20
+
+
+def test_a_control_character_is_located():
+    assert only_problem("title: a\x01b\n").startswith(
+        "s.yaml:1:9: character U+0001 is not allowed in YAML"
+    )
+
+
+def test_override_with_a_control_character_or_no_key_is_a_problem_not_a_crash():
+    assert "not valid YAML" in only_problem(TWO, "title=\x01")
+    assert only_problem(TWO, ".=1") == "--set .=1: '.' names no key to set"
+
+
+def test_override_through_an_alias_changes_only_that_place():
+    text = """\
+    objects:
+      - {name: a, shape: egg, position: &p [0, 0, 0]}
+      - {name: b, shape: egg, position: *p}
+    """
+    a, b = load(text, "objects.b.position[0]=9").objects
+    assert (a.position, b.position) == ((0, 0, 0), (9, 0, 0))

@@ -60,7 +60,8 @@ def load_scene(path: str | Path, overrides: Sequence[str] = ()) -> Scene:
     path = Path(path)
     name = str(path)
     try:
-        raw = path.read_bytes()
+        with path.open("rb") as f:  # no more than the limit: the path may be /dev/zero
+            raw = f.read(yamltree.MAX_FILE_BYTES + 1)
     except FileNotFoundError:
         raise SceneError([Problem(name, None, None, "", "no such file")]) from None
     except OSError as error:
@@ -75,7 +76,7 @@ def load_scene(path: str | Path, overrides: Sequence[str] = ()) -> Scene:
                     None,
                     None,
                     "",
-                    f"file is {len(raw):,} bytes, over the {yamltree.MAX_FILE_BYTES:,}-byte limit",
+                    f"file is over the {yamltree.MAX_FILE_BYTES:,}-byte limit",
                     "a scene is a few kilobytes; is this the right file?",
                 )
             ]
@@ -142,6 +143,7 @@ class _Reader(Validator):
     def __init__(self, file: str) -> None:
         super().__init__(file)
         self.buttons: dict[str, str] = {}  # button -> key path of its binding
+        self.given_names: set[str] = set()  # the names in the list being read, for auto_name
 
     def bind(self, node: Node | None, path: str, button: str) -> None:
         """Record a mouse binding; a second binding of the same button is an error."""
@@ -211,11 +213,13 @@ class _Reader(Validator):
         )
         near = self.number(m.get("near"), "camera.near", d.near, low=0, low_open=True)
         far = self.number(m.get("far"), "camera.far", d.far, low=0, low_open=True)
-        if far <= near and "far" in m:
+        if far <= near:
+            given = "far" if "far" in m else "near"  # near alone can pass the default far
             self.error(
-                m["far"],
-                "camera.far",
+                m[given],
+                f"camera.{given}",
                 f"far ({fmt(far)}) must be greater than near ({fmt(near)})",
+                None if "far" in m else f"far is {fmt(far)} unless given; give a larger far",
             )
         view = tuple(e - t for e, t in zip(eye, target, strict=True))
         if all(c == 0 for c in view):
@@ -332,8 +336,18 @@ class _Reader(Validator):
             name=name,
         )
 
+    def auto_name(self, prefix: str, names: dict[str, str]) -> str:
+        """`prefix` and the first number that gives a name no item has or is given in the
+        file: an unnamed item must not clash with a named one, before or after it."""
+        n = len(names)
+        while f"{prefix}{n}" in names or f"{prefix}{n}" in self.given_names:
+            n += 1
+        names[f"{prefix}{n}"] = "(automatic)"
+        return f"{prefix}{n}"
+
     def objects(self, node: Node | None, materials: dict[str, Material]) -> tuple[SceneNode, ...]:
         names: dict[str, str] = {}
+        self.given_names = _given_names(node, nested="children")
         return tuple(
             n
             for path, item in self.items(node, "objects")
@@ -371,8 +385,9 @@ class _Reader(Validator):
         shape_kind = self.choice(m.get("shape"), f"{path}.shape", SHAPES, "") or None
         name = self.text(m.get("name"), f"{path}.name", None)
         if name is None:
-            name = f"{shape_kind or 'group'}{len(names)}"
-        self.unique(names, name, m.get("name") or node, f"{path}.name", "object")
+            name = self.auto_name(shape_kind or "group", names)
+        else:
+            self.unique(names, name, m["name"], f"{path}.name", "object")
 
         shape = None
         if shape_kind is not None:
@@ -506,19 +521,23 @@ class _Reader(Validator):
                 "OpenGL 1.x has eight lights; so does eggscene",
             )
         names: dict[str, str] = {}
+        self.given_names = _given_names(node)
         out = []
-        for i, (path, item) in enumerate(entries):
-            light = self.light(item, path, i, names)
+        for path, item in entries:
+            light = self.light(item, path, names)
             if light is not None:
                 out.append(light)
         return tuple(out)
 
-    def light(self, node: Node, path: str, index: int, names: dict[str, str]) -> Light | None:
+    def light(self, node: Node, path: str, names: dict[str, str]) -> Light | None:
         m = self.mapping(node, path, self.LIGHT_KEYS)
         if m is None:
             return None
-        name = self.text(m.get("name"), f"{path}.name", None) or f"light{index}"
-        self.unique(names, name, m.get("name") or node, f"{path}.name", "light")
+        name = self.text(m.get("name"), f"{path}.name", None)
+        if name is None:
+            name = self.auto_name("light", names)
+        else:
+            self.unique(names, name, m["name"], f"{path}.name", "light")
         white = (1.0, 1.0, 1.0)
         color = self.rgb(m.get("color"), f"{path}.color", white)
         if "color" in m:
@@ -603,6 +622,26 @@ class _Reader(Validator):
             elevation=_radians(self.number(m.get("elevation"), f"{path}.elevation", 0.0)),
             center=self.vec3(m.get("center"), f"{path}.center", (0.0, 0.0, 0.0)),
         )
+
+
+def _given_names(node: Node | None, nested: str | None = None) -> set[str]:
+    """Every `name` the file gives the items of the list `node` (and, with `nested`, of the
+    lists under that key, at any depth)."""
+    names: set[str] = set()
+    stack = [node]
+    while stack:
+        items = stack.pop()
+        if not isinstance(items, SequenceNode):
+            continue
+        for item in items.value:
+            if not isinstance(item, MappingNode):
+                continue
+            for key, value in yamltree.mapping_items(item):
+                if key.value == "name" and isinstance(value, ScalarNode):
+                    names.add(value.value)
+                elif nested is not None and key.value == nested:
+                    stack.append(value)
+    return names
 
 
 def _cross(a: tuple, b: tuple) -> tuple:

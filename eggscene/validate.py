@@ -105,15 +105,14 @@ class Validator:
         if v is MISSING:
             return default
         kind = "an integer" if integer else "a number"
-        if (
-            isinstance(v, bool)
-            or not isinstance(v, int | float)
-            or (integer and isinstance(v, float) and not v.is_integer())
-        ):
+        if isinstance(v, bool) or not isinstance(v, int | float):
             self.error(node, path, f"expected {kind}, got {describe(node)}")
             return default
         if not math.isfinite(v):
             self.error(node, path, f"expected a finite number, got {v}")
+            return default
+        if integer and isinstance(v, float) and not v.is_integer():
+            self.error(node, path, f"expected {kind}, got {describe(node)}")
             return default
         too_low = v <= low if low_open else v < low
         too_high = v >= high if high_open else v > high
@@ -165,11 +164,14 @@ class Validator:
         if not isinstance(node, SequenceNode) or len(node.value) != count:
             self.error(node, path, f"expected a list of {count} numbers, got {describe(node)}")
             return default
+        found = len(self.problems)
         values = tuple(
             self.number(item, f"{path}[{i}]", default[i], **limits)
             for i, item in enumerate(node.value)
         )
-        return values
+        # One bad item gives the whole default: a mix of the file's and the default's items
+        # (eye [0, 0, 0] from [x, 0, 0]) would raise problems the file does not have.
+        return default if len(self.problems) > found else values
 
     def rgb(self, node: Node | None, path: str, default: tuple, high: float = math.inf) -> tuple:
         return self.numbers(node, path, 3, default, low=0.0, high=high)

@@ -452,6 +452,53 @@ def test_exponent_notation_is_a_number_as_in_yaml_1_2():
     assert load(TWO, "lights.blue.orbit.radius=2e1").lights[0].orbit.radius == 20
 
 
+def test_near_beyond_the_default_far_is_an_error():
+    assert only_problem("camera: {near: 200}") == (
+        "s.yaml:1:16: camera.near: far (100) must be greater than near (200) "
+        "(far is 100 unless given; give a larger far)"
+    )
+
+
+def test_unnamed_items_do_not_clash_with_named_ones():
+    scene = load(
+        """
+        objects:
+          - {name: egg1, shape: egg}
+          - {shape: egg}
+          - {shape: teapot}
+          - {name: teapot2, shape: teapot}
+        lights:
+          - {}
+          - {name: light0}
+          - {name: light1}
+          - {}
+        """
+    )
+    assert [o.name for o in scene.objects] == ["egg1", "egg2", "teapot3", "teapot2"]
+    assert [light.name for light in scene.lights] == ["light2", "light0", "light1", "light3"]
+
+
+def test_unnamed_object_avoids_a_name_given_deeper_in_the_tree():
+    scene = load(
+        "objects:\n  - {shape: egg}\n  - {name: g, children: [{name: egg0, shape: egg}]}\n"
+    )
+    names = [scene.objects[0].name, scene.objects[1].children[0].name]
+    assert names[1] == "egg0" and names[0] != "egg0"
+
+
+def test_one_bad_item_of_a_vector_is_one_problem():
+    # The rest of [x, 0, 0] with the default's 0 in place of x would be the target itself.
+    assert only_problem("camera: {eye: [x, 0, 0]}") == (
+        "s.yaml:1:16: camera.eye[0]: expected a number, got 'x'"
+    )
+
+
+def test_an_infinite_integer_is_called_not_finite():
+    assert only_problem("window: {size: [.inf, 800]}") == (
+        "s.yaml:1:17: window.size[0]: expected a finite number, got inf"
+    )
+
+
 def test_a_control_character_is_located():
     assert only_problem("title: a\x01b\n").startswith(
         "s.yaml:1:9: character U+0001 is not allowed in YAML"
@@ -471,3 +518,9 @@ def test_override_through_an_alias_changes_only_that_place():
     """
     a, b = load(text, "objects.b.position[0]=9").objects
     assert (a.position, b.position) == ((0, 0, 0), (9, 0, 0))
+
+
+@pytest.mark.skipif(not Path("/dev/zero").exists(), reason="no /dev/zero on this platform")
+def test_an_endless_file_is_refused_not_read_to_the_end():
+    with pytest.raises(SceneError, match="over the 1,000,000-byte limit"):
+        load_scene("/dev/zero")

@@ -82,7 +82,7 @@ def hud_lines(
     bindings and the keys packed into lines of at most `columns` characters."""
     scene = controls.scene
     lines = [scene.title]
-    width = max((len(light.name) for light in scene.lights), default=0)
+    width = max([len("camera")] + [len(light.name) for light in scene.lights])
     for light in scene.lights:
         name = light.name.ljust(width)
         off = "" if light.enabled else "  (off)"

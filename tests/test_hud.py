@@ -10,7 +10,7 @@ import pytest
 from eggscene.controllers import SceneControls
 from eggscene.hud import View, degrees, hud_lines, pack, signed_degrees, wrap
 from eggscene.input import InputMap
-from eggscene.loader import load_scene
+from eggscene.loader import load_scene, load_scene_text
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
@@ -85,3 +85,12 @@ def test_pack_and_wrap():
     assert wrapped[0] == "heading"
     assert all(len(line) <= 20 for line in wrapped)
     assert "".join(wrapped[1:]).replace(" ", "") == path.replace(" ", "")
+
+
+def test_short_light_names_line_up_with_the_camera():
+    scene = load_scene_text(
+        "lights: [{name: a, orbit: {radius: 5}}, {name: bb, position: [0, 0, 1]}]"
+    )
+    lines = lines_of(SceneControls.from_scene(scene))
+    assert lines[1].index("az") == lines[3].index("az")
+    assert lines[2].startswith("bb      fixed at")

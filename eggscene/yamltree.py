@@ -78,7 +78,7 @@ def compose(text: str, file: str) -> Node | None:
         what = error.problem or str(error)
         if error.context:
             what = f"{error.context}, {what}"
-        raise TreeError(place, f"YAML syntax error: {what}") from None
+        raise TreeError(place, f"YAML syntax error: {what}", _syntax_hint(error)) from None
     except yaml.reader.ReaderError as error:  # a character YAML forbids; no mark, a position
         before = text[: error.position]
         place = Place(file, before.count("\n") + 1, len(before) - before.rfind("\n"))
@@ -94,6 +94,20 @@ def compose(text: str, file: str) -> Node | None:
     if root is not None:
         _check_expanded_size(root, file)
     return root
+
+
+def _syntax_hint(error: yaml.MarkedYAMLError) -> str | None:
+    """What the usual hand-editing mistakes behind PyYAML's messages are, in a line."""
+    problem, context, opened = error.problem or "", error.context or "", error.context_mark
+    if "'\\t'" in problem:
+        return "YAML indents with spaces; replace the tab with spaces"
+    if "mapping values are not allowed" in problem:
+        return 'quote a value that has ": " in it, e.g. title: "Egg: lit"; or fix the indentation'
+    if "flow" in context and opened is not None:
+        return f"is the bracket at line {opened.line + 1}, column {opened.column + 1} closed?"
+    if "block" in context:
+        return "check this line's indentation against the lines above it"
+    return None
 
 
 def _check_expanded_size(root: Node, file: str) -> None:

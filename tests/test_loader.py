@@ -524,3 +524,19 @@ def test_override_through_an_alias_changes_only_that_place():
 def test_an_endless_file_is_refused_not_read_to_the_end():
     with pytest.raises(SceneError, match="over the 1,000,000-byte limit"):
         load_scene("/dev/zero")
+
+
+@pytest.mark.parametrize(
+    ("text", "where", "hint"),
+    [
+        ("window:\n\tsize: [10, 10]\n", "2:1", "YAML indents with spaces"),
+        ("title: Egg: lit\n", "1:11", 'quote a value that has ": " in it'),
+        ("lights:\n  - {color: [1, 1, 0}\n", "2:21", "is the bracket at line 2, column 13 closed?"),
+        ("lights:\n  - name: a\n   orbit: {}\n", "3:4", "check this line's indentation"),
+    ],
+    ids=["tab", "colon", "bracket", "indent"],
+)
+def test_the_usual_syntax_errors_get_a_hint(text: str, where: str, hint: str):
+    message = only_problem(text)
+    assert message.startswith(f"s.yaml:{where}: YAML syntax error: ")
+    assert message.endswith(")") and f"({hint}" in message

@@ -341,7 +341,12 @@ def test_a_broken_file_keeps_the_last_good_scene_until_fixed(app: App, scene_cop
     time.sleep(1.0)
     assert app.process.poll() is None
     assert re.search(rf"{re.escape(str(scene_copy))}:\d+:\d+: ", app.stderr().split("colr")[-1])
-    assert np.array_equal(app.grab()[top], before[top])
+    # This message has its own length, so its backing has its own top; with a long tmp
+    # path it wraps to more lines and may cover the egg's bottom, but not most of the egg.
+    shown = app.grab()
+    top = slice(0, _error_top(shown) - 12)
+    egg = before.max(axis=2) > 0
+    assert egg[top].sum() > 0.8 * egg.sum() and np.array_equal(shown[top], before[top])
 
     scene_copy.write_text(good)
     app.wait_for(lambda image: np.array_equal(image, before), "the error cleared", timeout=3)

@@ -67,4 +67,19 @@ def run(args: argparse.Namespace) -> int:
             shown = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
             print(no_display_message(f"cannot connect to {shown!r}"), file=sys.stderr)
             return EXIT_NO_DISPLAY
-        raise
+        from eggscene.program import ShaderError
+
+        if isinstance(error, ShaderError):
+            print(f"eggscene run: {error}", file=sys.stderr)
+            return 1
+        if os.environ.get("EGGSCENE_TRACEBACK"):
+            raise
+        # A window system or driver failure (no OpenGL 3.3, no visual...): one line, not
+        # pyglet's traceback; EGGSCENE_TRACEBACK=1 shows it for a bug report.
+        what = str(error).strip().splitlines()[0] if str(error).strip() else ""
+        print(
+            f"eggscene run: cannot open the window: {type(error).__name__}"
+            f"{': ' + what if what else ''} (EGGSCENE_TRACEBACK=1 shows the traceback)",
+            file=sys.stderr,
+        )
+        return 1

@@ -18,6 +18,7 @@ Vec3 = tuple[float, float, float]
 RGB = tuple[float, float, float]
 
 BUTTONS = ("left", "middle", "right")
+WINDOW_SIZES = (16, 8192)  # pixels, each side
 MAX_LIGHTS = 8  # as OpenGL 1.x guarantees; the loader, the program and the reference obey it
 SHAPES = ("egg", "teapot")
 
@@ -60,7 +61,7 @@ class Attenuation:
 
 @dataclass(frozen=True)
 class Control:
-    """A mouse button bound to an orbit controller."""
+    """A mouse button bound to an orbit controller (a light's or the camera's)."""
 
     button: str
     degrees_per_pixel: float = 0.5
@@ -101,12 +102,6 @@ class Light:
 
 
 @dataclass(frozen=True)
-class CameraControl:
-    button: str
-    degrees_per_pixel: float = 0.5
-
-
-@dataclass(frozen=True)
 class Camera:
     eye: Vec3 = (0.0, 0.0, 20.0)
     target: Vec3 = (0.0, 0.0, 0.0)
@@ -114,7 +109,7 @@ class Camera:
     fov_y: float = float(np.radians(70.0))
     near: float = 1.0
     far: float = 100.0
-    control: CameraControl | None = None
+    control: Control | None = None
 
     def view_matrix(self) -> np.ndarray:
         """World -> eye space."""
@@ -130,7 +125,7 @@ class Lighting:
     """How the formula is evaluated; `shininess_limit` is 128 under the fixed-function preset."""
 
     model: str = "phong"  # phong: (R.V)^n; blinn: (N.H)^n
-    shading: str = "phong"  # phong: per fragment; gouraud: per vertex; flat: per face
+    shading: str = "phong"  # phong: per fragment; gouraud: per vertex; flat: once per triangle
     viewer: str = "local"  # local: V towards the eye; infinite: V = view axis
     global_ambient: RGB = (0.0, 0.0, 0.0)
     attenuate_ambient: bool = False

@@ -239,3 +239,23 @@ def range_hint(low: float, high: float, low_open: bool, high_open: bool) -> str:
     if high < math.inf:
         parts.append(f"{'<' if high_open else '<='} {fmt(high)}")
     return "must be " + " and ".join(parts)
+
+
+def given_names(node: Node | None, nested: str | None = None) -> set[str]:
+    """Every `name` the file gives the items of the list `node` (and, with `nested`, of the
+    lists under that key, at any depth)."""
+    names: set[str] = set()
+    stack = [node]
+    while stack:
+        items = stack.pop()
+        if not isinstance(items, SequenceNode):
+            continue
+        for item in items.value:
+            if not isinstance(item, MappingNode):
+                continue
+            for key, value in yamltree.mapping_items(item):
+                if key.value == "name" and isinstance(value, ScalarNode):
+                    names.add(value.value)
+                elif nested is not None and key.value == nested:
+                    stack.append(value)
+    return names

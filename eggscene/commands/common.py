@@ -7,7 +7,7 @@ import sys
 
 from eggscene.errors import SceneError
 from eggscene.loader import load_scene
-from eggscene.scene import Scene
+from eggscene.scene import WINDOW_SIZES, Scene
 
 
 def add_scene_argument(parser: argparse.ArgumentParser) -> None:
@@ -44,6 +44,7 @@ def parse_size(text: str) -> tuple[int, int]:
         raise argparse.ArgumentTypeError(
             f"expected WIDTHxHEIGHT, e.g. 800x600, not {text!r}"
         ) from None
-    if not (16 <= w <= 8192 and 16 <= h <= 8192):
-        raise argparse.ArgumentTypeError(f"size {w}x{h} out of range: each side 16..8192")
+    low, high = WINDOW_SIZES
+    if not (low <= w <= high and low <= h <= high):
+        raise argparse.ArgumentTypeError(f"size {w}x{h} out of range: each side {low}..{high}")
     return w, h

@@ -1,0 +1,68 @@
+"""Reading the `camera` section (SCENE_FORMAT.md, camera)."""
+
+from __future__ import annotations
+
+import math
+
+from yaml.nodes import Node
+
+from eggscene.scene import Camera, Control
+from eggscene.validate import Validator, fmt
+
+
+class CameraReader(Validator):
+    """The camera: eye, target, up, field of view, clip planes and the orbit control."""
+
+    def camera(self, node: Node | None) -> Camera:
+        d = Camera()
+        m = self.section(node, "camera", ("eye", "target", "up", "fov_y", "near", "far", "control"))
+        eye = self.vec3(m.get("eye"), "camera.eye", d.eye)
+        target = self.vec3(m.get("target"), "camera.target", d.target)
+        up = self.vec3(m.get("up"), "camera.up", d.up)
+        fov = self.number(
+            m.get("fov_y"), "camera.fov_y", 70.0, low=0, high=180, low_open=True, high_open=True
+        )
+        near = self.number(m.get("near"), "camera.near", d.near, low=0, low_open=True)
+        far = self.number(m.get("far"), "camera.far", d.far, low=0, low_open=True)
+        if far <= near:
+            given = "far" if "far" in m else "near"  # near alone can pass the default far
+            self.error(
+                m[given],
+                f"camera.{given}",
+                f"far ({fmt(far)}) must be greater than near ({fmt(near)})",
+                None if "far" in m else f"far is {fmt(far)} unless given; give a larger far",
+            )
+        view = tuple(e - t for e, t in zip(eye, target, strict=True))
+        if all(c == 0 for c in view):
+            self.error(m.get("eye") or node, "camera.eye", "eye and target are the same point")
+        else:
+            cross = _cross(view, up)
+            if _norm(cross) <= 1e-9 * _norm(view) * max(_norm(up), 1e-300):
+                self.error(
+                    m.get("up") or node,
+                    "camera.up",
+                    "up is parallel to the view direction (eye - target)",
+                    "choose an up vector across the line of sight, e.g. [0, 1, 0]",
+                )
+        control = None
+        if "control" in m:
+            c = self.control(m["control"], "camera.control")
+            if c is not None:
+                control = Control(*c)
+        return Camera(
+            eye=eye,
+            target=target,
+            up=up,
+            fov_y=math.radians(fov),
+            near=near,
+            far=far,
+            control=control,
+        )
+
+
+def _cross(a: tuple, b: tuple) -> tuple:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _norm(a: tuple) -> float:
+    return math.sqrt(sum(c * c for c in a))

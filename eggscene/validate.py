@@ -15,6 +15,14 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from eggscene import yamltree
 from eggscene.errors import Problem
 
+NUMBER_HINT = "a plain number such as 0.5, without quotes"
+
+
+def _mapping_hint(node: Node | None) -> str:
+    if isinstance(node, ScalarNode) and ":" in node.value:
+        return "put a space after each ':' (key: value)"
+    return "key: value pairs, indented under this key"
+
 
 class _Missing:
     def __repr__(self) -> str:
@@ -51,13 +59,16 @@ class Validator:
         """The entries of a mapping node, after reporting duplicate and unknown keys."""
         if not isinstance(node, MappingNode):
             self.error(
-                node, path, f"expected a mapping with keys {', '.join(keys)}, got {describe(node)}"
+                node,
+                path,
+                f"expected a mapping with keys {', '.join(keys)}, got {describe(node)}",
+                _mapping_hint(node),
             )
             return None
         seen: dict[str, Node] = {}
         for key, value in yamltree.mapping_items(node):
             if not isinstance(key, ScalarNode):
-                self.error(key, path, "a key must be a plain name")
+                self.error(key, path, "a key must be a plain name", "e.g. color: [1, 1, 1]")
                 continue
             k = key.value
             where = f"{path}.{k}" if path else k
@@ -106,13 +117,15 @@ class Validator:
             return default
         kind = "an integer" if integer else "a number"
         if isinstance(v, bool) or not isinstance(v, int | float):
-            self.error(node, path, f"expected {kind}, got {describe(node)}")
+            hint = "a whole number such as 64, without quotes" if integer else NUMBER_HINT
+            self.error(node, path, f"expected {kind}, got {describe(node)}", hint)
             return default
         if not math.isfinite(v):
-            self.error(node, path, f"expected a finite number, got {v}")
+            self.error(node, path, f"expected a finite number, got {v}",
+                       "NaN and infinity are not allowed")  # fmt: skip
             return default
         if integer and isinstance(v, float) and not v.is_integer():
-            self.error(node, path, f"expected {kind}, got {describe(node)}")
+            self.error(node, path, f"expected {kind}, got {describe(node)}", "a whole number")
             return default
         too_low = v <= low if low_open else v < low
         too_high = v >= high if high_open else v > high
@@ -131,7 +144,8 @@ class Validator:
         if v is MISSING:
             return default
         if not isinstance(v, bool):
-            self.error(node, path, f"expected true or false, got {describe(node)}")
+            self.error(node, path, f"expected true or false, got {describe(node)}",
+                       "write true or false, without quotes")  # fmt: skip
             return default
         return v
 
@@ -140,7 +154,8 @@ class Validator:
         if v is MISSING:
             return default
         if not isinstance(v, str) or not v.strip():
-            self.error(node, path, f"expected a non-empty string, got {describe(node)}")
+            self.error(node, path, f"expected a non-empty string, got {describe(node)}",
+                       'e.g. "Egg lit by two lights"')  # fmt: skip
             return default
         return v
 
@@ -162,7 +177,8 @@ class Validator:
         if node is None:
             return default
         if not isinstance(node, SequenceNode) or len(node.value) != count:
-            self.error(node, path, f"expected a list of {count} numbers, got {describe(node)}")
+            self.error(node, path, f"expected a list of {count} numbers, got {describe(node)}",
+                       f"e.g. [{', '.join(['0.5'] * count)}]")  # fmt: skip
             return default
         found = len(self.problems)
         values = tuple(
@@ -193,7 +209,8 @@ class Validator:
         if v is None:
             return []
         if not isinstance(node, SequenceNode):
-            self.error(node, path, f"expected a list, got {describe(node)}")
+            self.error(node, path, f"expected a list, got {describe(node)}",
+                       "each item on its own line after '- ' (a dash and a space)")  # fmt: skip
             return []
         return [(f"{path}[{i}]", item) for i, item in enumerate(node.value)]
 

@@ -402,7 +402,8 @@ def test_override_values_are_validated_like_the_file():
     assert found == [
         "--set lights.blue.orbit.radius=-2:1:1: lights[0].orbit.radius: -2 is out of range "
         "(must be > 0)",
-        "--set objects.0.resolution=abc:1:1: objects[0].resolution: expected an integer, got 'abc'",
+        "--set objects.0.resolution=abc:1:1: objects[0].resolution: expected an integer, "
+        "got 'abc' (a whole number such as 64, without quotes)",
     ]
 
 
@@ -446,7 +447,8 @@ def test_exponent_notation_is_a_number_as_in_yaml_1_2():
     assert (light := light.lights[0]).attenuation == Attenuation(1, 0.05, 0.001)
     assert light.ambient == (1, 0, 0.25)
     assert only_problem("camera: {fov_y: 1e400}") == (
-        "s.yaml:1:17: camera.fov_y: expected a finite number, got inf"
+        "s.yaml:1:17: camera.fov_y: expected a finite number, got inf "
+        "(NaN and infinity are not allowed)"
     )
     assert "expected a number, got '1e3'" in only_problem("camera: {fov_y: '1e3'}")
     assert load(TWO, "lights.blue.orbit.radius=2e1").lights[0].orbit.radius == 20
@@ -489,13 +491,15 @@ def test_unnamed_object_avoids_a_name_given_deeper_in_the_tree():
 def test_one_bad_item_of_a_vector_is_one_problem():
     # The rest of [x, 0, 0] with the default's 0 in place of x would be the target itself.
     assert only_problem("camera: {eye: [x, 0, 0]}") == (
-        "s.yaml:1:16: camera.eye[0]: expected a number, got 'x'"
+        "s.yaml:1:16: camera.eye[0]: expected a number, got 'x' "
+        "(a plain number such as 0.5, without quotes)"
     )
 
 
 def test_an_infinite_integer_is_called_not_finite():
     assert only_problem("window: {size: [.inf, 800]}") == (
-        "s.yaml:1:17: window.size[0]: expected a finite number, got inf"
+        "s.yaml:1:17: window.size[0]: expected a finite number, got inf "
+        "(NaN and infinity are not allowed)"
     )
 
 
@@ -540,3 +544,24 @@ def test_the_usual_syntax_errors_get_a_hint(text: str, where: str, hint: str):
     message = only_problem(text)
     assert message.startswith(f"s.yaml:{where}: YAML syntax error: ")
     assert message.endswith(")") and f"({hint}" in message
+
+
+def test_every_problem_has_a_hint():
+    # SCENE_FORMAT.md: every mistake names file, line, column, key path and a hint.
+    texts = [
+        "camera: {eye: [0, 0, x], near: .nan, up: 1}",
+        "lighting: {attenuate_ambient: 2, model: 3}",
+        "title: [a]",
+        "materials: [1]",
+        "materials: {m: 1}",
+        "objects: {a: 1}",
+        "objects: [{shape: egg, resolution: 2.5, material: [1]}]",
+        "lights: [{orbit: 5, control: {button: left, degrees_per_pixel: 0}}]",
+        "lights: [{orbit: {radius: 1}, control: {button: left, degrees_per_pixel: 0}}]",
+        "window: radius:10",
+        "camera: {eye: [0, 0, 0], target: [0, 0, 0]}",
+        "lights: 5",
+    ]
+    for text in texts:
+        for problem in problems(text + "\n"):
+            assert problem.endswith(")"), f"no hint: {problem}"

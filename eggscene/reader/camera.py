@@ -34,7 +34,12 @@ class CameraReader(Validator):
             )
         view = tuple(e - t for e, t in zip(eye, target, strict=True))
         if all(c == 0 for c in view):
-            self.error(m.get("eye") or node, "camera.eye", "eye and target are the same point")
+            self.error(
+                m.get("eye") or node,
+                "camera.eye",
+                "eye and target are the same point",
+                "move the eye away from the point it looks at",
+            )
         else:
             cross = _cross(view, up)
             if _norm(cross) <= 1e-9 * _norm(view) * max(_norm(up), 1e-300):

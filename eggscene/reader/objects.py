@@ -50,7 +50,12 @@ class ObjectReader(Validator):
         depth: int,
     ) -> SceneNode | None:
         if depth > MAX_DEPTH:
-            self.error(node, path, f"objects nest deeper than {MAX_DEPTH} levels")
+            self.error(
+                node,
+                path,
+                f"objects nest deeper than {MAX_DEPTH} levels",
+                "move some children up a level",
+            )
             return None
         m = self.mapping(node, path, self.NODE_KEYS)
         if m is None:
@@ -145,7 +150,12 @@ class ObjectReader(Validator):
             return self.material(node, path, None)
         name = self.value(node)
         if not isinstance(name, str):
-            self.error(node, path, f"expected a material name or a mapping, got {describe(node)}")
+            self.error(
+                node,
+                path,
+                f"expected a material name or a mapping, got {describe(node)}",
+                "a name from materials, or e.g. {diffuse: [1, 1, 1]}",
+            )
             return Material()
         if name not in materials:
             hint = close_match(name, list(materials)) or (

@@ -110,7 +110,12 @@ class SceneReader(CameraReader, ObjectReader, LightReader):
             m.get("degrees_per_pixel"), f"{path}.degrees_per_pixel", 0.5, low=-360, high=360
         )
         if dpp == 0:
-            self.error(m["degrees_per_pixel"], f"{path}.degrees_per_pixel", "must not be 0")
+            self.error(
+                m["degrees_per_pixel"],
+                f"{path}.degrees_per_pixel",
+                "must not be 0",
+                "e.g. 0.5; a negative value turns the drag around",
+            )
         if not button:
             return None
         self.bind(m["button"], f"{path}.button", button)
@@ -156,6 +161,7 @@ class SceneReader(CameraReader, ObjectReader, LightReader):
                 node,
                 "materials",
                 f"expected a mapping from names to materials, got {describe(node)}",
+                "e.g. materials: {white: {diffuse: [1, 1, 1]}}",
             )
             return {}
         out: dict[str, Material] = {}
@@ -163,7 +169,9 @@ class SceneReader(CameraReader, ObjectReader, LightReader):
         for key, value in yamltree.mapping_items(node):
             name = key.value if isinstance(key, ScalarNode) else None
             if not name:
-                self.error(key, "materials", "a material name must be a plain string")
+                self.error(
+                    key, "materials", "a material name must be a plain string", "e.g. white_shiny"
+                )
                 continue
             if name in seen:
                 first = yamltree.place_of(seen[name], self.file)

@@ -1,9 +1,15 @@
 """The lit shader program a scene gets: its key, its defines and its GLSL source. No GL here.
 
 The GLSL lives in `eggscene/glsl/*.glsl` chunks. A stage's entry chunk (`lit_vertex`,
-`lit_fragment`) starts with `#version`; `assemble` puts the key's `#define`s right after it,
-then a `#line` so that the driver's line numbers are the chunk's own, and replaces every
-`#include <name>` line by that chunk (once per stage), framed by `#line` directives.
+`lit_geometry`, `lit_fragment`) starts with `#version`; `assemble` puts the key's `#define`s
+right after it, then a `#line` so that the driver's line numbers are the chunk's own, and
+replaces every `#include <name>` line by that chunk (once per stage), framed by `#line`
+directives.
+
+Where the lighting is evaluated depends on the shading mode, as in the classic trio: phong
+per fragment (`lit_fragment`), gouraud per vertex (`lit_vertex`, interpolated as GL_SMOOTH),
+flat once per triangle, at its centroid with its face normal (`lit_geometry`: only the flat
+program has a geometry stage, see `ProgramKey.stages`).
 
 `ProgramKey` is both what produces the defines and the program cache's key: two scenes
 with equal keys get the same program, so what is left out of a program (a second light,
@@ -23,7 +29,7 @@ from eggscene.scene import MAX_LIGHTS, Scene
 SHADINGS = ("phong", "gouraud", "flat")
 MODELS = ("phong", "blinn")
 VIEWERS = ("local", "infinite")
-STAGES = {"vertex": "lit_vertex", "fragment": "lit_fragment"}
+STAGES = {"vertex": "lit_vertex", "geometry": "lit_geometry", "fragment": "lit_fragment"}
 
 CHUNK_DIR = Path(__file__).parent / "glsl"
 _INCLUDE = re.compile(r"^\s*#\s*include\s*<([^>]*)>\s*(//.*)?$")
@@ -45,7 +51,7 @@ class ProgramKey:
     Attributes
     ----------
     num_point_lights : int, 0..8, the scene's enabled lights
-    shading : 'phong' (per fragment), 'gouraud' (per vertex) or 'flat' (per face)
+    shading : 'phong' (per fragment), 'gouraud' (per vertex) or 'flat' (once per triangle)
     specular : 'phong' ((R.V)^n), 'blinn' ((N.H)^n) or None: no specular code at all
     viewer : 'local' or 'infinite' with specular, else None
     attenuation : bool, whether any light has attenuation other than (1, 0, 0)
@@ -101,6 +107,14 @@ class ProgramKey:
             clamp_output=clamp_output,
         )
 
+    @property
+    def stages(self) -> tuple[str, ...]:
+        """The program's stages in pipeline order: a geometry stage only for flat shading,
+        which lights each triangle once there."""
+        if self.shading == "flat":
+            return ("vertex", "geometry", "fragment")
+        return ("vertex", "fragment")
+
     def defines(self) -> tuple[tuple[str, str], ...]:
         """(name, value) pairs, in order, each becoming `#define NAME VALUE`."""
         out = [("NUM_POINT_LIGHTS", str(self.num_point_lights)), (f"SHADING_{self.shading}", "")]
@@ -140,7 +154,7 @@ class ShaderSource:
 
     Attributes
     ----------
-    stage : 'vertex' or 'fragment'
+    stage : 'vertex', 'geometry' or 'fragment'
     text : str, the GLSL given to the driver
     chunks : tuple of chunk names; chunk i is GLSL source string number i + 1 in `#line`
         directives (0 is the `#version` and `#define` preamble)
@@ -188,18 +202,23 @@ def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = Non
     Parameters
     ----------
     key : what to define
-    stage : 'vertex' or 'fragment'
+    stage : one of `key.stages`: 'vertex', 'fragment', and 'geometry' for flat shading
     chunks : chunk texts by name that replace or add to those in `eggscene/glsl/` (for
         tests and experiments); None uses the shipped chunks only
 
     Raises
     ------
+    ValueError
+        for a stage the key's program does not have
     ShaderError
         for an unknown chunk (naming the chunk that includes it, with its line), an include
         cycle, a missing `#version` in the entry chunk or a `#version` in an included one.
     """
-    if stage not in STAGES:
-        raise ValueError(f"stage {stage!r}: expected one of {', '.join(STAGES)}")
+    if stage not in key.stages:
+        raise ValueError(
+            f"stage {stage!r}: the {key.shading} shading program's stages are "
+            f"{', '.join(key.stages)}"
+        )
     overrides = dict(chunks or {})
 
     def chunk_text(name: str) -> str | None:
@@ -262,9 +281,10 @@ def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = Non
 
 def program_sources(
     key: ProgramKey, chunks: Mapping[str, str] | None = None
-) -> tuple[ShaderSource, ShaderSource]:
-    """(vertex, fragment) sources of the program for `key`; see `assemble`."""
-    return assemble(key, "vertex", chunks), assemble(key, "fragment", chunks)
+) -> tuple[ShaderSource, ...]:
+    """The sources of the program for `key`, one per stage of `key.stages`, in that order:
+    (vertex, fragment), or (vertex, geometry, fragment) for flat shading; see `assemble`."""
+    return tuple(assemble(key, stage, chunks) for stage in key.stages)
 
 
 _DIRECTIVE = re.compile(r"^\s*#\s*(\w+)\s*(.*?)\s*(//.*)?$")

@@ -14,6 +14,9 @@ The formula, per channel, with every vector a unit vector in eye space::
     V = normalize(-p)             (viewer local)     V = (0, 0, 1)                (infinite)
 
 clamped to [0, 1]. Lighting is one-sided: normals are used as given, as OpenGL's default.
+Where it is evaluated depends on the shading mode, as in the GPU program: per fragment
+(phong), per vertex and then interpolated (gouraud), or once per triangle, at its centroid with
+its face normal, the colour filling the triangle (flat).
 """
 
 from __future__ import annotations
@@ -145,7 +148,8 @@ class Frame:
     triangle : (H, W) int64, triangle of that object's mesh, -1 if none
     depth_eye : (H, W) float64, distance along the view axis (-z eye), inf if none
     edge_distance : (H, W) float64, pixels from the centre to the nearest edge of its
-        triangle (flat shading is discontinuous across edges), inf if none
+        triangle (flat shading and faceted normals are discontinuous across edges), inf if
+        none
     """
 
     color: np.ndarray
@@ -265,13 +269,15 @@ def render_frame(
                 normal = np.sum(w[sel] * normals[corners[sel]], axis=1)
                 rgb = shade(point[sel], normal, material, lights, lighting)
             else:
-                a, b, c = (positions[corners[sel, i]] for i in range(3))
+                # One colour per triangle: lit once, at the centroid with the face normal.
+                drawn, which = np.unique(frags.triangle[sel], return_inverse=True)
+                a, b, c = (positions[triangles[drawn, i]] for i in range(3))  # eye space
                 # The face normal of the counter-clockwise winding in object space: a
                 # mirroring model-view (negative scale) reverses the winding in eye space.
                 face = np.cross(b - a, c - a)
                 if np.linalg.det((view @ item.model_matrix)[:3, :3]) < 0:
                     face = -face
-                rgb = shade(point[sel], face, material, lights, lighting)
+                rgb = shade((a + b + c) / 3, face, material, lights, lighting)[which]
             color[frags.pixel[sel]] = rgb
         item_img[frags.pixel] = frag_item
         tri_img[frags.pixel] = frags.triangle - np.asarray(tri_offsets)[frag_item]

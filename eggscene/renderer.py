@@ -8,7 +8,8 @@ benchmark can assert it.
 
 Light positions are world space; `draw` moves them to eye space with the view matrix only
 (float64, on the CPU), so they stay put when an object spins or the camera moves. Normals go
-through the normal matrix, the inverse transpose of the model-view matrix's 3x3.
+through the normal matrix, the inverse transpose of the model-view matrix's 3x3; flat shading
+does not use them: its geometry stage lights each triangle once, with its face normal.
 
 Importing this module imports `pyglet.gl`, which fixes pyglet's windowing mode: for
 headless use call `eggscene.headless.select_headless()` (or `ensure_context()`) first.
@@ -75,8 +76,8 @@ class LitProgram:
 
     @classmethod
     def compile(cls, key: ProgramKey, chunks: Mapping[str, str] | None = None) -> LitProgram:
-        vertex, fragment = _program_sources(key, chunks)
-        shaders = (_compile_stage(vertex), _compile_stage(fragment))
+        # vertex and fragment, and for flat shading a geometry stage between them
+        shaders = tuple(_compile_stage(source) for source in _program_sources(key, chunks))
         try:
             program = ShaderProgram(*shaders)
         except ShaderException as error:
@@ -397,8 +398,8 @@ class Renderer:
                 model_view = view @ item.model_matrix  # object -> eye space
                 mesh = self._meshes[item.node.shape]
                 # A mirroring transform (negative scale) turns the triangles' counter-clockwise
-                # winding clockwise on screen: the front faces (for culling and for flat
-                # shading's gl_FrontFacing) are then the clockwise ones.
+                # winding clockwise on screen: the front faces (for culling) are then the
+                # clockwise ones. Flat shading's face normal checks the same sign itself.
                 mirrored = np.linalg.det(model_view[:3, :3]) < 0
                 gl.glFrontFace(gl.GL_CW if mirrored else gl.GL_CCW)
                 # Culling a closed mesh seen from outside changes no pixel and halves

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from eggscene import reference
+from eggscene import geometry, reference
 from eggscene.loader import load_scene
 from eggscene.scene import (
     Attenuation,
@@ -29,14 +29,16 @@ from eggscene.scene import (
     Shape,
     Window,
 )
+from eggscene.transform import normal_matrix
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 SIZE = (96, 96)
 # Levels of 255 over interior pixels: float32 on the GPU against float64, plus the 8-bit
 # rounding of the GPU image (up to 0.5 by itself).
 MEAN_LIMIT, MAX_LIMIT = 0.5, 2.0
-# Flat shading and faceted normals jump across triangle edges; a float32 rasteriser with
-# snapped vertices may give pixels this close to an edge to the neighbouring triangle.
+# Flat shading (one colour per triangle) and faceted normals jump across triangle edges; a
+# float32 rasteriser with snapped vertices may give pixels this close to an edge to the
+# neighbouring triangle.
 FLAT_EDGE_MARGIN = 0.05  # pixels
 
 EXERCISE_ATT = Attenuation(1.0, 0.05, 0.001)
@@ -211,3 +213,65 @@ def test_comparison_can_fail(gpu):
     frame = reference.render_frame(blinn, SIZE)
     diff = np.abs(image.astype(np.float64) - frame.color * 255)[frame.interior]
     assert diff.max() > 10 * MAX_LIMIT
+
+
+# ---- flat shading: one colour per triangle, lit at its centroid ----------------------------
+
+COARSE_EGG = Shape("egg", 8)  # triangles several pixels across at 96 x 96
+MIRROR = {
+    "rotation": Rotation(axis=(0.0, 1.0, 0.0), angle=math.radians(40)),
+    "scale": (-1.0, 1.0, 1.0),
+}
+
+
+def coarse_egg(shading: str, normals: str = "analytic", **node: object) -> Scene:
+    scene = egg_scene(Lighting(shading=shading), **node)
+    shape = dataclasses.replace(COARSE_EGG, normals=normals)
+    return dataclasses.replace(scene, objects=(dataclasses.replace(scene.objects[0], shape=shape),))
+
+
+def triangles_well_inside(frame: reference.Frame, least: int = 6) -> dict[int, np.ndarray]:
+    """Triangle -> (H, W) mask of its pixels half a pixel or more from its edges (any
+    rasteriser gives those to it), for the triangles with `least` such pixels or more."""
+    safe = frame.interior & (frame.edge_distance > 0.5)
+    ids, counts = np.unique(frame.triangle[safe], return_counts=True)
+    return {int(t): safe & (frame.triangle == t) for t in ids[counts >= least]}
+
+
+@pytest.mark.parametrize("node", [{}, MIRROR], ids=["plain", "mirrored"])
+def test_flat_shading_fills_each_triangle_with_the_formula_at_its_centroid(gpu, node):
+    scene = coarse_egg("flat", **node)
+    image = gpu.render(scene, SIZE).astype(np.float64)
+    frame = reference.render_frame(scene, SIZE)
+    # The formula by hand: the centroid and the outward face normal in eye space, the normal
+    # carried by the normal matrix (outward whatever the winding does under a mirror).
+    view = scene.camera.view_matrix()
+    model_view = view @ scene.draw_items()[0].model_matrix
+    mesh = geometry.build(COARSE_EGG)
+    p = mesh.positions.astype(np.float64)[mesh.triangles]  # (T, 3, 3) object space
+    centroid = p.mean(axis=1) @ model_view[:3, :3].T + model_view[:3, 3]  # eye space
+    face = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]) @ normal_matrix(model_view).T
+    lights = reference.eye_lights(scene.lights, view)
+    expected = reference.shade(centroid, face, GREYISH, lights, scene.lighting) * 255
+    inside = triangles_well_inside(frame)
+    assert len(inside) >= 12 and sum(m.sum() for m in inside.values()) > 1000
+    worst = 0.0
+    for t, mask in inside.items():
+        colors = image[mask]
+        assert np.all(colors == colors[0]), f"triangle {t}: {np.unique(colors, axis=0)}"
+        worst = max(worst, float(np.abs(colors[0] - expected[t]).max()))
+    assert worst <= 1.0, f"max {worst:.3f} levels from the formula at the centroid"
+
+
+def test_flat_shading_differs_from_faceted_normals_in_the_highlight(gpu):
+    # Faceted normals light every fragment with the face normal: the highlight still moves
+    # across a triangle. Flat shading lights the triangle once.
+    flat_scene, faceted_scene = coarse_egg("flat"), coarse_egg("phong", normals="faceted")
+    flat = gpu.render(flat_scene, SIZE).astype(np.float64)
+    faceted = gpu.render(faceted_scene, SIZE).astype(np.float64)
+    inside = triangles_well_inside(reference.render_frame(flat_scene, SIZE))
+    brightest = max(inside, key=lambda t: faceted[inside[t]].sum(axis=1).max())
+    mask = inside[brightest]
+    assert np.ptp(flat[mask], axis=0).max() == 0
+    assert np.ptp(faceted[mask], axis=0).max() > 10  # the highlight varies across it
+    assert np.abs(flat[mask] - faceted[mask]).max() > 10

@@ -86,10 +86,31 @@ def test_blinn_and_infinite_viewer_defines():
 
 @pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])
 def test_shading_defines_choose_the_stage_that_lights(shading):
-    vertex, fragment = program_sources(ProgramKey(shading=shading))
-    lit_in_vertex = "shade(p.xyz, n)" in preprocess(vertex.text)
-    assert lit_in_vertex == (shading == "gouraud")
-    assert ("flat_normal(v_position)" in preprocess(fragment.text)) == (shading == "flat")
+    # phong per fragment, gouraud per vertex, flat once per triangle in a geometry stage
+    # that only the flat program has.
+    key = ProgramKey(shading=shading)
+    code = {source.stage: preprocess(source.text) for source in program_sources(key)}
+    assert tuple(code) == key.stages
+    assert ("geometry" in code) == (shading == "flat")
+    assert ("shade(p.xyz, n)" in code["vertex"]) == (shading == "gouraud")
+    assert ("shade(v_position, n)" in code["fragment"]) == (shading == "phong")
+    assert ("shade(" in code["fragment"]) == (shading == "phong")
+    if shading == "flat":
+        assert "shade((a + b + c) / 3.0, n)" in code["geometry"]
+        assert "flat out vec3 g_color;" in code["geometry"]
+        assert "flat in vec3 g_color;" in code["fragment"]
+
+
+def test_geometry_stage_only_in_the_flat_program():
+    with pytest.raises(ValueError, match="stage 'geometry': the phong shading program's stages"):
+        assemble(ProgramKey(shading="phong"), "geometry")
+    source = assemble(ProgramKey(shading="flat", num_point_lights=2), "geometry")
+    lines = source.text.split("\n")
+    assert lines[:3] == ["#version 330 core", "#define NUM_POINT_LIGHTS 2", "#define SHADING_FLAT"]
+    assert source.chunks[0] == "lit_geometry"
+    assert {"safe_math", "material_pars", "lights_pars", "lighting", "face_normal"} <= set(
+        source.chunks
+    )
 
 
 def test_equal_scenes_equal_keys_and_normalisation():
@@ -130,10 +151,9 @@ def test_defines_right_after_version_then_line():
 def test_includes_resolved_with_line_directives():
     source = assemble(ProgramKey(), "fragment")
     assert "#include" not in source.text.replace("// #include", "")
-    # flat_normal is included inside an #if that phong shading leaves out: included
-    # textually, compiled out by the defines.
+    # The chunks are included inside an #if that gouraud and flat shading leave out:
+    # included textually, compiled out by the defines.
     assert set(source.chunks) == {
-        "flat_normal",
         "lit_fragment",
         "safe_math",
         "material_pars",
@@ -226,6 +246,17 @@ def test_compile_error_from_a_line_directive_source_number(log):
     message = format_compile_error(source, log.format(n=number, line=fault))
     assert f"lighting.glsl:{fault}:" in message
     assert f"> {fault} |     vec3 color = u_nope" in message
+
+
+def test_compile_error_in_the_geometry_stage_names_its_chunk():
+    text = _chunk_file("face_normal").replace("cross(scaled(b - a)", "cross(scaled(b - q)", 1)
+    fault = next(i for i, line in enumerate(text.split("\n"), 1) if "b - q" in line)
+    source = assemble(ProgramKey(shading="flat"), "geometry", {"face_normal": text})
+    physical = source.origins.index(("face_normal", fault)) + 1
+    message = format_compile_error(source, f"0:{physical}(35): error: `q' undeclared")
+    assert message.startswith("GLSL compile error in the geometry stage:")
+    assert f"face_normal.glsl:{fault}: 0:{physical}(35)" in message
+    assert f"> {fault} |     return safe_normalize(cross(scaled(b - q)" in message
 
 
 def test_flat_text_keeps_physical_lines():

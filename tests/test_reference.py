@@ -348,14 +348,25 @@ def test_phong_shading_finds_the_highlight_gouraud_misses_it():
     np.testing.assert_allclose(phong.color[corner_pixel], gouraud.color[corner_pixel], atol=0.02)
 
 
-def test_flat_shading_uses_the_face_normal_not_the_vertex_normals():
-    # Vertex normals tilted away from the light; the geometric normal faces it.
-    tilted = np.tile(in_plane(80), (4, 1))
-    flat = one_point_scene(Lighting(shading="flat"), SHINY, [NEAR_LIGHT], quad(4.0, tilted))
-    phong_true = one_point_scene(Lighting(shading="phong"), SHINY, [NEAR_LIGHT], quad(4.0))
-    both = flat.interior & phong_true.interior
-    assert both.sum() > 100
-    np.testing.assert_allclose(flat.color[both], phong_true.color[both], atol=1e-12)
+def test_flat_shading_is_one_colour_per_triangle_at_its_centroid():
+    # Vertex normals tilted away from the light; the geometric normal (+z) faces it. Every
+    # pixel of each of the quad's two triangles gets the formula at the triangle's centroid
+    # with that face normal: the vertex normals play no part.
+    tilted = quad(4.0, np.tile(in_plane(80), (4, 1)))
+    frame = one_point_scene(Lighting(shading="flat"), SHINY, [NEAR_LIGHT], tilted)
+    view = Camera(eye=(0, 0, 10)).view_matrix()
+    corners = tilted.positions[tilted.triangles] @ view[:3, :3].T + view[:3, 3]  # (2, 3, 3) eye
+    lights = reference.eye_lights([NEAR_LIGHT], view)
+    expected = shade(corners.mean(axis=1), [(0, 0, 1)] * 2, SHINY, lights, Lighting())
+    for t in (0, 1):
+        mine = frame.triangle == t
+        assert mine.sum() > 100
+        np.testing.assert_allclose(frame.color[mine], expected[t][None].repeat(mine.sum(), 0))
+    true = one_point_scene(Lighting(shading="flat"), SHINY, [NEAR_LIGHT], quad(4.0))
+    np.testing.assert_array_equal(frame.color, true.color)
+    # Not per fragment: the highlight under the light, between the centroids, is missed.
+    phong = one_point_scene(Lighting(shading="phong"), SHINY, [NEAR_LIGHT], quad(4.0))
+    assert phong.color[32, 32, 0] > 0.99 and frame.color[32, 32, 0] < 0.5
 
 
 def test_flat_shading_under_a_mirroring_transform_keeps_the_outward_face_normal():

@@ -4,7 +4,8 @@ The scene is a UV sphere of radius 5 at the origin (tests/conftest.py) seen from
 at 65 x 65, so the centre pixel's ray hits the pole vertex (0, 0, 5) with normal (0, 0, 1)
 exactly. For other pixels the ray is intersected with the mesh's triangles here, which gives
 the point, the triangle and the barycentric weights the rasteriser interpolates with; the
-formula of SCENE_FORMAT.md is then evaluated in float64 for phong, gouraud and flat shading.
+formula of SCENE_FORMAT.md is then evaluated in float64 for phong shading (at the point),
+gouraud (at the corners, interpolated) and flat (once, at the triangle's centroid).
 """
 
 from __future__ import annotations
@@ -175,11 +176,10 @@ def predict(scene: Scene, mesh: Mesh, col: int, row: int) -> tuple[np.ndarray, f
     if shading == "gouraud":
         colors = [np.clip(hand_shade(eye[i], normals[i], scene, material), 0, 1) for i in range(3)]
         return w @ np.array(colors), float(w.min())
-    if shading == "flat":
+    if shading == "flat":  # one colour per triangle: its centroid, its face normal
         n = np.cross(eye[1] - eye[0], eye[2] - eye[0])
-    else:
-        n = w @ normals
-    return np.clip(hand_shade(w @ eye, n, scene, material), 0, 1), float(w.min())
+        return np.clip(hand_shade(eye.mean(axis=0), n, scene, material), 0, 1), float(w.min())
+    return np.clip(hand_shade(w @ eye, w @ normals, scene, material), 0, 1), float(w.min())
 
 
 def interior_pixels(scene: Scene, mesh: Mesh, count: int = 12) -> list[tuple[int, int]]:
@@ -490,6 +490,21 @@ def test_compile_error_names_the_chunk_with_numbered_lines(gl_context, sphere):
     assert f"  {fault - 1} | " in message and f"  {fault + 1} | " in message
 
 
+def test_compile_error_in_the_geometry_stage_names_its_chunk(gl_context, sphere):
+    from eggscene.program import _chunk_file
+
+    broken = _chunk_file("face_normal").replace("cross(scaled(b - a)", "cross(scaled(b - q)", 1)
+    fault = next(i for i, line in enumerate(broken.split("\n"), 1) if "b - q" in line)
+    with pytest.raises(ShaderError) as error:
+        Renderer(
+            make_scene(shading="flat"), chunks={"face_normal": broken}, meshes={SPHERE: sphere}
+        )
+    message = str(error.value)
+    assert message.startswith("GLSL compile error in the geometry stage:")
+    assert f"face_normal.glsl:{fault}:" in message
+    assert f"> {fault} |     return safe_normalize(cross(scaled(b - q)" in message
+
+
 # ---- back-face culling of closed meshes: faster, and no pixel changes -------------------------
 
 
@@ -553,8 +568,8 @@ def test_negative_scale_draws_as_the_mirrored_mesh(gl_context, target, shading):
     # scale (-1, 1, 1) reverses the winding on screen. Drawn through the node's matrix, the
     # closed sphere must look exactly as the same mirror applied to the mesh itself (points
     # and normals negated in x, triangles re-wound counter-clockwise) with no transform: not
-    # culled away (the front faces are now the clockwise ones) and, with flat shading, not
-    # lit from inside.
+    # culled away (the front faces are now the clockwise ones) and, with flat shading, lit
+    # with the outward face normal, not from inside.
     base = uv_sphere()
     closed = Mesh(base.positions, base.normals, base.triangles, closed=True)
     flip = np.array([-1.0, 1.0, 1.0], dtype=np.float32)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from eggscene.commands.common import add_scene_argument, load_or_report
 from eggscene.program import ProgramKey, ShaderError, assemble, preprocess
@@ -12,9 +13,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scene_argument(parser)
     parser.add_argument(
         "--stage",
-        choices=("vertex", "fragment", "both"),
-        default="both",
-        help="which stage to print (default both)",
+        choices=("vertex", "geometry", "fragment", "all", "both"),
+        default="all",
+        help="which stage to print (default all: vertex, fragment, and geometry for flat "
+        "shading; 'both' is an old name for all)",
     )
     parser.add_argument(
         "--preprocessed",
@@ -28,7 +30,14 @@ def run(args: argparse.Namespace) -> int:
     if scene is None:
         return 1
     key = ProgramKey.for_scene(scene)
-    stages = ("vertex", "fragment") if args.stage == "both" else (args.stage,)
+    stages = key.stages if args.stage in ("all", "both") else (args.stage,)
+    if stages[0] not in key.stages:
+        print(
+            f"the {key.shading} shading program has no {stages[0]} stage "
+            "(only flat shading has a geometry stage)",
+            file=sys.stderr,
+        )
+        return 1
     print(f"// {key}")
     for stage in stages:
         try:

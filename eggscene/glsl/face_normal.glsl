@@ -1,13 +1,10 @@
-// Flat shading's normal: the geometric normal of the triangle under the fragment.
+// The geometric normal of a triangle, for flat shading (lit_geometry).
 //
-// v_position is interpolated over one triangle, so its screen-space derivatives lie in the
-// triangle's plane and their cross product is the plane's normal. That cross product faces
-// the viewer; on a back face (the triangle is seen from behind) it is negated, so the result
-// is always the normal of the triangle's counter-clockwise winding, Mesh.face_normals(),
-// in eye space, whichever side is seen (the renderer sets glFrontFace to clockwise for a
-// mirroring model-view, so this holds under a negative scale too). Each derivative is scaled by its largest component
-// first so that the cross product of tiny derivatives (a small, distant triangle) does not
-// underflow to zero.
+// cross(b - a, c - a) is the normal of the counter-clockwise winding a, b, c, as
+// Mesh.face_normals() computes it: outward for the egg's and the teapot's triangles. Each
+// edge is scaled by its largest component first so that the cross product of tiny edges (a
+// small, distant triangle) does not underflow to zero; a degenerate triangle gets the zero
+// normal, which lights nothing (safe_math).
 
 vec3 scaled(vec3 v)
 {
@@ -15,8 +12,7 @@ vec3 scaled(vec3 v)
     return m > 0.0 ? v / m : v;
 }
 
-vec3 flat_normal(vec3 p)  // p: eye space
+vec3 face_normal(vec3 a, vec3 b, vec3 c)  // a, b, c: the corners in winding order, eye space
 {
-    vec3 n = safe_normalize(cross(scaled(dFdx(p)), scaled(dFdy(p))));  // eye space
-    return gl_FrontFacing ? n : -n;
+    return safe_normalize(cross(scaled(b - a), scaled(c - a)));  // eye space, unit or zero
 }

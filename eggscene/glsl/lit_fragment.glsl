@@ -1,20 +1,19 @@
 #version 330 core
-// The fragment stage of the lit program: per-fragment lighting for phong and flat shading,
-// interpolation of the vertex colours for gouraud shading.
+// The fragment stage of the lit program: per-fragment lighting for phong shading; for
+// gouraud shading the vertex colours interpolated, for flat shading the triangle's one
+// colour (lit in lit_geometry).
 
 #if defined(SHADING_GOURAUD)
-in vec3 v_color;  // lit and clamped at the vertices
+in vec3 v_color;        // lit and clamped at the vertices
+#elif defined(SHADING_FLAT)
+flat in vec3 g_color;   // lit and clamped once per triangle, not interpolated
 #else
 #include <safe_math>
 #include <material_pars>
 #include <lights_pars>
 #include <lighting>
 in vec3 v_position;  // eye space
-#if defined(SHADING_PHONG)
 in vec3 v_normal;    // eye space, interpolated, not unit
-#else
-#include <flat_normal>
-#endif
 #endif
 
 layout(location = 0) out vec4 frag_color;
@@ -23,12 +22,10 @@ void main()
 {
 #if defined(SHADING_GOURAUD)
     vec3 color = v_color;
+#elif defined(SHADING_FLAT)
+    vec3 color = g_color;
 #else
-#if defined(SHADING_PHONG)
-    vec3 n = safe_normalize(v_normal);        // eye space
-#else
-    vec3 n = flat_normal(v_position);         // eye space
-#endif
+    vec3 n = safe_normalize(v_normal);  // eye space
     vec3 color = shade(v_position, n);
 #endif
 #if defined(CLAMP_OUTPUT)

@@ -1,6 +1,7 @@
 #version 330 core
-// The vertex stage of the lit program. Positions and normals arrive in object space; the
-// fragment stage (or, with gouraud shading, this stage) lights them in eye space.
+// The vertex stage of the lit program. Positions and normals arrive in object space and are
+// lit in eye space: per fragment (phong shading), here per vertex (gouraud) or once per
+// triangle in the geometry stage (flat, which uses the positions only).
 
 layout(location = 0) in vec3 a_position;  // object space
 layout(location = 1) in vec3 a_normal;    // object space, unit (or zero: see safe_math)
@@ -16,7 +17,7 @@ uniform mat3 u_normal_matrix;  // inverse transpose of u_model_view's 3x3: norma
 #include <lighting>
 out vec3 v_color;  // lit colour of this vertex, clamped as OpenGL clamps it
 #else
-out vec3 v_position;  // eye space
+out vec3 v_position;  // eye space: to the fragment stage (phong), the geometry stage (flat)
 #if defined(SHADING_PHONG)
 out vec3 v_normal;    // eye space, not normalised: the fragment stage normalises
 #endif

@@ -1,0 +1,39 @@
+#version 330 core
+// The geometry stage of the lit program, in the flat-shading program only: flat shading is
+// one colour per triangle, so each triangle is lit once, at its centroid with its face
+// normal, and the colour is handed to all three corners without interpolation.
+
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+
+#include <safe_math>
+#include <material_pars>
+#include <lights_pars>
+#include <lighting>
+#include <face_normal>
+
+uniform mat4 u_model_view;  // object -> eye space
+
+in vec3 v_position[];   // eye space, the corners in the mesh's winding order
+flat out vec3 g_color;  // the triangle's lit colour, clamped as the framebuffer would
+
+void main()
+{
+    vec3 a = v_position[0], b = v_position[1], c = v_position[2];  // eye space
+    vec3 n = face_normal(a, b, c);                                // eye space
+    // A mirroring model-view (negative scale) reverses the winding in eye space: the
+    // outward normal is then the other one (the renderer flips glFrontFace for culling).
+    if (determinant(mat3(u_model_view)) < 0.0) {
+        n = -n;
+    }
+    vec3 color = shade((a + b + c) / 3.0, n);  // at the centroid, eye space
+#if defined(CLAMP_OUTPUT)
+    color = clamp(color, 0.0, 1.0);
+#endif
+    for (int i = 0; i < 3; ++i) {  // the same winding out as in, so culling is unchanged
+        gl_Position = gl_in[i].gl_Position;  // clip space
+        g_color = color;
+        EmitVertex();
+    }
+    EndPrimitive();
+}

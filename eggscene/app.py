@@ -32,7 +32,7 @@ from eggscene import hud
 from eggscene.controllers import SceneControls
 from eggscene.input import ACTIONS, InputMap
 from eggscene.overlays import Overlays
-from eggscene.reload import Failed, Reloaded, SceneReloader
+from eggscene.reload import Failed, FileWatcher, Reloaded, SceneReloader
 from eggscene.renderer import Renderer
 from eggscene.scene import Scene
 
@@ -86,6 +86,7 @@ class SceneWindow(pyglet.window.Window):
         overrides: Sequence[str] = (),
         out: TextIO = sys.stdout,
         err: TextIO = sys.stderr,
+        watcher: FileWatcher | None = None,
     ) -> None:
         width, height = scene.window.size
         super().__init__(
@@ -94,7 +95,7 @@ class SceneWindow(pyglet.window.Window):
         self.path, self.out, self.err = path, out, err
         self.renderer = Renderer(scene)
         self.overlays = Overlays()
-        self.reloader = SceneReloader(path, scene, overrides)
+        self.reloader = SceneReloader(path, scene, overrides, watcher=watcher)
         self._set_controls(SceneControls.from_scene(scene))
         self.state = hud.View()
         self.show_hud = True
@@ -303,8 +304,13 @@ def refresh_interval(window: pyglet.window.Window) -> float:
     return 1.0 / (rate if rate and rate > 0 else 60)
 
 
-def run(path: Path, scene: Scene, overrides: Sequence[str] = ()) -> int:
-    """Open the window on `scene` (loaded from `path`) and run until it is closed."""
-    window = SceneWindow(path, scene, overrides)
+def run(
+    path: Path, scene: Scene, overrides: Sequence[str] = (), watcher: FileWatcher | None = None
+) -> int:
+    """Open the window on `scene` (loaded from `path`) and run until it is closed.
+
+    `watcher`, made before `scene` was loaded, sees an edit saved while the window opens.
+    """
+    window = SceneWindow(path, scene, overrides, watcher=watcher)
     pyglet.app.run(window.frame_interval)
     return 0

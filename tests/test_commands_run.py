@@ -15,7 +15,7 @@ SCENE = str(Path(__file__).parent.parent / "scenes" / "two_lights.yaml")
 
 
 def fake_app(monkeypatch: pytest.MonkeyPatch, error: Exception) -> None:
-    def failing_run(*_: object) -> int:
+    def failing_run(*_: object, **__: object) -> int:
         raise error
 
     monkeypatch.setitem(sys.modules, "eggscene.app", types.SimpleNamespace(run=failing_run))

@@ -174,3 +174,16 @@ def test_a_loader_bug_is_reported_not_raised(scene_file: Path, clock: Clock):
     result = r.poll()
     assert isinstance(result, Failed) and "ValueError: unexpected" in str(result)
     assert r.scene is good
+
+
+def test_an_edit_saved_while_the_window_opens_is_reloaded(scene_file: Path, clock: Clock):
+    # `eggscene run` makes the watcher before loading; the window and its reloader come
+    # later, so an edit in between must still count as a change of what was loaded.
+    watcher = FileWatcher(scene_file, clock=clock)
+    scene = load_scene(scene_file)
+    scene_file.write_text(scene_file.read_text().replace("color: [1, 1, 0]", "color: [1, 0, 0]"))
+    reloader = SceneReloader(scene_file, scene, watcher=watcher)
+    clock.tick()
+    event = reloader.poll()
+    assert isinstance(event, Reloaded)
+    assert event.scene.lights[1].diffuse == (1, 0, 0)

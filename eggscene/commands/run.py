@@ -55,13 +55,16 @@ def run(args: argparse.Namespace) -> int:
     if reason:
         print(no_display_message(reason), file=sys.stderr)
         return EXIT_NO_DISPLAY
+    from eggscene.reload import FileWatcher
+
+    watcher = FileWatcher(args.scene)  # before loading: an edit from now on is seen
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
     try:
         from eggscene import app
 
-        return app.run(Path(args.scene), scene, args.overrides)
+        return app.run(Path(args.scene), scene, args.overrides, watcher=watcher)
     except Exception as error:
         if _is_no_display(error):
             shown = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")

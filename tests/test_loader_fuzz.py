@@ -86,3 +86,25 @@ def test_arbitrary_text_loads_or_fails_cleanly(text: str):
         load_scene_text(text, name="t.yaml")
     except SceneError as error:
         assert all(str(p).startswith("t.yaml") for p in error.problems)
+
+
+OVERRIDE_PATHS = [
+    "lights.blue.orbit.azimuth", "lights[0].color", "lights.yellow", "objects.0.resolution",
+    "objects.egg.children", "camera.eye", "camera", "window.size[1]", "lighting.preset",
+    "materials.white_shiny.shininess", "title", "lights.99.name", ".", "a..b", "[0]",
+]  # fmt: skip
+override_text = st.one_of(
+    st.builds(lambda p, v: f"{p}={v}", st.sampled_from(OVERRIDE_PATHS),
+              st.text(max_size=16) | values.map(lambda v: yaml.safe_dump(v).strip())),
+    st.text(max_size=30),
+)  # fmt: skip
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(override_text, max_size=3))
+def test_random_overrides_load_or_fail_cleanly(overrides: list[str]):
+    try:
+        load_scene_text(SCENES[-1].read_text(), name="o.yaml", overrides=overrides)
+    except SceneError as error:
+        assert error.problems
+        assert all(p.message for p in error.problems)

@@ -63,6 +63,13 @@ def pyplot() -> Any:
     return plt
 
 
+def save_figure(fig: Any, path: str) -> None:
+    """Lay out, write and close a matplotlib figure (every tool's plots look alike)."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    pyplot().close(fig)
+
+
 def fmt(value: object, digits: int = 2) -> str:
     """A table cell: floats in short scientific notation, None as '-', the rest as str."""
     if value is None:

@@ -184,9 +184,7 @@ def plot(rows: Sequence[Row], path: str, title: str) -> None:
     ax_r.legend(fontsize=7)
     ax_t.legend(fontsize=7)
     fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _report.save_figure(fig, path)
 
 
 def parser() -> argparse.ArgumentParser:

@@ -471,9 +471,7 @@ def plot(rows: Sequence[Row], path: str) -> None:
             ax.xaxis.set_minor_formatter(plt.NullFormatter())
         ax_h.legend(fontsize=7, ncol=3, loc="upper center")
     fig.suptitle("Normals from positions vs the analytic normals; truth: mpmath, 50 digits")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _report.save_figure(fig, path)
 
 
 def parser() -> argparse.ArgumentParser:

@@ -397,9 +397,7 @@ def plot(results: Sequence[Result], path: str) -> None:
     ax.set(xlabel="max |GPU - formula| on chosen pixels (levels of 255)",
            title="tools.stiff: extreme cases (green: pass)")  # fmt: skip
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _report.save_figure(fig, path)
 
 
 if __name__ == "__main__":

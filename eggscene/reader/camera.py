@@ -6,7 +6,7 @@ import math
 
 from yaml.nodes import Node
 
-from eggscene.scene import Camera, Control
+from eggscene.scene import Camera
 from eggscene.validate import Validator, fmt
 
 
@@ -51,9 +51,7 @@ class CameraReader(Validator):
                 )
         control = None
         if "control" in m:
-            c = self.control(m["control"], "camera.control")
-            if c is not None:
-                control = Control(*c)
+            control = self.control(m["control"], "camera.control")
         return Camera(
             eye=eye,
             target=target,

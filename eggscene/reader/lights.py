@@ -6,7 +6,7 @@ import math
 
 from yaml.nodes import Node
 
-from eggscene.scene import MAX_LIGHTS, Attenuation, Control, Light, Orbit
+from eggscene.scene import MAX_LIGHTS, Attenuation, Light, Orbit
 from eggscene.validate import Validator, given_names
 
 
@@ -80,9 +80,7 @@ class LightReader(Validator):
                     "replace position with orbit: {radius, azimuth, elevation}",
                 )
             else:
-                c = self.control(m["control"], f"{path}.control")
-                if c is not None:
-                    control = Control(*c)
+                control = self.control(m["control"], f"{path}.control")
         return Light(
             name=name,
             diffuse=diffuse,

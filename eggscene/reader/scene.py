@@ -14,7 +14,7 @@ from eggscene import yamltree
 from eggscene.reader.camera import CameraReader
 from eggscene.reader.lights import LightReader
 from eggscene.reader.objects import ObjectReader
-from eggscene.scene import BUTTONS, WINDOW_SIZES, Lighting, Material, Scene, Window
+from eggscene.scene import BUTTONS, WINDOW_SIZES, Control, Lighting, Material, Scene, Window
 from eggscene.validate import describe
 
 FIXED_FUNCTION = {
@@ -98,7 +98,8 @@ class SceneReader(CameraReader, ObjectReader, LightReader):
             return {}
         return self.mapping(node, path, keys) or {}
 
-    def control(self, node: Node, path: str) -> tuple[str, float] | None:
+    def control(self, node: Node, path: str) -> Control | None:
+        """A mouse binding (a light's or the camera's); its button must be free."""
         m = self.mapping(node, path, ("button", "degrees_per_pixel"))
         if m is None:
             return None
@@ -119,7 +120,7 @@ class SceneReader(CameraReader, ObjectReader, LightReader):
         if not button:
             return None
         self.bind(m["button"], f"{path}.button", button)
-        return button, dpp
+        return Control(button, dpp)
 
     def lighting(self, node: Node | None) -> Lighting:
         m = self.section(

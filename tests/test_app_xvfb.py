@@ -244,6 +244,31 @@ def _error_top(image: np.ndarray) -> int:
     return int(rows[0]) if rows.size else SIZE
 
 
+# The message's dark box reaches above the first row of red text by the app's margin (8 px)
+# plus the gap between the line's top and its tallest glyph's top (a few px), and at most a
+# whole line (the 10 pt font's line is 13-16 px, by font build and DPI).
+BOX_ABOVE_TEXT = 8 + 16
+
+
+def _first_changed_row(image: np.ndarray, before: np.ndarray) -> int:
+    """The first row where `image` differs from `before` (the height when none does)."""
+    rows = np.nonzero((image != before).any(axis=(1, 2)))[0]
+    return int(rows[0]) if rows.size else SIZE
+
+
+def _changes(image: np.ndarray, before: np.ndarray) -> str:
+    """Where and how much `image` differs from `before`, for a failure's message."""
+    changed = (image != before).any(axis=2)
+    rows, cols = np.nonzero(changed)
+    if not rows.size:
+        return "no change"
+    return (
+        f"{changed.sum()} pixels changed in rows {rows.min()}-{rows.max()}, columns "
+        f"{cols.min()}-{cols.max()}, by up to {np.abs(image - before).max()}; "
+        f"error text from row {_error_top(image)}"
+    )
+
+
 def _highlight(channel: np.ndarray) -> np.ndarray:
     """(row, column) centroid of the brightest part (the top 5 % of the lit range) of one
     channel: that light's highlight."""
@@ -324,18 +349,18 @@ def test_editing_the_colour_shows_within_two_seconds(app: App, scene_copy: Path)
 
 def test_a_broken_file_keeps_the_last_good_scene_until_fixed(app: App, scene_copy: Path):
     good = scene_copy.read_text()
-    before = app.grab()
+    before = app.wait_for(lambda image: True, "a steady picture")
     broken = good.replace("    color: [1, 1, 0]", "    colr: [1, 1, 0]")
     line = broken.splitlines().index("    colr: [1, 1, 0]") + 1
     scene_copy.write_text(broken)
     shown = app.wait_for(lambda image: _error_pixels(image) > 50, "the error", timeout=3)
     assert app.process.poll() is None
     assert f"{scene_copy}:{line}:5: lights[1].colr: unknown key" in app.stderr()
-    # Above the error text (and its backing, a margin below the text's top) the scene is
-    # the last good one, egg included.
-    top = slice(0, _error_top(shown) - 12)
+    # Only the message's box changed: the scene above it is the last good one, egg included.
+    first = _first_changed_row(shown, before)
     egg_bottom = np.nonzero(before.max(axis=(1, 2)) > 0)[0][-1]
-    assert top.stop > egg_bottom and np.array_equal(shown[top], before[top])
+    assert first >= _error_top(shown) - BOX_ABOVE_TEXT, _changes(shown, before)
+    assert first > egg_bottom, (first, egg_bottom)
 
     scene_copy.write_text("lights: [\n  {name: a\n")  # not even YAML
     time.sleep(1.0)
@@ -344,9 +369,10 @@ def test_a_broken_file_keeps_the_last_good_scene_until_fixed(app: App, scene_cop
     # This message has its own length, so its backing has its own top; with a long tmp
     # path it wraps to more lines and may cover the egg's bottom, but not most of the egg.
     shown = app.grab()
-    top = slice(0, _error_top(shown) - 12)
+    first = _first_changed_row(shown, before)
+    assert first >= _error_top(shown) - BOX_ABOVE_TEXT, _changes(shown, before)
     egg = before.max(axis=2) > 0
-    assert egg[top].sum() > 0.8 * egg.sum() and np.array_equal(shown[top], before[top])
+    assert egg[:first].sum() > 0.8 * egg.sum()
 
     scene_copy.write_text(good)
     app.wait_for(lambda image: np.array_equal(image, before), "the error cleared", timeout=3)

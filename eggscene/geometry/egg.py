@@ -54,13 +54,9 @@ def position(u: ArrayLike, v: ArrayLike, dtype: DTypeLike = np.float64) -> np.nd
     dtype = _float_dtype(dtype, complex_ok=True)
     u = np.asarray(u, dtype=dtype)
     v = np.asarray(v, dtype=dtype)
-    m, s = _factors(u)
-    radius = 45 * m * s * (1 - m)  # f(u), signed: negative on u < 1/2
     sin, cos = _sincospi(v)
     out = np.empty(np.broadcast_shapes(u.shape, v.shape) + (3,), dtype=dtype)
-    out[..., 0] = radius * cos
-    out[..., 1] = 160 * m * m
-    out[..., 2] = radius * sin
+    _position_into(u, sin, cos, out)
     return out
 
 
@@ -84,19 +80,9 @@ def normal(u: ArrayLike, v: ArrayLike, dtype: DTypeLike = np.float64) -> np.ndar
     dtype = _float_dtype(dtype)
     u = np.asarray(u, dtype=dtype)
     v = np.asarray(v, dtype=dtype)
-    m, s = _factors(u)
-    q = s * s
-    radial = 512 * m * s  # -8/5 g'(u): zero only at the poles
-    axial = 9 * (3 - q * (6 + 5 * q))  # 8/5 f'(u): -72 or 27 at the poles, where radial is 0
-    # The length of (radial, axial) rather than of the 3-vector: cos^2 + sin^2 is 1 anyway,
-    # and hypot neither overflows nor loses the tiny radial part near the poles.
-    length = np.hypot(radial, axial)
-    radial = radial / length
     sin, cos = _sincospi(v)
     out = np.empty(np.broadcast_shapes(u.shape, v.shape) + (3,), dtype=dtype)
-    out[..., 0] = radial * cos
-    out[..., 1] = axial / length
-    out[..., 2] = radial * sin
+    _normal_into(u, sin, cos, out)
     return out
 
 
@@ -138,51 +124,70 @@ def mesh(resolution: int, normals: str = "analytic", dtype: DTypeLike = np.float
     steps = np.arange(n + 1, dtype=dtype) / dtype.type(n)  # u_i = v_i = i / N, rounded once
 
     # Vertex order: bottom pole, rows 1 .. N/2 - 1, apex, rows N/2 + 1 .. N - 1; the rings
-    # keep columns 0 .. N - 1 only, column N being the seam that welds to column 0.
-    rows = np.concatenate([np.arange(1, half), np.arange(half + 1, n)])
-    u_rows, v_cols = steps[rows, None], steps[None, :n]
+    # keep columns 0 .. N - 1 only, column N being the seam that welds to column 0. Every
+    # array below is written once, in place, into its final home: at large N the build is
+    # bound by memory traffic, so temporaries and concatenations would cost more than the
+    # arithmetic.
     ring = (n - 2) * n // 2  # vertices in the rows of one half
+    apex = 1 + ring
+    vertex_count = 2 + 2 * ring
+    positions = np.empty((vertex_count, 3), dtype=dtype)
+    vertex_normals = np.empty((vertex_count, 3), dtype=dtype)
+    sin, cos = _sincospi(steps[:n])
     poles_u = np.array([0.0, 0.5], dtype=dtype)
-    positions = _assemble(position(u_rows, v_cols, dtype), position(poles_u, 0, dtype), ring)
-    vertex_normals = _assemble(normal(u_rows, v_cols, dtype), normal(poles_u, 0, dtype), ring)
+    for first, rows in ((1, steps[1:half]), (apex + 1, steps[half + 1 : n])):
+        block = slice(first, first + ring)
+        shape = (half - 1, n, 3)
+        _position_into(rows[:, None], sin, cos, positions[block].reshape(shape))
+        _normal_into(rows[:, None], sin, cos, vertex_normals[block].reshape(shape))
+    positions[[0, apex]] = position(poles_u, 0, dtype)
+    vertex_normals[[0, apex]] = normal(poles_u, 0, dtype)
 
     # index[i, j]: the welded vertex of grid sample (i / N, j / N)
     index = np.empty((n + 1, n + 1), dtype=np.uint32)
-    apex = 1 + ring
     index[0] = index[n] = 0
     index[half] = apex
-    index[1:half, :n] = 1 + np.arange(ring, dtype=np.uint32).reshape(half - 1, n)
-    index[half + 1 : n, :n] = apex + 1 + np.arange(ring, dtype=np.uint32).reshape(half - 1, n)
+    index[1:half, :n] = np.arange(1, apex, dtype=np.uint32).reshape(half - 1, n)
+    index[half + 1 : n, :n] = np.arange(apex + 1, vertex_count, dtype=np.uint32).reshape(
+        half - 1, n
+    )
     index[:, n] = index[::-1, 0]  # (u, 1) is (1 - u, 0)
 
     # Two triangles per cell, (c00, b, c11) and (c00, c11, d). r_u x r_v points outward on
     # u < 1/2 and inward on u > 1/2, so the second half runs the other way round (b and d
-    # swapped) to stay counter-clockwise seen from outside. Filled in place: this is most of
-    # the build's time, and np.where / stack / boolean filtering cost four times as much.
+    # swapped) to stay counter-clockwise seen from outside. A cell touching a pole has two
+    # welded corners, so one of its triangles is degenerate: rows 0 and N - 1 keep only
+    # their first triangle, rows N/2 - 1 and N/2 only their second.
     c00, c10, c11, c01 = index[:-1, :-1], index[1:, :-1], index[1:, 1:], index[:-1, 1:]
-    cells = np.empty((n, n, 2, 3), dtype=np.uint32)
-    lower, upper = slice(0, half), slice(half, n)
-    cells[:, :, :, 0] = c00[:, :, None]
-    cells[:, :, 0, 2] = c11
-    cells[:, :, 1, 1] = c11
-    cells[lower, :, 0, 1] = c10[lower]
-    cells[lower, :, 1, 2] = c01[lower]
-    cells[upper, :, 0, 1] = c01[upper]
-    cells[upper, :, 1, 2] = c10[upper]
-    # A cell touching a pole has two welded corners, so one of its triangles is degenerate:
-    # rows 0 and N - 1 keep only their first triangle, rows N/2 - 1 and N/2 their second.
-    triangles = np.concatenate(
-        [
-            cells[0, :, 0],
-            cells[1 : half - 1].reshape(-1, 3),
-            cells[half - 1, :, 1],
-            cells[half, :, 1],
-            cells[half + 1 : n - 1].reshape(-1, 3),
-            cells[n - 1, :, 0],
-        ]
-    )
+    triangles = np.empty((2 * n * n - 4 * n, 3), dtype=np.uint32)
+    inner = (half - 2) * 2 * n  # the triangles of the rows between a pole's and the apex's
+    ends = np.cumsum([0, n, inner, n, n, inner, n])
+    part = [triangles[a:b] for a, b in zip(ends[:-1], ends[1:], strict=True)]
+    _corners(part[0], c00[0], c10[0], c11[0])
+    lower, upper = slice(1, half - 1), slice(half + 1, n - 1)
+    _cells(part[1], c00[lower], c10[lower], c11[lower], c01[lower])
+    _corners(part[2], c00[half - 1], c11[half - 1], c01[half - 1])
+    _corners(part[3], c00[half], c11[half], c10[half])
+    _cells(part[4], c00[upper], c01[upper], c11[upper], c10[upper])
+    _corners(part[5], c00[n - 1], c01[n - 1], c11[n - 1])
 
     return with_normal_mode(Mesh(positions, vertex_normals, triangles, closed=True), normals)
+
+
+def _corners(out: np.ndarray, *corners: np.ndarray) -> None:
+    """Write one triangle per grid cell into `out` (..., 3), corner by corner."""
+    for k, corner in enumerate(corners):
+        out[..., k] = corner.reshape(out.shape[:-1])
+
+
+def _cells(out: np.ndarray, c00: np.ndarray, b: np.ndarray, c11: np.ndarray, d: np.ndarray) -> None:
+    """Write each cell's two triangles (c00, b, c11) and (c00, c11, d) into `out` (2 R C, 3)."""
+    # Corner by corner: six strided passes with long inner loops. Adding a six-offset
+    # pattern to c00 in one broadcast was measured twice as slow (numpy's inner loop would
+    # be six long).
+    pairs = out.reshape(*c00.shape, 2, 3)
+    _corners(pairs[:, :, 0], c00, b, c11)
+    _corners(pairs[:, :, 1], c00, c11, d)
 
 
 def _factors(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -210,10 +215,28 @@ def _sincospi(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return sin, cos
 
 
-def _assemble(rings: np.ndarray, poles: np.ndarray, ring: int) -> np.ndarray:
-    """(V, 3) vertex array: bottom pole, lower rings, apex, upper rings."""
-    rings = rings.reshape(-1, 3)
-    return np.concatenate([poles[:1], rings[:ring], poles[1:], rings[ring:]])
+def _position_into(u: np.ndarray, sin: np.ndarray, cos: np.ndarray, out: np.ndarray) -> None:
+    """`position` at u and at the v whose sin(pi v) and cos(pi v) are given, into `out`."""
+    m, s = _factors(u)
+    radius = 45 * m * s * (1 - m)  # f(u), signed: negative on u < 1/2
+    np.multiply(radius, cos, out=out[..., 0])
+    out[..., 1] = 160 * m * m
+    np.multiply(radius, sin, out=out[..., 2])
+
+
+def _normal_into(u: np.ndarray, sin: np.ndarray, cos: np.ndarray, out: np.ndarray) -> None:
+    """`normal` at u and at the v whose sin(pi v) and cos(pi v) are given, into `out`."""
+    m, s = _factors(u)
+    q = s * s
+    radial = 512 * m * s  # -8/5 g'(u): zero only at the poles
+    axial = 9 * (3 - q * (6 + 5 * q))  # 8/5 f'(u): -72 or 27 at the poles, where radial is 0
+    # The length of (radial, axial) rather than of the 3-vector: cos^2 + sin^2 is 1 anyway,
+    # and hypot neither overflows nor loses the tiny radial part near the poles.
+    length = np.hypot(radial, axial)
+    radial = radial / length
+    np.multiply(radial, cos, out=out[..., 0])
+    out[..., 1] = axial / length
+    np.multiply(radial, sin, out=out[..., 2])
 
 
 def _check_resolution(resolution: object) -> int:

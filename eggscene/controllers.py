@@ -66,13 +66,13 @@ class CameraOrbit:
 
     def drag(self, dx: float, dy: float) -> None:
         """Turn the camera as if grabbing the scene: dx > 0 (right) turns the scene right,
-        dy > 0 (up) tilts its front up. The elevation stops short of the poles."""
+        dy > 0 (up) tilts its front up. The elevation stops short of the poles; a file's
+        eye nearer a pole than that stays where it is until dragged back, never jumps."""
         o = self.orbit
         o.azimuth = wrap(o.azimuth + dx * o.radians_per_pixel)
-        o.elevation = min(
-            max(o.elevation - dy * o.radians_per_pixel, -MAX_CAMERA_ELEVATION),
-            MAX_CAMERA_ELEVATION,
-        )
+        lo = min(-MAX_CAMERA_ELEVATION, o.elevation)
+        hi = max(MAX_CAMERA_ELEVATION, o.elevation)
+        o.elevation = min(max(o.elevation - dy * o.radians_per_pixel, lo), hi)
 
     def zoom(self, clicks: float) -> None:
         """Scroll `clicks` (> 0 towards the target), keeping the target between near and far."""

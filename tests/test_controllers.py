@@ -107,6 +107,24 @@ def test_camera_elevation_stops_short_of_the_poles():
         assert view[1, :3] @ [0, 1, 0] > 0  # the picture's up is still the world's up side
 
 
+@pytest.mark.parametrize("sign", [1, -1])
+def test_a_file_eye_nearer_the_pole_does_not_jump_on_the_first_drag(sign: int):
+    """An eye 89.9 degrees up (or down) is the file's choice: a drag further towards the
+    pole leaves it there, a drag away from it moves it smoothly, never snapping to 89."""
+    eye = f"[0, {sign * 20 * math.sin(math.radians(89.9))}, {20 * math.cos(math.radians(89.9))}]"
+    camera = CameraOrbit(camera_scene(eye).camera)
+    start = camera.angles()[1]
+    assert abs(start) == pytest.approx(math.radians(89.9))
+    # The pointer down (dy < 0) raises the camera: towards the pole, 1 degree at 0.25
+    # degrees per pixel.
+    camera.drag(0, -sign * 4)
+    assert camera.angles()[1] == pytest.approx(start)
+    camera.drag(0, sign * 4)  # away from it: 1 degree, from where it was
+    assert camera.angles()[1] == pytest.approx(start - sign * math.radians(1))
+    camera.drag(0, sign * 40)
+    assert abs(camera.angles()[1]) == pytest.approx(math.radians(89.9 - 11))
+
+
 def test_zoom_stays_between_near_and_far():
     camera = CameraOrbit(camera_scene().camera)
     camera.zoom(1)

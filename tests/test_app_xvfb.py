@@ -79,14 +79,18 @@ def xdisplay() -> Iterator[str]:
 class App:
     """One `eggscene run` process and its window on the Xvfb display."""
 
-    def __init__(self, display: str, scene: Path, logs: Path, *overrides: str) -> None:
+    def __init__(
+        self, display: str, scene: Path, logs: Path, *overrides: str, set_size: bool = True
+    ) -> None:
+        """`set_size`: open at SIZE x SIZE by an override; otherwise the file must say so."""
         self.display, self.scene = display, scene
         self.env = {**os.environ, "DISPLAY": display}
         self.env.pop("WAYLAND_DISPLAY", None)
         self.stdout_path, self.stderr_path = logs / "app.out", logs / "app.err"
+        size = [f"--set=window.size=[{SIZE},{SIZE}]"] if set_size else []
         self.process = subprocess.Popen(
             [sys.executable, "-m", "eggscene", "run", str(scene),
-             "--set", f"window.size=[{SIZE},{SIZE}]", *(f"--set={o}" for o in overrides)],
+             *size, *(f"--set={o}" for o in overrides)],
             cwd=ROOT, env=self.env,
             stdout=self.stdout_path.open("w"), stderr=self.stderr_path.open("w"),
         )  # fmt: skip
@@ -96,17 +100,19 @@ class App:
         except subprocess.TimeoutExpired:
             pytest.fail(f"no window within 30 s; stderr:\n{self.stderr()}")
         self.window = found.split()[0]
-        geometry = dict(
-            line.split("=")
-            for line in self.xdotool("getwindowgeometry", "--shell", self.window).split()
-        )
-        self.x, self.y = int(geometry["X"]), int(geometry["Y"])
-        assert (int(geometry["WIDTH"]), int(geometry["HEIGHT"])) == (SIZE, SIZE)
+        self.x, self.y, *size = self.geometry()
+        assert tuple(size) == (SIZE, SIZE)
         self.wait_for(
             lambda image: (image.max(axis=2) > AMBIENT - 5).sum() > 2000, "the egg", settled=False
         )
         self.xdotool("mousemove", "--window", self.window, SIZE // 2, SIZE // 2)
         self.xdotool("windowfocus", "--sync", self.window)
+
+    def geometry(self) -> tuple[int, int, int, int]:
+        """(x, y, width, height) of the window on the screen, as the X server has it."""
+        shell = self.xdotool("getwindowgeometry", "--shell", self.window).split()
+        found = dict(line.split("=") for line in shell)
+        return int(found["X"]), int(found["Y"]), int(found["WIDTH"]), int(found["HEIGHT"])
 
     def xdotool(self, *args: object) -> str:
         return subprocess.run(
@@ -376,6 +382,49 @@ def test_a_broken_file_keeps_the_last_good_scene_until_fixed(app: App, scene_cop
 
     scene_copy.write_text(good)
     app.wait_for(lambda image: np.array_equal(image, before), "the error cleared", timeout=3)
+
+
+def test_a_new_window_size_in_the_file_resizes_the_window(
+    xdisplay: str, scene_copy: Path, tmp_path: Path
+):
+    """The window takes the reloaded file's size and draws the egg at it, centred."""
+    text = scene_copy.read_text()
+    assert text.count("size: [800, 800]") == 1
+    scene_copy.write_text(text.replace("size: [800, 800]", f"size: [{SIZE}, {SIZE}]"))
+    app = App(xdisplay, scene_copy, tmp_path, set_size=False)
+    try:
+        app.key("h")
+        app.wait_for(lambda image: _text_pixels(image) == 0, "the HUD turned off")
+        before = np.nonzero(app.grab().max(axis=2) > AMBIENT - 5)[0]
+        scene_copy.write_text(text.replace("size: [800, 800]", "size: [300, 200]"))
+        deadline = time.monotonic() + 5
+        while app.geometry()[2:] != (300, 200):
+            assert time.monotonic() < deadline, f"still {app.geometry()[2:]}; {app.stderr()}"
+            time.sleep(0.05)
+        x, y = app.geometry()[:2]
+        from PIL import ImageGrab
+
+        def grab() -> np.ndarray:
+            box = (x, y, x + 300, y + 200)
+            return np.asarray(ImageGrab.grab(bbox=box, xdisplay=app.display).convert("RGB"))
+
+        deadline, previous = time.monotonic() + 5, None
+        while (image := grab().astype(int)) is not None:
+            lit = image.max(axis=2) > AMBIENT - 5
+            if previous is not None and np.array_equal(image, previous) and lit.sum() > 1000:
+                break
+            assert time.monotonic() < deadline, "no egg drawn at the new size"
+            previous = image
+            time.sleep(0.05)
+        rows, cols = np.nonzero(lit)
+        # fov_y is vertical: the egg keeps its share of the window's height, and it sits in
+        # the middle of the new width. So the viewport and the projection followed the size.
+        share = (before.max() - before.min()) / SIZE
+        assert (rows.max() - rows.min()) / 200 == pytest.approx(share, abs=3 / 200)
+        assert abs((cols.min() + cols.max()) / 2 - 150) <= 3
+        assert app.process.poll() is None
+    finally:
+        app.close()
 
 
 def test_s_saves_the_window_as_a_png_beside_the_scene(app: App, scene_copy: Path):

@@ -107,12 +107,14 @@ class SceneWindow(pyglet.window.Window):
         self._fresh = False  # the scene was just reloaded and has not been drawn yet
         self._previous: SceneControls | None = None  # the controls before a reload
         self._hud_frame: float | None = None
-        self._hud = pyglet.text.Label(
-            "", x=MARGIN, font_name=FONT, font_size=FONT_SIZE, multiline=True, width=4096,
-            anchor_y="top",
-        )  # fmt: skip
+        # One single-line label per HUD line, drawn as one batch: while a light is dragged
+        # only its own line changes, and laying out one line costs a fraction of relaying
+        # the whole multi-line text (measured: 7 ms a frame for the whole HUD).
+        self._hud_batch = pyglet.graphics.Batch()
+        self._hud_labels: list[pyglet.text.Label] = []
         probe = pyglet.text.Label("M" * 32, font_name=FONT, font_size=FONT_SIZE)
         self._char_width = max(probe.content_width / 32, 1.0)  # monospace: one advance
+        self._line_height = probe.content_height
         self._hud_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 150))
         self._errors = pyglet.text.Label(
             "", x=MARGIN, y=MARGIN, font_name=FONT, font_size=FONT_SIZE, multiline=True,
@@ -268,21 +270,40 @@ class SceneWindow(pyglet.window.Window):
 
     def _draw_hud(self, now: float) -> None:
         shown = self.frame_seconds
-        if now - self._hud_updated < HUD_REFRESH and self._hud.text:
+        if now - self._hud_updated < HUD_REFRESH and self._hud_labels:
             shown = self._hud_frame
         else:
             self._hud_updated, self._hud_frame = now, shown
         columns = int((self.width - 2 * MARGIN) // self._char_width)
         lines = hud.hud_lines(self.controls, shown, self.state, self.input.describe(), columns)
-        text = "\n".join(lines)
-        if text != self._hud.text:
-            self._hud.text = text
-        self._hud.y = self.height - MARGIN
-        w, h = self._hud.content_width, self._hud.content_height
-        self._hud_back.position = (0, self.height - h - 2 * MARGIN)
-        self._hud_back.width, self._hud_back.height = w + 2 * MARGIN, h + 2 * MARGIN
+        self._set_hud_lines(lines)
+        width = max((label.content_width for label in self._hud_labels), default=0)
+        height = len(lines) * self._line_height
+        self._hud_back.position = (0, self.height - height - 2 * MARGIN)
+        self._hud_back.width, self._hud_back.height = width + 2 * MARGIN, height + 2 * MARGIN
         self._hud_back.draw()
-        self._hud.draw()
+        self._hud_batch.draw()
+
+    def _set_hud_lines(self, lines: list[str]) -> None:
+        """Make the HUD's labels show `lines`, touching only the labels that change."""
+        labels = self._hud_labels
+        while len(labels) > len(lines):
+            labels.pop().delete()
+        for i, line in enumerate(lines):
+            y = self.height - MARGIN - i * self._line_height
+            if i == len(labels):
+                labels.append(
+                    pyglet.text.Label(
+                        line, x=MARGIN, y=y, font_name=FONT, font_size=FONT_SIZE,
+                        anchor_y="top", batch=self._hud_batch,
+                    )
+                )  # fmt: skip
+                continue
+            label = labels[i]
+            if label.text != line:
+                label.text = line
+            if label.y != y:
+                label.y = y
 
     def _save_screenshot(self) -> None:
         width, height = self.get_framebuffer_size()

@@ -23,7 +23,7 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
     data = json.loads(out.read_text())
     assert data["skipped"] == {}
     machine = data["machine"]
-    for key in ("cpu", "cores", "python", "numpy", "pyglet", "gl_renderer", "gl_version"):
+    for key in ("cpu", "cores", "python", "numpy", "pyglet", "gl_renderer", "gl_version", "commit"):
         assert machine[key]
     names = {row["name"] for row in data["results"]}
     expected = {
@@ -35,7 +35,10 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         "egg 64: vs per-vertex loop",
         "egg 256: vs cos/sin floor",
         "egg 256: vs per-vertex loop",
-        "teapot 8 (default)",
+        "teapot 8 (default): vs per-vertex loop",
+        "drag: Python per motion event, app window (100 events)",
+        "drag: Python per frame (on_draw, HUD on), lights moving",
+        "drag: frame with moved lights, 800x800 (on_draw + glFinish)",
         "eggscene check two_lights (cold process)",
         "eggscene render two_lights 800x800 (cold process)",
         "file written -> new scene drawn (0.25 s polling)",
@@ -46,10 +49,27 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         assert timing["median"] > 0 and timing["p25"] <= timing["median"] <= timing["p75"]
         if row["baseline_timing"] is not None:
             assert row["ratio"] == timing["median"] / row["baseline_timing"]["median"]
-        pyrender = row["name"].endswith("vs pyrender")
-        assert row["baseline_timing"] is not None or not pyrender or "skipped" in row["extra"]
+        # every figure is a ratio to a baseline measured in the same run (pyrender's only
+        # when it is installed)
+        skipped = row["name"].endswith("vs pyrender") and "skipped" in row["extra"]
+        assert row["ratio"] is not None or skipped, row["name"]
     by_name = {row["name"]: row for row in data["results"]}
     drag = next(r for n, r in by_name.items() if n.startswith("drag: frame"))
     assert drag["extra"]["uploads"] == 0, "moving a light must update uniforms only"
     assert by_name["eggscene check two_lights (cold process)"]["met"], "check imported pyglet"
     assert "ratio = this figure's median / its baseline's median" in result.stdout
+    assert "bench: mesh done in" in result.stderr, "progress goes to stderr"
+
+
+def test_json_to_stdout_replaces_the_table(gl_context):
+    result = subprocess.run(
+        [sys.executable, "-m", "tools.bench", "--quick", "--only", "mesh", "--json", "--quiet"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert result.returncode == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert {row["section"] for row in data["results"]} == {"mesh"}
+    assert result.stderr == ""

@@ -6,9 +6,11 @@ ratio to a baseline measured in the same run.
     python -m tools.bench --json results.json
 
 Sections: headless frames (against an empty frame and, when installed, pyrender), mesh
-building (against a per-vertex Python loop and a cos/sin floor), interaction (a simulated
-drag), start-up (cold processes) and live reload. Timings are wall clock; no figure here is a
-pass/fail test, the goals are printed beside them.
+building (egg and teapot against per-vertex Python loops, the egg also against a cos/sin
+floor), interaction (1000 drag events through the app's own window, headless, with every
+buffer upload counted), start-up (cold processes) and live reload. Timings are wall clock;
+no figure here is a pass/fail test, the goals are printed beside them. The machine, the
+versions, the GL renderer and the commit are printed at the top.
 """
 
 from __future__ import annotations
@@ -92,6 +94,7 @@ def machine() -> dict[str, str]:
         "python": platform.python_version(),
         "numpy": np.__version__,
         "pyglet": pyglet.version,
+        "commit": _commit(),
     }
     try:
         from eggscene import headless
@@ -104,6 +107,21 @@ def machine() -> dict[str, str]:
     except Exception as error:  # headless sections are skipped below with the reason
         info["gl_renderer"] = f"unavailable: {error}"
     return info
+
+
+def _commit() -> str:
+    """The checkout's commit, with "+changes" when the tree differs from it."""
+    try:
+        head = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=ROOT, capture_output=True, text=True,
+        ).stdout.strip()  # fmt: skip
+    except OSError:
+        return "unknown"
+    return f"{head}+changes" if head and dirty else (head or "unknown")
 
 
 def _cpu_model() -> str:
@@ -145,6 +163,47 @@ def egg_by_loop(n: int) -> tuple[list, list, list]:
     return pts, nrm, tris
 
 
+def teapot_by_loop(n: int) -> tuple[list, list, list]:
+    """The teapot built point by point, as freeglut's evaluators do: for each of the 32
+    patches and each (u, v) of an n x n grid, the Bernstein sums for the point and its two
+    tangents, their cross product normalised; two triangles per grid cell. The baseline."""
+    from eggscene.geometry import teapot
+
+    nets = teapot.CONTROL_NETS.tolist()
+    pts, nrm, tris = [], [], []
+    for net in nets:
+        base = len(pts)
+        for a in range(n):
+            u = a / (n - 1)
+            bu = [(1 - u) ** 3, 3 * u * (1 - u) ** 2, 3 * u * u * (1 - u), u**3]
+            du = [-3 * (1 - u) ** 2, 3 * (1 - u) * (1 - 3 * u), 3 * u * (2 - 3 * u), 3 * u * u]
+            for b in range(n):
+                v = b / (n - 1)
+                bv = [(1 - v) ** 3, 3 * v * (1 - v) ** 2, 3 * v * v * (1 - v), v**3]
+                dv = [-3 * (1 - v) ** 2, 3 * (1 - v) * (1 - 3 * v), 3 * v * (2 - 3 * v), 3 * v * v]
+                p, pu, pv = [0.0] * 3, [0.0] * 3, [0.0] * 3
+                for i in range(4):
+                    for j in range(4):
+                        c = net[i][j]
+                        w, wu, wv = bu[i] * bv[j], du[i] * bv[j], bu[i] * dv[j]
+                        for k in range(3):
+                            p[k] += w * c[k]
+                            pu[k] += wu * c[k]
+                            pv[k] += wv * c[k]
+                nx = pv[1] * pu[2] - pv[2] * pu[1]
+                ny = pv[2] * pu[0] - pv[0] * pu[2]
+                nz = pv[0] * pu[1] - pv[1] * pu[0]
+                length = math.sqrt(nx * nx + ny * ny + nz * nz) or 1.0
+                pts.append(tuple(p))
+                nrm.append((nx / length, ny / length, nz / length))
+        for a in range(n - 1):
+            for b in range(n - 1):
+                q = base + a * n + b
+                tris.append((q, q + n, q + n + 1))
+                tris.append((q, q + n + 1, q + 1))
+    return pts, nrm, tris
+
+
 def trig_floor(n: int) -> None:
     """The bare cost of cos and sin of pi v over the same (n + 1)^2 grid, in float32."""
     v = np.linspace(0, 1, n + 1, dtype=np.float32)
@@ -173,23 +232,33 @@ def bench_meshes(quick: bool) -> list[Result]:
                 ours.median <= 4 * floor.median,
             )
         )
-        if n <= 256:
-            loop = measure(lambda n=n: egg_by_loop(n), 1 if (quick or n > 64) else 3, warmup=0)
-            results.append(
-                Result(
-                    "mesh",
-                    f"egg {n}: vs per-vertex loop",
-                    ours,
-                    "per-vertex Python loop",
-                    loop,
-                    ">= 100x faster at 256" if n == 256 else None,
-                    loop.median >= 100 * ours.median if n == 256 else None,
-                    {"times_faster": loop.median / ours.median},
-                )
+        # The loop takes seconds at 1024: fewer repeats there, and one untimed run in --quick.
+        loop_runs, loop_warmup = (1, 0) if quick else ((3, 1) if n > 256 else (5, 1))
+        loop = measure(lambda n=n: egg_by_loop(n), loop_runs, warmup=loop_warmup)
+        results.append(
+            Result(
+                "mesh",
+                f"egg {n}: vs per-vertex loop",
+                ours,
+                "per-vertex Python loop",
+                loop,
+                ">= 100x faster at 256" if n == 256 else None,
+                loop.median >= 100 * ours.median if n == 256 else None,
+                {"times_faster": loop.median / ours.median},
             )
+        )
     pot = measure(lambda: teapot.mesh(8), runs)
-    # No floor: the teapot evaluates Bernstein polynomials, not cos and sin.
-    results.append(Result("mesh", "teapot 8 (default)", pot))
+    pot_loop = measure(lambda: teapot_by_loop(8), 1 if quick else 5, warmup=0 if quick else 1)
+    results.append(
+        Result(
+            "mesh",
+            "teapot 8 (default): vs per-vertex loop",
+            pot,
+            "per-vertex Python Bernstein loop",
+            pot_loop,
+            extra={"times_faster": pot_loop.median / pot.median},
+        )
+    )
     return results
 
 
@@ -400,62 +469,149 @@ def bench_startup(quick: bool) -> list[Result]:
 # --- interaction and reload -------------------------------------------------------------------
 
 
+class UploadCounter:
+    """Counts every glBufferData / glBufferSubData call made through pyglet's bindings, by
+    any module (pyglet's vertex lists for text and shapes, the renderer, the overlays), by
+    wrapping the functions where each loaded module holds them."""
+
+    NAMES = ("glBufferData", "glBufferSubData")
+
+    def __init__(self) -> None:
+        from pyglet.gl import gl
+
+        self.count = 0
+        self._patched: list[tuple[object, str, object]] = []
+        originals = [getattr(gl, name) for name in self.NAMES]  # ctypes: not hashable
+        for module in list(sys.modules.values()):
+            for name in self.NAMES:
+                original = getattr(module, name, None)
+                if original is not None and any(original is o for o in originals):
+                    self._patched.append((module, name, original))
+                    setattr(module, name, self._wrap(original))
+
+    def _wrap(self, original: Callable) -> Callable:
+        def counted(*args: object) -> object:
+            self.count += 1
+            return original(*args)
+
+        return counted
+
+    def close(self) -> None:
+        for module, name, original in self._patched:
+            setattr(module, name, original)
+
+
 def bench_interaction(quick: bool) -> list[Result]:
-    """A drag of 1000 motion events on two_lights through the input layer, a frame drawn after
-    each; uploads counted. The app does the same per event and per frame."""
+    """A drag of 1000 motion events through the app's own window (`app.SceneWindow`, on an
+    EGL pbuffer in headless mode, HUD on as it starts), a frame drawn after each, every
+    buffer upload counted. Baselines: the bare orbit arithmetic per event, the same window
+    drawing with nothing moving per frame, an empty frame for the whole frame."""
+    import io
+
+    import pyglet
     from pyglet import gl
+    from pyglet.window import mouse
 
     from eggscene import headless, load_scene
-    from eggscene.controllers import SceneControls
-    from eggscene.input import InputMap
+    from eggscene.app import SceneWindow
+    from eggscene.orbit import OrbitController
 
-    scene = load_scene(SCENES / "two_lights.yaml")
-    size = (800, 800)
+    path = SCENES / "two_lights.yaml"
+    scene = load_scene(path)
     events = 100 if quick else 1000
-    target = headless.Offscreen(size)
-    renderer = headless.shared_renderer(scene)
-    controls = SceneControls.from_scene(scene)
-    inputs = InputMap(controls)
-    target.draw(renderer)  # warm: program and meshes exist before the drag
-    uploads_before = renderer.upload_count
-    event_times, frame_times = [], []
-    for i in range(events):
-        start = time.perf_counter()
-        inputs.drag(3.0, 1.0 if i % 2 else -1.0, ("left",) if i % 4 < 2 else ("right",))
-        positions = controls.light_positions()
-        mid = time.perf_counter()
-        target.draw(renderer, light_positions=positions)
-        gl.glFinish()  # the frame, not just its submission
-        end = time.perf_counter()
-        event_times.append(mid - start)
-        frame_times.append(end - mid)
-    uploads = renderer.upload_count - uploads_before
+    headless.ensure_context()
+    shared = pyglet.gl.current_context  # the one the other sections' renderers live in
+    window = SceneWindow(path, scene, out=io.StringIO(), err=io.StringIO())
+    pyglet.clock.unschedule(window.update)  # no file polling or spin clock in the loop
+    for _ in range(3):  # warm: the program, the meshes and the HUD's glyphs exist
+        window.on_draw()
+    gl.glFinish()
+
+    def drawn(still: bool) -> tuple[list[float], list[float], list[float], int, int]:
+        events_s, python_s, frame_s = [], [], []
+        counter = UploadCounter()
+        meshes = window.renderer.upload_count
+        try:
+            for i in range(events):
+                buttons = mouse.LEFT if i % 4 < 2 else mouse.RIGHT
+                start = time.perf_counter()
+                if not still:
+                    window.on_mouse_drag(400, 400, 3, 1 if i % 2 else -1, buttons, 0)
+                mid = time.perf_counter()
+                window.on_draw()
+                drawn_at = time.perf_counter()
+                gl.glFinish()  # the frame, not just its submission
+                end = time.perf_counter()
+                events_s.append(mid - start)
+                python_s.append(drawn_at - mid)
+                frame_s.append(end - mid)
+        finally:
+            counter.close()
+        return events_s, python_s, frame_s, counter.count, window.renderer.upload_count - meshes
+
+    _, still_python, _, _, _ = drawn(still=True)
+    event_s, python_s, frame_s, uploads, mesh_uploads = drawn(still=False)
+    window.close()
+    shared.set_current()  # back to the headless context for the later sections
+
+    orbit = OrbitController(10.0, 0.5, 0.3, math.radians(0.5))
+
+    def bare_orbit() -> None:
+        for i in range(events):
+            orbit.drag(3, 1 if i % 2 else -1)
+            orbit.position()
+
+    bare = measure(bare_orbit, 5)
+    bare = Timing(bare.median / events, bare.p25 / events, bare.p75 / events, bare.runs)
+    target = headless.Offscreen(scene.window.size)
+
+    def empty() -> None:
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, target.fbo)
+        gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
+        gl.glFinish()
+
+    empty_frame = measure(empty, 20)
     target.close()
-
-    def timing(samples: list[float]) -> Timing:
-        q = statistics.quantiles(samples, n=4)
-        return Timing(statistics.median(samples), q[0], q[2], len(samples))
-
     return [
         Result(
             "interaction",
-            f"drag: Python time per motion event ({events} events)",
-            timing(event_times),
+            f"drag: Python per motion event, app window ({events} events)",
+            _timing(event_s),
+            "bare orbit arithmetic per event",
+            bare,
         ),
         Result(
             "interaction",
-            "drag: frame with moved lights, 800x800 (draw + glFinish)",
-            timing(frame_times),
-            goal="no vertex-buffer uploads while dragging",
-            met=uploads == 0,
-            extra={"uploads": uploads},
+            "drag: Python per frame (on_draw, HUD on), lights moving",
+            _timing(python_s),
+            "the same, nothing moving",
+            _timing(still_python),
+        ),
+        Result(
+            "interaction",
+            "drag: frame with moved lights, 800x800 (on_draw + glFinish)",
+            _timing(frame_s),
+            "empty frame (clear + glFinish)",
+            empty_frame,
+            goal="no vertex-buffer uploads of the scene while dragging",
+            met=mesh_uploads == 0,
+            extra={
+                "uploads": mesh_uploads,
+                "all_buffer_uploads_per_frame": uploads / events,
+            },
         ),
     ]
 
 
+def _timing(samples: list[float]) -> Timing:
+    q = statistics.quantiles(samples, n=4) if len(samples) > 1 else samples * 3
+    return Timing(statistics.median(samples), q[0], q[2], len(samples))
+
+
 def bench_reload(quick: bool) -> list[Result]:
     """Time from writing a changed scene file to the new scene drawn and read back, through
-    the app's reloader (which polls every 0.25 s: that interval bounds the latency)."""
+    the app's reloader (which polls every 0.25 s: that interval bounds the latency). The
+    baseline is the same work without the file: load, set the scene, draw and read back."""
     from eggscene import headless, load_scene
     from eggscene.reload import SceneReloader
 
@@ -478,15 +634,24 @@ def bench_reload(quick: bool) -> list[Result]:
             target.draw(renderer)
             target.read()
             samples.append(time.perf_counter() - start)
+
+        def direct() -> None:
+            renderer.set_scene(load_scene(path))
+            target.draw(renderer)
+            target.read()
+
+        work = measure(direct, runs)
     target.close()
-    q = statistics.quantiles(samples, n=4) if len(samples) > 1 else samples * 3
+    median = statistics.median(samples)
     return [
         Result(
             "reload",
             "file written -> new scene drawn (0.25 s polling)",
-            Timing(statistics.median(samples), q[0], q[2], runs),
+            _timing(samples),
+            "load + set_scene + draw + read back, no file watching",
+            work,
             goal="within about half a second",
-            met=statistics.median(samples) <= 0.5,
+            met=median <= 0.5,
         )
     ]
 
@@ -551,7 +716,14 @@ def main(argv: list[str] | None = None) -> int:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--quick", action="store_true", help="a short run (fewer repeats)")
-    parser.add_argument("--json", metavar="FILE", help="also write the results as JSON")
+    parser.add_argument(
+        "--json",
+        metavar="FILE",
+        nargs="?",
+        const="-",
+        help="write the results as JSON to FILE ('-' or no FILE: stdout, instead of the table)",
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     parser.add_argument(
         "--only",
         action="append",
@@ -574,14 +746,25 @@ def main(argv: list[str] | None = None) -> int:
         if name in GL_SECTIONS and not gl_ok:
             skipped[name] = info["gl_renderer"]
             continue
-        print(f"bench: {name} ...", file=sys.stderr, flush=True)
+        if not args.quiet:
+            print(f"bench: {name} ...", file=sys.stderr, flush=True)
+        started = time.perf_counter()
         if name == "frames":
-            results += bench_frames(args.quick, args.pyrender_python)
+            section = bench_frames(args.quick, args.pyrender_python)
         else:
-            results += SECTIONS[name](args.quick)
-    print(format_table(info, results, skipped))
-    if args.json:
-        Path(args.json).write_text(json.dumps(to_json(info, results, skipped), indent=2))
+            section = SECTIONS[name](args.quick)
+        results += section
+        if not args.quiet:
+            for r in section:
+                print(f"bench:   {r.name}: {_ms(r.timing.median).strip()}", file=sys.stderr)
+            print(f"bench: {name} done in {time.perf_counter() - started:.1f} s", file=sys.stderr)
+    document = json.dumps(to_json(info, results, skipped), indent=2)
+    if args.json == "-":
+        print(document)
+    else:
+        print(format_table(info, results, skipped))
+        if args.json:
+            Path(args.json).write_text(document)
     return 0
 
 

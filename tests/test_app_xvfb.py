@@ -333,7 +333,7 @@ def test_middle_drag_orbits_the_camera_and_scroll_zooms(app: App):
     assert (nearer.max(axis=2) > 20).sum() < SIZE * SIZE
 
 
-def test_editing_the_colour_shows_within_two_seconds(app: App, scene_copy: Path):
+def test_editing_the_colour_shows_within_a_second(app: App, scene_copy: Path):
     """...and the blue light, dragged before the edit, stays where the drag left it."""
     start_picture = app.grab()
     app.drag(1, 60, 0)
@@ -344,10 +344,12 @@ def test_editing_the_colour_shows_within_two_seconds(app: App, scene_copy: Path)
     assert text.count("color: [1, 1, 0]") == 1
     start = time.monotonic()
     scene_copy.write_text(text.replace("color: [1, 1, 0]", "color: [1, 0, 0]"))
+    # The app polls every 0.25 s and redraws at once: about half a second at most, plus
+    # this test's own grabs (two equal ones in a row) on a busy machine.
     after = app.wait_for(
-        lambda image: (image[..., GREEN][yellow_lit] <= AMBIENT + 3).all(), "red", timeout=2
+        lambda image: (image[..., GREEN][yellow_lit] <= AMBIENT + 3).all(), "red", timeout=1
     )
-    assert time.monotonic() - start < 2
+    assert time.monotonic() - start < 1
     assert np.array_equal(after[..., RED], before[..., RED]), "red is as yellow's red was"
     assert np.array_equal(after[..., BLUE], before[..., BLUE]), "the blue light was put back"
     assert "reloaded" in app.stdout()

@@ -235,7 +235,19 @@ def test_normal_is_perpendicular_to_central_differences_and_along_their_cross_pr
 
 # -- properties on random (u, v) -------------------------------------------------------------
 
-unit = st.floats(0, 1, allow_nan=False, allow_infinity=False)
+# Uniform floats rarely land within 1e-12 of a pole, so the stiff places are drawn on purpose:
+# the poles themselves, 10^-k from them and their float32 and float64 neighbours, and floats
+# within a few ulps of those.
+_stiff = sorted({float(u) for dtype in (np.float32, np.float64) for u in _near_poles(dtype)})
+unit = (
+    st.floats(0, 1, allow_nan=False, allow_infinity=False)
+    | st.sampled_from(_stiff)
+    | st.builds(
+        lambda u, steps: float(min(max(u + steps * np.spacing(u if u else 1e-300), 0.0), 1.0)),
+        st.sampled_from(_stiff),
+        st.integers(-4, 4),
+    )
+)
 
 
 @settings(max_examples=300, deadline=None)

@@ -139,7 +139,8 @@ class Frame:
 
     Attributes
     ----------
-    color : (H, W, 3) float64 RGB in [0, 1]; the background where nothing is drawn
+    color : (H, W, 3) float64 RGB in [0, 1] (unclamped with ``render_frame(clamp=False)``);
+        the background where nothing is drawn
     covered : (H, W) bool, a triangle was drawn there
     interior : (H, W) bool, covered, its 3x3 neighbourhood covered by the same object, and
         no depth discontinuity (silhouette, self-occlusion) in that neighbourhood: the pixels a
@@ -168,6 +169,7 @@ def render(
     *,
     meshes: Mapping[Shape, Mesh] | None = None,
     mesh_dtype: type = np.float32,
+    clamp: bool = True,
 ) -> np.ndarray:
     """The scene's image as the formula says it should look.
 
@@ -179,12 +181,15 @@ def render(
     meshes : meshes to use instead of building ``scene``'s shapes (tests)
     mesh_dtype : the dtype the shapes are built in; float32 by default so that the vertices
         are exactly those the GPU renderer uploads (the arithmetic is float64 regardless)
+    clamp : clip each colour to [0, 1] (per vertex too, with gouraud); False gives the
+        unclamped formula, as ``headless.render_float(clamp=False)`` draws it
 
     Returns
     -------
-    (H, W, 3) float64 RGB in [0, 1], top row first
+    (H, W, 3) float64 RGB, in [0, 1] when `clamp`, top row first
     """
-    return render_frame(scene, size, time, meshes=meshes, mesh_dtype=mesh_dtype).color
+    frame = render_frame(scene, size, time, meshes=meshes, mesh_dtype=mesh_dtype, clamp=clamp)
+    return frame.color
 
 
 def coverage_mask(
@@ -206,8 +211,13 @@ def render_frame(
     *,
     meshes: Mapping[Shape, Mesh] | None = None,
     mesh_dtype: type = np.float32,
+    clamp: bool = True,
 ) -> Frame:
-    """Render `scene` and return the image with its coverage masks (see `render`)."""
+    """Render `scene` and return the image with its coverage masks (see `render`).
+
+    With ``clamp=False`` the colours are left unclamped (per vertex too, with gouraud), as
+    `headless.render_float` draws them with ``clamp=False``; ``color`` may then leave [0, 1].
+    """
     width, height = size if size is not None else scene.window.size
     view = scene.camera.view_matrix()
     proj = scene.camera.projection_matrix(width / height)
@@ -261,13 +271,16 @@ def render_frame(
                 continue
             material = item.node.material
             if lighting.shading == "gouraud":
-                # Lit and clamped per vertex, then interpolated, as GL_SMOOTH does.
+                # Lit and clamped (unless `clamp` is off) per vertex, then interpolated, as
+                # GL_SMOOTH does.
                 lo, hi = offsets[index], offsets[index + 1]
-                vertex_color = shade(positions[lo:hi], normals[lo:hi], material, lights, lighting)
+                vertex_color = shade(
+                    positions[lo:hi], normals[lo:hi], material, lights, lighting, clamp
+                )
                 rgb = np.sum(w[sel] * vertex_color[corners[sel] - lo], axis=1)
             elif lighting.shading == "phong":
                 normal = np.sum(w[sel] * normals[corners[sel]], axis=1)
-                rgb = shade(point[sel], normal, material, lights, lighting)
+                rgb = shade(point[sel], normal, material, lights, lighting, clamp)
             else:
                 # One colour per triangle: lit once, at the centroid with the face normal.
                 drawn, which = np.unique(frags.triangle[sel], return_inverse=True)
@@ -277,7 +290,7 @@ def render_frame(
                 face = np.cross(b - a, c - a)
                 if np.linalg.det((view @ item.model_matrix)[:3, :3]) < 0:
                     face = -face
-                rgb = shade((a + b + c) / 3, face, material, lights, lighting)[which]
+                rgb = shade((a + b + c) / 3, face, material, lights, lighting, clamp)[which]
             color[frags.pixel[sel]] = rgb
         item_img[frags.pixel] = frag_item
         tri_img[frags.pixel] = frags.triangle - np.asarray(tri_offsets)[frag_item]

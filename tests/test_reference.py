@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
@@ -406,6 +407,37 @@ def test_gouraud_clamps_each_vertex_before_interpolating():
     assert row[0] > 0.95 and row[-1] < 0.05
     middle = row[len(row) // 2 - 1 : len(row) // 2 + 1].mean()
     assert middle == pytest.approx(0.5, abs=0.03)
+
+
+def test_unclamped_frames_keep_colours_above_one():
+    # As `headless.render_float(clamp=False)`: no clamp at the fragment, nor at the vertices.
+    normals = np.array([[0, 0, 1], in_plane(150), in_plane(150), [0, 0, 1]])
+    material = Material(ambient=BLACK, diffuse=(3, 3, 3), specular=BLACK)
+    light = Light("far", position=(0, 0, 1000))
+    mesh = quad(4.0, normals)
+    scene = Scene(
+        "test",
+        window=Window(size=(64, 64)),
+        camera=Camera(eye=(0, 0, 10), fov_y=math.radians(60)),
+        lighting=Lighting(shading="gouraud"),
+        objects=(Node("object", SHAPE, material),),
+        lights=(light,),
+    )
+    gouraud = reference.render_frame(scene, meshes={SHAPE: mesh}, clamp=False)
+    row = gouraud.color[32, :, 0][gouraud.covered[32]]
+    assert row[0] > 2.9 and row[-1] < 0.15
+    middle = row[len(row) // 2 - 1 : len(row) // 2 + 1].mean()
+    assert middle == pytest.approx(1.5, abs=0.1)  # halfway between 3 and 0, not 0.5
+
+    for shading in ("phong", "flat"):
+        lit = dataclasses.replace(scene, lighting=Lighting(shading=shading))
+        flat_quad = {SHAPE: quad(4.0)}
+        unclamped = reference.render(lit, meshes=flat_quad, clamp=False)
+        clamped = reference.render_frame(lit, meshes=flat_quad)
+        inside = clamped.interior
+        assert inside.sum() > 100
+        assert unclamped[inside].min() > 2.9, shading  # 3 N.L, N.L ~ 1 under a far light
+        np.testing.assert_array_equal(np.clip(unclamped, 0, 1), clamped.color)
 
 
 def test_uncovered_pixels_show_the_background():

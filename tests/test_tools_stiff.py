@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import sys
 
 import numpy as np
 import pytest
+from PIL import Image
 
 from tools import stiff
 
@@ -39,6 +42,49 @@ def test_rendered_cases_checked_real_pixels(results):
     assert by_name["light inside the egg"].details["float_max"] == pytest.approx(0.03, abs=1e-3)
 
 
+@pytest.mark.parametrize(
+    "name",
+    ["light colour 1000", "ambient 50, emission 20", "colour 1000, gouraud",
+     "attenuation 1e-12/0/0", "attenuation 0/0/1e-12", "attenuation 0/1e-12/0"],
+)  # fmt: skip
+def test_saturated_cases_are_held_to_the_unclamped_formula(results, name):
+    """The 8-bit picture is 255 on both sides here; the float image still has to match."""
+    (result,) = [r for r in results if r.name == name]
+    assert result.details["max_levels"] < 1e-6  # saturated: the levels check sees nothing
+    assert result.details["formula_max"] > 30  # far above 1 where it is checked
+    assert result.details["float_rel_error"] <= stiff.FLOAT_RTOL
+    assert "unclamped rel" in result.figure
+
+
+def test_an_unclamped_value_off_the_formula_fails(gl_context, monkeypatch):
+    """The formula's unclamped colours 1 % brighter: the saturated cases' pictures are still
+    255 on both sides, so only the float comparison can fail them."""
+    real = stiff.reference.render_frame
+
+    def brighter(scene, size=None, time=0.0, *, clamp=True, **keys):
+        frame = real(scene, size, time, clamp=clamp, **keys)
+        return frame if clamp else dataclasses.replace(frame, color=frame.color * 1.01)
+
+    monkeypatch.setattr(stiff.reference, "render_frame", brighter)
+    results = stiff.run(quick=True, groups=["colour"])
+    assert len(results) == 3
+    for r in results:
+        assert not r.passed, r.name
+        assert r.details["max_levels"] <= stiff.MAX_LEVELS, r.name
+        assert r.details["float_rel_error"] == pytest.approx(0.01 / 1.01, rel=1e-3), r.name
+
+
+def test_float_relative_error():
+    formula = np.array([[1e3, 0.5, 1e39]])
+    drawn = np.array([[1e3, 0.5, np.inf]], dtype=np.float32)  # 1e39 overflows float32
+    assert stiff.float_relative_error(drawn, formula) == 0  # and inf is what the target holds
+    off = np.array([[1e3 * (1 + 2e-4), 0.5 + 3e-5, np.inf]], dtype=np.float32)
+    assert stiff.float_relative_error(off, formula) == pytest.approx(2e-4, rel=1e-3)
+    nan = np.array([[np.nan, 0.5, 0.5]], dtype=np.float32)
+    assert np.isnan(stiff.float_relative_error(nan, formula))
+    assert np.isnan(stiff.float_relative_error(np.zeros((0, 3)), np.zeros((0, 3))))
+
+
 def test_a_picture_off_the_formula_fails(gl_context, monkeypatch):
     real = stiff.headless.render
 
@@ -67,3 +113,37 @@ def test_main_json_and_exit_status(gl_context, tmp_path, capsys):
     data = json.loads(out.read_text())
     assert data["ok"] and data["failed"] == 0 and len(data["results"]) == 6
     assert "cases pass" in capsys.readouterr().out
+
+
+def test_main_draws_the_plot(gl_context, tmp_path):
+    path = tmp_path / "x.png"
+    assert stiff.main(["--quick", "--case", "colour", "--quiet", "--plot", str(path)]) == 0
+    with Image.open(path) as image:
+        image.verify()
+    with Image.open(path) as image:
+        assert image.format == "PNG"
+        assert 600 <= image.width <= 2000 and 200 <= image.height <= 2000
+
+
+def test_main_shows_progress_on_stderr(gl_context, capsys):
+    assert stiff.main(["--quick", "--case", "elevation"]) == 0
+    err = capsys.readouterr().err
+    assert "stiff: 1/6" in err and "stiff: 6/6" in err and "stiff: done, 6 steps" in err
+
+
+def test_help_names_the_output_options(capsys):
+    with pytest.raises(SystemExit) as exit_help:
+        stiff.main(["--help"])
+    assert exit_help.value.code == 0
+    out = capsys.readouterr().out
+    assert "--json" in out and "--plot" in out and "--quiet" in out
+
+
+def test_without_mpmath_it_is_a_one_line_usage_error(monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "mpmath", None)  # import mpmath raises ImportError
+    with pytest.raises(SystemExit) as exit_info:
+        stiff.main(["--quick", "--quiet"])
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[0].startswith("usage:") and "mpmath" in err[-1]
+    assert [line for line in err if "mpmath" in line] == [err[-1]]

@@ -8,10 +8,12 @@ Each rendered case is drawn headless twice: into an RGBA8 target (the picture) a
 RGBA32F one without the final clamp (`headless.render_float`), where a NaN or infinity the
 lighting produced would show. It passes when nothing raised, no pixel of the float image is
 NaN, and on chosen pixels the picture matches the formula (`eggscene.reference`, float64) to
-within `MAX_LEVELS` of 255. The chosen pixels are the interior ones (away from silhouettes)
-where the reference image is smooth (no neighbour more than `SMOOTH_LEVELS` away), since a
-highlight one pixel wide or a jump of a saturated colour says more about where a pixel centre
-falls than about the arithmetic. Two cases need no GL: float32 geometry at the polynomial's
+within `MAX_LEVELS` of 255 and the float image matches the unclamped formula to within a
+relative `FLOAT_RTOL` (so that colours far above 1, which saturate the picture, are checked
+too). The chosen pixels are the interior ones (away from silhouettes) where the reference
+image is smooth (no neighbour more than `SMOOTH_LEVELS` away), since a highlight one pixel
+wide or a jump of a saturated colour says more about where a pixel centre falls than about
+the arithmetic. Two cases need no GL: float32 geometry at the polynomial's
 roots, and orbit positions at and beyond the poles of the light's sphere.
 
 Exit status: 0 when every case passes, 1 otherwise, 2 on a usage error.
@@ -41,6 +43,20 @@ from tools import _report
 MAX_LEVELS = 2.0
 """Largest allowed |picture - formula| on a chosen pixel, levels of 255 (as the GPU-vs-
 reference tests: float32 against float64, plus the 8-bit rounding)."""
+
+FLOAT_RTOL = 1e-4
+"""Largest allowed |raw - formula| / max(|formula|, 1) on a chosen pixel of the unclamped
+float image. Why 1e-4: the GPU works in float32 (unit roundoff u = 2^-24 ~ 6e-8) on the same
+float32 vertices as the reference, and a colour is some 50 roundings deep (model-view
+transform, perspective-correct interpolation, normalisations, dot products, the attenuation
+polynomial, the sums), so each factor is good to ~50 u ~ 3e-6; the specular power s^n has n
+times the relative error of s, ~1e-5 at the highlight for these scenes' n = 30. Measured
+worst (llvmpipe): 8.5e-6 (72 float32 ulps) with --quick and 7.7e-6 in the full run, at the
+brightest chosen pixels of the bright-light cases; 1e-4 leaves a factor ~10 for other
+drivers and for N.L, which loses 1/(N.L) near the terminator. Below 1 the error is taken as
+absolute (the scale is never under 1): there a cancelling sum of small terms has no relative
+accuracy to speak of, and the 8-bit picture is held to `MAX_LEVELS` anyway. A float image
+off by 1 % (or a float16 stage, eps ~1e-3) fails."""
 
 SMOOTH_LEVELS = 8.0
 """A pixel is chosen only where the reference differs from each 4-neighbour by at most this."""
@@ -187,6 +203,22 @@ def chosen_pixels(frame: reference.Frame) -> np.ndarray:
     return chosen
 
 
+def float_relative_error(raw: np.ndarray, formula: np.ndarray) -> float:
+    """max |raw - formula| / max(|formula|, 1) over (N, 3) colours (see `FLOAT_RTOL`); NaN
+    when there are none or a value is NaN, so that the check fails.
+
+    `formula` is rounded to float32 first, the nearest a float32 target can hold: a value
+    past float32's range is inf there, and an inf the GPU drew agrees with it."""
+    if raw.size == 0:
+        return float("nan")
+    with np.errstate(invalid="ignore", over="ignore"):
+        expected = formula.astype(np.float32).astype(np.float64)
+        got = raw.astype(np.float64)
+        error = np.abs(got - expected) / np.maximum(np.abs(expected), 1.0)
+    error = np.where(got == expected, 0.0, error)  # equal infinities included
+    return float(error.max()) if not np.isnan(error).any() else float("nan")
+
+
 def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict]:
     """Draw `scene` headless (RGBA8 and unclamped RGBA32F) and hold it to the formula; with
     `save`, write the picture and the reference side by side to that PNG."""
@@ -195,11 +227,13 @@ def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict
     picture = image.astype(np.float64)
     raw = headless.render_float(scene, size, clamp=False)
     frame = reference.render_frame(scene, size)
+    unclamped = reference.render_frame(scene, size, clamp=False).color
     chosen = chosen_pixels(frame)
     nan = int(np.isnan(raw).any(axis=-1).sum())
     inf = int(np.isinf(raw).any(axis=-1).sum())
     error = np.abs(picture - frame.color * 255)[chosen]
     worst = float(error.max()) if error.size else float("nan")
+    rel_worst = float_relative_error(raw[chosen], unclamped[chosen])
     details = {
         "nan_pixels": nan,
         "inf_pixels": inf,
@@ -207,7 +241,9 @@ def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict
         "chosen_pixels": int(chosen.sum()),
         "max_levels": worst,
         "mean_levels": float(error.mean()) if error.size else float("nan"),
+        "float_rel_error": rel_worst,
         "float_max": float(np.nanmax(np.where(np.isinf(raw), np.nan, raw))),
+        "formula_max": float(unclamped.max()),
         "picture_mean": float(picture.mean()),
     }
     if save:
@@ -215,8 +251,9 @@ def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict
 
         expected = np.round(frame.color * 255).astype(np.uint8)
         Image.fromarray(np.concatenate([image, expected], axis=1)).save(save)
-    passed = nan == 0 and error.size > 0 and worst <= MAX_LEVELS
-    figure = f"max |gpu - formula| {worst:.2f} levels on {chosen.sum()} px; NaN px {nan}"
+    passed = nan == 0 and error.size > 0 and worst <= MAX_LEVELS and rel_worst <= FLOAT_RTOL
+    figure = (f"max |gpu - formula| {worst:.2f} levels, unclamped rel {rel_worst:.1e} "
+              f"(tol {FLOAT_RTOL:.0e}) on {chosen.sum()} px; NaN px {nan}")  # fmt: skip
     if inf:
         figure += f"; inf px {inf}"
     if error.size == 0:
@@ -352,6 +389,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p = parser()
     args = p.parse_args(argv)
     _report.check_plot_available(args, p)
+    if not args.groups or "geometry" in args.groups:  # its exact normals are mpmath's
+        try:
+            import mpmath  # noqa: F401
+        except ImportError:
+            p.error("the exact references need mpmath: pip install mpmath (or eggscene[tools])")
     try:
         headless.ensure_context()
     except headless.HeadlessUnavailable as error:
@@ -385,19 +427,43 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def plot(results: Sequence[Result], path: str) -> None:
-    """The rendered cases' worst error on chosen pixels against the limit, one bar each."""
+    """The rendered cases' worst errors on chosen pixels against their limits, one bar each:
+    the 8-bit picture in levels, and the unclamped float image relative to the formula."""
     plt = _report.pyplot()
     rendered = [r for r in results if "max_levels" in r.details]
-    fig, ax = plt.subplots(figsize=(10, 0.3 * len(rendered) + 1.5))
-    values = [r.details["max_levels"] for r in rendered]
+    fig, (ax_l, ax_r) = plt.subplots(1, 2, figsize=(12, 0.3 * len(rendered) + 1.8), sharey=True)
+    names = [r.name for r in rendered]
     colors = ["C2" if r.passed else "C3" for r in rendered]
-    ax.barh([r.name for r in rendered], values, color=colors)
-    ax.axvline(MAX_LEVELS, color="k", ls="--", label=f"limit {MAX_LEVELS} levels")
-    ax.invert_yaxis()
-    ax.set(xlabel="max |GPU - formula| on chosen pixels (levels of 255)",
-           title="tools.stiff: extreme cases (green: pass)")  # fmt: skip
-    ax.legend()
+    floor = 1e-9  # where an exact match is drawn on the log axis, below every measured error
+    levels = [_finite(r.details["max_levels"], 0.0) for r in rendered]
+    rel = [max(_finite(r.details.get("float_rel_error"), 1.0), floor) for r in rendered]
+    ax_l.barh(names, levels, color=colors)
+    ax_l.axvline(MAX_LEVELS, color="k", ls="--", label=f"limit {MAX_LEVELS:g} levels")
+    ax_l.set(xlabel="max |GPU - formula|, 8-bit picture (levels of 255)",
+             title="picture (RGBA8, clamped)")  # fmt: skip
+    ax_r.barh(names, rel, color=colors)
+    ax_r.axvline(FLOAT_RTOL, color="k", ls="--", label=f"limit {FLOAT_RTOL:.0e}")
+    ax_r.set_xscale("log")
+    ax_r.set_xlim(floor / 2, 1.0)
+    ax_r.set(xlabel="max |GPU - formula| / max(|formula|, 1), float image",
+             title="unclamped float image (RGBA32F)")  # fmt: skip
+    for y, (a, b) in enumerate(zip(levels, rel, strict=True)):  # a zero bar is no bar
+        ax_l.annotate(f"{a:.2f}", (a, y), xytext=(3, 0), textcoords="offset points",
+                      va="center", fontsize=7)  # fmt: skip
+        ax_r.annotate(f"{b:.1e}", (b, y), xytext=(3, 0), textcoords="offset points",
+                      va="center", fontsize=7)  # fmt: skip
+    ax_l.invert_yaxis()
+    for ax in (ax_l, ax_r):
+        ax.grid(True, axis="x", alpha=0.3)
+        ax.legend(loc="lower right", fontsize=8)
+    fig.suptitle("tools.stiff: rendered extreme cases, worst error on chosen pixels "
+                 "(green: pass, red: fail)")  # fmt: skip
     _report.save_figure(fig, path)
+
+
+def _finite(value: float | None, instead: float) -> float:
+    """`value`, or `instead` where it is missing, NaN or infinite (a failed case's bar)."""
+    return instead if value is None or not math.isfinite(value) else value
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from collections.abc import Sequence
 
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
@@ -16,6 +17,7 @@ from eggscene import yamltree
 from eggscene.errors import Problem
 
 NUMBER_HINT = "a plain number such as 0.5, without quotes"
+TOO_LARGE = "an integer too large for a float"
 
 
 def _mapping_hint(node: Node | None) -> str:
@@ -116,6 +118,10 @@ class Validator:
         if v is MISSING:
             return default
         kind = "an integer" if integer else "a number"
+        if too_large(node, v):
+            self.error(node, path, f"expected a finite number, got {TOO_LARGE}",
+                       "numbers must lie between -1.8e308 and 1.8e308")  # fmt: skip
+            return default
         if isinstance(v, bool) or not isinstance(v, int | float):
             hint = "a whole number such as 64, without quotes" if integer else NUMBER_HINT
             self.error(node, path, f"expected {kind}, got {describe(node)}", hint)
@@ -225,6 +231,29 @@ class Validator:
     # --- sections --------------------------------------------------------------------------
 
 
+_DECIMAL = re.compile(r"[-+]?[0-9][0-9_]*")
+
+
+def too_large(node: Node | None, v: object) -> bool:
+    """Whether `v`, the value of `node`, is an integer that no float can hold.
+
+    Python reads at most 4300 decimal digits into an int; past that `v` is the node itself.
+    """
+    if isinstance(v, int) and not isinstance(v, bool):
+        try:
+            float(v)
+        except OverflowError:
+            return True
+        return False
+    return (
+        isinstance(node, ScalarNode)
+        and v is node
+        and node.tag == "tag:yaml.org,2002:int"
+        and len(node.value) > 309
+        and _DECIMAL.fullmatch(node.value) is not None
+    )
+
+
 def describe(node: Node | None) -> str:
     if isinstance(node, MappingNode):
         return "a mapping"
@@ -234,6 +263,10 @@ def describe(node: Node | None) -> str:
         try:
             v = yamltree.scalar(node)
         except Exception:
+            v = node
+        if too_large(node, v):  # and perhaps too long to print
+            return TOO_LARGE
+        if v is node:
             return f"{node.tag} {node.value!r}"
         if v is None:
             return "nothing (null)"

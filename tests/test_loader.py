@@ -503,6 +503,39 @@ def test_an_infinite_integer_is_called_not_finite():
     )
 
 
+BEYOND_A_FLOAT = "expected a finite number, got an integer too large for a float"
+FLOAT_RANGE = "(numbers must lie between -1.8e308 and 1.8e308)"
+
+
+@pytest.mark.parametrize(
+    ("text", "where"),
+    [
+        (f"camera: {{fov_y: {'9' * 400}}}", "1:17: camera.fov_y"),
+        (f"camera: {{eye: [-{'9' * 309}, 0, 0]}}", "1:16: camera.eye[0]"),
+        (f"window: {{size: [{'9' * 400}, 800]}}", "1:17: window.size[0]"),
+        (f"objects: [{{shape: egg, resolution: 0x{'f' * 4000}}}]", "1:36: objects[0].resolution"),
+        (f"lights: [{{orbit: {{radius: {'9' * 5000}}}}}]", "1:27: lights[0].orbit.radius"),
+    ],
+    ids=["309+ digits", "negative", "integer key", "hex", "past Python's 4300 digits"],
+)
+def test_an_integer_beyond_a_float_is_a_located_problem(text: str, where: str):
+    assert only_problem(text) == f"s.yaml:{where}: {BEYOND_A_FLOAT} {FLOAT_RANGE}"
+
+
+def test_an_integer_beyond_a_float_in_an_override_is_a_located_problem():
+    override = f"camera.fov_y={'9' * 400}"
+    assert only_problem(TWO, override) == (
+        f"--set {override}:1:1: camera.fov_y: {BEYOND_A_FLOAT} {FLOAT_RANGE}"
+    )
+
+
+def test_an_integer_too_long_to_print_is_described_without_its_digits():
+    assert only_problem(f"title: 0x{'f' * 4000}") == (
+        "s.yaml:1:8: title: expected a non-empty string, got an integer too large for a float "
+        '(e.g. "Egg lit by two lights")'
+    )
+
+
 def test_a_control_character_is_located():
     assert only_problem("title: a\x01b\n").startswith(
         "s.yaml:1:9: character U+0001 is not allowed in YAML"

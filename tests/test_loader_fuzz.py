@@ -17,7 +17,8 @@ DOCS = [yaml.safe_load(p.read_text()) for p in SCENES]
 scalars = st.one_of(
     st.none(),
     st.booleans(),
-    st.integers(-(10**6), 10**6),
+    st.integers(),
+    st.integers(-(10**400), 10**400),  # unbounded ones stay near 2**128; these pass 1.8e308
     st.floats(allow_nan=True, allow_infinity=True),
     st.text(max_size=12),
     st.sampled_from(["egg", "teapot", "left", "right", "phong", "blinn", "fixed-function"]),

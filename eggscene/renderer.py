@@ -156,7 +156,13 @@ class GpuMesh:
 
 
 def _rgb(values: object) -> np.ndarray:
-    return np.asarray(values, dtype=np.float32).reshape(-1, 3)
+    """(N, 3) float32 of a file's values (colours, attenuation coefficients).
+
+    The format allows any finite value; one beyond float32's range would become inf on the
+    cast, and inf * 0 NaN in the shader, so it is clipped to float32's largest first.
+    """
+    rgb = np.asarray(values, dtype=np.float64).reshape(-1, 3)
+    return np.clip(rgb, -_FLOAT32_MAX, _FLOAT32_MAX).astype(np.float32)
 
 
 @dataclass(frozen=True, eq=False)
@@ -422,7 +428,8 @@ class Renderer:
         lit.vec3("u_kd", _rgb(material.diffuse))
         lit.vec3("u_ks", _rgb(material.specular))
         lit.vec3("u_ke", _rgb(material.emission))
-        lit.float("u_shininess", self.scene.lighting.shininess(material))
+        shininess = self.scene.lighting.shininess(material)
+        lit.float("u_shininess", min(shininess, _FLOAT32_MAX))  # inf would make pow(1, n) NaN
 
     def delete(self) -> None:
         """Free the programs and buffers (in this renderer's context)."""

@@ -197,6 +197,69 @@ def test_huge_orbits(float_target, shading, model, radius):
     assert image[24, 18].sum() > image[24, 30].sum() + 0.1
 
 
+def egg_lit_by(colour: float, **lighting: object) -> Scene:
+    """The egg (centred on the origin) lit by a white light of `colour` in each channel."""
+    light = Light("l", diffuse=(colour,) * 3, specular=(colour,) * 3, ambient=(0.1, 0.1, 0.1),
+                  position=(6.0, 8.0, 12.0))  # fmt: skip
+    return scene_of((light,), shape=Shape("egg", 32), position=(0.0, -5.0, 0.0), **lighting)
+
+
+@pytest.mark.parametrize(("shading", "model"), SHADINGS)
+def test_a_light_colour_beyond_float32_saturates_the_lit_egg(gl_context, shading, model):
+    # 1e39 is a valid colour (finite, >= 0) but beyond float32: cast as is it became inf,
+    # and inf times a specular factor of 0 NaN, black in the picture inside the highlight.
+    huge = egg_lit_by(1e39, shading=shading, model=model)
+    assert not np.isnan(headless.render_float(huge, SIZE)).any()
+    # Wherever a light of colour 1e6 saturates the picture, one of 1e39 saturates it too.
+    bright = headless.render(egg_lit_by(1e6, shading=shading, model=model), SIZE)
+    saturated = (bright == 255).all(axis=-1)
+    assert saturated.sum() > 100
+    assert (headless.render(huge, SIZE)[saturated] == 255).all()
+
+
+LARGEST = float(np.finfo(np.float32).max)
+TOP = (LARGEST,) * 3
+OVERFLOWING = {
+    # ka * Ga and ka * Ia overflow float32 (to inf before the cap), then emission is added
+    "ambient terms": (replace(SHINY, ambient=TOP, emission=TOP),
+                      Light("l", ambient=TOP, position=(0.0, 0.0, 20.0)),
+                      {"global_ambient": TOP}),
+    # kd * Id and ks * Is overflow; the specular factor is 0 away from the highlight
+    "diffuse and specular": (replace(SHINY, diffuse=TOP, specular=TOP),
+                             Light("l", diffuse=TOP, specular=TOP, position=(0.0, 0.0, 20.0)),
+                             {}),
+    # d * d overflows, so att = 0 (float32's verdict: too far to light anything), under
+    # colour products that overflow, the ambient one attenuated too; emission shows the egg
+    "attenuated to 0": (Material(ambient=TOP, diffuse=TOP, specular=TOP, shininess=20,
+                                 emission=(0.0, 0.0, 0.25)),
+                        Light("l", ambient=TOP, diffuse=TOP, specular=TOP,
+                              attenuation=ATTENUATION, orbit=Orbit(1e30, 0.3, 0.2)),
+                        {"attenuate_ambient": True}),
+    # att = 1e6 (constant 1e-6) times the largest colour overflows
+    "attenuated up": (replace(SHINY, diffuse=(1, 1, 1), specular=(1, 1, 1)),
+                      Light("l", diffuse=TOP, specular=TOP, attenuation=Attenuation(1e-6, 0, 0),
+                            position=(0.0, 0.0, 20.0)),
+                      {}),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize(("shading", "model"), SHADINGS)
+@pytest.mark.parametrize("case", list(OVERFLOWING))
+def test_colour_products_beyond_float32_give_no_nan(float_target, shading, model, case):
+    # Each colour is at most float32's largest (the renderer clips them), but their products
+    # overflow; inf times a factor of 0 (attenuation, N.L, the specular power) would be NaN.
+    material, light, lighting = OVERFLOWING[case]
+    scene = scene_of((light,), material=material, shading=shading, model=model, **lighting)
+    image = draw_float(float_target, scene)
+    assert not np.isnan(image).any()
+    assert covered(image).sum() > 100
+    if shading != "gouraud":
+        # The lighting's result is capped at float32's largest. (Gouraud's unclamped vertex
+        # colours that large can still interpolate to +-inf; the picture's program clamps
+        # them to [0, 1] at the vertices first.)
+        assert np.isfinite(image).all() and (image >= 0).all()
+
+
 @pytest.mark.parametrize("shading", ["phong", "gouraud"])
 def test_zero_length_normals_light_only_ambient_and_emission(float_target, shading):
     sphere = uv_sphere(5.0, 32, 64)

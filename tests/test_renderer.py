@@ -304,6 +304,28 @@ def test_shininess_limit_of_the_preset(renderer, target, sphere):
     assert_option_matters(renderer, target, sphere, make_scene(material=shiny), limited)
 
 
+def test_values_beyond_float32_are_uploaded_as_its_largest(renderer, target):
+    # The format allows any finite value >= 0; 1e39 is finite but beyond float32, where a
+    # plain cast makes it inf (and then inf * 0 = NaN in the shader).
+    from pyglet import gl
+
+    huge = (1e39, 1e39, 1e39)
+    material = Material(ambient=huge, diffuse=huge, specular=huge, shininess=1e39, emission=huge)
+    light = Light("key", diffuse=huge, specular=huge, ambient=huge,
+                  attenuation=Attenuation(1e39, 1e39, 1e39), position=(6.0, 6.0, 10.0))  # fmt: skip
+    draw(renderer, target, make_scene((light,), material, global_ambient=huge))
+    lit = renderer.program
+    names = ("u_ka", "u_kd", "u_ks", "u_ke", "u_shininess", "u_global_ambient", "u_light_ambient",
+             "u_light_diffuse", "u_light_specular", "u_light_attenuation")  # fmt: skip
+    largest = float(np.finfo(np.float32).max)
+    for name in names:
+        assert lit.locations[name] >= 0, f"{name} is not used by the program"
+        value = (gl.GLfloat * 3)()
+        gl.glGetUniformfv(lit.program.id, lit.locations[name], value)
+        count = 1 if name == "u_shininess" else 3
+        assert list(value)[:count] == [largest] * count, name
+
+
 def test_background_colour(renderer, target):
     image = draw(renderer, target, make_scene(background=(0.25, 0.5, 1.0)))
     for row, col in ((0, 0), (0, 64), (64, 0), (64, 64)):

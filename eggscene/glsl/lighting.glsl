@@ -14,7 +14,14 @@
 //   term only (att is evaluated at d = 0);
 // - shininess n = 0: the specular factor is 1 wherever N.L > 0 (0^0 = 1, as OpenGL);
 // - a light inside a closed object: the outer surface faces away from it (N.L < 0), so it
-//   adds its ambient term only.
+//   adds its ambient term only;
+// - colours as large as float32 allows (the renderer clips the file's values to FLOAT_MAX):
+//   a product of two colours can overflow to inf, and inf * 0 (att = 0 for a far light, a
+//   specular factor of 0) is NaN. Each product is capped at FLOAT_MAX before the scalar
+//   factors, which are finite (att <= 1e6, N.L and the specular factor <= 1) and multiplied
+//   first, so a term is finite or +inf, never NaN; the sum is capped too, so the result is
+//   finite (gouraud would interpolate an inf vertex colour to NaN; without the final clamp,
+//   vertex colours near FLOAT_MAX can still interpolate to +-inf).
 
 vec3 shade(vec3 p, vec3 n)  // p: eye space point; n: eye space unit normal, or zero
 {
@@ -39,24 +46,23 @@ vec3 shade(vec3 p, vec3 n)  // p: eye space point; n: eye space unit normal, or 
         const float att = 1.0;
 #endif
 #if defined(ATTENUATE_AMBIENT)
-        color += u_ka * u_light_ambient[i] * att;
+        color += capped(u_ka * u_light_ambient[i]) * att;
 #else
         color += u_ka * u_light_ambient[i];
 #endif
         float n_dot_l = dot(n, l);
         if (n_dot_l > 0.0) {
-            vec3 lit = u_kd * u_light_diffuse[i] * n_dot_l;
+            color += capped(u_kd * u_light_diffuse[i]) * (att * n_dot_l);
 #if defined(USE_SPECULAR)
 #if defined(SPECULAR_BLINN)
             float s = dot(n, safe_normalize(l + v));
 #else
             float s = dot(reflect(-l, n), v);
 #endif
-            lit += u_ks * u_light_specular[i] * specular_power(s, u_shininess);
+            color += capped(u_ks * u_light_specular[i]) * (att * specular_power(s, u_shininess));
 #endif
-            color += att * lit;
         }
     }
 #endif
-    return color;
+    return capped(color);
 }

@@ -1,8 +1,18 @@
-// Normalisation and powers that never produce NaN or infinity.
+// Normalisation, powers and products that never produce NaN or infinity.
 //
 // GLSL's normalize(v) divides by length(v): NaN when v = 0, and dot(v, v) overflows float32
 // when a component passes ~1.8e19 (a light on a huge orbit). Scaling by the largest
 // component first keeps dot(u, u) in [1, 3] for any finite, non-zero v.
+
+// float32's largest value: the renderer clips every colour uniform to it.
+const float FLOAT_MAX = 3.40282347e38;
+
+// `v` (>= 0, maybe +inf) with each component at most FLOAT_MAX. A product of two colours can
+// overflow to +inf, and inf times a factor of 0 is NaN; capped first, it gives 0 instead.
+vec3 capped(vec3 v)
+{
+    return min(v, vec3(FLOAT_MAX));
+}
 
 // Unit vector along `v` and its length; the zero vector and length 0 when v = 0.
 vec3 direction_and_length(vec3 v, out float len)

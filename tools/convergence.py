@@ -15,7 +15,11 @@ The recommendation is the smallest resolution at which the scene's own shading m
 the GPU-vs-reference tolerance of the limit image (mean <= `MEAN_LEVELS`, interior max <=
 `MAX_LEVELS`): finer meshes cost frame time and memory and change no pixel by more than that.
 
-Exit status: 0, or 1 when no resolution reaches the tolerance; 2 on a usage error.
+When none does, nothing is recommended (the JSON's "recommended" is null, and "best" is the
+row of smallest mean error, which does not qualify).
+
+Exit status: 0, or 1 when no resolution reaches the tolerance (mean and interior max); 2 on a
+usage error.
 """
 
 from __future__ import annotations
@@ -131,11 +135,24 @@ def sweep(
     return rows
 
 
+def qualifies(row: Row) -> bool:
+    """Whether `row` is within the GPU-vs-reference tolerance of the limit image: mean <=
+    `MEAN_LEVELS` and interior max <= `MAX_LEVELS` (a NaN, nothing covered, is not)."""
+    return row.mean <= MEAN_LEVELS and row.interior_max <= MAX_LEVELS
+
+
+def best(rows: Sequence[Row], shading: str) -> Row | None:
+    """The row of `shading` with the smallest mean error, whether or not it qualifies."""
+    mine = [r for r in rows if r.shading == shading and not np.isnan(r.mean)]
+    return min(mine, key=lambda r: (r.mean, r.resolution)) if mine else None
+
+
 def recommend(rows: Sequence[Row], shading: str) -> tuple[Row | None, str]:
-    """The smallest resolution of `shading` within tolerance of the limit, and why."""
+    """The smallest resolution of `shading` within tolerance of the limit (None when no
+    resolution is), and why."""
     mine = sorted((r for r in rows if r.shading == shading), key=lambda r: r.resolution)
     for row in mine:
-        if row.mean <= MEAN_LEVELS and row.interior_max <= MAX_LEVELS:
+        if qualifies(row):
             finer = [r for r in mine if r.resolution > row.resolution]
             gain = (
                 f"; going to {finer[-1].resolution} changes the mean by "
@@ -150,41 +167,75 @@ def recommend(rows: Sequence[Row], shading: str) -> tuple[Row | None, str]:
                 f"the float64 limit image ({row.mean:.2f} / {row.interior_max:.2f}), at "
                 f"{row.frame_ms:.2f} ms a frame{gain}"
             )
-    best = min(mine, key=lambda r: r.mean) if mine else None
-    return best, f"no resolution of {shading} reaches {MEAN_LEVELS} levels mean"
+    closest = best(rows, shading)
+    why = (
+        f"none: no resolution of {shading} is within {MEAN_LEVELS} levels mean and "
+        f"{MAX_LEVELS} levels max (interior) of the float64 limit image"
+    )
+    if closest is not None:
+        why += (
+            f"; the best, {closest.resolution}, is at {closest.mean:.2f} / "
+            f"{closest.interior_max:.2f}"
+        )
+    return None, why
 
 
-def plot(rows: Sequence[Row], path: str, title: str) -> None:
-    """Error against resolution, and error against frame time, one line per shading mode."""
+def plot(rows: Sequence[Row], path: str, title: str, recommended: Row | None = None) -> None:
+    """Error against resolution, and error against frame time, one colour per shading mode;
+    the tolerance lines, and the `recommended` row ringed."""
     plt = _report.pyplot()
-    fig, (ax_r, ax_t) = plt.subplots(1, 2, figsize=(12, 4.6))
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
+
+    fig, (ax_r, ax_t) = plt.subplots(1, 2, figsize=(12, 5.2))
     for i, shading in enumerate(dict.fromkeys(r.shading for r in rows)):
         sel = sorted((r for r in rows if r.shading == shading), key=lambda r: r.resolution)
         res = [r.resolution for r in sel]
         color = f"C{i}"
-        ax_r.loglog(res, [r.mean for r in sel], "-o", color=color, label=f"{shading} mean")
+        ax_r.loglog(res, [r.mean for r in sel], "-o", color=color, label=f"{shading}: mean")
         ax_r.loglog(res, [r.interior_max for r in sel], "--", color=color,
-                    label=f"{shading} max (interior)")  # fmt: skip
-        ax_t.loglog([r.frame_ms for r in sel], [r.mean for r in sel], "-o", color=color,
-                    label=shading)  # fmt: skip
+                    label=f"{shading}: max (interior)")  # fmt: skip
+        ax_t.loglog([r.frame_ms for r in sel], [r.mean for r in sel], "-o", color=color)
         for r in sel:
-            ax_t.annotate(str(r.resolution), (r.frame_ms, r.mean), fontsize=7,
+            ax_t.annotate(f"N={r.resolution}", (r.frame_ms, r.mean), fontsize=7,
                           xytext=(3, 3), textcoords="offset points", color=color)  # fmt: skip
+    ax_r.axhline(MEAN_LEVELS, color="k", lw=0.8, ls=":",
+                 label=f"tolerance: mean {MEAN_LEVELS:g} levels")  # fmt: skip
+    ax_r.axhline(MAX_LEVELS, color="k", lw=0.8, ls="-.",
+                 label=f"tolerance: max (interior) {MAX_LEVELS:g} levels")  # fmt: skip
+    ax_t.axhline(MEAN_LEVELS, color="k", lw=0.8, ls=":")
+    if recommended is not None:
+        ring = {"marker": "o", "ms": 13, "mfc": "none", "mec": "k", "mew": 1.5, "ls": "none"}
+        label = f"recommended: N = {recommended.resolution} ({recommended.shading})"
+        ax_r.plot([recommended.resolution], [recommended.mean], **ring, label=label)
+        ax_t.plot([recommended.frame_ms], [recommended.mean], **ring)
+    resolutions = sorted({r.resolution for r in rows})
+    ax_r.xaxis.set_major_locator(FixedLocator(resolutions))
+    ax_r.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
+    ax_r.xaxis.set_minor_formatter(NullFormatter())
+    times = [r.frame_ms for r in rows if r.frame_ms > 0]
+    plain = FuncFormatter(lambda x, _: f"{x:g}")
+    ax_t.xaxis.set_major_formatter(plain)
+    # Within a decade or so there is no major tick to read: label 2x and 5x as well.
+    narrow = bool(times) and max(times) / min(times) < 30
+    ax_t.xaxis.set_minor_formatter(
+        FuncFormatter(lambda x, _: f"{x:g}" if narrow and _leading_digit(x) in (2, 5) else "")
+    )
     for ax in (ax_r, ax_t):
-        ax.axhline(MEAN_LEVELS, color="k", lw=0.8, ls=":", label=f"{MEAN_LEVELS} levels")
-        ax.grid(True, alpha=0.3)
-    ax_r.set_xscale("log", base=2)
+        ax.grid(True, which="major", alpha=0.3)
     ax_r.set(xlabel="egg resolution N", ylabel="error vs float64 limit (levels of 255)",
              title="error against resolution")  # fmt: skip
     ax_t.set(
         xlabel="frame time (ms, draw + read back, min of repeats)",
         ylabel="mean error (levels of 255)",
-        title="error against frame time",
+        title="mean error against frame time (colours as left)",
     )
-    ax_r.legend(fontsize=7)
-    ax_t.legend(fontsize=7)
+    ax_r.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0), borderaxespad=0.5)
     fig.suptitle(title)
     _report.save_figure(fig, path)
+
+
+def _leading_digit(x: float) -> int:
+    return int(round(x / 10 ** np.floor(np.log10(x)))) if x > 0 else 0
 
 
 def parser() -> argparse.ArgumentParser:
@@ -229,6 +280,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                  args.repeats, progress)  # fmt: skip
     progress.done()
     chosen, reason = recommend(rows, scene.lighting.shading)
+    closest = None if chosen else best(rows, scene.lighting.shading)
     if args.json is not None:
         _report.write_json(
             {
@@ -238,6 +290,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 "reference_resolution": args.reference_resolution,
                 "rows": [r.__dict__ for r in rows],
                 "recommended": chosen.resolution if chosen else None,
+                # Only when nothing is recommended: the closest row, which does not qualify.
+                "best": closest.__dict__ if closest else None,
                 "reason": reason,
             },
             args.json,
@@ -252,9 +306,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         ))  # fmt: skip
         print(f"\nRecommended: {reason}.")
     if args.plot:
-        plot(rows, args.plot, f"{args.scene}: image error against the float64 limit")
-    ok = chosen is not None and chosen.mean <= MEAN_LEVELS
-    return 0 if ok else 1
+        plot(rows, args.plot, f"{args.scene}, {size[0]}x{size[1]}: image error against the "
+             f"float64 limit (egg {args.reference_resolution})", chosen)  # fmt: skip
+    return 0 if chosen is not None and qualifies(chosen) else 1
 
 
 if __name__ == "__main__":

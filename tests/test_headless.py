@@ -254,10 +254,10 @@ def test_colour_products_beyond_float32_give_no_nan(float_target, shading, model
     assert not np.isnan(image).any()
     assert covered(image).sum() > 100
     if shading != "gouraud":
-        # The lighting's result is capped at float32's largest. (Gouraud's unclamped vertex
-        # colours that large can still interpolate to +-inf; the picture's program clamps
-        # them to [0, 1] at the vertices first.)
-        assert np.isfinite(image).all() and (image >= 0).all()
+        # +inf where the sum overflows, never -inf. (Gouraud's unclamped vertex colours, capped
+        # at float32's largest, can interpolate to -inf; the picture's program clamps them to
+        # [0, 1] at the vertices.)
+        assert (image >= 0).all()
 
 
 @pytest.mark.parametrize("shading", ["phong", "gouraud"])

@@ -19,9 +19,8 @@
 //   a product of two colours can overflow to inf, and inf * 0 (att = 0 for a far light, a
 //   specular factor of 0) is NaN. Each product is capped at FLOAT_MAX before the scalar
 //   factors, which are finite (att <= 1e6, N.L and the specular factor <= 1) and multiplied
-//   first, so a term is finite or +inf, never NaN; the sum is capped too, so the result is
-//   finite (gouraud would interpolate an inf vertex colour to NaN; without the final clamp,
-//   vertex colours near FLOAT_MAX can still interpolate to +-inf).
+//   first. So each term, and the sum, is finite or +inf, never NaN; +inf is where float32
+//   rounds the formula's value too (gouraud caps it at the vertex, lit_vertex).
 
 vec3 shade(vec3 p, vec3 n)  // p: eye space point; n: eye space unit normal, or zero
 {
@@ -64,5 +63,5 @@ vec3 shade(vec3 p, vec3 n)  // p: eye space point; n: eye space unit normal, or 
         }
     }
 #endif
-    return capped(color);
+    return color;
 }

@@ -32,6 +32,8 @@ void main()
     v_color = shade(p.xyz, n);
 #if defined(CLAMP_OUTPUT)
     v_color = clamp(v_color, 0.0, 1.0);  // per vertex, before interpolation, as OpenGL does
+#else
+    v_color = capped(v_color);  // an inf would interpolate to NaN
 #endif
 #else
     v_position = p.xyz;

@@ -295,11 +295,12 @@ def given_names(node: Node | None, nested: str | None = None) -> set[str]:
     """Every `name` the file gives the items of the list `node` (and, with `nested`, of the
     lists under that key, at any depth)."""
     names: set[str] = set()
-    stack = [node]
+    stack, seen = [node], set()  # seen: ids of the lists read; an alias may repeat one
     while stack:
         items = stack.pop()
-        if not isinstance(items, SequenceNode):
+        if not isinstance(items, SequenceNode) or id(items) in seen:
             continue
+        seen.add(id(items))
         for item in items.value:
             if not isinstance(item, MappingNode):
                 continue

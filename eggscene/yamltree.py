@@ -110,24 +110,39 @@ def _syntax_hint(error: yaml.MarkedYAMLError) -> str | None:
     return None
 
 
-def _check_expanded_size(root: Node, file: str) -> None:
-    """Refuse documents whose aliases expand to more than MAX_NODES (the 'billion laughs')."""
-    count, stack = 0, [root]
+def _check_expanded_size(root: Node, file: str, what: str = "document") -> None:
+    """Refuse a node graph that contains itself through an alias (`&a [*a]`, `&a {<<: *a}`)
+    or expands to more than MAX_NODES (the 'billion laughs'): the readers walk it expanded.
+    """
+    count, stack = 0, [(root, False)]
+    inside: set[int] = set()  # ids of the mappings and lists enclosing the node at hand
     while stack:
-        node = stack.pop()
+        node, leaving = stack.pop()
+        if leaving:
+            inside.discard(id(node))
+            continue
+        if id(node) in inside:
+            raise TreeError(
+                place_of(node, file),
+                f"{what} contains itself through an alias; refused",
+                "an alias (*name) cannot be used inside the value its anchor (&name) names",
+            )
         count += 1
         if count > MAX_NODES:
             raise TreeError(
                 place_of(root, file),
-                f"document expands to more than {MAX_NODES:,} values through aliases; refused",
+                f"{what} expands to more than {MAX_NODES:,} values through aliases; refused",
                 "a scene needs no deeply nested anchors",
             )
         if isinstance(node, SequenceNode):
-            stack.extend(node.value)
+            children = node.value
         elif isinstance(node, MappingNode):
-            for key, value in node.value:
-                stack.append(key)
-                stack.append(value)
+            children = [part for pair in node.value for part in pair]
+        else:
+            continue
+        inside.add(id(node))
+        stack.append((node, True))
+        stack.extend((child, False) for child in children)
 
 
 def scalar(node: ScalarNode) -> object:
@@ -135,16 +150,22 @@ def scalar(node: ScalarNode) -> object:
     return _constructor.construct_object(node)
 
 
-def mapping_items(node: MappingNode) -> list[tuple[Node, Node]]:
-    """Key/value pairs with YAML merge keys (`<<: *anchor`) applied; explicit keys win."""
+def mapping_items(
+    node: MappingNode, _merging: frozenset[int] = frozenset()
+) -> list[tuple[Node, Node]]:
+    """Key/value pairs with YAML merge keys (`<<: *anchor`) applied; explicit keys win.
+
+    A mapping merged into itself (`compose` refuses those) contributes nothing the second time.
+    """
+    merging = _merging | {id(node)}
     merged: list[tuple[Node, Node]] = []
     explicit: list[tuple[Node, Node]] = []
     for key, value in node.value:
         if key.tag == "tag:yaml.org,2002:merge":
             sources = value.value if isinstance(value, SequenceNode) else [value]
             for source in sources:
-                if isinstance(source, MappingNode):
-                    merged.extend(mapping_items(source))
+                if isinstance(source, MappingNode) and id(source) not in merging:
+                    merged.extend(mapping_items(source, merging))
         else:
             explicit.append((key, value))
     names = {k.value for k, _ in explicit if isinstance(k, ScalarNode)}
@@ -186,6 +207,7 @@ def parse_override(text: str) -> tuple[list[str | int], Node]:
         raise TreeError(Place(label, None, None), f"value is not valid YAML: {what}") from None
     if node is None:
         node = ScalarNode("tag:yaml.org,2002:null", "", _mark(label), _mark(label))
+    _check_expanded_size(node, label, "value")
     return parts, node
 
 

@@ -7,9 +7,11 @@ import textwrap
 from pathlib import Path
 
 import pytest
+import yaml
 
-from eggscene import SceneError, load_scene, load_scene_text
+from eggscene import SceneError, load_scene, load_scene_text, yamltree
 from eggscene.scene import Attenuation, Material
+from eggscene.validate import given_names
 
 MINIMAL = """\
 objects:
@@ -424,6 +426,27 @@ def test_override_errors_and_file_errors_come_together():
     assert [p.split(":")[0] for p in found] == ["s.yaml", "--set camera.near=-1"]
 
 
+def _alias_bomb() -> str:
+    """Ten lists of ten aliases of the one before: 10**10 values once expanded."""
+    lists = ["&a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]"]
+    for i in range(1, 10):
+        lists.append(f"&{chr(97 + i)} [{', '.join(['*' + chr(96 + i)] * 10)}]")
+    return f"[{', '.join(lists)}]"
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("objects=&a [{shape: egg, children: *a}]", "value contains itself through an alias"),
+        ("materials=&a {<<: *a}", "value contains itself through an alias"),
+        (f"title={_alias_bomb()}", "value expands to more than 100,000 values through aliases"),
+    ],
+    ids=["cyclic list", "cyclic merge", "exponential"],
+)
+def test_an_override_with_a_cyclic_or_exploding_alias_is_refused(override: str, message: str):
+    assert only_problem(TWO, override).startswith(f"--set {override}:1:1: {message}; refused (")
+
+
 # --- the result is frozen ---------------------------------------------------------------------
 
 
@@ -598,3 +621,19 @@ def test_every_problem_has_a_hint():
     for text in texts:
         for problem in problems(text + "\n"):
             assert problem.endswith(")"), f"no hint: {problem}"
+
+
+def test_a_file_with_a_cyclic_alias_is_refused():
+    message = only_problem("objects: &a [{shape: egg, children: *a}]\n")
+    assert message.startswith("s.yaml:1:10: document contains itself through an alias; refused (")
+
+
+def test_given_names_stops_on_a_cyclic_node_graph():
+    # compose() refuses such a graph; the readers must not depend on that to finish.
+    objects = yaml.compose("&a [{name: e, children: *a}]")
+    assert given_names(objects, nested="children") == {"e"}
+
+
+def test_merge_keys_stop_on_a_cyclic_node_graph():
+    mapping = yaml.compose("&a {<<: *a, x: 1}")
+    assert [(k.value, v.value) for k, v in yamltree.mapping_items(mapping)] == [("x", "1")]

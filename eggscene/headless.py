@@ -7,27 +7,36 @@ framebuffer object of our own, RGBA8 (or RGBA32F, to see NaN and values above 1)
 `ensure_context()` switches pyglet to headless mode, which must happen before anything
 imports `pyglet.gl` or `pyglet.window`; if a context is already current (an app's window),
 that one is used instead. Without EGL it raises `HeadlessUnavailable` with the reason.
+
+`render` and `render_float` reuse a framebuffer per (size, format), keeping the
+`MAX_OFFSCREENS` most recently used; a size outside the format's window sizes or a time that
+is not finite is a ValueError before anything is drawn.
 """
 
 from __future__ import annotations
 
 import ctypes
 import importlib
+import math
 import sys
 import warnings
+from numbers import Integral, Real
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pyglet
 
-from eggscene.scene import Scene
+from eggscene.scene import WINDOW_SIZES, Scene
 
 if TYPE_CHECKING:
     from eggscene.renderer import Renderer
 
 _window = None  # the hidden headless window that owns the context; kept for the process
 _renderers: dict[bool, Renderer] = {}  # by clamp_output; shared by Offscreens given a Scene
-_offscreens: dict[tuple[tuple[int, int], bool], Offscreen] = {}
+MAX_OFFSCREENS = 4
+"""Framebuffers `render` and `render_float` keep for reuse, the most recently used first
+(two sizes in both formats); an older one is closed when another size is drawn."""
+_offscreens: dict[tuple[tuple[int, int], bool], Offscreen] = {}  # least recently used first
 
 
 class HeadlessUnavailable(RuntimeError):
@@ -88,6 +97,30 @@ def _create_window() -> object:
     return window
 
 
+def checked_size(size: object) -> tuple[int, int]:
+    """`size` as (width, height) ints; ValueError unless it is two ints (not bools) each in
+    the format's window sizes (`eggscene.scene.WINDOW_SIZES`)."""
+    low, high = WINDOW_SIZES
+    try:
+        sides = tuple(size)
+    except TypeError:
+        sides = ()
+    if len(sides) != 2 or not all(
+        isinstance(side, Integral) and not isinstance(side, bool) and low <= side <= high
+        for side in sides
+    ):
+        raise ValueError(
+            f"size must be (width, height) in pixels, each side {low}..{high}, got {size!r}"
+        )
+    return int(sides[0]), int(sides[1])
+
+
+def _checked_time(time: object) -> float:
+    if isinstance(time, bool) or not isinstance(time, Real) or not math.isfinite(time):
+        raise ValueError(f"time must be a finite number of seconds, got {time!r}")
+    return float(time)
+
+
 def shared_renderer(scene: Scene, clamp_output: bool = True) -> Renderer:
     """The process's renderer in the headless context, set to draw `scene`; it keeps its
     programs and meshes from one call to the next."""
@@ -107,7 +140,7 @@ class Offscreen:
 
     Parameters
     ----------
-    size : (width, height) in pixels
+    size : (width, height) in pixels, each side 16..8192 (ValueError otherwise)
     float_target : RGBA32F colour (values as the shader wrote them) instead of RGBA8
 
     Examples
@@ -118,11 +151,12 @@ class Offscreen:
     """
 
     def __init__(self, size: tuple[int, int], float_target: bool = False) -> None:
+        width, height = checked_size(size)  # a bad size would read as "no EGL" below
         ensure_context()
         from pyglet import gl
 
         self._gl = gl
-        self.size = width, height = int(size[0]), int(size[1])
+        self.size = width, height
         self.float_target = float_target
         fbo = gl.GLuint()
         gl.glGenFramebuffers(1, ctypes.byref(fbo))
@@ -200,10 +234,14 @@ class Offscreen:
 
 
 def _offscreen(size: tuple[int, int], float_target: bool) -> Offscreen:
-    key = ((int(size[0]), int(size[1])), float_target)
-    if key not in _offscreens:
-        _offscreens[key] = Offscreen(key[0], float_target)
-    return _offscreens[key]
+    """The kept framebuffer for (size, format), made on first use; it becomes the most
+    recently used, and the least recently used beyond `MAX_OFFSCREENS` is closed."""
+    key = (checked_size(size), float_target)
+    target = _offscreens.pop(key, None) or Offscreen(key[0], float_target)
+    _offscreens[key] = target  # last: the most recently used
+    while len(_offscreens) > MAX_OFFSCREENS:
+        _offscreens.pop(next(iter(_offscreens))).close()
+    return target
 
 
 def render(scene: Scene, size: tuple[int, int] | None = None, time: float = 0.0) -> np.ndarray:
@@ -212,13 +250,20 @@ def render(scene: Scene, size: tuple[int, int] | None = None, time: float = 0.0)
     Parameters
     ----------
     scene : what to draw
-    size : (width, height) in pixels; default the scene's window size
+    size : (width, height) in pixels, each side 16..8192; default the scene's window size
+    time : animation time in seconds, finite
 
     Returns
     -------
     (H, W, 3) uint8 RGB, top row first
+
+    Raises
+    ------
+    ValueError
+        for a size outside 16..8192 a side (or not two ints) or a time that is not finite
     """
-    target = _offscreen(size or scene.window.size, float_target=False)
+    time = _checked_time(time)
+    target = _offscreen(scene.window.size if size is None else size, float_target=False)
     target.draw(scene, time)
     return target.read()
 
@@ -231,8 +276,9 @@ def render_float(
     With `clamp=False` (the default) the program's final clamp to [0, 1] is left out (and,
     with gouraud shading, the per-vertex one), so that a NaN or infinity the lighting
     produced shows in the pixels: a clamp would hide it on drivers whose min / max drop
-    NaN, as llvmpipe's do.
+    NaN, as llvmpipe's do. `size` and `time` are as for `render` (ValueError otherwise).
     """
-    target = _offscreen(size or scene.window.size, float_target=True)
+    time = _checked_time(time)
+    target = _offscreen(scene.window.size if size is None else size, float_target=True)
     target.draw(shared_renderer(scene, clamp_output=clamp), time)
     return target.read()

@@ -116,6 +116,55 @@ def test_render_default_size_is_the_window_size(gl_context):
     assert np.array_equal(image[0, 0], [255, 0, 0])
 
 
+BAD_SIZES = [(0, 0), (-5, 10), (20000, 16), (15, 16), (16, 8193), (16.0, 16), (True, 16),
+             (16,), (16, 16, 16), "16x16", 16]  # fmt: skip
+
+
+@pytest.mark.parametrize("render", [headless.render, headless.render_float])
+@pytest.mark.parametrize("size", BAD_SIZES, ids=repr)
+def test_a_size_outside_the_format_is_a_value_error(render, size):
+    # Before any GL: (0, 0) used to read as "framebuffer incomplete" (as if EGL were missing),
+    # (-5, 10) and (20000, 16) as a raw GLException.
+    scene = scene_of((), shape=Shape("egg", 8))
+    with pytest.raises(ValueError, match=r"^size must be .* each side 16\.\.8192, got "):
+        render(scene, size)
+    with pytest.raises(ValueError, match="each side 16..8192"):
+        headless.Offscreen(size)
+
+
+def test_the_size_limits_and_numpy_ints_are_accepted(gl_context):
+    scene = scene_of((), shape=Shape("egg", 8))
+    assert headless.render(scene, (np.int64(16), 17)).shape == (17, 16, 3)
+    assert headless.render_float(scene, (16, np.int32(16))).shape == (16, 16, 3)
+
+
+@pytest.mark.parametrize("render", [headless.render, headless.render_float])
+@pytest.mark.parametrize("time", [float("nan"), float("inf"), -float("inf"), float("1e400"), "1"])
+def test_a_time_that_is_not_a_finite_number_is_a_value_error(render, time):
+    scene = scene_of((), shape=Shape("egg", 8))
+    with pytest.raises(ValueError, match="^time must be a finite number of seconds, got "):
+        render(scene, (16, 16), time)
+
+
+def test_render_keeps_only_the_most_recent_framebuffers(gl_context):
+    scene = scene_of((), shape=Shape("egg", 8))
+    sizes = [(16 + i, 16) for i in range(headless.MAX_OFFSCREENS + 2)]
+    kept = []
+    for size in sizes:
+        assert headless.render(scene, size).shape == (16, size[0], 3)
+        kept.append(headless._offscreens[(size, False)])
+    assert len(headless._offscreens) == headless.MAX_OFFSCREENS
+    assert [target.fbo == 0 for target in kept] == [True, True] + [False] * (len(sizes) - 2)
+    # Drawing a kept size again reuses its framebuffer and makes it the most recent; an
+    # evicted size gets a new one.
+    headless.render(scene, sizes[2])
+    assert headless._offscreens[(sizes[2], False)] is kept[2]
+    headless.render(scene, sizes[0])
+    keys = set(headless._offscreens)
+    assert (sizes[0], False) in keys and (sizes[3], False) not in keys
+    assert kept[3].fbo == 0 and kept[2].fbo != 0
+
+
 def test_offscreen_reused_for_many_frames(gl_context):
     scene = scene_of((Light("l", position=(0.0, 0.0, 20.0)),), shape=Shape("egg", 8))
     with headless.Offscreen((32, 32)) as target:

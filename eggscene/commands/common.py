@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from eggscene.errors import SceneError
@@ -48,3 +49,14 @@ def parse_size(text: str) -> tuple[int, int]:
     if not (low <= w <= high and low <= h <= high):
         raise argparse.ArgumentTypeError(f"size {w}x{h} out of range: each side {low}..{high}")
     return w, h
+
+
+def finite_float(text: str) -> float:
+    """A finite number, for --time and the like: nan, inf and 1e400 (inf) are refused."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, not {text!r}")
+    return value

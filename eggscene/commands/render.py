@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from eggscene.commands.common import add_scene_argument, load_or_report, parse_size
+from eggscene.commands.common import add_scene_argument, finite_float, load_or_report, parse_size
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -15,7 +15,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--size", type=parse_size, metavar="WxH", help="image size (default: the window size)"
     )
     parser.add_argument(
-        "--time", type=float, default=0.0, metavar="T", help="animation time in seconds"
+        "--time", type=finite_float, default=0.0, metavar="T", help="animation time in seconds"
     )
 
 

@@ -18,10 +18,20 @@ def scale(factors: np.ndarray | tuple[float, float, float]) -> np.ndarray:
     return np.diag([*np.asarray(factors, dtype=np.float64), 1.0])
 
 
+def unit(v: np.ndarray | tuple[float, float, float]) -> np.ndarray:
+    """(3,) float64: `v` / |v| for any non-zero finite `v`.
+
+    Scaled by its largest component first: the norm of [1e-300, 0, 0] underflows to 0 and
+    that of [1e300, 1e300, 0] overflows, and either way the division gave NaN.
+    """
+    v = np.asarray(v, dtype=np.float64)
+    v = v / np.max(np.abs(v))
+    return v / np.linalg.norm(v)
+
+
 def rotate(axis: np.ndarray | tuple[float, float, float], angle: float) -> np.ndarray:
     """Rotation by `angle` radians about `axis` (right-handed), as glRotate does in degrees."""
-    a = np.asarray(axis, dtype=np.float64)
-    a = a / np.linalg.norm(a)
+    a = unit(axis)
     x, y, z = a
     c, s = np.cos(angle), np.sin(angle)
     k = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
@@ -33,10 +43,12 @@ def rotate(axis: np.ndarray | tuple[float, float, float], angle: float) -> np.nd
 def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarray:
     """World -> eye space, as gluLookAt."""
     eye, target, up = (np.asarray(v, dtype=np.float64) for v in (eye, target, up))
-    f = target - eye
-    f /= np.linalg.norm(f)
-    s = np.cross(f, up)
-    s /= np.linalg.norm(s)
+    with np.errstate(over="ignore"):
+        f = target - eye
+    if not np.all(np.isfinite(f)):  # eye and target 1e308 apart: the halves' difference fits
+        f = target / 2 - eye / 2
+    f = unit(f)
+    s = unit(np.cross(f, unit(up)))
     u = np.cross(s, f)
     m = np.eye(4)
     m[0, :3], m[1, :3], m[2, :3] = s, u, -f

@@ -637,3 +637,32 @@ def test_given_names_stops_on_a_cyclic_node_graph():
 def test_merge_keys_stop_on_a_cyclic_node_graph():
     mapping = yaml.compose("&a {<<: *a, x: 1}")
     assert [(k.value, v.value) for k, v in yamltree.mapping_items(mapping)] == [("x", "1")]
+
+
+@pytest.mark.parametrize(
+    "camera",
+    [
+        "{eye: [1e300, 0, 0], up: [0, 1, 0]}",
+        "{eye: [1e-300, 0, 0], up: [0, 1, 0]}",
+        "{up: [0, 1e-300, 0]}",
+        "{up: [0, 1e300, 1e300]}",
+    ],
+    ids=["far eye", "near eye", "tiny up", "huge up"],
+)
+def test_up_across_the_view_is_accepted_at_any_scale(camera: str):
+    assert load(f"camera: {camera}\n").camera.up != (0, 0, 0)
+
+
+@pytest.mark.parametrize(
+    "camera",
+    [
+        "{up: [0, 0, 1e-300]}",
+        "{up: [0, 0, 1e300]}",
+        "{up: [1e-300, 0, 1]}",
+        "{eye: [1.7e308, 0, 0], target: [-1.7e308, 0, 0], up: [1, 0, 0]}",
+    ],
+    ids=["tiny up", "huge up", "nearly along", "view beyond a float"],
+)
+def test_up_along_the_view_is_parallel_at_any_scale(camera: str):
+    message = only_problem(f"camera: {camera}\n")
+    assert "camera.up: up is parallel to the view direction (eye - target)" in message

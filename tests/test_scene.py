@@ -30,6 +30,13 @@ def test_spin_at_time_zero_is_identity():
     assert np.allclose(node.local_matrix(0.0), np.eye(4))
 
 
+def test_a_tiny_rotation_or_spin_axis_turns_like_its_unit_axis():
+    # [1e-300, 0, 0] passes "not zero" but its norm underflowed: NaN, and the egg vanished.
+    tiny = Node("n", EGG, rotation=Rotation((1e-300, 0, 0), 0.5), spin=Spin((0, 0, 1e-300), 1))
+    unit = Node("n", EGG, rotation=Rotation((1, 0, 0), 0.5), spin=Spin((0, 0, 1), 1))
+    assert np.allclose(tiny.local_matrix(time=0.7), unit.local_matrix(time=0.7))
+
+
 def test_draw_items_only_shapes_and_shapes_deduplicated():
     scene = Scene("s", objects=(Node("g", children=(Node("a", EGG), Node("b", EGG))),))
     assert [i.node.name for i in scene.draw_items()] == ["a", "b"]

@@ -33,6 +33,8 @@ class CameraReader(Validator):
                 None if "far" in m else f"far is {fmt(far)} unless given; give a larger far",
             )
         view = tuple(e - t for e, t in zip(eye, target, strict=True))
+        if not all(math.isfinite(c) for c in view):  # eye and target 1e308 apart: halve both
+            view = tuple(e / 2 - t / 2 for e, t in zip(eye, target, strict=True))
         if all(c == 0 for c in view):
             self.error(
                 m.get("eye") or node,
@@ -41,8 +43,9 @@ class CameraReader(Validator):
                 "move the eye away from the point it looks at",
             )
         else:
-            cross = _cross(view, up)
-            if _norm(cross) <= 1e-9 * _norm(view) * max(_norm(up), 1e-300):
+            # The sine of the angle between them, from unit vectors: |view| may be 1e300 or
+            # |up| 1e-300, whose squares overflow or underflow.
+            if _norm(_cross(_unit(view), _unit(up))) <= 1e-9:
                 self.error(
                     m.get("up") or node,
                     "camera.up",
@@ -68,4 +71,14 @@ def _cross(a: tuple, b: tuple) -> tuple:
 
 
 def _norm(a: tuple) -> float:
-    return math.sqrt(sum(c * c for c in a))
+    return math.hypot(*a)
+
+
+def _unit(a: tuple) -> tuple:
+    """`a` / |a|, scaled by its largest component first so that no step over- or underflows;
+    the zero vector stays zero."""
+    largest = max(abs(c) for c in a)
+    if largest == 0:
+        return a
+    scaled = tuple(c / largest for c in a)
+    return tuple(c / _norm(scaled) for c in scaled)

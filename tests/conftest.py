@@ -3,6 +3,8 @@ about analytically (a sphere of radius 5 at the origin, seen from (0, 0, 20)).""
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 
@@ -17,12 +19,17 @@ headless.select_headless()
 def gl_context() -> None:
     """A current headless (EGL) OpenGL 3.3 context for the whole session.
 
-    Skips the test, with the reason, only when no such context can be created here.
+    Skips the test, with the reason, only when no such context can be created here; with
+    EGGSCENE_REQUIRE_GL=1 (as CI sets it) that fails the test instead, so that a run cannot
+    pass with every GL test skipped.
     """
     try:
         headless.ensure_context()
     except headless.HeadlessUnavailable as error:
-        pytest.skip(f"no headless OpenGL context (EGL): {error}")
+        reason = f"no headless OpenGL context (EGL): {error}"
+        if os.environ.get("EGGSCENE_REQUIRE_GL") == "1":
+            pytest.fail(f"{reason}; EGGSCENE_REQUIRE_GL=1 requires one", pytrace=False)
+        pytest.skip(reason)
 
 
 def uv_sphere(radius: float = 5.0, stacks: int = 64, slices: int = 128) -> Mesh:

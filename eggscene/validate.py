@@ -9,7 +9,7 @@ from __future__ import annotations
 import difflib
 import math
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
@@ -55,6 +55,11 @@ class Validator:
         place = yamltree.place_of(node, self.file)
         self.problems.append(Problem(place.file, place.line, place.column, path, message, hint))
 
+    def merge_error(self, path: str) -> Callable[[Node, str, str], None]:
+        """What `yamltree.mapping_items` calls with a bad `<<` in the mapping at `path`."""
+        where = f"{path}.<<" if path else "<<"
+        return lambda node, message, hint: self.error(node, where, message, hint)
+
     # --- generic readers -------------------------------------------------------------------
 
     def mapping(self, node: Node, path: str, keys: Sequence[str]) -> dict[str, Node] | None:
@@ -68,7 +73,7 @@ class Validator:
             )
             return None
         seen: dict[str, Node] = {}
-        for key, value in yamltree.mapping_items(node):
+        for key, value in yamltree.mapping_items(node, self.merge_error(path)):
             if not isinstance(key, ScalarNode):
                 self.error(key, path, "a key must be a plain name", "e.g. color: [1, 1, 1]")
                 continue

@@ -10,6 +10,7 @@ way as the file.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import yaml
@@ -151,11 +152,15 @@ def scalar(node: ScalarNode) -> object:
 
 
 def mapping_items(
-    node: MappingNode, _merging: frozenset[int] = frozenset()
+    node: MappingNode,
+    on_error: Callable[[Node, str, str], None] | None = None,
+    _merging: frozenset[int] = frozenset(),
 ) -> list[tuple[Node, Node]]:
     """Key/value pairs with YAML merge keys (`<<: *anchor`) applied; explicit keys win.
 
-    A mapping merged into itself (`compose` refuses those) contributes nothing the second time.
+    A merge of anything but a mapping or a list of mappings is skipped and, with `on_error`,
+    reported as on_error(node, message, hint), as PyYAML would refuse it. A mapping merged
+    into itself (`compose` refuses those) contributes nothing the second time.
     """
     merging = _merging | {id(node)}
     merged: list[tuple[Node, Node]] = []
@@ -164,8 +169,15 @@ def mapping_items(
         if key.tag == "tag:yaml.org,2002:merge":
             sources = value.value if isinstance(value, SequenceNode) else [value]
             for source in sources:
-                if isinstance(source, MappingNode) and id(source) not in merging:
-                    merged.extend(mapping_items(source, merging))
+                if not isinstance(source, MappingNode):
+                    if on_error is not None:
+                        on_error(
+                            source,
+                            "`<<` must merge a mapping or a list of mappings",
+                            "e.g. <<: *base, where &base marks a mapping",
+                        )
+                elif id(source) not in merging:
+                    merged.extend(mapping_items(source, on_error, merging))
         else:
             explicit.append((key, value))
     names = {k.value for k, _ in explicit if isinstance(k, ScalarNode)}

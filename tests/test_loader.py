@@ -274,6 +274,12 @@ def test_duplicate_material_names_are_reported():
             "s.yaml:1:49: lights[0].control.button: 'top' is not allowed",
         ),
         ("lights: [{enabled: maybe}]", "s.yaml:1:20: lights[0].enabled: expected true or false"),
+        ("camera: {<<: 5}", "s.yaml:1:14: camera.<<: `<<` must merge a mapping or a list of"),
+        (
+            "camera: {<<: [5, {fov_y: 10}]}",
+            "s.yaml:1:15: camera.<<: `<<` must merge a mapping or a list of mappings",
+        ),
+        ("materials: {<<: [m]}", "s.yaml:1:18: materials.<<: `<<` must merge a mapping or a"),
         ("title: [a]", "s.yaml:1:8: title: expected a non-empty string"),
     ],
 )
@@ -617,6 +623,7 @@ def test_every_problem_has_a_hint():
         "window: radius:10",
         "camera: {eye: [0, 0, 0], target: [0, 0, 0]}",
         "lights: 5",
+        "camera: {<<: 5}",
     ]
     for text in texts:
         for problem in problems(text + "\n"):

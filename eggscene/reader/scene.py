@@ -167,7 +167,7 @@ class SceneReader(CameraReader, ObjectReader, LightReader):
             return {}
         out: dict[str, Material] = {}
         seen: dict[str, Node] = {}
-        for key, value in yamltree.mapping_items(node):
+        for key, value in yamltree.mapping_items(node, self.merge_error("materials")):
             name = key.value if isinstance(key, ScalarNode) else None
             if not name:
                 self.error(

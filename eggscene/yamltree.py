@@ -181,7 +181,8 @@ def mapping_items(
         else:
             explicit.append((key, value))
     names = {k.value for k, _ in explicit if isinstance(k, ScalarNode)}
-    return [(k, v) for k, v in merged if k.value not in names] + explicit
+    kept = [(k, v) for k, v in merged if not (isinstance(k, ScalarNode) and k.value in names)]
+    return kept + explicit
 
 
 # --- overrides -------------------------------------------------------------------------------

@@ -673,3 +673,9 @@ def test_up_across_the_view_is_accepted_at_any_scale(camera: str):
 def test_up_along_the_view_is_parallel_at_any_scale(camera: str):
     message = only_problem(f"camera: {camera}\n")
     assert "camera.up: up is parallel to the view direction (eye - target)" in message
+
+
+def test_a_list_as_a_key_in_a_merged_mapping_is_a_problem_not_a_crash():
+    assert only_problem("camera: {<<: {[1]: 2}, fov_y: 3}\n") == (
+        "s.yaml:1:15: camera: a key must be a plain name (e.g. color: [1, 1, 1])"
+    )

@@ -193,6 +193,10 @@ def test_duplicate_material_names_are_reported():
     ("text", "expected"),
     [
         ("window: {size: [8, 800]}", "s.yaml:1:17: window.size[0]: 8 is out of range"),
+        (
+            "window: {size: [9000, 800]}",
+            "s.yaml:1:17: window.size[0]: 9000 is out of range (must be >= 16 and <= 8192)",
+        ),
         ("window: {size: [800]}", "s.yaml:1:16: window.size: expected a list of 2 numbers"),
         ("window: {background: [2, 0, 0]}", "s.yaml:1:23: window.background[0]: 2 is out of"),
         ("camera: {fov_y: 180}", "s.yaml:1:17: camera.fov_y: 180 is out of range (must be > 0"),
@@ -234,6 +238,10 @@ def test_duplicate_material_names_are_reported():
             "s.yaml:1:36: objects[0].resolution: expected an integer",
         ),
         ("objects: [{shape: teapot, resolution: 1}]", "s.yaml:1:39: objects[0].resolution: 1 is"),
+        (
+            "objects: [{shape: teapot, resolution: 300}]",
+            "s.yaml:1:39: objects[0].resolution: 300 is out of range (must be >= 2 and <= 256)",
+        ),
         ("objects: [{shape: egg, size: 2}]", "s.yaml:1:30: objects[0].size: egg takes no size"),
         ("objects: [{shape: egg, normals: smooth}]", "s.yaml:1:33: objects[0].normals: 'smooth'"),
         (

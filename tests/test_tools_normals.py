@@ -6,9 +6,10 @@ import json
 
 import numpy as np
 import pytest
+from PIL import Image
 
 from eggscene import numerics
-from eggscene.geometry import egg
+from eggscene.geometry import egg, teapot
 from tools import _report
 from tools import normals as tool
 
@@ -108,20 +109,78 @@ def test_an_inward_analytic_normal_fails_the_run(monkeypatch, capsys):
     assert "FAIL egg float64" in out and "inward" in out
 
 
-def test_teapot_analytic_normals_at_the_degenerate_corners():
+def test_a_slightly_tilted_analytic_normal_fails_the_tolerance(monkeypatch, capsys):
+    """Outward still, but 1e-12 rad off: far past the 4-ulp tolerance (8.9e-16 rad)."""
+    original = egg.normal
+
+    def tilted(u, v, dtype=np.float64):
+        n = original(u, v, dtype)
+        axis = np.eye(3)[np.argmin(np.abs(n), axis=-1)]  # the least parallel to n
+        side = np.cross(n, axis)
+        side /= np.linalg.norm(side, axis=-1, keepdims=True)
+        return (n + 1e-12 * side).astype(dtype)  # |n| = 1 + 5e-25: 1 in float64
+
+    monkeypatch.setattr(tool.egg, "normal", tilted)
+    code = tool.main(
+        ["--surface", "egg", "--dtype", "float64", "--methods", "central", "--random", "8",
+         "--k-max", "2", "--repeats", "1", "--timing-points", "100", "--quiet"]
+    )  # fmt: skip
+    out = capsys.readouterr().out
+    assert code == 1
+    (fail,) = [line for line in out.splitlines() if line.startswith("FAIL")]
+    assert fail.startswith("FAIL egg float64: analytic normal 1e-12 rad from the exact one")
+    assert "(tolerance 8.88e-16)" in fail
+    assert "inward" not in out and "fail {" not in out  # no analytic normal counted failed
+
+
+REAL_METHODS = [m for m, spec in numerics.METHODS.items() if not spec.complex_step]
+
+
+@pytest.fixture(scope="module")
+def teapot_rows() -> list[tool.Row]:
     sample = tool.teapot_sample(random=12, seed=0, k_max=4)
-    rows = tool.study([sample], ("float64",), ("central4",), h_min=3, repeats=1,
+    return tool.study([sample], ("float64", "float32"), REAL_METHODS, repeats=1,
                       timing_points=200)  # fmt: skip
+
+
+@pytest.mark.parametrize("dtype", ["float64", "float32"])
+def test_teapot_analytic_normals_at_the_degenerate_corners(teapot_rows, dtype):
+    rows = [r for r in teapot_rows if r.dtype == dtype]
     analytic = next(r for r in rows if r.method == "analytic")
-    assert analytic.failed == 0
-    assert analytic.by_kind["corner"] <= 1e-15
-    assert analytic.by_kind["near-corner"] <= 1e-15
-    assert tool.verdicts(rows) == []
+    assert analytic.failed == 0 and analytic.points == 12 + 16 * 5
+    assert analytic.max <= tool.TOLERANCE_ULPS["teapot"] * np.finfo(dtype).eps
+    assert analytic.by_kind["corner"] <= 1e-15  # exactly (0, +-1, 0) in either dtype
+    assert analytic.by_kind["near-corner"] <= 2 * np.finfo(dtype).eps
+    assert tool.verdicts(teapot_rows) == []
     # the bottom's four patches have their whole u = 0 row collapsed: 8 corners, no direction
-    central4 = [r for r in rows if r.method == "central4"]
-    assert all(r.poles == 8 for r in central4)
-    best = min(central4, key=lambda r: r.median)
-    assert best.median < 1e-13 and analytic.max < best.max
+    assert all(r.poles == 8 for r in rows if r.method != "analytic")
+
+
+@pytest.mark.parametrize("dtype", ["float64", "float32"])
+@pytest.mark.parametrize("method", REAL_METHODS)
+def test_teapot_analytic_normals_beat_every_real_method(teapot_rows, dtype, method):
+    """Against each real stencil over its whole sweep of h: its best step's median, and
+    the smallest worst case any step reaches (bicubics favour central4 at large h: its
+    truncation error vanishes for cubics, so only the rounding is left)."""
+    analytic = next(r for r in teapot_rows if r.method == "analytic" and r.dtype == dtype)
+    steps = [r for r in teapot_rows if r.method == method and r.dtype == dtype]
+    assert len(steps) == (16 if dtype == "float64" else tool.FLOAT32_REAL_H_MIN)
+    best = _best(teapot_rows, dtype)[method]
+    assert analytic.median < best.median / 10, (method, best.h, best.median)
+    worst_cases = [r.max for r in steps if not r.failed and not np.isnan(r.max)]
+    assert analytic.max < min(worst_cases) / 2, (method, analytic.max, min(worst_cases))
+
+
+def test_teapot_float32_evaluation_follows_the_library():
+    sample = tool.teapot_sample(random=40, seed=2, k_max=6)
+    p64, n64 = teapot.evaluate(sample.patch, sample.u, sample.v)
+    q64, m64 = numerics.teapot_in(np.float64, sample.patch, sample.u, sample.v)
+    np.testing.assert_array_equal(q64, p64)  # step for step the same, bit for bit
+    np.testing.assert_array_equal(m64, n64)
+    p32, n32 = numerics.teapot_in(np.float32, sample.patch, sample.u, sample.v)
+    assert p32.dtype == n32.dtype == np.float32
+    assert np.abs(p32 - p64).max() < 1e-6  # positions are O(1) at size 1
+    assert numerics.angle_between(n32, n64).max() < 32 * np.finfo(np.float32).eps
 
 
 def test_main_writes_json_and_exits_zero(tmp_path, capsys):
@@ -139,6 +198,29 @@ def test_main_writes_json_and_exits_zero(tmp_path, capsys):
     row = next(r for r in data["rows"] if r["method"] == "forward" and r["h"] == 1e-5)
     assert row["evaluations"] == 3 and row["time_per_point"] > 0
     assert "Best step per method" in capsys.readouterr().out
+
+
+SMALL_RUN = ["--methods", "central", "complex", "--random", "4", "--k-max", "2", "--h-min", "6",
+             "--repeats", "1", "--timing-points", "50"]  # fmt: skip
+
+
+def test_main_draws_the_plot(tmp_path):
+    path = tmp_path / "x.png"
+    assert tool.main([*SMALL_RUN, "--quiet", "--plot", str(path)]) == 0
+    with Image.open(path) as image:
+        image.verify()
+    with Image.open(path) as image:
+        assert image.format == "PNG"
+        # both surfaces: two rows of (error against h, work-precision) panels
+        assert 1000 <= image.width <= 2000 and 800 <= image.height <= 1600
+
+
+def test_main_shows_progress_on_stderr(capsys):
+    assert tool.main(["--surface", "egg", "--dtype", "float64", *SMALL_RUN]) == 0
+    err = capsys.readouterr().err
+    total = 1 + 6 + 6  # analytic, central and complex at h = 1e-1 .. 1e-6
+    assert f"normals: 1/{total} egg float64 analytic" in err
+    assert f"normals: {total}/{total}" in err and f"normals: done, {total} steps" in err
 
 
 def test_help_and_plot_without_matplotlib(monkeypatch, capsys):

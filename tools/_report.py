@@ -63,9 +63,12 @@ def pyplot() -> Any:
     return plt
 
 
-def save_figure(fig: Any, path: str) -> None:
-    """Lay out, write and close a matplotlib figure (every tool's plots look alike)."""
-    fig.tight_layout()
+def save_figure(fig: Any, path: str, top: float = 1.0) -> None:
+    """Lay out, write and close a matplotlib figure (every tool's plots look alike).
+
+    `top` (a fraction of the figure's height) keeps the axes below it, leaving room above
+    for a legend of the whole figure (which the layout does not see)."""
+    fig.tight_layout(rect=(0, 0, 1, top))
     fig.savefig(path, dpi=110)
     pyplot().close(fig)
 

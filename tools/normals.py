@@ -1,6 +1,6 @@
 """Check the analytic normals against numerical ones from positions alone: a work-precision study.
 
-    python -m tools.normals                      # egg (float64, float32) and teapot (float64)
+    python -m tools.normals                      # egg and teapot, float64 and float32
     python -m tools.normals --full               # every (method, h, dtype) row, not just the best
     python -m tools.normals --json out.json --plot docs/numerics/work_precision.png
 
@@ -12,6 +12,12 @@ and the analytic normal (`egg.normal`, `teapot.evaluate`) are compared with the 
 (mpmath, 50 digits). Each row reports the median and maximum angle to it, the surface
 evaluations per normal and the run time per point (the minimum over repeats, after a warm-up,
 of one vectorised call over the whole sample, divided by its size).
+
+In float32 the teapot is evaluated from its control nets rounded to float32
+(`numerics.teapot_in`, `teapot.evaluate`'s steps in float32), and measured against the exact
+normal of the float64 nets, so the nets' rounding counts: what a float32 evaluation would
+deliver. (The meshes the renderer draws are built in float64 and rounded to float32, which
+is within half an ulp of the float64 row.)
 
 Numerical normals are oriented to the exact normal's side before measuring (positions alone do
 not say which side is out); the analytic normals are taken as they are, so an inward one is a
@@ -38,9 +44,10 @@ from eggscene.geometry import egg, teapot
 from tools import _report
 
 TOLERANCE_ULPS = {"egg": numerics.ANALYTIC_TOLERANCE_ULPS, "teapot": 32}
-"""Ulps of 1 radian the analytic normals may be off by. The egg's: its tests' 4 ulps. The
-teapot's: 32, because its tangents come from differences of control points up to ~25 times
-longer than themselves near the tip of the spout (measured worst: 18 ulps)."""
+"""Ulps (of the dtype) of 1 radian the analytic normals may be off by. The egg's: its tests'
+4 ulps. The teapot's: 32, because its tangents come from differences of control points up to
+~25 times longer than themselves near the tip of the spout (measured worst: 18 ulps in
+float64; 8 in float32, the control nets' rounding included)."""
 
 FLOAT32_REAL_H_MIN = 7
 """float32 real stencils stop at h = 1e-7: below eps32 ~ 1.2e-7, u + h == u for u ~ 1."""
@@ -139,11 +146,18 @@ def _surface_functions(
     if surface == "egg":
         return egg.position, egg.normal, numerics.exact_egg
 
+    def evaluate(u: np.ndarray, v: np.ndarray, dtype: np.dtype) -> tuple[np.ndarray, ...]:
+        # float32: the control nets rounded and the patches evaluated in float32 (the
+        # library's float64 evaluation, step for step); float64: the library's own.
+        if np.dtype(dtype) == np.float64:
+            return teapot.evaluate(patches, u, v)
+        return numerics.teapot_in(dtype, patches, u, v)
+
     def position(u: np.ndarray, v: np.ndarray, dtype: np.dtype) -> np.ndarray:
-        return teapot.evaluate(patches, u, v)[0]
+        return evaluate(u, v, dtype)[0]
 
     def normal(u: np.ndarray, v: np.ndarray, dtype: np.dtype) -> np.ndarray:
-        return teapot.evaluate(patches, u, v)[1]
+        return evaluate(u, v, dtype)[1]
 
     def reference(u: np.ndarray, v: np.ndarray) -> numerics.Reference:
         return numerics.exact_teapot(teapot.CONTROL_NETS[patches], u, v)
@@ -212,8 +226,9 @@ def study(
 
     Errors are measured on the sample; run times on the sample repeated to `timing_points`
     points, so that they are the vectorised cost per point, not numpy's per-call overhead.
-    The teapot is evaluated in float64 only (`teapot.evaluate`), and without the complex
-    step (its evaluation is real); float32 real stencils stop at `FLOAT32_REAL_H_MIN`.
+    The teapot is evaluated by `teapot.evaluate` in float64 and by `numerics.teapot_in`
+    (control nets rounded to float32) in float32, without the complex step (its evaluation
+    is real); float32 real stencils stop at `FLOAT32_REAL_H_MIN`.
     """
     rows = []
     for sample in samples:
@@ -224,8 +239,6 @@ def study(
         )
         for name in dtypes:
             dtype = np.dtype(name)
-            if sample.surface == "teapot" and dtype != np.float64:
-                continue
             u, v = sample.u.astype(dtype), sample.v.astype(dtype)
             u_t, v_t = np.resize(u, size), np.resize(v, size)
             reference = exact(u.astype(np.float64), v.astype(np.float64))
@@ -290,8 +303,6 @@ def step_count(
     total = 0
     for sample in samples:
         for name in dtypes:
-            if sample.surface == "teapot" and name != "float64":
-                continue
             total += 1
             for method in methods:
                 spec = numerics.METHODS[method]
@@ -469,9 +480,24 @@ def plot(rows: Sequence[Row], path: str) -> None:
             ax.grid(True, which="major", alpha=0.3)
             ax.set_ylim(bottom=floor / 2)
             ax.xaxis.set_minor_formatter(plt.NullFormatter())
-        ax_h.legend(fontsize=7, ncol=3, loc="upper center")
-    fig.suptitle("Normals from positions vs the analytic normals; truth: mpmath, 50 digits")
-    _report.save_figure(fig, path)
+    # One legend for every panel, above them: inside an axes it covered the curves.
+    from matplotlib.lines import Line2D
+
+    present = [m for m in numerics.METHODS if any(r.method == m for r in rows)]
+    handles = [Line2D([], [], color=colors[m], marker="o", ms=4, label=m) for m in present]
+    handles += [
+        Line2D([], [], color="k", marker="*", ms=9, mfc="gold", label="analytic"),
+        Line2D([], [], color="0.4", marker="o", ms=6, label="float64: solid line, filled dot"),
+        Line2D([], [], color="0.4", ls="--", marker="o", ms=6, mfc="white",
+               label="float32: dashed line, open dot"),
+    ]  # fmt: skip
+    height = fig.get_figheight()
+    fig.suptitle(
+        "Normals from positions vs the analytic normals; truth: mpmath, 50 digits", y=0.995
+    )
+    fig.legend(handles=handles, loc="upper center", ncol=len(handles), fontsize=8,
+               frameon=False, bbox_to_anchor=(0.5, 1 - 0.35 / height))  # fmt: skip
+    _report.save_figure(fig, path, top=1 - 0.75 / height)
 
 
 def parser() -> argparse.ArgumentParser:

@@ -15,6 +15,23 @@ from eggscene.mesh import Mesh
 headless.select_headless()
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
+    """With EGGSCENE_NO_SKIPS=1 (as CI sets it) a skipped test fails, with its reason: CI has
+    every package installed, so a skip there means a test that did not run (no Xvfb, no
+    compatibility context), and a run must not pass on tests that did not run."""
+    outcome = yield
+    report = outcome.get_result()
+    if (
+        os.environ.get("EGGSCENE_NO_SKIPS") == "1"
+        and report.skipped
+        and not hasattr(report, "wasxfail")
+    ):
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else report.longrepr
+        report.outcome = "failed"
+        report.longrepr = f"skipped ({reason}), but EGGSCENE_NO_SKIPS=1 allows no skips"
+
+
 @pytest.fixture(scope="session")
 def gl_context() -> None:
     """A current headless (EGL) OpenGL 3.3 context for the whole session.

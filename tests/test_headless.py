@@ -421,7 +421,7 @@ def test_gl_tests_skip_without_egl_and_fail_when_gl_is_required(tmp_path):
             cwd=tmp_path,
             capture_output=True,
             text=True,
-            env={**os.environ, **no_egl, "EGGSCENE_REQUIRE_GL": required},
+            env={**os.environ, **no_egl, "EGGSCENE_REQUIRE_GL": required, "EGGSCENE_NO_SKIPS": "0"},
             timeout=120,
         )
         outcomes[required] = (result.returncode, result.stdout)

@@ -29,7 +29,7 @@ def orbit_angles(offset: np.ndarray) -> tuple[float, float, float]:
     Azimuth in [0, 2 pi), elevation in [-pi/2, pi/2]; `offset` must not be zero.
     """
     x, y, z = (float(c) for c in offset)
-    radius = math.sqrt(x * x + y * y + z * z)
+    radius = math.hypot(x, y, z)  # neither over- nor underflows where x * x would
     if radius == 0:
         raise ValueError("a zero offset has no direction")
     return radius, wrap(math.atan2(z, x)), math.asin(max(-1.0, min(1.0, y / radius)))
@@ -41,11 +41,9 @@ def up_basis(up: np.ndarray | tuple[float, float, float]) -> np.ndarray:
     The orbit formula has its pole on y; for the usual up = +y this is the identity, so the
     camera's azimuth and elevation mean what they mean for lights.
     """
-    u = np.asarray(up, dtype=np.float64)
-    u = u / np.linalg.norm(u)
+    u = transform.unit(up)  # up may be as short as 1e-300 or as long as 1e300
     side = np.array([1.0, 0.0, 0.0]) if abs(u[0]) < 0.9 else np.array([0.0, 0.0, -1.0])
-    side = side - side.dot(u) * u
-    side /= np.linalg.norm(side)
+    side = transform.unit(side - side.dot(u) * u)
     return np.column_stack([side, u, np.cross(side, u)])
 
 

@@ -88,6 +88,27 @@ def test_camera_drag_is_proportional_and_keeps_the_distance():
     assert camera.eye() == pytest.approx([0, 0, 20], abs=1e-12)
 
 
+@pytest.mark.parametrize(
+    ("eye", "up"),
+    [
+        ("[0, 0, 20]", "[0, 1e-300, 0]"),
+        ("[1e300, 0, 1e300]", "[0, 1, 0]"),
+        ("[0, 0, 1e-200]", "[0, 1e300, 0]"),
+    ],
+)
+def test_a_camera_of_any_scale_orbits_without_nan(eye: str, up: str):
+    """The loader accepts eye and up of any finite length; the orbit's frame and angles
+    must too (a naive norm over- or underflows to NaN)."""
+    scene = camera_scene(eye, up)
+    camera = CameraOrbit(scene.camera)
+    size = math.hypot(*scene.camera.eye)
+    assert camera.eye() == pytest.approx(scene.camera.eye, abs=1e-12 * size)
+    camera.drag(40, 12)
+    view = camera.view_matrix()
+    assert np.isfinite(camera.eye()).all() and np.isfinite(view).all()
+    assert math.hypot(*camera.eye()) == pytest.approx(size)
+
+
 def test_dragging_right_turns_the_scene_right():
     """The camera goes round to the scene's left: the point in front turns to the right."""
     camera = CameraOrbit(camera_scene().camera)

@@ -203,6 +203,7 @@ def test_duplicate_material_names_are_reported():
         ("camera: {near: 0}", "s.yaml:1:16: camera.near: 0 is out of range (must be > 0)"),
         ("camera: {near: 5, far: 2}", "s.yaml:1:24: camera.far: far (2) must be greater than"),
         ("camera: {up: [0, 0, 1]}", "s.yaml:1:14: camera.up: up is parallel to the view"),
+        ("camera: {up: [0, 0, 0]}", "s.yaml:1:14: camera.up: up is the zero vector"),
         ("camera: {eye: [0, 0, 0]}", "s.yaml:1:15: camera.eye: eye and target are the same"),
         ("camera: {eye: [0, 0, .nan]}", "s.yaml:1:22: camera.eye[2]: expected a finite number"),
         ("camera: {eye: [0, 0, .inf]}", "s.yaml:1:22: camera.eye[2]: expected a finite number"),

@@ -42,6 +42,13 @@ class CameraReader(Validator):
                 "eye and target are the same point",
                 "move the eye away from the point it looks at",
             )
+        elif all(c == 0 for c in up):
+            self.error(
+                m.get("up") or node,
+                "camera.up",
+                "up is the zero vector, which has no direction",
+                "give the direction that is up on the screen, e.g. [0, 1, 0]",
+            )
         else:
             # The sine of the angle between them, from unit vectors: |view| may be 1e300 or
             # |up| 1e-300, whose squares overflow or underflow.

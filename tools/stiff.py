@@ -10,11 +10,13 @@ lighting produced would show. It passes when nothing raised, no pixel of the flo
 NaN, and on chosen pixels the picture matches the formula (`eggscene.reference`, float64) to
 within `MAX_LEVELS` of 255 and the float image matches the unclamped formula to within a
 relative `FLOAT_RTOL` (so that colours far above 1, which saturate the picture, are checked
-too). The chosen pixels are the interior ones (away from silhouettes) where the reference
-image is smooth (no neighbour more than `SMOOTH_LEVELS` away), since a highlight one pixel
-wide or a jump of a saturated colour says more about where a pixel centre falls than about
-the arithmetic. Two cases need no GL: float32 geometry at the polynomial's
-roots, and orbit positions at and beyond the poles of the light's sphere.
+too); the formula is given the inputs as the renderer uploads them (`as_uploaded`: a value
+beyond float32's range is clipped to its largest). The chosen pixels are the interior ones
+(away from silhouettes) where the reference image is smooth (no neighbour more than
+`SMOOTH_LEVELS` away), since a highlight one pixel wide or a jump of a saturated colour says
+more about where a pixel centre falls than about the arithmetic. Two cases need no GL:
+float32 geometry at the polynomial's roots, and orbit positions at and beyond the poles of
+the light's sphere.
 
 Exit status: 0 when every case passes, 1 otherwise, 2 on a usage error.
 """
@@ -22,6 +24,7 @@ Exit status: 0 when every case passes, 1 otherwise, 2 on a usage error.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import sys
 import time
@@ -37,7 +40,7 @@ from eggscene import headless, numerics, reference
 from eggscene.geometry import egg
 from eggscene.loader import load_scene_text
 from eggscene.orbit import orbit_position
-from eggscene.scene import Scene
+from eggscene.scene import Attenuation, Light, Material, Node, Scene
 from tools import _report
 
 MAX_LEVELS = 2.0
@@ -219,6 +222,45 @@ def float_relative_error(raw: np.ndarray, formula: np.ndarray) -> float:
     return float(error.max()) if not np.isnan(error).any() else float("nan")
 
 
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
+def as_uploaded(scene: Scene) -> Scene:
+    """`scene` with every colour, attenuation coefficient and shininess clipped to float32's
+    largest, as the renderer uploads them (its uniforms are float32, and inf would give NaN):
+    the inputs the GPU's formula really has. The same scene when nothing is beyond float32.
+    """
+
+    def rgb(values: tuple[float, ...]) -> tuple[float, ...]:
+        return tuple(float(np.clip(x, -FLOAT32_MAX, FLOAT32_MAX)) for x in values)
+
+    def material(m: Material) -> Material:
+        return dataclasses.replace(m, ambient=rgb(m.ambient), diffuse=rgb(m.diffuse),
+                                   specular=rgb(m.specular), emission=rgb(m.emission),
+                                   shininess=min(m.shininess, FLOAT32_MAX))  # fmt: skip
+
+    def node(n: Node) -> Node:
+        return dataclasses.replace(n, material=material(n.material),
+                                   children=tuple(node(c) for c in n.children))  # fmt: skip
+
+    def light(li: Light) -> Light:
+        a = li.attenuation
+        att = Attenuation(*rgb((a.constant, a.linear, a.quadratic)))
+        return dataclasses.replace(li, ambient=rgb(li.ambient), diffuse=rgb(li.diffuse),
+                                   specular=rgb(li.specular), attenuation=att)  # fmt: skip
+
+    lighting = dataclasses.replace(
+        scene.lighting, global_ambient=rgb(scene.lighting.global_ambient)
+    )
+    uploaded = dataclasses.replace(
+        scene,
+        lighting=lighting,
+        objects=tuple(node(n) for n in scene.objects),
+        lights=tuple(light(li) for li in scene.lights),
+    )
+    return scene if uploaded == scene else uploaded
+
+
 def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict]:
     """Draw `scene` headless (RGBA8 and unclamped RGBA32F) and hold it to the formula; with
     `save`, write the picture and the reference side by side to that PNG."""
@@ -226,8 +268,9 @@ def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict
     image = headless.render(scene, size)
     picture = image.astype(np.float64)
     raw = headless.render_float(scene, size, clamp=False)
-    frame = reference.render_frame(scene, size)
-    unclamped = reference.render_frame(scene, size, clamp=False).color
+    formula = as_uploaded(scene)  # a float32 uniform cannot hold more
+    frame = reference.render_frame(formula, size)
+    unclamped = reference.render_frame(formula, size, clamp=False).color
     chosen = chosen_pixels(frame)
     nan = int(np.isnan(raw).any(axis=-1).sum())
     inf = int(np.isinf(raw).any(axis=-1).sum())
@@ -244,6 +287,7 @@ def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict
         "float_rel_error": rel_worst,
         "float_max": float(np.nanmax(np.where(np.isinf(raw), np.nan, raw))),
         "formula_max": float(unclamped.max()),
+        "inputs_clipped": formula is not scene,
         "picture_mean": float(picture.mean()),
     }
     if save:
@@ -256,6 +300,8 @@ def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict
               f"(tol {FLOAT_RTOL:.0e}) on {chosen.sum()} px; NaN px {nan}")  # fmt: skip
     if inf:
         figure += f"; inf px {inf}"
+    if formula is not scene:
+        figure += "; inputs beyond float32 clipped to its largest, as uploaded"
     if error.size == 0:
         figure += "; no pixel to check"
     return passed, figure, details

@@ -92,8 +92,10 @@ class App:
             [sys.executable, "-m", "eggscene", "run", str(scene),
              *size, *(f"--set={o}" for o in overrides)],
             cwd=ROOT, env=self.env,
-            stdout=self.stdout_path.open("w"), stderr=self.stderr_path.open("w"),
+            stdout=(logs_out := self.stdout_path.open("w")),
+            stderr=(logs_err := self.stderr_path.open("w")),
         )  # fmt: skip
+        self._logs = (logs_out, logs_err)  # the child has its own copies; ours close in close()
         title = load_scene(scene).title
         try:
             found = self.xdotool("search", "--sync", "--onlyvisible", "--name", re.escape(title))
@@ -176,6 +178,8 @@ class App:
             except subprocess.TimeoutExpired:
                 self.process.kill()
                 self.process.wait(10)
+        for log in self._logs:
+            log.close()
 
 
 @pytest.fixture

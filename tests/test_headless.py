@@ -92,7 +92,9 @@ def draw_float(
 
 
 def covered(image: np.ndarray) -> np.ndarray:
-    return image.sum(axis=2) > 0
+    """Pixels the object covers: any channel above the black background (no sum, which
+    overflows float32 where the channels are huge)."""
+    return (image > 0).any(axis=2)
 
 
 # ---- render(): shape, orientation, size ------------------------------------------------------

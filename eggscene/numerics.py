@@ -344,51 +344,6 @@ def _egg_cross(u: object, v: object) -> tuple[list, list]:
     return _cross(r_u, r_v), [f * c, g, f * s]
 
 
-def teapot_in(
-    dtype: DTypeLike, patch: ArrayLike, u: ArrayLike, v: ArrayLike
-) -> tuple[np.ndarray, np.ndarray]:
-    """`teapot.evaluate` (size 1) with its arithmetic in `dtype`: positions and normals.
-
-    `teapot.evaluate` works in float64 only (the meshes are built in float64 and rounded);
-    this follows it step by step, with its own helpers, on the control nets and parameters
-    rounded to `dtype`, so that the normals study can ask what float32 evaluation costs. In
-    float64 it gives `teapot.evaluate`'s bits (tests/test_tools_normals.py).
-
-    Parameters
-    ----------
-    dtype : float32 or float64, the arithmetic
-    patch : (N,) int, patch index per point
-    u, v : (N,) parameters, rounded to `dtype`
-
-    Returns
-    -------
-    positions, normals : (N, 3) of `dtype`, object space; normals unit, outward
-    """
-    from eggscene.geometry import teapot
-
-    dtype = np.dtype(dtype)
-    patch, u, v = np.broadcast_arrays(
-        np.asarray(patch, dtype=np.intp), np.asarray(u, dtype), np.asarray(v, dtype)
-    )
-    one = dtype.type(1)
-    nets = np.moveaxis(teapot.CONTROL_NETS.astype(dtype)[patch], -1, 0)  # (3, N, 4 i, 4 j)
-    by_column = tuple(nets[..., j] for j in range(4))
-    sv, tv = v[..., None], one - v[..., None]
-    rows = teapot._cubic(teapot._weights(sv, tv), by_column)  # (3, N, 4): row i at v
-    rows_v = teapot._cubic_derivative(sv, tv, by_column)
-    su, tu = u, one - u
-    wu = teapot._weights(su, tu)
-    rows, rows_v = tuple(rows[..., i] for i in range(4)), tuple(rows_v[..., i] for i in range(4))
-    positions = teapot._cubic(wu, rows)
-    du = teapot._cubic_derivative(su, tu, rows)
-    dv = teapot._cubic(wu, rows_v)
-    apex = np.isin(patch, teapot.APEX_PATCHES) & (u == 0)
-    if np.any(apex):
-        dv = np.where(apex, teapot._cubic_derivative(su, tu, rows_v), dv)
-    normals = teapot._unit_cross(dv, du)
-    return np.moveaxis(positions, 0, -1), np.moveaxis(normals, 0, -1)
-
-
 def exact_teapot(nets: np.ndarray, u: ArrayLike, v: ArrayLike) -> Reference:
     """Exact unit normals dP/dv x dP/du of bicubic Bezier patches (freeglut's orientation).
 

@@ -7,6 +7,7 @@ from math import comb
 import numpy as np
 import pytest
 
+from eggscene import numerics
 from eggscene.geometry import build, teapot, teapot_data
 from eggscene.scene import Shape
 
@@ -410,3 +411,20 @@ def test_build_dispatches_to_teapot():
     m = build(Shape("teapot", resolution=5, size=2.0), dtype=np.float64)
     assert m.vertex_count == vertex_count(5)
     assert m.positions[:, 1].max() == pytest.approx(2 * 0.7875)
+
+
+def test_evaluate_in_float32_is_float32_arithmetic_near_float64():
+    """dtype=float32 rounds the nets and parameters and computes every step in float32: the
+    result is float32 and within a few float32 ulps of the float64 evaluation."""
+    rng = np.random.default_rng(5)
+    patch = rng.integers(0, teapot.PATCH_COUNT, 500)
+    u, v = rng.random(500), rng.random(500)
+    u[:16] = 0.0  # the apex rows of the knob and bottom patches among them
+    p64, n64 = teapot.evaluate(patch, u, v)
+    p32, n32 = teapot.evaluate(patch, u, v, dtype=np.float32)
+    assert p32.dtype == n32.dtype == np.float32
+    assert np.abs(p32 - p64).max() < 1e-6  # positions are O(1) at size 1
+    # the angle from atan2(|a x b|, a . b): arccos of a cosine near 1 would lose it
+    assert numerics.angle_between(n32, n64).max() < 32 * np.finfo(np.float32).eps
+    with pytest.raises(ValueError, match="float32 or float64"):
+        teapot.evaluate(patch, u, v, dtype=np.float16)

@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from eggscene import numerics
-from eggscene.geometry import egg, teapot
+from eggscene.geometry import egg
 from tools import _report
 from tools import normals as tool
 
@@ -169,18 +169,6 @@ def test_teapot_analytic_normals_beat_every_real_method(teapot_rows, dtype, meth
     assert analytic.median < best.median / 10, (method, best.h, best.median)
     worst_cases = [r.max for r in steps if not r.failed and not np.isnan(r.max)]
     assert analytic.max < min(worst_cases) / 2, (method, analytic.max, min(worst_cases))
-
-
-def test_teapot_float32_evaluation_follows_the_library():
-    sample = tool.teapot_sample(random=40, seed=2, k_max=6)
-    p64, n64 = teapot.evaluate(sample.patch, sample.u, sample.v)
-    q64, m64 = numerics.teapot_in(np.float64, sample.patch, sample.u, sample.v)
-    np.testing.assert_array_equal(q64, p64)  # step for step the same, bit for bit
-    np.testing.assert_array_equal(m64, n64)
-    p32, n32 = numerics.teapot_in(np.float32, sample.patch, sample.u, sample.v)
-    assert p32.dtype == n32.dtype == np.float32
-    assert np.abs(p32 - p64).max() < 1e-6  # positions are O(1) at size 1
-    assert numerics.angle_between(n32, n64).max() < 32 * np.finfo(np.float32).eps
 
 
 def test_main_writes_json_and_exits_zero(tmp_path, capsys):

@@ -14,7 +14,7 @@ evaluations per normal and the run time per point (the minimum over repeats, aft
 of one vectorised call over the whole sample, divided by its size).
 
 In float32 the teapot is evaluated from its control nets rounded to float32
-(`numerics.teapot_in`, `teapot.evaluate`'s steps in float32), and measured against the exact
+(`teapot.evaluate(..., dtype=float32)`), and measured against the exact
 normal of the float64 nets, so the nets' rounding counts: what a float32 evaluation would
 deliver. (The meshes the renderer draws are built in float64 and rounded to float32, which
 is within half an ulp of the float64 row.)
@@ -147,11 +147,8 @@ def _surface_functions(
         return egg.position, egg.normal, numerics.exact_egg
 
     def evaluate(u: np.ndarray, v: np.ndarray, dtype: np.dtype) -> tuple[np.ndarray, ...]:
-        # float32: the control nets rounded and the patches evaluated in float32 (the
-        # library's float64 evaluation, step for step); float64: the library's own.
-        if np.dtype(dtype) == np.float64:
-            return teapot.evaluate(patches, u, v)
-        return numerics.teapot_in(dtype, patches, u, v)
+        # float32: the control nets rounded and every step in float32
+        return teapot.evaluate(patches, u, v, dtype=dtype)
 
     def position(u: np.ndarray, v: np.ndarray, dtype: np.dtype) -> np.ndarray:
         return evaluate(u, v, dtype)[0]
@@ -226,8 +223,8 @@ def study(
 
     Errors are measured on the sample; run times on the sample repeated to `timing_points`
     points, so that they are the vectorised cost per point, not numpy's per-call overhead.
-    The teapot is evaluated by `teapot.evaluate` in float64 and by `numerics.teapot_in`
-    (control nets rounded to float32) in float32, without the complex step (its evaluation
+    The teapot is evaluated by `teapot.evaluate` in float64 and in float32 (control nets
+    rounded to float32), without the complex step (its evaluation
     is real); float32 real stencils stop at `FLOAT32_REAL_H_MIN`.
     """
     rows = []

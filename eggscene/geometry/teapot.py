@@ -172,7 +172,7 @@ def _check_size(size: float) -> float:
 
 
 def evaluate(
-    patch: ArrayLike, u: ArrayLike, v: ArrayLike, size: float = 1.0
+    patch: ArrayLike, u: ArrayLike, v: ArrayLike, size: float = 1.0, dtype: DTypeLike = np.float64
 ) -> tuple[np.ndarray, np.ndarray]:
     """Points and outward unit normals of teapot patches at arbitrary parameters.
 
@@ -191,24 +191,32 @@ def evaluate(
         Patch parameters; `patch`, `u` and `v` broadcast together to a shape S.
     size : float
         glutSolidTeapot's size, > 0.
+    dtype : float64 (the default) or float32
+        The arithmetic: the control nets, `u` and `v` are rounded to it and every step is
+        computed in it, as a float32 evaluation on a GPU would be (the meshes are built in
+        float64 and rounded, which is more exact).
 
     Returns
     -------
-    positions : (*S, 3) float64, object space
-    normals : (*S, 3) float64, object space, unit length, outward
+    positions : (*S, 3) of `dtype`, object space
+    normals : (*S, 3) of `dtype`, object space, unit length, outward
     """
     size = _check_size(size)
+    dtype = np.dtype(dtype)
+    if dtype not in (np.float32, np.float64):
+        raise ValueError(f"dtype must be float32 or float64, got {dtype}")
     patch, u, v = np.broadcast_arrays(
-        np.asarray(patch, dtype=np.intp), np.asarray(u, np.float64), np.asarray(v, np.float64)
+        np.asarray(patch, dtype=np.intp), np.asarray(u, dtype), np.asarray(v, dtype)
     )
     if np.any((patch < 0) | (patch >= PATCH_COUNT)):
         raise IndexError(f"patch index out of range [0, {PATCH_COUNT})")
-    nets = np.moveaxis(CONTROL_NETS[patch], -1, 0)  # (3, *S, 4 i, 4 j)
+    one = dtype.type(1)
+    nets = np.moveaxis(CONTROL_NETS.astype(dtype, copy=False)[patch], -1, 0)  # (3, *S, 4, 4)
     by_column = tuple(nets[..., j] for j in range(4))  # (3, *S, 4 i) each
-    sv, tv = v[..., None], 1.0 - v[..., None]
+    sv, tv = v[..., None], one - v[..., None]
     rows = _cubic(_weights(sv, tv), by_column)  # (3, *S, 4): row i at v
     rows_v = _cubic_derivative(sv, tv, by_column)  # d/dv of each row
-    su, tu = u, 1.0 - u
+    su, tu = u, one - u
     wu = _weights(su, tu)
     rows, rows_v = tuple(rows[..., i] for i in range(4)), tuple(rows_v[..., i] for i in range(4))
     positions = _cubic(wu, rows)
@@ -218,7 +226,7 @@ def evaluate(
     if np.any(apex):
         dv = np.where(apex, _cubic_derivative(su, tu, rows_v), dv)
     normals = _unit_cross(dv, du)
-    return np.moveaxis(positions, 0, -1) * size, np.moveaxis(normals, 0, -1)
+    return np.moveaxis(positions, 0, -1) * dtype.type(size), np.moveaxis(normals, 0, -1)
 
 
 def patch_points(resolution: int, size: float = 1.0) -> tuple[np.ndarray, np.ndarray]:

@@ -147,7 +147,7 @@ def cases(quick: bool) -> dict[str, list[tuple[str, Callable[[], dict]]]]:
             for n in (0, 1, 128, 10000)
         ],
         "attenuation": [
-            (f"attenuation {c}/{lin}/{q}",
+            (f"attenuation {c:g}/{lin:g}/{q:g}",
              lambda c=c, lin=lin, q=q: scene_dict(size, lights=[light(attenuation={
                  "constant": c, "linear": lin, "quadratic": q})]))
             for c, lin, q in ((1e-12, 0, 0), (0, 0, 1e-12), (0, 1e-12, 0), (1e6, 1e6, 1e6),
@@ -179,6 +179,8 @@ def cases(quick: bool) -> dict[str, list[tuple[str, Callable[[], dict]]]]:
             ("colour 1000, gouraud",
              lambda: scene_dict(size, lights=[light(color=[1000, 1000, 1000])],
                                 lighting={"shading": "gouraud"})),
+            ("light colour 1e39 (beyond float32)",
+             lambda: scene_dict(size, lights=[light(color=[1e39, 1e39, 1e39])])),
         ],
     }  # fmt: skip
     return out

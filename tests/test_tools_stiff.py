@@ -67,7 +67,7 @@ def test_an_unclamped_value_off_the_formula_fails(gl_context, monkeypatch):
 
     monkeypatch.setattr(stiff.reference, "render_frame", brighter)
     results = stiff.run(quick=True, groups=["colour"])
-    assert len(results) == 3
+    assert len(results) == 4  # 1000, 50 and 20, 1000 with gouraud, 1e39
     for r in results:
         assert not r.passed, r.name
         assert r.details["max_levels"] <= stiff.MAX_LEVELS, r.name

@@ -116,6 +116,7 @@ class SceneWindow(pyglet.window.Window):
         self._char_width = max(probe.content_width / 32, 1.0)  # monospace: one advance
         self._line_height = probe.content_height
         self._hud_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 150))
+        self._hud_back_box = (0, 0, 1, 1)
         self._errors = pyglet.text.Label(
             "", x=MARGIN, y=MARGIN, font_name=FONT, font_size=FONT_SIZE, multiline=True,
             width=max(width - 2 * MARGIN, 16), anchor_y="bottom", color=ERROR_COLOR,
@@ -279,8 +280,11 @@ class SceneWindow(pyglet.window.Window):
         self._set_hud_lines(lines)
         width = max((label.content_width for label in self._hud_labels), default=0)
         height = len(lines) * self._line_height
-        self._hud_back.position = (0, self.height - height - 2 * MARGIN)
-        self._hud_back.width, self._hud_back.height = width + 2 * MARGIN, height + 2 * MARGIN
+        back = (0, self.height - height - 2 * MARGIN, width + 2 * MARGIN, height + 2 * MARGIN)
+        if back != self._hud_back_box:  # each assignment re-uploads the rectangle's vertices
+            self._hud_back_box = back
+            self._hud_back.position = back[:2]
+            self._hud_back.width, self._hud_back.height = back[2:]
         self._hud_back.draw()
         self._hud_batch.draw()
 

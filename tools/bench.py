@@ -549,7 +549,7 @@ def bench_interaction(quick: bool) -> list[Result]:
             counter.close()
         return events_s, python_s, frame_s, counter.count, window.renderer.upload_count - meshes
 
-    _, still_python, _, _, _ = drawn(still=True)
+    _, still_python, _, still_uploads, _ = drawn(still=True)
     event_s, python_s, frame_s, uploads, mesh_uploads = drawn(still=False)
     window.close()
     shared.set_current()  # back to the headless context for the later sections
@@ -597,7 +597,8 @@ def bench_interaction(quick: bool) -> list[Result]:
             met=mesh_uploads == 0,
             extra={
                 "uploads": mesh_uploads,
-                "all_buffer_uploads_per_frame": uploads / events,
+                "all_buffer_uploads_per_frame": uploads / events,  # the HUD's text
+                "all_buffer_uploads_per_still_frame": still_uploads / events,
             },
         ),
     ]
@@ -756,7 +757,8 @@ def main(argv: list[str] | None = None) -> int:
         results += section
         if not args.quiet:
             for r in section:
-                print(f"bench:   {r.name}: {_ms(r.timing.median).strip()}", file=sys.stderr)
+                ratio = f", {r.ratio:.3g}x its baseline" if r.ratio is not None else ""
+                print(f"bench:   {r.name}: {_ms(r.timing.median).strip()}{ratio}", file=sys.stderr)
             print(f"bench: {name} done in {time.perf_counter() - started:.1f} s", file=sys.stderr)
     document = json.dumps(to_json(info, results, skipped), indent=2)
     if args.json == "-":

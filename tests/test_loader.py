@@ -675,13 +675,21 @@ def test_up_across_the_view_is_accepted_at_any_scale(camera: str):
         "{up: [0, 0, 1e-300]}",
         "{up: [0, 0, 1e300]}",
         "{up: [1e-300, 0, 1]}",
-        "{eye: [1.7e308, 0, 0], target: [-1.7e308, 0, 0], up: [1, 0, 0]}",
     ],
-    ids=["tiny up", "huge up", "nearly along", "view beyond a float"],
+    ids=["tiny up", "huge up", "nearly along"],
 )
 def test_up_along_the_view_is_parallel_at_any_scale(camera: str):
     message = only_problem(f"camera: {camera}\n")
     assert "camera.up: up is parallel to the view direction (eye - target)" in message
+
+
+def test_an_eye_and_target_further_apart_than_a_float_are_refused():
+    """The camera orbits its target at |eye - target|, so that distance must be a float."""
+    message = only_problem("camera: {eye: [1.7e308, 0, 0], target: [-1.7e308, 0, 0]}\n")
+    assert message == (
+        "s.yaml:1:15: camera.eye: eye and target are further apart than a float can hold "
+        "(keep |eye - target| below about 1.8e308, e.g. move the target nearer)"
+    )
 
 
 def test_a_list_as_a_key_in_a_merged_mapping_is_a_problem_not_a_crash():

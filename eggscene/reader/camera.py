@@ -33,9 +33,16 @@ class CameraReader(Validator):
                 None if "far" in m else f"far is {fmt(far)} unless given; give a larger far",
             )
         view = tuple(e - t for e, t in zip(eye, target, strict=True))
-        if not all(math.isfinite(c) for c in view):  # eye and target 1e308 apart: halve both
-            view = tuple(e / 2 - t / 2 for e, t in zip(eye, target, strict=True))
-        if all(c == 0 for c in view):
+        if not all(math.isfinite(c) for c in view):
+            # The camera orbits its target at this distance (and projects with it): it must
+            # be a float, not only eye and target.
+            self.error(
+                m.get("eye") or node,
+                "camera.eye",
+                "eye and target are further apart than a float can hold",
+                "keep |eye - target| below about 1.8e308, e.g. move the target nearer",
+            )
+        elif all(c == 0 for c in view):
             self.error(
                 m.get("eye") or node,
                 "camera.eye",

@@ -109,7 +109,8 @@ class SceneWindow(pyglet.window.Window):
         self._hud_frame: float | None = None
         # One single-line label per HUD line, drawn as one batch: while a light is dragged
         # only its own line changes, and laying out one line costs a fraction of relaying
-        # the whole multi-line text (measured: 7 ms a frame for the whole HUD).
+        # the whole multi-line text (measured side by side: 0.2 ms for one line, 1.9 to 2.7 ms
+        # for the whole HUD).
         self._hud_batch = pyglet.graphics.Batch()
         self._hud_labels: list[pyglet.text.Label] = []
         probe = pyglet.text.Label("M" * 32, font_name=FONT, font_size=FONT_SIZE)

@@ -56,6 +56,9 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
     by_name = {row["name"]: row for row in data["results"]}
     drag = next(r for n, r in by_name.items() if n.startswith("drag: frame"))
     assert drag["extra"]["uploads"] == 0, "moving a light must update uniforms only"
+    # counted on every glBufferData / glBufferSubData, not by the renderer itself
+    assert drag["extra"]["all_buffer_uploads_hud_off"] == 0, "with the HUD off, nothing at all"
+    assert drag["met"]
     assert by_name["eggscene check two_lights (cold process)"]["met"], "check imported pyglet"
     assert "ratio = this figure's median / its baseline's median" in result.stdout
     assert "bench: mesh done in" in result.stderr, "progress goes to stderr"
@@ -73,3 +76,21 @@ def test_json_to_stdout_replaces_the_table(gl_context):
     data = json.loads(result.stdout)
     assert {row["section"] for row in data["results"]} == {"mesh"}
     assert result.stderr == ""
+
+
+def test_the_upload_counter_sees_the_renderers_uploads_and_unpatches(gl_context):
+    from pyglet import gl
+
+    from eggscene.loader import load_scene
+    from eggscene.renderer import Renderer
+    from tools.bench import UploadCounter
+
+    original = gl.glBufferData
+    counter = UploadCounter()
+    try:
+        renderer = Renderer(load_scene(ROOT / "scenes" / "teapot.yaml"))  # one mesh: 2 uploads
+    finally:
+        counter.close()
+    assert counter.count == renderer.upload_count == 2
+    assert gl.glBufferData is original
+    renderer.delete()

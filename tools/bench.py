@@ -551,6 +551,8 @@ def bench_interaction(quick: bool) -> list[Result]:
 
     _, still_python, _, still_uploads, _ = drawn(still=True)
     event_s, python_s, frame_s, uploads, mesh_uploads = drawn(still=False)
+    window.show_hud = False  # the HUD's text is the only thing that changes besides uniforms
+    *_, bare_uploads, _ = drawn(still=False)
     window.close()
     shared.set_current()  # back to the headless context for the later sections
 
@@ -593,10 +595,11 @@ def bench_interaction(quick: bool) -> list[Result]:
             _timing(frame_s),
             "empty frame (clear + glFinish)",
             empty_frame,
-            goal="no vertex-buffer uploads of the scene while dragging",
-            met=mesh_uploads == 0,
+            goal="no vertex-buffer uploads of the scene while dragging (none at all, HUD off)",
+            met=mesh_uploads == 0 and bare_uploads == 0,
             extra={
                 "uploads": mesh_uploads,
+                "all_buffer_uploads_hud_off": bare_uploads,
                 "all_buffer_uploads_per_frame": uploads / events,  # the HUD's text
                 "all_buffer_uploads_per_still_frame": still_uploads / events,
             },

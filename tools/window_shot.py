@@ -11,94 +11,75 @@ picture is made.
 from __future__ import annotations
 
 import argparse
-import os
-import re
-import shutil
+import contextlib
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
-from eggscene.loader import load_scene
+import numpy as np
+from PIL import Image
+
+from eggscene.commands.common import load_or_report, parse_size
+from tools import xscreen
+from tools.xscreen import XScreenError
 
 
-class ShotError(RuntimeError):
-    """The virtual screen or the window could not be had; the message says why."""
+def shows_a_frame(image: np.ndarray) -> bool:
+    """Whether `image` ((H, W, 3)) looks drawn: not one flat colour, as a window not drawn yet
+    is (X's black, which may be the scene's background too); a drawn one has at least the
+    HUD's text. (Not "some of it is the background": in a small window the HUD's translucent
+    backing covers all of it.)"""
+    return bool((image != image[0, 0]).any())
 
 
-def start_xvfb() -> tuple[subprocess.Popen, str]:
-    """A fresh Xvfb on a display number it picks itself; (process, ':N')."""
-    xvfb = shutil.which("Xvfb")
-    if xvfb is None:
-        raise ShotError("Xvfb is not installed (apt install xvfb)")
-    read, write = os.pipe()
-    server = subprocess.Popen(
-        [xvfb, "-displayfd", str(write), "-screen", "0", "1920x1200x24", "-nolisten", "tcp"],
-        pass_fds=(write,),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    os.close(write)
-    number, deadline = b"", time.monotonic() + 20
-    while not number.endswith(b"\n") and time.monotonic() < deadline:
-        chunk = os.read(read, 16)
-        if not chunk:
-            break
-        number += chunk
-    os.close(read)
-    if not number.strip():
-        server.kill()
-        raise ShotError("Xvfb did not start")
-    return server, f":{int(number)}"
+def shoot(path: Path, title: str, overrides: list[str], settle: float = 1.0) -> np.ndarray:
+    """Run the app on `path` (its window titled `title`) under Xvfb, wait for its first steady
+    frame and then `settle` seconds more (the HUD's frame time is an average over frames);
+    the window as the X server shows it, (H, W, 3) uint8."""
+    xscreen.require_tools()
+    with contextlib.ExitStack() as cleanup:  # undone in reverse: the app, its log, Xvfb
+        server, display = xscreen.start_xvfb()
+        cleanup.callback(xscreen.stop, server)
+        log = cleanup.enter_context(tempfile.TemporaryFile())  # the app's stderr: no draining
+        app = subprocess.Popen(
+            [sys.executable, "-m", "eggscene", "run", str(path),
+             *(f"--set={o}" for o in overrides)],
+            env=xscreen.display_env(display), stdout=subprocess.DEVNULL, stderr=log,
+        )  # fmt: skip
+        cleanup.callback(xscreen.stop, app)
 
-
-def shoot(scene: Path, out: Path, overrides: list[str], settle: float = 1.5) -> tuple[int, int]:
-    """Run the app on `scene` under Xvfb, wait `settle` seconds, grab its window into `out`;
-    the window's (width, height)."""
-    from PIL import ImageGrab
-
-    xdotool = shutil.which("xdotool")
-    if xdotool is None:
-        raise ShotError("xdotool is not installed (apt install xdotool)")
-    title = load_scene(scene, overrides=overrides).title
-    server, display = start_xvfb()
-    env = {**os.environ, "DISPLAY": display}
-    env.pop("WAYLAND_DISPLAY", None)
-    app = subprocess.Popen(
-        [sys.executable, "-m", "eggscene", "run", str(scene), *(f"--set={o}" for o in overrides)],
-        env=env,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-    )
-    try:
-
-        def run(*args: str) -> str:
-            return subprocess.run(
-                [xdotool, *args], env=env, capture_output=True, text=True, check=True, timeout=30
-            ).stdout
+        def alive() -> None:
+            if app.poll() is not None:
+                raise XScreenError(
+                    f"the app exited with status {app.returncode}{xscreen.tail(log)}"
+                )
 
         try:
-            window = run("search", "--sync", "--onlyvisible", "--name", re.escape(title)).split()[0]
-        except (subprocess.TimeoutExpired, subprocess.CalledProcessError, IndexError) as error:
-            raise ShotError(f"no window appeared: {error}") from None
+            window = xscreen.find_window(display, title, alive=alive)
+        except XScreenError as error:
+            if app.poll() is not None:
+                raise  # alive()'s, with the app's stderr already
+            raise XScreenError(f"{error}{xscreen.tail(log)}") from None
         # the pointer off the window: no drag, no hover
-        run("mousemove", "--screen", "0", "1900", "1190")
-        time.sleep(settle)  # the HUD's frame time settles (it averages over frames)
-        shell = run("getwindowgeometry", "--shell", window).split()
-        found = dict(line.split("=") for line in shell)
-        x, y, width, height = (int(found[k]) for k in ("X", "Y", "WIDTH", "HEIGHT"))
-        ImageGrab.grab(bbox=(x, y, x + width, y + height), xdisplay=display).save(out)
-        if app.poll() is not None:
-            raise ShotError(f"the app exited: {app.stderr.read().decode(errors='replace')}")
-        return width, height
-    finally:
-        app.terminate()
-        try:
-            app.wait(10)
-        except subprocess.TimeoutExpired:
-            app.kill()
-        server.terminate()
-        server.wait(10)
+        xscreen.xdotool(display, "mousemove", "--screen", "0", "1900", "1190")
+        box = xscreen.geometry(display, window)
+
+        def steady_frame() -> np.ndarray:
+            image = xscreen.wait_for_grab(
+                lambda: xscreen.grab(display, box),
+                shows_a_frame,
+                timeout=20,
+                alive=alive,
+            )
+            if image is None:
+                raise XScreenError(f"the window showed no steady frame in 20 s{xscreen.tail(log)}")
+            return image
+
+        steady_frame()
+        time.sleep(settle)
+        return steady_frame().astype(np.uint8)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -109,22 +90,30 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("scene", type=Path, help="the scene file")
     parser.add_argument("-o", "--output", type=Path, required=True, help="the PNG to write")
-    parser.add_argument("--size", metavar="WxH", help="the window's size (else the file's)")
+    parser.add_argument(
+        "--size", type=parse_size, metavar="WxH", help="the window's size (else the file's)"
+    )
     parser.add_argument(
         "--set", action="append", default=[], metavar="KEY.PATH=VALUE", help="as eggscene's"
     )
     args = parser.parse_args(argv)
     overrides = list(args.set)
     if args.size:
-        match = re.fullmatch(r"(\d+)x(\d+)", args.size)
-        if not match:
-            parser.error(f"--size must be WxH, e.g. 800x600, got {args.size!r}")
-        overrides.append(f"window.size=[{match[1]}, {match[2]}]")
+        overrides.append(f"window.size=[{args.size[0]}, {args.size[1]}]")
+    scene = load_or_report(str(args.scene), overrides)
+    if scene is None:
+        return 1
     try:
-        width, height = shoot(args.scene, args.output, overrides)
-    except ShotError as error:
+        image = shoot(args.scene, scene.title, overrides)
+    except XScreenError as error:
         print(f"window_shot: {error}", file=sys.stderr)
         return 1
+    try:
+        Image.fromarray(image).save(args.output, format="PNG")
+    except OSError as error:
+        print(f"window_shot: cannot write {args.output}: {error}", file=sys.stderr)
+        return 1
+    height, width = image.shape[:2]
     print(f"{args.output}: {width} x {height}")
     return 0
 

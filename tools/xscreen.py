@@ -1,0 +1,168 @@
+"""A virtual X screen for the real window: Xvfb on a display number it picks itself, xdotool to
+find and drive windows on it, and grabs of what the X server shows.
+
+Shared by tools.window_shot and the screen tests (tests/test_app_xvfb.py).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import select
+import shutil
+import subprocess
+import tempfile
+import time
+from collections.abc import Callable
+from typing import BinaryIO
+
+import numpy as np
+
+
+class XScreenError(RuntimeError):
+    """The virtual screen, its tools or a window on it could not be had; the message says why."""
+
+
+def require_tools() -> None:
+    """Raise XScreenError naming the first of Xvfb, xdotool and Pillow's XCB that is missing."""
+    if shutil.which("Xvfb") is None:
+        raise XScreenError("Xvfb is not installed (apt install xvfb)")
+    if shutil.which("xdotool") is None:
+        raise XScreenError("xdotool is not installed (apt install xdotool)")
+    from PIL import features
+
+    if not features.check("xcb"):
+        raise XScreenError("Pillow was built without XCB: ImageGrab cannot read the X screen")
+
+
+def start_xvfb(screen: str = "1920x1200x24", timeout: float = 20) -> tuple[subprocess.Popen, str]:
+    """A fresh Xvfb with one screen of `screen` (WxHxDEPTH); (process, ':N').
+
+    Xvfb writes its display number to a pipe once it accepts clients (-displayfd); no answer
+    within `timeout` seconds is an XScreenError, with the tail of Xvfb's stderr.
+    """
+    xvfb = shutil.which("Xvfb")
+    if xvfb is None:
+        raise XScreenError("Xvfb is not installed (apt install xvfb)")
+    read, write = os.pipe()
+    log = tempfile.TemporaryFile()  # a file, not a pipe: nobody has to drain it
+    server = subprocess.Popen(
+        [xvfb, "-displayfd", str(write), "-screen", "0", screen, "-nolisten", "tcp"],
+        pass_fds=(write,),
+        stdout=subprocess.DEVNULL,
+        stderr=log,
+    )
+    os.close(write)
+    number, closed, deadline = b"", False, time.monotonic() + timeout
+    try:
+        while not number.endswith(b"\n") and not closed:
+            left = deadline - time.monotonic()
+            if left <= 0 or not select.select([read], [], [], left)[0]:
+                break
+            chunk = os.read(read, 16)
+            closed = not chunk  # Xvfb closed its end: it is exiting
+            number += chunk
+    finally:
+        os.close(read)
+    if not number.endswith(b"\n"):
+        try:
+            exited = server.wait(1) if closed else None  # its status, once it has gone
+        except subprocess.TimeoutExpired:
+            exited = None
+        stop(server)
+        why = f"exited with status {exited}" if exited is not None else f"no display in {timeout} s"
+        raise XScreenError(f"Xvfb did not start ({why}){tail(log)}")
+    log.close()  # Xvfb keeps its own descriptor
+    return server, f":{int(number)}"
+
+
+def stop(process: subprocess.Popen, timeout: float = 10) -> None:
+    """Terminate `process` and wait for it; kill it if it does not go within `timeout` s."""
+    if process.poll() is None:
+        process.terminate()
+        try:
+            process.wait(timeout)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait(timeout)
+
+
+def tail(log: BinaryIO, lines: int = 20) -> str:
+    """The last `lines` lines of the binary file `log`, as ':\\n...' for a message, or ''."""
+    log.flush()
+    log.seek(0)
+    text = log.read().decode(errors="replace").rstrip()
+    return ":\n" + "\n".join(text.splitlines()[-lines:]) if text else ""
+
+
+def display_env(display: str) -> dict[str, str]:
+    """This process's environment with DISPLAY set to `display` and Wayland's removed (so that
+    pyglet opens its window on the X screen)."""
+    env = {**os.environ, "DISPLAY": display}
+    env.pop("WAYLAND_DISPLAY", None)
+    return env
+
+
+def xdotool(display: str, *args: object, timeout: float = 30, check: bool = True) -> str:
+    """xdotool's stdout, run on `display` with `args`."""
+    path = shutil.which("xdotool")
+    if path is None:
+        raise XScreenError("xdotool is not installed (apt install xdotool)")
+    return subprocess.run(
+        [path, *map(str, args)], env=display_env(display), capture_output=True, text=True,
+        check=check, timeout=timeout,
+    ).stdout  # fmt: skip
+
+
+def find_window(
+    display: str, title: str, timeout: float = 30, alive: Callable[[], None] = lambda: None
+) -> str:
+    """The id of the first visible window titled `title` on `display`. `alive()` is called
+    between looks (it raises if the window's process died); XScreenError after `timeout` s."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        alive()
+        found = xdotool(display, "search", "--onlyvisible", "--name", re.escape(title), check=False)
+        if found.split():
+            return found.split()[0]
+        time.sleep(0.1)
+    raise XScreenError(f"no window titled {title!r} within {timeout} s")
+
+
+def geometry(display: str, window: str) -> tuple[int, int, int, int]:
+    """(x, y, width, height) of `window` on the screen, as the X server has it."""
+    shell = xdotool(display, "getwindowgeometry", "--shell", window).split()
+    found = dict(line.split("=", 1) for line in shell)
+    return int(found["X"]), int(found["Y"]), int(found["WIDTH"]), int(found["HEIGHT"])
+
+
+def grab(display: str, box: tuple[int, int, int, int]) -> np.ndarray:
+    """(H, W, 3) int of the screen's (x, y, width, height) `box`, as the X server shows it."""
+    from PIL import ImageGrab
+
+    x, y, width, height = box
+    image = ImageGrab.grab(bbox=(x, y, x + width, y + height), xdisplay=display)
+    return np.asarray(image.convert("RGB")).astype(int)
+
+
+def wait_for_grab(
+    take: Callable[[], np.ndarray],
+    condition: Callable[[np.ndarray], bool],
+    timeout: float,
+    settled: bool = True,
+    alive: Callable[[], None] = lambda: None,
+) -> np.ndarray | None:
+    """The first `take()` (a grab) that meets `condition` and (if `settled`) equals the grab
+    before it, so that a frame was drawn and nothing is still changing; None after `timeout`
+    seconds. `alive()` is called before each grab (it raises if the window's process died)."""
+    deadline = time.monotonic() + timeout
+    previous = None
+    while time.monotonic() < deadline:
+        alive()
+        image = take()
+        same = previous is not None and np.array_equal(image, previous)
+        if (same or not settled) and condition(image):
+            return image
+        previous = image
+        time.sleep(0.05)
+    return None

@@ -11,6 +11,10 @@ Light positions are world space; `draw` moves them to eye space with the view ma
 through the normal matrix, the inverse transpose of the model-view matrix's 3x3; flat shading
 does not use them: its geometry stage lights each triangle once, with its face normal.
 
+The uniforms are float32: the scene is drawn as `uploads.as_uploaded` gives it (colours,
+attenuation and shininess clipped to float32's largest), and every value is cast with
+`uploads.float32`, so that a finite value is never uploaded as inf.
+
 Importing this module imports `pyglet.gl`, which fixes pyglet's windowing mode: for
 headless use call `eggscene.headless.select_headless()` (or `ensure_context()`) first.
 """
@@ -26,14 +30,13 @@ import pyglet
 from pyglet import gl
 from pyglet.graphics.shader import Shader, ShaderException, ShaderProgram
 
-from eggscene import geometry, transform
+from eggscene import geometry, transform, uploads
 from eggscene.mesh import Mesh
 from eggscene.program import ProgramKey, ShaderError, ShaderSource, format_compile_error
 from eggscene.program import program_sources as _program_sources
 from eggscene.scene import Material, Scene, Shape
 
 POLYGON_MODES = {"fill": gl.GL_FILL, "line": gl.GL_LINE, "point": gl.GL_POINT}
-_FLOAT32_MAX = float(np.finfo(np.float32).max)
 _FLOAT_P = ctypes.POINTER(gl.GLfloat)
 
 # Uniforms the renderer sets; those a program does not use have location -1, which GL ignores.
@@ -156,18 +159,14 @@ class GpuMesh:
 
 
 def _rgb(values: object) -> np.ndarray:
-    """(N, 3) float32 of a file's values (colours, attenuation coefficients).
-
-    The format allows any finite value; one beyond float32's range would become inf on the
-    cast, and inf * 0 NaN in the shader, so it is clipped to float32's largest first.
-    """
-    rgb = np.asarray(values, dtype=np.float64).reshape(-1, 3)
-    return np.clip(rgb, -_FLOAT32_MAX, _FLOAT32_MAX).astype(np.float32)
+    """(N, 3) float32 of a scene's values (colours, attenuation coefficients)."""
+    return uploads.float32(values).reshape(-1, 3)
 
 
 @dataclass(frozen=True, eq=False)
 class _LightArrays:
-    """The enabled lights' fixed uniforms, (N, 3) float32 each, in the scene's order."""
+    """The enabled lights' fixed uniforms, (N, 3) float32 each, in the scene's order (of a
+    scene already `uploads.as_uploaded`)."""
 
     names: tuple[str, ...]
     ambient: np.ndarray
@@ -321,7 +320,8 @@ class Renderer:
         for shape in self._meshes.keys() - shapes:
             self._meshes.pop(shape).delete()
         self.scene, self.key = scene, key
-        self._lights = _LightArrays.of(scene)
+        self._uploaded = uploads.as_uploaded(scene)  # what the float32 uniforms can hold
+        self._lights = _LightArrays.of(self._uploaded)
 
     def light_positions_eye(
         self, view: np.ndarray, light_positions: Mapping[str, object] | None = None
@@ -342,8 +342,7 @@ class Renderer:
             dtype=np.float64,
         ).reshape(-1, 3)
         eye = world @ view[:3, :3].T + view[:3, 3]  # eye space, float64
-        # A finite float64 beyond float32's range would become inf on upload.
-        return np.clip(eye, -_FLOAT32_MAX, _FLOAT32_MAX).astype(np.float32)
+        return uploads.float32(eye)  # a finite float64 beyond float32 stays finite
 
     def draw(
         self,
@@ -373,7 +372,7 @@ class Renderer:
         culling, polygon mode, program, vertex array) is restored before it returns.
         """
         width, height = size
-        scene = self.scene
+        scene = self._uploaded
         if camera is None:
             view = scene.camera.view_matrix()
             projection = scene.camera.projection_matrix(width / height)
@@ -428,8 +427,8 @@ class Renderer:
         lit.vec3("u_kd", _rgb(material.diffuse))
         lit.vec3("u_ks", _rgb(material.specular))
         lit.vec3("u_ke", _rgb(material.emission))
-        shininess = self.scene.lighting.shininess(material)
-        lit.float("u_shininess", min(shininess, _FLOAT32_MAX))  # inf would make pow(1, n) NaN
+        # as_uploaded's material: n <= float32's largest (inf would make pow(1, n) NaN)
+        lit.float("u_shininess", self._uploaded.lighting.shininess(material))
 
     def delete(self) -> None:
         """Free the programs and buffers (in this renderer's context)."""

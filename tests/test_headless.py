@@ -35,6 +35,7 @@ from eggscene.scene import (
     Shape,
     Window,
 )
+from eggscene.uploads import FLOAT32_MAX
 
 Renderer = pytest.importorskip(
     "eggscene.renderer", reason="pyglet's OpenGL (EGL) cannot be loaded here"
@@ -268,8 +269,7 @@ def test_a_light_colour_beyond_float32_saturates_the_lit_egg(gl_context, shading
     assert (headless.render(huge, SIZE)[saturated] == 255).all()
 
 
-LARGEST = float(np.finfo(np.float32).max)
-TOP = (LARGEST,) * 3
+TOP = (FLOAT32_MAX,) * 3
 OVERFLOWING = {
     # ka * Ga and ka * Ia overflow float32 (to inf before the cap), then emission is added
     "ambient terms": (replace(SHINY, ambient=TOP, emission=TOP),

@@ -34,6 +34,7 @@ from eggscene.scene import (
     Window,
 )
 from eggscene.transform import rotate
+from eggscene.uploads import FLOAT32_MAX
 
 Renderer = pytest.importorskip(
     "eggscene.renderer", reason="pyglet's OpenGL (EGL) cannot be loaded here"
@@ -313,17 +314,18 @@ def test_values_beyond_float32_are_uploaded_as_its_largest(renderer, target):
     material = Material(ambient=huge, diffuse=huge, specular=huge, shininess=1e39, emission=huge)
     light = Light("key", diffuse=huge, specular=huge, ambient=huge,
                   attenuation=Attenuation(1e39, 1e39, 1e39), position=(6.0, 6.0, 10.0))  # fmt: skip
-    draw(renderer, target, make_scene((light,), material, global_ambient=huge))
+    scene = make_scene((light,), material, global_ambient=huge)
+    draw(renderer, target, scene)
+    assert renderer.scene is scene  # drawn as uploads.as_uploaded(scene) clips it
     lit = renderer.program
     names = ("u_ka", "u_kd", "u_ks", "u_ke", "u_shininess", "u_global_ambient", "u_light_ambient",
              "u_light_diffuse", "u_light_specular", "u_light_attenuation")  # fmt: skip
-    largest = float(np.finfo(np.float32).max)
     for name in names:
         assert lit.locations[name] >= 0, f"{name} is not used by the program"
         value = (gl.GLfloat * 3)()
         gl.glGetUniformfv(lit.program.id, lit.locations[name], value)
         count = 1 if name == "u_shininess" else 3
-        assert list(value)[:count] == [largest] * count, name
+        assert list(value)[:count] == [FLOAT32_MAX] * count, name
 
 
 def test_background_colour(renderer, target):

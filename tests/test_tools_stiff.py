@@ -74,20 +74,6 @@ def test_an_unclamped_value_off_the_formula_fails(gl_context, monkeypatch):
         assert r.details["float_rel_error"] == pytest.approx(0.01 / 1.01, rel=1e-3), r.name
 
 
-def test_inputs_beyond_float32_are_clipped_as_the_renderer_uploads_them():
-    plain = stiff.load(stiff.scene_dict(64))
-    assert stiff.as_uploaded(plain) is plain
-    att = {"constant": 1e39, "linear": 0, "quadratic": 0}
-    lights = [stiff.light(color=[1e39, 1, 1], attenuation=att)]
-    big = stiff.load(stiff.scene_dict(64, material={"emission": [1e39, 0, 0]}, lights=lights))
-    clipped = stiff.as_uploaded(big)
-    largest = float(np.finfo(np.float32).max)
-    assert clipped.lights[0].diffuse == (largest, 1.0, 1.0)
-    assert clipped.lights[0].attenuation.constant == largest
-    assert clipped.objects[0].material.emission == (largest, 0.0, 0.0)
-    assert clipped.objects[0].material.diffuse == big.objects[0].material.diffuse
-
-
 def test_a_light_beyond_float32_is_held_to_the_formula_it_can_be_given(gl_context):
     """Colour 1e39: the GPU gets float32's largest; where the formula then overflows float32
     the float image must be inf, elsewhere within FLOAT_RTOL of it."""

@@ -10,9 +10,9 @@ lighting produced would show. It passes when nothing raised, no pixel of the flo
 NaN, and on chosen pixels the picture matches the formula (`eggscene.reference`, float64) to
 within `MAX_LEVELS` of 255 and the float image matches the unclamped formula to within a
 relative `FLOAT_RTOL` (so that colours far above 1, which saturate the picture, are checked
-too); the formula is given the inputs as the renderer uploads them (`as_uploaded`: a value
-beyond float32's range is clipped to its largest). The chosen pixels are the interior ones
-(away from silhouettes) where the reference image is smooth (no neighbour more than
+too); the formula is given the inputs as the renderer uploads them (`eggscene.uploads`: a
+value beyond float32's range is clipped to its largest). The chosen pixels are the interior
+ones (away from silhouettes) where the reference image is smooth (no neighbour more than
 `SMOOTH_LEVELS` away), since a highlight one pixel wide or a jump of a saturated colour says
 more about where a pixel centre falls than about the arithmetic. Two cases need no GL:
 float32 geometry at the polynomial's roots, and orbit positions at and beyond the poles of
@@ -24,7 +24,6 @@ Exit status: 0 when every case passes, 1 otherwise, 2 on a usage error.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import math
 import sys
 import time
@@ -36,11 +35,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from eggscene import headless, numerics, reference
+from eggscene import headless, numerics, reference, uploads
 from eggscene.geometry import egg
 from eggscene.loader import load_scene_text
 from eggscene.orbit import orbit_position
-from eggscene.scene import Attenuation, Light, Material, Node, Scene
+from eggscene.scene import Scene
 from tools import _report
 
 MAX_LEVELS = 2.0
@@ -224,45 +223,6 @@ def float_relative_error(raw: np.ndarray, formula: np.ndarray) -> float:
     return float(error.max()) if not np.isnan(error).any() else float("nan")
 
 
-FLOAT32_MAX = float(np.finfo(np.float32).max)
-
-
-def as_uploaded(scene: Scene) -> Scene:
-    """`scene` with every colour, attenuation coefficient and shininess clipped to float32's
-    largest, as the renderer uploads them (its uniforms are float32, and inf would give NaN):
-    the inputs the GPU's formula really has. The same scene when nothing is beyond float32.
-    """
-
-    def rgb(values: tuple[float, ...]) -> tuple[float, ...]:
-        return tuple(float(np.clip(x, -FLOAT32_MAX, FLOAT32_MAX)) for x in values)
-
-    def material(m: Material) -> Material:
-        return dataclasses.replace(m, ambient=rgb(m.ambient), diffuse=rgb(m.diffuse),
-                                   specular=rgb(m.specular), emission=rgb(m.emission),
-                                   shininess=min(m.shininess, FLOAT32_MAX))  # fmt: skip
-
-    def node(n: Node) -> Node:
-        return dataclasses.replace(n, material=material(n.material),
-                                   children=tuple(node(c) for c in n.children))  # fmt: skip
-
-    def light(li: Light) -> Light:
-        a = li.attenuation
-        att = Attenuation(*rgb((a.constant, a.linear, a.quadratic)))
-        return dataclasses.replace(li, ambient=rgb(li.ambient), diffuse=rgb(li.diffuse),
-                                   specular=rgb(li.specular), attenuation=att)  # fmt: skip
-
-    lighting = dataclasses.replace(
-        scene.lighting, global_ambient=rgb(scene.lighting.global_ambient)
-    )
-    uploaded = dataclasses.replace(
-        scene,
-        lighting=lighting,
-        objects=tuple(node(n) for n in scene.objects),
-        lights=tuple(light(li) for li in scene.lights),
-    )
-    return scene if uploaded == scene else uploaded
-
-
 def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict]:
     """Draw `scene` headless (RGBA8 and unclamped RGBA32F) and hold it to the formula; with
     `save`, write the picture and the reference side by side to that PNG."""
@@ -270,7 +230,7 @@ def check_render(scene: Scene, save: str | None = None) -> tuple[bool, str, dict
     image = headless.render(scene, size)
     picture = image.astype(np.float64)
     raw = headless.render_float(scene, size, clamp=False)
-    formula = as_uploaded(scene)  # a float32 uniform cannot hold more
+    formula = uploads.as_uploaded(scene)  # a float32 uniform cannot hold more
     frame = reference.render_frame(formula, size)
     unclamped = reference.render_frame(formula, size, clamp=False).color
     chosen = chosen_pixels(frame)

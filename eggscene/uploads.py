@@ -1,0 +1,75 @@
+"""What the GPU is given: a scene's values as its float32 uniforms can hold them.
+
+Pure numpy, no GL. The scene format allows any finite number, but a uniform is float32: a
+value beyond float32's range would become inf on the cast, and inf * 0 NaN in the shader.
+The renderer therefore draws `as_uploaded(scene)`, with every colour, attenuation
+coefficient and shininess clipped to `FLOAT32_MAX`, and casts through `float32`; the tools
+hold the GPU to the formula evaluated on the same `as_uploaded(scene)`, the inputs it really
+has. (`safe_math.glsl`'s FLOAT_MAX is the same number, for the shader's own caps.)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from eggscene.scene import Attenuation, Light, Material, Node, Scene
+
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+"""float32's largest finite value, 3.4028235e38."""
+
+
+def float32(values: object) -> np.ndarray:
+    """`values` (any shape) as float32, each first clipped to +-`FLOAT32_MAX` so that a
+    finite value stays finite."""
+    return _clipped(values).astype(np.float32)
+
+
+def as_uploaded(scene: Scene) -> Scene:
+    """`scene` with every colour, attenuation coefficient and shininess clipped to
+    +-`FLOAT32_MAX`: the values the renderer uploads. `scene` itself when nothing is beyond
+    float32, so ``as_uploaded(scene) is scene`` says whether anything was clipped."""
+
+    def material(m: Material) -> Material:
+        return dataclasses.replace(
+            m,
+            ambient=_rgb(m.ambient),
+            diffuse=_rgb(m.diffuse),
+            specular=_rgb(m.specular),
+            emission=_rgb(m.emission),
+            shininess=min(m.shininess, FLOAT32_MAX),
+        )
+
+    def node(n: Node) -> Node:
+        children = tuple(node(c) for c in n.children)
+        return dataclasses.replace(n, material=material(n.material), children=children)
+
+    def light(li: Light) -> Light:
+        a = li.attenuation
+        return dataclasses.replace(
+            li,
+            ambient=_rgb(li.ambient),
+            diffuse=_rgb(li.diffuse),
+            specular=_rgb(li.specular),
+            attenuation=Attenuation(*_rgb((a.constant, a.linear, a.quadratic))),
+        )
+
+    uploaded = dataclasses.replace(
+        scene,
+        lighting=dataclasses.replace(
+            scene.lighting, global_ambient=_rgb(scene.lighting.global_ambient)
+        ),
+        materials=tuple(material(m) for m in scene.materials),
+        objects=tuple(node(n) for n in scene.objects),
+        lights=tuple(light(li) for li in scene.lights),
+    )
+    return scene if uploaded == scene else uploaded
+
+
+def _clipped(values: object) -> np.ndarray:
+    return np.clip(np.asarray(values, dtype=np.float64), -FLOAT32_MAX, FLOAT32_MAX)
+
+
+def _rgb(values: tuple[float, ...]) -> tuple[float, ...]:
+    return tuple(float(x) for x in _clipped(values))

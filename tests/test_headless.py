@@ -311,6 +311,25 @@ def test_colour_products_beyond_float32_give_no_nan(float_target, shading, model
         assert (image >= 0).all()
 
 
+@pytest.mark.parametrize(("shading", "model"), SHADINGS)
+def test_a_material_colour_times_its_factor_is_capped_before_the_light_colour(
+    float_target, shading, model
+):
+    # ka * Ia = 4e38 overflows float32 but ka * att * Ia = 2e38 does not: att goes into ka
+    # first (capping ka * Ia at float32's largest first gave 1.7e38, 15 % off).
+    black = (0.0, 0.0, 0.0)
+    material = Material(ambient=(4.0, 4.0, 4.0), diffuse=black, specular=black)
+    light = Light("l", diffuse=black, specular=black, ambient=(1e38, 1e38, 1e38),
+                  attenuation=Attenuation(2.0, 0.0, 0.0), position=(0.0, 0.0, 20.0))  # fmt: skip
+    scene = scene_of((light,), material=material, shading=shading, model=model,
+                     attenuate_ambient=True)  # fmt: skip
+    image = draw_float(float_target, scene)
+    lit = image[covered(image)]
+    assert lit.shape[0] > 100
+    # float32 rounding, and gouraud's interpolation: measured 3e-8, gouraud 1.2e-6
+    assert np.abs(lit.astype(np.float64) / 2e38 - 1).max() < 1e-5
+
+
 @pytest.mark.parametrize("shading", ["phong", "gouraud"])
 def test_zero_length_normals_light_only_ambient_and_emission(float_target, shading):
     sphere = uv_sphere(5.0, 32, 64)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import sys
 
 import numpy as np
@@ -67,11 +68,16 @@ def test_an_unclamped_value_off_the_formula_fails(gl_context, monkeypatch):
 
     monkeypatch.setattr(stiff.reference, "render_frame", brighter)
     results = stiff.run(quick=True, groups=["colour"])
-    assert len(results) == 4  # 1000, 50 and 20, 1000 with gouraud, 1e39
+    assert len(results) == 5  # 1000, 50 and 20, 1000 with gouraud, 1e39, diffuse 4 by 1e38
     for r in results:
         assert not r.passed, r.name
         assert r.details["max_levels"] <= stiff.MAX_LEVELS, r.name
-        assert r.details["float_rel_error"] == pytest.approx(0.01 / 1.01, rel=1e-3), r.name
+        if r.name == "material diffuse 4, light 1e38":
+            # formula values within 1 % below float32's largest become inf brightened, which
+            # the GPU's finite value there misses by inf / inf: NaN, a failure too
+            assert math.isnan(r.details["float_rel_error"]), r.name
+        else:
+            assert r.details["float_rel_error"] == pytest.approx(0.01 / 1.01, rel=1e-3), r.name
 
 
 def test_a_light_beyond_float32_is_held_to_the_formula_it_can_be_given(gl_context):
@@ -82,6 +88,34 @@ def test_a_light_beyond_float32_is_held_to_the_formula_it_can_be_given(gl_contex
     assert passed, figure
     assert details["inputs_clipped"] and "clipped" in figure
     assert details["nan_pixels"] == 0 and details["float_rel_error"] <= stiff.FLOAT_RTOL
+
+
+# Each a material colour of 4 and a light of 1e38: colour products of 4e38 overflow float32,
+# the formula's terms need not. Capping kd * Id (and ks * Is, ka * Ia) at float32's largest
+# before N.L, the specular factor or att put the float image 15 % below the formula there.
+MATERIAL_TIMES_HUGE_LIGHT = {
+    "diffuse": ({"diffuse": [4, 4, 4], "specular": [0, 0, 0]}, {}, {}),
+    "specular": ({"diffuse": [0, 0, 0], "specular": [4, 4, 4]}, {}, {}),
+    "attenuated ambient": (
+        {"ambient": [4, 4, 4]},
+        {"ambient": [1e38] * 3, "attenuation": {"constant": 2, "linear": 0, "quadratic": 0}},
+        {"attenuate_ambient": True},
+    ),
+}
+
+
+@pytest.mark.parametrize("term", list(MATERIAL_TIMES_HUGE_LIGHT))
+def test_a_material_colour_times_a_light_near_float32s_largest_matches_the_formula(
+    gl_context, term
+):
+    material, light, lighting = MATERIAL_TIMES_HUGE_LIGHT[term]
+    lights = [stiff.light(color=[1e38] * 3, **light)]
+    scene = stiff.load(stiff.scene_dict(64, material=material, lights=lights, lighting=lighting))
+    passed, figure, details = stiff.check_render(scene)
+    assert passed, figure
+    assert not details["inputs_clipped"]  # every input fits float32; only products do not
+    assert details["float_rel_error"] <= stiff.FLOAT_RTOL
+    assert 1e38 < details["float_max"] < stiff.uploads.FLOAT32_MAX  # a finite value above 1e38
 
 
 def test_float_relative_error():

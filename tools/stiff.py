@@ -53,7 +53,7 @@ float32 vertices as the reference, and a colour is some 50 roundings deep (model
 transform, perspective-correct interpolation, normalisations, dot products, the attenuation
 polynomial, the sums), so each factor is good to ~50 u ~ 3e-6; the specular power s^n has n
 times the relative error of s, ~1e-5 at the highlight for these scenes' n = 30. Measured
-worst (llvmpipe): 8.5e-6 (72 float32 ulps) with --quick and 7.7e-6 in the full run, at the
+worst (llvmpipe): 8.5e-6 (72 float32 ulps) with --quick and 7.8e-6 in the full run, at the
 brightest chosen pixels of the bright-light cases; 1e-4 leaves a factor ~10 for other
 drivers and for N.L, which loses 1/(N.L) near the terminator. Below 1 the error is taken as
 absolute (the scale is never under 1): there a cancelling sum of small terms has no relative
@@ -180,6 +180,11 @@ def cases(quick: bool) -> dict[str, list[tuple[str, Callable[[], dict]]]]:
                                 lighting={"shading": "gouraud"})),
             ("light colour 1e39 (beyond float32)",
              lambda: scene_dict(size, lights=[light(color=[1e39, 1e39, 1e39])])),
+            # kd * Id = 4e38 overflows float32 though kd * Id * N.L may not: the shader
+            # multiplies N.L into kd before Id (lighting.glsl)
+            ("material diffuse 4, light 1e38",
+             lambda: scene_dict(size, material={"diffuse": [4, 4, 4], "specular": [0, 0, 0]},
+                                lights=[light(color=[1e38, 1e38, 1e38])])),
         ],
     }  # fmt: skip
     return out

@@ -16,11 +16,15 @@
 // - a light inside a closed object: the outer surface faces away from it (N.L < 0), so it
 //   adds its ambient term only;
 // - colours as large as float32 allows (the renderer clips the file's values to FLOAT_MAX):
-//   a product of two colours can overflow to inf, and inf * 0 (att = 0 for a far light, a
-//   specular factor of 0) is NaN. Each product is capped at FLOAT_MAX before the scalar
-//   factors, which are finite (att <= 1e6, N.L and the specular factor <= 1) and multiplied
-//   first. So each term, and the sum, is finite or +inf, never NaN; +inf is where float32
-//   rounds the formula's value too (gouraud caps it at the vertex, lit_vertex).
+//   a product can overflow to +inf, and inf * 0 (att = 0 for a far light, a specular
+//   factor of 0, a light colour of 0) is NaN. So each light term multiplies its scalar
+//   factor (att * N.L, att * the specular factor, or att: finite, in [0, 1e6]) into the
+//   material colour first, caps that at FLOAT_MAX, and only then multiplies by the light's
+//   colour. Every factor is finite and >= 0, so each term, and the sum, is finite or +inf,
+//   never NaN. The cap changes a value only where a material colour times its scalar factor
+//   passes FLOAT_MAX, so never for material colours up to FLOAT_MAX / 1e6 ~ 3.4e32: for
+//   those, each term and the sum are the formula's value in float32 arithmetic, +inf where
+//   that value overflows float32 (gouraud then caps it at the vertex, lit_vertex).
 
 vec3 shade(vec3 p, vec3 n)  // p: eye space point; n: eye space unit normal, or zero
 {
@@ -45,20 +49,20 @@ vec3 shade(vec3 p, vec3 n)  // p: eye space point; n: eye space unit normal, or 
         const float att = 1.0;
 #endif
 #if defined(ATTENUATE_AMBIENT)
-        color += capped(u_ka * u_light_ambient[i]) * att;
+        color += capped(u_ka * att) * u_light_ambient[i];
 #else
         color += u_ka * u_light_ambient[i];
 #endif
         float n_dot_l = dot(n, l);
         if (n_dot_l > 0.0) {
-            color += capped(u_kd * u_light_diffuse[i]) * (att * n_dot_l);
+            color += capped(u_kd * (att * n_dot_l)) * u_light_diffuse[i];
 #if defined(USE_SPECULAR)
 #if defined(SPECULAR_BLINN)
             float s = dot(n, safe_normalize(l + v));
 #else
             float s = dot(reflect(-l, n), v);
 #endif
-            color += capped(u_ks * u_light_specular[i]) * (att * specular_power(s, u_shininess));
+            color += capped(u_ks * (att * specular_power(s, u_shininess))) * u_light_specular[i];
 #endif
         }
     }

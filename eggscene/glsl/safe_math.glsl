@@ -4,10 +4,11 @@
 // when a component passes ~1.8e19 (a light on a huge orbit). Scaling by the largest
 // component first keeps dot(u, u) in [1, 3] for any finite, non-zero v.
 
-// float32's largest value: the renderer clips every colour uniform to it.
+// float32's largest value (eggscene.uploads.FLOAT32_MAX): the renderer clips every colour
+// uniform to it.
 const float FLOAT_MAX = 3.40282347e38;
 
-// `v` (>= 0, maybe +inf) with each component at most FLOAT_MAX. A product of two colours can
+// `v` (>= 0, maybe +inf) with each component at most FLOAT_MAX. A colour times a factor can
 // overflow to +inf, and inf times a factor of 0 is NaN; capped first, it gives 0 instead.
 vec3 capped(vec3 v)
 {

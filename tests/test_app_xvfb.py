@@ -28,12 +28,11 @@ import numpy as np
 import pytest
 
 from eggscene.loader import load_scene
+from tools import xscreen
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENE = ROOT / "scenes" / "two_lights.yaml"
 SIZE = 400
-XVFB = shutil.which("Xvfb")
-XDOTOOL = shutil.which("xdotool")
 AMBIENT = 51  # two lights' ambient 0.1 on ka = 1: 0.2 * 255 in every channel of the egg
 
 # -- the screen ---------------------------------------------------------------------------
@@ -42,38 +41,20 @@ AMBIENT = 51  # two lights' ambient 0.1 on ka = 1: 0.2 * 255 in every channel of
 @pytest.fixture(scope="module")
 def xdisplay() -> Iterator[str]:
     """A fresh Xvfb server, 1024x768x24, on a display number it picks itself (-displayfd)."""
-    if XVFB is None:
+    if shutil.which("Xvfb") is None:
         pytest.skip("Xvfb is not installed (apt install xvfb): no X screen to open the app on")
-    if XDOTOOL is None:
-        pytest.fail("xdotool is not installed (apt install xdotool); Xvfb is, so this is a bug")
-    from PIL import features
-
-    if not features.check("xcb"):
-        pytest.fail("Pillow was built without XCB: ImageGrab cannot read the X screen")
-    read, write = os.pipe()
-    server = subprocess.Popen(
-        [XVFB, "-displayfd", str(write), "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
-        pass_fds=(write,),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-    )
-    os.close(write)
-    number = b""
-    deadline = time.monotonic() + 20
-    while not number.endswith(b"\n") and time.monotonic() < deadline:
-        chunk = os.read(read, 16)
-        if not chunk:
-            break
-        number += chunk
-    os.close(read)
-    if not number.strip():
-        server.kill()
-        pytest.fail(f"Xvfb did not start: {server.communicate()[1].decode(errors='replace')}")
     try:
-        yield f":{int(number)}"
+        xscreen.require_tools()
+    except xscreen.XScreenError as error:
+        pytest.fail(f"{error}; Xvfb is, so this is a bug")
+    try:
+        server, display = xscreen.start_xvfb("1024x768x24")
+    except xscreen.XScreenError as error:
+        pytest.fail(str(error))
+    try:
+        yield display
     finally:
-        server.terminate()
-        server.wait(10)
+        xscreen.stop(server)
 
 
 class App:
@@ -84,24 +65,20 @@ class App:
     ) -> None:
         """`set_size`: open at SIZE x SIZE by an override; otherwise the file must say so."""
         self.display, self.scene = display, scene
-        self.env = {**os.environ, "DISPLAY": display}
-        self.env.pop("WAYLAND_DISPLAY", None)
         self.stdout_path, self.stderr_path = logs / "app.out", logs / "app.err"
         size = [f"--set=window.size=[{SIZE},{SIZE}]"] if set_size else []
         self.process = subprocess.Popen(
             [sys.executable, "-m", "eggscene", "run", str(scene),
              *size, *(f"--set={o}" for o in overrides)],
-            cwd=ROOT, env=self.env,
+            cwd=ROOT, env=xscreen.display_env(display),
             stdout=(logs_out := self.stdout_path.open("w")),
             stderr=(logs_err := self.stderr_path.open("w")),
         )  # fmt: skip
         self._logs = (logs_out, logs_err)  # the child has its own copies; ours close in close()
-        title = load_scene(scene).title
         try:
-            found = self.xdotool("search", "--sync", "--onlyvisible", "--name", re.escape(title))
-        except subprocess.TimeoutExpired:
-            pytest.fail(f"no window within 30 s; stderr:\n{self.stderr()}")
-        self.window = found.split()[0]
+            self.window = xscreen.find_window(display, load_scene(scene).title, alive=self.alive)
+        except xscreen.XScreenError as error:
+            pytest.fail(f"{error}; stderr:\n{self.stderr()}")
         self.x, self.y, *size = self.geometry()
         assert tuple(size) == (SIZE, SIZE)
         self.wait_for(
@@ -112,23 +89,18 @@ class App:
 
     def geometry(self) -> tuple[int, int, int, int]:
         """(x, y, width, height) of the window on the screen, as the X server has it."""
-        shell = self.xdotool("getwindowgeometry", "--shell", self.window).split()
-        found = dict(line.split("=") for line in shell)
-        return int(found["X"]), int(found["Y"]), int(found["WIDTH"]), int(found["HEIGHT"])
+        return xscreen.geometry(self.display, self.window)
 
     def xdotool(self, *args: object) -> str:
-        return subprocess.run(
-            [XDOTOOL, *map(str, args)], env=self.env, capture_output=True, text=True,
-            check=True, timeout=30,
-        ).stdout  # fmt: skip
+        return xscreen.xdotool(self.display, *args)
 
-    def grab(self) -> np.ndarray:
-        """(H, W, 3) int of the window as the X server shows it."""
-        from PIL import ImageGrab
+    def alive(self) -> None:
+        assert self.process.poll() is None, f"the app exited; stderr:\n{self.stderr()}"
 
-        box = (self.x, self.y, self.x + SIZE, self.y + SIZE)
-        image = ImageGrab.grab(bbox=box, xdisplay=self.display).convert("RGB")
-        return np.asarray(image).astype(int)
+    def grab(self, size: tuple[int, int] = (SIZE, SIZE)) -> np.ndarray:
+        """(H, W, 3) int of the window's top left `size` (width, height), as the X server
+        shows it."""
+        return xscreen.grab(self.display, (self.x, self.y, *size))
 
     def wait_for(
         self,
@@ -137,19 +109,21 @@ class App:
         timeout: float = 10,
         settled: bool = True,
     ) -> np.ndarray:
-        """The first grab that meets `condition` and (if `settled`) that the next grab
-        equals, failing after `timeout` seconds."""
-        deadline = time.monotonic() + timeout
-        previous = None
-        while time.monotonic() < deadline:
-            assert self.process.poll() is None, f"the app exited; stderr:\n{self.stderr()}"
-            image = self.grab()
-            same = previous is not None and np.array_equal(image, previous)
-            if (same or not settled) and condition(image):
-                return image
-            previous = image
-            time.sleep(0.05)
-        pytest.fail(f"the window did not show {what} within {timeout} s; stderr:\n{self.stderr()}")
+        """The first grab that meets `condition` and (if `settled`) equals the grab before
+        it, failing after `timeout` seconds."""
+        image = xscreen.wait_for_grab(self.grab, condition, timeout, settled, alive=self.alive)
+        if image is None:
+            pytest.fail(f"the window did not show {what} in {timeout} s; stderr:\n{self.stderr()}")
+        return image
+
+    def hide_hud_and_markers(self) -> None:
+        """H and L, and wait until the HUD's text and the blue light's marker are gone."""
+        assert _text_pixels(self.grab()) > 200, "the HUD is on at start"
+        self.key("h")
+        self.key("l")
+        self.wait_for(lambda image: _text_pixels(image) == 0, "the HUD turned off")
+        marker = _screen_point(self.scene, "blue")
+        self.wait_for(lambda image: image[marker][2] < AMBIENT, "the blue marker gone")
 
     def key(self, name: str) -> None:
         self.xdotool("key", "--clearmodifiers", name)
@@ -171,13 +145,7 @@ class App:
         return self.stdout_path.read_text()
 
     def close(self) -> None:
-        if self.process.poll() is None:
-            self.process.terminate()
-            try:
-                self.process.wait(10)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait(10)
+        xscreen.stop(self.process)
         for log in self._logs:
             log.close()
 
@@ -197,13 +165,7 @@ def start_app(xdisplay: str, scene_copy: Path, tmp_path: Path) -> Iterator[Calla
     def start(*overrides: str) -> App:
         running = App(xdisplay, scene_copy, tmp_path, *overrides)
         started.append(running)
-        with_hud = running.grab()
-        assert _text_pixels(with_hud) > 200, "the HUD is on at start"
-        running.key("h")
-        running.key("l")
-        running.wait_for(lambda image: _text_pixels(image) == 0, "the HUD turned off")
-        marker = _screen_point(scene_copy, "blue")
-        running.wait_for(lambda image: image[marker][2] < AMBIENT, "the blue marker gone")
+        running.hide_hud_and_markers()
         return running
 
     try:
@@ -346,14 +308,12 @@ def test_editing_the_colour_shows_within_a_second(app: App, scene_copy: Path):
     assert yellow_lit.sum() > 100 and (before[..., GREEN][yellow_lit] > AMBIENT + 40).all()
     text = scene_copy.read_text()
     assert text.count("color: [1, 1, 0]") == 1
-    start = time.monotonic()
     scene_copy.write_text(text.replace("color: [1, 1, 0]", "color: [1, 0, 0]"))
     # The app polls every 0.25 s and redraws at once: about half a second at most, plus
     # this test's own grabs (two equal ones in a row) on a busy machine.
     after = app.wait_for(
         lambda image: (image[..., GREEN][yellow_lit] <= AMBIENT + 3).all(), "red", timeout=1
     )
-    assert time.monotonic() - start < 1
     assert np.array_equal(after[..., RED], before[..., RED]), "red is as yellow's red was"
     assert np.array_equal(after[..., BLUE], before[..., BLUE]), "the blue light was put back"
     assert "reloaded" in app.stdout()
@@ -399,35 +359,29 @@ def test_a_new_window_size_in_the_file_resizes_the_window(
     scene_copy.write_text(text.replace("size: [800, 800]", f"size: [{SIZE}, {SIZE}]"))
     app = App(xdisplay, scene_copy, tmp_path, set_size=False)
     try:
-        app.key("h")
-        app.wait_for(lambda image: _text_pixels(image) == 0, "the HUD turned off")
+        app.hide_hud_and_markers()
         before = np.nonzero(app.grab().max(axis=2) > AMBIENT - 5)[0]
         scene_copy.write_text(text.replace("size: [800, 800]", "size: [300, 200]"))
         deadline = time.monotonic() + 5
         while app.geometry()[2:] != (300, 200):
             assert time.monotonic() < deadline, f"still {app.geometry()[2:]}; {app.stderr()}"
             time.sleep(0.05)
-        x, y = app.geometry()[:2]
-        from PIL import ImageGrab
-
-        def grab() -> np.ndarray:
-            box = (x, y, x + 300, y + 200)
-            return np.asarray(ImageGrab.grab(bbox=box, xdisplay=app.display).convert("RGB"))
-
-        deadline, previous = time.monotonic() + 5, None
-        while (image := grab().astype(int)) is not None:
-            lit = image.max(axis=2) > AMBIENT - 5
-            if previous is not None and np.array_equal(image, previous) and lit.sum() > 1000:
-                break
-            assert time.monotonic() < deadline, "no egg drawn at the new size"
-            previous = image
-            time.sleep(0.05)
-        rows, cols = np.nonzero(lit)
+        app.x, app.y = app.geometry()[:2]
+        image = xscreen.wait_for_grab(
+            lambda: app.grab((300, 200)),
+            lambda image: (image.max(axis=2) > AMBIENT - 5).sum() > 1000,
+            timeout=5,
+            alive=app.alive,
+        )
+        assert image is not None, f"no egg drawn at the new size; stderr:\n{app.stderr()}"
+        rows, cols = np.nonzero(image.max(axis=2) > AMBIENT - 5)
         # fov_y is vertical: the egg keeps its share of the window's height, and it sits in
         # the middle of the new width. So the viewport and the projection followed the size.
         share = (before.max() - before.min()) / SIZE
         assert (rows.max() - rows.min()) / 200 == pytest.approx(share, abs=3 / 200)
-        assert abs((cols.min() + cols.max()) / 2 - 150) <= 3
+        # The egg is symmetric about its vertical axis: its columns are centred on the
+        # window's (149.5), but for a pixel on one side from rasterisation.
+        assert abs((cols.min() + cols.max()) / 2 - 149.5) <= 0.5, (cols.min(), cols.max())
         assert app.process.poll() is None
     finally:
         app.close()

@@ -36,17 +36,13 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
 def gl_context() -> None:
     """A current headless (EGL) OpenGL 3.3 context for the whole session.
 
-    Skips the test, with the reason, only when no such context can be created here; with
-    EGGSCENE_REQUIRE_GL=1 (as CI sets it) that fails the test instead, so that a run cannot
-    pass with every GL test skipped.
+    Skips the test, with the reason, only when no such context can be created here (and
+    under EGGSCENE_NO_SKIPS=1, as in CI, that skip fails the test).
     """
     try:
         headless.ensure_context()
     except headless.HeadlessUnavailable as error:
-        reason = f"no headless OpenGL context (EGL): {error}"
-        if os.environ.get("EGGSCENE_REQUIRE_GL") == "1":
-            pytest.fail(f"{reason}; EGGSCENE_REQUIRE_GL=1 requires one", pytrace=False)
-        pytest.skip(reason)
+        pytest.skip(f"no headless OpenGL context (EGL): {error}")
 
 
 def uv_sphere(radius: float = 5.0, stacks: int = 64, slices: int = 128) -> Mesh:

@@ -139,6 +139,7 @@ def test_the_size_limits_and_numpy_ints_are_accepted(gl_context):
     scene = scene_of((), shape=Shape("egg", 8))
     assert headless.render(scene, (np.int64(16), 17)).shape == (17, 16, 3)
     assert headless.render_float(scene, (16, np.int32(16))).shape == (16, 16, 3)
+    assert headless.render(scene, (8192, 16)).shape == (16, 8192, 3)  # the upper limit
 
 
 @pytest.mark.parametrize("render", [headless.render, headless.render_float])
@@ -429,28 +430,28 @@ def test_render_command_without_egl_says_so_in_one_line(tmp_path):
     assert "Traceback" not in result.stderr and not out.exists()
 
 
-def test_gl_tests_skip_without_egl_and_fail_when_gl_is_required(tmp_path):
+def test_gl_tests_skip_without_egl_and_fail_when_no_skips_are_allowed(tmp_path):
     # tests/conftest.py's gl_context, in a pytest run of its own where glvnd finds no EGL.
     (tmp_path / "pytest.ini").write_text("[pytest]\n")
     (tmp_path / "conftest.py").write_text((ROOT / "tests" / "conftest.py").read_text())
     (tmp_path / "test_gl.py").write_text("def test_draws(gl_context):\n    pass\n")
     no_egl = {"__EGL_VENDOR_LIBRARY_FILENAMES": str(tmp_path / "none.json")}
     outcomes = {}
-    for required in ("0", "1"):
+    for no_skips in ("0", "1"):
         result = subprocess.run(
             [sys.executable, "-m", "pytest", "-q", "-rs", "-p", "no:cacheprovider", "test_gl.py"],
             cwd=tmp_path,
             capture_output=True,
             text=True,
-            env={**os.environ, **no_egl, "EGGSCENE_REQUIRE_GL": required, "EGGSCENE_NO_SKIPS": "0"},
+            env={**os.environ, **no_egl, "EGGSCENE_NO_SKIPS": no_skips},
             timeout=120,
         )
-        outcomes[required] = (result.returncode, result.stdout)
+        outcomes[no_skips] = (result.returncode, result.stdout)
     status, out = outcomes["0"]
     assert status == 0 and "1 skipped" in out and "no headless OpenGL context" in out, out
     status, out = outcomes["1"]
     assert status == 1 and "1 error" in out, out
-    assert "no headless OpenGL context" in out and "EGGSCENE_REQUIRE_GL=1 requires one" in out
+    assert "no headless OpenGL context" in out and "EGGSCENE_NO_SKIPS=1 allows no skips" in out
 
 
 def test_render_command_reports_scene_errors(tmp_path):

@@ -6,7 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-NORMAL_MODES = ("analytic", "none", "faceted")
+from eggscene.scene import NORMAL_MODES
+
+__all__ = ["NORMAL_MODES", "Mesh", "with_normal_mode"]
 
 
 @dataclass(frozen=True, eq=False)

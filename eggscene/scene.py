@@ -6,13 +6,15 @@ Angles are radians, colours RGB tuples, positions world space unless said otherw
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from eggscene import transform
-from eggscene.orbit import orbit_position
+# numpy (and the matrix code) only where a method needs it: `eggscene check` validates a
+# file with none of it, which saves a cold start about a third of its time.
+if TYPE_CHECKING:
+    import numpy as np
 
 Vec3 = tuple[float, float, float]
 RGB = tuple[float, float, float]
@@ -21,6 +23,7 @@ BUTTONS = ("left", "middle", "right")
 WINDOW_SIZES = (16, 8192)  # pixels, each side
 MAX_LIGHTS = 8  # as OpenGL 1.x guarantees; the loader, the program and the reference obey it
 SHAPES = ("egg", "teapot")
+NORMAL_MODES = ("analytic", "none", "faceted")  # an object's `normals`
 
 
 @dataclass(frozen=True)
@@ -77,6 +80,8 @@ class Orbit:
     center: Vec3 = (0.0, 0.0, 0.0)
 
     def position(self) -> np.ndarray:
+        from eggscene.orbit import orbit_position
+
         return orbit_position(self.radius, self.azimuth, self.elevation, self.center)
 
 
@@ -96,6 +101,8 @@ class Light:
 
     def world_position(self) -> np.ndarray:
         """(3,) float64, world space."""
+        import numpy as np
+
         if self.orbit is not None:
             return self.orbit.position()
         return np.asarray(self.position, dtype=np.float64)
@@ -106,17 +113,21 @@ class Camera:
     eye: Vec3 = (0.0, 0.0, 20.0)
     target: Vec3 = (0.0, 0.0, 0.0)
     up: Vec3 = (0.0, 1.0, 0.0)
-    fov_y: float = float(np.radians(70.0))
+    fov_y: float = math.radians(70.0)
     near: float = 1.0
     far: float = 100.0
     control: Control | None = None
 
     def view_matrix(self) -> np.ndarray:
         """World -> eye space."""
+        from eggscene import transform
+
         return transform.look_at(self.eye, self.target, self.up)
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
         """Eye -> clip space for a viewport of width / height = `aspect`."""
+        from eggscene import transform
+
         return transform.perspective(self.fov_y, aspect, self.near, self.far)
 
 
@@ -175,6 +186,8 @@ class Node:
 
     def local_matrix(self, time: float = 0.0) -> np.ndarray:
         """Object -> parent space at animation time `time` seconds."""
+        from eggscene import transform
+
         m = transform.translate(self.position) @ transform.rotate(
             self.rotation.axis, self.rotation.angle
         )
@@ -214,6 +227,8 @@ class Scene:
 
     def draw_items(self, time: float = 0.0) -> list[DrawItem]:
         """Every node with a shape, depth first, with its world matrix at `time`."""
+        import numpy as np
+
         items: list[DrawItem] = []
 
         def visit(node: Node, parent: np.ndarray) -> None:

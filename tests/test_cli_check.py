@@ -50,6 +50,20 @@ def test_check_never_imports_pyglet_and_prints_no_traceback(tmp_path: Path):
     assert "YAML syntax error" in result.stderr
 
 
+def test_check_does_not_even_import_numpy():
+    """Validating a file needs no arrays: a cold check is about a third faster without."""
+    scenes = [str(path) for path in sorted((ROOT / "scenes").glob("*.yaml"))]
+    code = (
+        "import sys\nfrom eggscene.cli import main\n"
+        f"status = main(['check', *{scenes!r}, '--set', 'camera.fov_y=60'])\n"
+        "assert 'numpy' not in sys.modules, 'check imported numpy'\n"
+        "raise SystemExit(status)\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.count(": ok") == len(scenes)
+
+
 def test_python_m_eggscene_is_the_same_command():
     result = subprocess.run(
         [sys.executable, "-m", "eggscene", "check", str(ROOT / "scenes" / "teapot.yaml")],

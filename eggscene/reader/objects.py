@@ -6,8 +6,7 @@ import math
 
 from yaml.nodes import MappingNode, Node, SequenceNode
 
-from eggscene.mesh import NORMAL_MODES
-from eggscene.scene import SHAPES, Material, Rotation, Shape, Spin
+from eggscene.scene import NORMAL_MODES, SHAPES, Material, Rotation, Shape, Spin
 from eggscene.scene import Node as SceneNode
 from eggscene.validate import Validator, close_match, describe, given_names
 

@@ -24,7 +24,7 @@ def test_the_shot_is_the_window_with_its_hud(tmp_path: Path, capsys: pytest.Capt
         [str(ROOT / "scenes" / "two_lights.yaml"), "-o", str(out), "--size", "320x240"]
     )
     assert status == 0
-    assert capsys.readouterr().out.strip() == f"{out}: 320 x 240"
+    assert capsys.readouterr().out.strip() == f"{out}: 320x240"
     image = np.asarray(Image.open(out).convert("RGB")).astype(int)
     assert image.shape == (240, 320, 3)
     top = image[:40, :160]  # the HUD's title line: grey-white text

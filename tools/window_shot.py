@@ -19,9 +19,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-from PIL import Image
 
-from eggscene.commands.common import load_or_report, parse_size
+from eggscene.commands.common import load_or_report, parse_size, save_png
 from tools import xscreen
 from tools.xscreen import XScreenError
 
@@ -108,14 +107,7 @@ def main(argv: list[str] | None = None) -> int:
     except XScreenError as error:
         print(f"window_shot: {error}", file=sys.stderr)
         return 1
-    try:
-        Image.fromarray(image).save(args.output, format="PNG")
-    except OSError as error:
-        print(f"window_shot: cannot write {args.output}: {error}", file=sys.stderr)
-        return 1
-    height, width = image.shape[:2]
-    print(f"{args.output}: {width} x {height}")
-    return 0
+    return save_png(image, str(args.output), "window_shot")
 
 
 if __name__ == "__main__":

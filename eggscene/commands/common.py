@@ -60,3 +60,18 @@ def finite_float(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"expected a finite number, not {text!r}")
     return value
+
+
+def save_png(image: object, path: str, prog: str) -> int:
+    """Write `image` ((H, W, 3) uint8) to `path` as PNG and say so on stdout; on failure say
+    why on stderr. The exit status: 0, or 1 when it could not be written."""
+    from PIL import Image
+
+    try:
+        Image.fromarray(image).save(path, format="PNG")
+    except OSError as error:
+        print(f"{prog}: cannot write {path}: {error}", file=sys.stderr)
+        return 1
+    height, width = image.shape[:2]
+    print(f"{path}: {width}x{height}")
+    return 0

@@ -5,7 +5,13 @@ from __future__ import annotations
 import argparse
 import sys
 
-from eggscene.commands.common import add_scene_argument, finite_float, load_or_report, parse_size
+from eggscene.commands.common import (
+    add_scene_argument,
+    finite_float,
+    load_or_report,
+    parse_size,
+    save_png,
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -24,8 +30,6 @@ def run(args: argparse.Namespace) -> int:
     if scene is None:
         return 1
     # Imported here: loading pyglet is only worth it once the scene is known to be good.
-    from PIL import Image
-
     from eggscene.headless import HeadlessUnavailable, render
     from eggscene.program import ShaderError
 
@@ -37,11 +41,4 @@ def run(args: argparse.Namespace) -> int:
     except ShaderError as error:
         print(f"eggscene render: {error}", file=sys.stderr)
         return 1
-    try:
-        Image.fromarray(image).save(args.output, format="PNG")
-    except OSError as error:
-        print(f"eggscene render: cannot write {args.output}: {error}", file=sys.stderr)
-        return 1
-    height, width = image.shape[:2]
-    print(f"{args.output}: {width}x{height}")
-    return 0
+    return save_png(image, args.output, "eggscene render")

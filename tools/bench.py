@@ -483,8 +483,9 @@ class UploadCounter:
         self._patched: list[tuple[object, str, object]] = []
         originals = [getattr(gl, name) for name in self.NAMES]  # ctypes: not hashable
         for module in list(sys.modules.values()):
+            namespace = getattr(module, "__dict__", {})  # not getattr: lazy modules would warn
             for name in self.NAMES:
-                original = getattr(module, name, None)
+                original = namespace.get(name)
                 if original is not None and any(original is o for o in originals):
                     self._patched.append((module, name, original))
                     setattr(module, name, self._wrap(original))

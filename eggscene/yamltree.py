@@ -156,7 +156,8 @@ def mapping_items(
     on_error: Callable[[Node, str, str], None] | None = None,
     _merging: frozenset[int] = frozenset(),
 ) -> list[tuple[Node, Node]]:
-    """Key/value pairs with YAML merge keys (`<<: *anchor`) applied; explicit keys win.
+    """Key/value pairs with YAML merge keys (`<<: *anchor`) applied; explicit keys win, and
+    among merged mappings the first to give a key.
 
     A merge of anything but a mapping or a list of mappings is skipped and, with `on_error`,
     reported as on_error(node, message, hint), as PyYAML would refuse it. A mapping merged
@@ -180,8 +181,16 @@ def mapping_items(
                     merged.extend(mapping_items(source, on_error, merging))
         else:
             explicit.append((key, value))
+    # YAML's merge rule: explicit keys win over merged ones, and of the merged mappings the
+    # earlier in the list wins, silently (neither is a duplicate key).
     names = {k.value for k, _ in explicit if isinstance(k, ScalarNode)}
-    kept = [(k, v) for k, v in merged if not (isinstance(k, ScalarNode) and k.value in names)]
+    kept = []
+    for k, v in merged:
+        if isinstance(k, ScalarNode):
+            if k.value in names:
+                continue
+            names.add(k.value)
+        kept.append((k, v))
     return kept + explicit
 
 

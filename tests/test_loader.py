@@ -158,6 +158,18 @@ def test_yaml_anchors_and_merge_keys_work():
     assert scene.lights[1].attenuation.linear == 0.05
 
 
+def test_of_merged_mappings_the_first_wins_and_explicit_keys_win_over_all():
+    """The YAML merge-key spec's rule (PyYAML 6.0.4 is not consistent about it: it gives the
+    last mapping's fov_y here but the first's for {a: 1}, {a: 2}); neither is a duplicate."""
+    scene = load(
+        """
+        camera: {<<: [{fov_y: 10, near: 2}, {fov_y: 20, far: 50}], near: 3}
+        """
+    )
+    assert scene.camera.fov_y == pytest.approx(math.radians(10))
+    assert (scene.camera.near, scene.camera.far) == (3, 50)
+
+
 # --- errors: each with file, line, column and key path -----------------------------------------
 
 

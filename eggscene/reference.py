@@ -183,7 +183,7 @@ def render(
         are exactly those the GPU renderer uploads (the arithmetic is float64 regardless)
     clamp : clip each colour to [0, 1] (per vertex too, with gouraud); False gives the
         unclamped formula, as ``headless.render_float(clamp=False)`` draws it (but for
-        gouraud vertex colours beyond float32: see `render_frame`)
+        gouraud vertex colours above 2^100: see `render_frame`)
 
     Returns
     -------
@@ -218,10 +218,10 @@ def render_frame(
 
     With ``clamp=False`` the colours are left unclamped (per vertex too, with gouraud), as
     `headless.render_float` draws them with ``clamp=False``; ``color`` may then leave [0, 1].
-    One difference: with gouraud the GPU caps each unclamped vertex colour at float32's
-    largest before interpolating (`lit_vertex.glsl`: an inf would interpolate to NaN) and
-    this reference does not, so the two differ only where a vertex colour is beyond
-    float32's range.
+    One difference: with gouraud the GPU caps each unclamped vertex colour at 2^100 (1.3e30)
+    before interpolating (`lit_vertex.glsl`: an inf, or float32's largest beside a small
+    colour, would interpolate to NaN) and this reference does not, so the two differ only
+    where a vertex colour is above 2^100.
     """
     width, height = size if size is not None else scene.window.size
     view = scene.camera.view_matrix()

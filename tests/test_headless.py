@@ -305,11 +305,59 @@ def test_colour_products_beyond_float32_give_no_nan(float_target, shading, model
     image = draw_float(float_target, scene)
     assert not np.isnan(image).any()
     assert covered(image).sum() > 100
-    if shading != "gouraud":
-        # +inf where the sum overflows, never -inf. (Gouraud's unclamped vertex colours, capped
-        # at float32's largest, can interpolate to -inf; the picture's program clamps them to
-        # [0, 1] at the vertices.)
-        assert (image >= 0).all()
+    # +inf where the sum overflows (gouraud: 2^100 at most, its vertex cap), never -inf
+    assert (image >= 0).all()
+
+
+@pytest.mark.parametrize("position", [(0.0, 0.0, 20.0), (3.0, 4.0, 20.0), (-6.0, 2.0, 15.0)])
+@pytest.mark.parametrize(("shading", "model"), SHADINGS)
+def test_gouraud_between_huge_and_small_vertex_colours_gives_no_nan(
+    float_target, shading, model, position
+):
+    """kd 4 under a light of 1e38: vertices facing the light overflow, those beside them do
+    not; interpolating float32's largest against a small colour gave NaN and -inf (a review
+    found 6 and 3 NaN pixels), so unclamped vertex colours are capped at 2^100."""
+    black = (0.0, 0.0, 0.0)
+    material = Material(ambient=black, diffuse=(4.0, 4.0, 4.0), specular=black)
+    light = Light("l", diffuse=(1e38, 1e38, 1e38), specular=black, position=position)
+    image = draw_float(float_target, scene_of((light,), material=material, shading=shading,
+                                              model=model))  # fmt: skip
+    assert not np.isnan(image).any() and (image >= 0).all()
+    assert covered(image).sum() > 100
+
+
+def _facing_grid(size: int = 64) -> Mesh:
+    """A 10 x 10 square in z = 0 whose vertex normals all point at (0, 0, 20): lit from
+    there and seen from there, R.V and N.H are 1 up to rounding at every vertex."""
+    xs = np.linspace(-5, 5, size)
+    x, y = np.meshgrid(xs, xs, indexing="ij")
+    positions = np.stack([x, y, np.zeros_like(x)], -1).reshape(-1, 3)
+    normals = np.array([0.0, 0.0, 20.0]) - positions
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    index = np.arange(size * size).reshape(size, size)
+    a, b, c, d = index[:-1, :-1], index[1:, :-1], index[1:, 1:], index[:-1, 1:]
+    triangles = np.concatenate([np.stack([a, b, c], -1), np.stack([a, c, d], -1)], axis=None)
+    return Mesh(positions.astype(np.float32), normals.astype(np.float32),
+                triangles.reshape(-1, 3).astype(np.uint32))  # fmt: skip
+
+
+@pytest.mark.parametrize("shininess", [1e6, 1e10, FLOAT32_MAX])
+@pytest.mark.parametrize(("shading", "model"), SHADINGS[:4])
+def test_a_specular_factor_never_passes_one(float_target, shading, model, shininess):
+    """R.V or N.H of unit vectors rounds to 1 + an ulp in about a fifth of exact alignments,
+    and (1 + 1e-6)^n is inf for a shininess of 1e10 (inf * 0 = NaN downstream): the factor
+    is pow(min(x, 1), n), so the highlight is at most ks * Is (here 0.5)."""
+    black = (0.0, 0.0, 0.0)
+    material = Material(ambient=black, diffuse=black, specular=(0.5, 0.5, 0.5),
+                        shininess=shininess)  # fmt: skip
+    for attenuation in (Attenuation(), Attenuation(1.0, 0.0, FLOAT32_MAX)):  # att 1, and 0
+        light = Light("l", diffuse=black, specular=(1.0, 1.0, 1.0), attenuation=attenuation,
+                      position=(0.0, 0.0, 20.0))  # fmt: skip
+        scene = scene_of((light,), material=material, shading=shading, model=model)
+        image = draw_float(float_target, scene, mesh=_facing_grid())
+        assert np.isfinite(image).all()
+        # float32 rounding, and gouraud's interpolation (measured 4.4e-6; it was 1277x)
+        assert image.max() <= 0.5 * (1 + 1e-5)
 
 
 @pytest.mark.parametrize(("shading", "model"), SHADINGS)
@@ -327,8 +375,10 @@ def test_a_material_colour_times_its_factor_is_capped_before_the_light_colour(
     image = draw_float(float_target, scene)
     lit = image[covered(image)]
     assert lit.shape[0] > 100
+    # gouraud's unclamped vertex colours are capped at 2^100 before interpolating
+    expected = 2.0**100 if shading == "gouraud" else 2e38
     # float32 rounding, and gouraud's interpolation: measured 3e-8, gouraud 1.2e-6
-    assert np.abs(lit.astype(np.float64) / 2e38 - 1).max() < 1e-5
+    assert np.abs(lit.astype(np.float64) / expected - 1).max() < 1e-5
 
 
 @pytest.mark.parametrize("shading", ["phong", "gouraud"])

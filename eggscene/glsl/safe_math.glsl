@@ -7,6 +7,8 @@
 // float32's largest value (eggscene.uploads.FLOAT32_MAX): the renderer clips every colour
 // uniform to it.
 const float FLOAT_MAX = 3.40282347e38;
+// The largest unclamped gouraud vertex colour (see lit_vertex): 2^100.
+const float GOURAUD_VERTEX_MAX = 1.2676506e30;
 
 // `v` (>= 0, maybe +inf) with each component at most FLOAT_MAX. A colour times a factor can
 // overflow to +inf, and inf times a factor of 0 is NaN; capped first, it gives 0 instead.
@@ -46,6 +48,8 @@ float specular_power(float x, float n)
     if (n == 0.0) {
         return 1.0;
     }
-    return x > 0.0 ? pow(x, n) : 0.0;
+    // min: R.V or N.H of unit vectors can round to 1 + an ulp, and (1 + 1e-6)^n passes
+    // float32 for a large shininess, which would make inf * 0 = NaN downstream.
+    return x > 0.0 ? pow(min(x, 1.0), n) : 0.0;
 }
 #endif

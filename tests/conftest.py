@@ -32,6 +32,17 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):
         report.longrepr = f"skipped ({reason}), but EGGSCENE_NO_SKIPS=1 allows no skips"
 
 
+@pytest.hookimpl(hookwrapper=True)
+def pytest_make_collect_report(collector: pytest.Collector):
+    """The same for a whole module skipped at import (pytest.importorskip at its top)."""
+    outcome = yield
+    report = outcome.get_result()
+    if os.environ.get("EGGSCENE_NO_SKIPS") == "1" and report.skipped:
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else report.longrepr
+        report.outcome = "failed"
+        report.longrepr = f"skipped ({reason}), but EGGSCENE_NO_SKIPS=1 allows no skips"
+
+
 @pytest.fixture(scope="session")
 def gl_context() -> None:
     """A current headless (EGL) OpenGL 3.3 context for the whole session.

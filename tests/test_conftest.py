@@ -28,12 +28,24 @@ def test_runs():
 """
 
 
-def _run(tmp_path: Path, no_skips: str) -> subprocess.CompletedProcess:
+SKIPPED_MODULE = """
+import pytest
+
+pytest.importorskip("no_such_module_here")
+
+
+def test_never_collected():
+    pass
+"""
+
+
+def _run(tmp_path: Path, no_skips: str, *files: str) -> subprocess.CompletedProcess:
     (tmp_path / "pytest.ini").write_text("[pytest]\n")
     (tmp_path / "conftest.py").write_text((ROOT / "tests" / "conftest.py").read_text())
     (tmp_path / "test_some.py").write_text(TESTS)
+    (tmp_path / "test_skipped_module.py").write_text(SKIPPED_MODULE)
     return subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "test_some.py"],
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *files],
         cwd=tmp_path,
         capture_output=True,
         text=True,
@@ -43,7 +55,7 @@ def _run(tmp_path: Path, no_skips: str) -> subprocess.CompletedProcess:
 
 
 def test_a_skip_fails_the_run_when_no_skips_are_allowed(tmp_path: Path):
-    result = _run(tmp_path, "1")
+    result = _run(tmp_path, "1", "test_some.py")
     assert result.returncode == 1, result.stdout
     assert "1 failed, 1 passed, 1 xfailed, 1 error" in result.stdout
     assert "skipped (Skipped: no widget here), but EGGSCENE_NO_SKIPS=1 allows no skips" in (
@@ -51,7 +63,14 @@ def test_a_skip_fails_the_run_when_no_skips_are_allowed(tmp_path: Path):
     )
 
 
+def test_a_module_skipped_at_import_fails_the_run_too(tmp_path: Path):
+    result = _run(tmp_path, "1", "test_skipped_module.py")
+    assert result.returncode != 0, result.stdout  # a collection error: pytest stops, status 2
+    assert "ERROR collecting test_skipped_module.py" in result.stdout
+    assert "no_such_module_here" in result.stdout and "allows no skips" in result.stdout
+
+
 def test_skips_are_skips_otherwise(tmp_path: Path):
     result = _run(tmp_path, "0")
     assert result.returncode == 0, result.stdout
-    assert "1 passed, 2 skipped, 1 xfailed" in result.stdout
+    assert "1 passed, 3 skipped, 1 xfailed" in result.stdout

@@ -67,16 +67,29 @@ class App:
         self.display, self.scene = display, scene
         self.stdout_path, self.stderr_path = logs / "app.out", logs / "app.err"
         size = [f"--set=window.size=[{SIZE},{SIZE}]"] if set_size else []
-        self.process = subprocess.Popen(
-            [sys.executable, "-m", "eggscene", "run", str(scene),
-             *size, *(f"--set={o}" for o in overrides)],
-            cwd=ROOT, env=xscreen.display_env(display),
-            stdout=(logs_out := self.stdout_path.open("w")),
-            stderr=(logs_err := self.stderr_path.open("w")),
-        )  # fmt: skip
-        self._logs = (logs_out, logs_err)  # the child has its own copies; ours close in close()
+        self._logs = (self.stdout_path.open("w"), self.stderr_path.open("w"))  # closed in close()
         try:
-            self.window = xscreen.find_window(display, load_scene(scene).title, alive=self.alive)
+            self.process = subprocess.Popen(
+                [sys.executable, "-m", "eggscene", "run", str(scene),
+                 *size, *(f"--set={o}" for o in overrides)],
+                cwd=ROOT, env=xscreen.display_env(display),
+                stdout=self._logs[0], stderr=self._logs[1],
+            )  # fmt: skip
+        except BaseException:
+            for log in self._logs:
+                log.close()
+            raise
+        try:
+            self._start()
+        except BaseException:  # pytest.fail's too: no app left running, titled like the next
+            self.close()
+            raise
+
+    def _start(self) -> None:
+        """Find the window and wait for the egg in it; point at it and give it the focus."""
+        title = load_scene(self.scene).title
+        try:
+            self.window = xscreen.find_window(self.display, title, alive=self.alive)
         except xscreen.XScreenError as error:
             pytest.fail(f"{error}; stderr:\n{self.stderr()}")
         self.x, self.y, *size = self.geometry()
@@ -348,6 +361,31 @@ def test_a_broken_file_keeps_the_last_good_scene_until_fixed(app: App, scene_cop
 
     scene_copy.write_text(good)
     app.wait_for(lambda image: np.array_equal(image, before), "the error cleared", timeout=3)
+
+
+def test_an_app_that_fails_to_start_is_stopped_and_its_logs_closed(
+    xdisplay: str, scene_copy: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+):
+    """A failed App() leaves no app running (with a window titled like the next test's) and
+    none of its logs open."""
+    started: list[subprocess.Popen] = []
+    popen = subprocess.Popen
+
+    def recording(*args: object, **kwargs: object) -> subprocess.Popen:
+        started.append(process := popen(*args, **kwargs))
+        return process
+
+    def no_window(*args: object, **kwargs: object) -> str:
+        raise xscreen.XScreenError("no window titled 'two lights' within 30 s")
+
+    monkeypatch.setattr(subprocess, "Popen", recording)
+    monkeypatch.setattr(xscreen, "find_window", no_window)
+    descriptors = len(os.listdir("/proc/self/fd"))
+    with pytest.raises(pytest.fail.Exception, match="no window titled"):
+        App(xdisplay, scene_copy, tmp_path)
+    (process,) = started
+    assert process.poll() is not None, "the app is still running"
+    assert len(os.listdir("/proc/self/fd")) == descriptors, "a log is still open"
 
 
 def test_a_new_window_size_in_the_file_resizes_the_window(

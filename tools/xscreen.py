@@ -54,8 +54,23 @@ def start_xvfb(screen: str = "1920x1200x24", timeout: float = 20) -> tuple[subpr
             cleanup.callback(os.close, read)
             try:
                 log = cleanup.enter_context(tempfile.TemporaryFile())  # no pipe: no draining
+                # -noreset: an X server resets when its last client leaves, and a client
+                # connecting meanwhile is refused. Each xdotool call is such a client, so an
+                # app starting while xdotool polls for its window could find no display
+                # (seen: "cannot connect to ':0'", once in a dozen runs on a loaded machine;
+                # measured: 3 of 150 connections refused beside xdotool calls, 0 with it).
                 server = subprocess.Popen(
-                    [xvfb, "-displayfd", str(write), "-screen", "0", screen, "-nolisten", "tcp"],
+                    [
+                        xvfb,
+                        "-displayfd",
+                        str(write),
+                        "-screen",
+                        "0",
+                        screen,
+                        "-nolisten",
+                        "tcp",
+                        "-noreset",
+                    ],
                     pass_fds=(write,),
                     stdout=subprocess.DEVNULL,
                     stderr=log,

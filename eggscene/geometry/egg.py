@@ -24,6 +24,8 @@ and nonzero on all of [0, 1]^2, and at the poles it is the limit normal (0, -1, 
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import ArrayLike, DTypeLike
 
@@ -51,13 +53,7 @@ def position(u: ArrayLike, v: ArrayLike, dtype: DTypeLike = np.float64) -> np.nd
     -------
     (..., 3) array of `dtype`, object space; the broadcast shape of `u` and `v`, then xyz.
     """
-    dtype = _float_dtype(dtype, complex_ok=True)
-    u = np.asarray(u, dtype=dtype)
-    v = np.asarray(v, dtype=dtype)
-    sin, cos = _sincospi(v)
-    out = np.empty(np.broadcast_shapes(u.shape, v.shape) + (3,), dtype=dtype)
-    _position_into(u, sin, cos, out)
-    return out
+    return _evaluate(_position_into, u, v, _float_dtype(dtype, complex_ok=True))
 
 
 def normal(u: ArrayLike, v: ArrayLike, dtype: DTypeLike = np.float64) -> np.ndarray:
@@ -77,13 +73,7 @@ def normal(u: ArrayLike, v: ArrayLike, dtype: DTypeLike = np.float64) -> np.ndar
     (..., 3) array of `dtype`, object space, unit length; (0, -1, 0) at u = 0 and u = 1,
     (0, 1, 0) at u = 1/2.
     """
-    dtype = _float_dtype(dtype)
-    u = np.asarray(u, dtype=dtype)
-    v = np.asarray(v, dtype=dtype)
-    sin, cos = _sincospi(v)
-    out = np.empty(np.broadcast_shapes(u.shape, v.shape) + (3,), dtype=dtype)
-    _normal_into(u, sin, cos, out)
-    return out
+    return _evaluate(_normal_into, u, v, _float_dtype(dtype))
 
 
 def mesh(resolution: int, normals: str = "analytic", dtype: DTypeLike = np.float32) -> Mesh:
@@ -213,6 +203,16 @@ def _sincospi(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     sin = sign * np.where(odd, cos_t, sin_t) + 0
     cos = sign * np.where(odd, -sin_t, cos_t) + 0
     return sin, cos
+
+
+def _evaluate(into: Callable, u: ArrayLike, v: ArrayLike, dtype: np.dtype) -> np.ndarray:
+    """`into(u, sin(pi v), cos(pi v), out)` over the broadcast of `u` and `v`, in `dtype`."""
+    u = np.asarray(u, dtype=dtype)
+    v = np.asarray(v, dtype=dtype)
+    sin, cos = _sincospi(v)
+    out = np.empty(np.broadcast_shapes(u.shape, v.shape) + (3,), dtype=dtype)
+    into(u, sin, cos, out)
+    return out
 
 
 def _position_into(u: np.ndarray, sin: np.ndarray, cos: np.ndarray, out: np.ndarray) -> None:

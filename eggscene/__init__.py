@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from eggscene.config.loader import load_scene, load_scene_text
 from eggscene.errors import SceneError
-from eggscene.loader import load_scene, load_scene_text
 
 if TYPE_CHECKING:
     import numpy as np
@@ -21,7 +21,7 @@ __version__ = "0.1.0"
 
 
 def render(scene: Scene, size: tuple[int, int] | None = None, time: float = 0.0) -> np.ndarray:
-    """Draw `scene` offscreen; (H, W, 3) uint8, top row first. See `eggscene.headless`."""
-    from eggscene.headless import render as _render
+    """Draw `scene` offscreen; (H, W, 3) uint8, top row first. See `eggscene.gl.headless`."""
+    from eggscene.gl.headless import render as _render
 
     return _render(scene, size=size, time=time)

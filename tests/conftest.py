@@ -8,10 +8,10 @@ import os
 import numpy as np
 import pytest
 
-from eggscene import headless
-from eggscene.mesh import Mesh
+from eggscene.geometry.mesh import Mesh
+from eggscene.gl import headless
 
-# Before any test module imports pyglet.gl (eggscene.renderer does): GL tests run headless.
+# Before any test module imports pyglet.gl (eggscene.gl.renderer does): GL tests run headless.
 headless.select_headless()
 
 

@@ -97,7 +97,7 @@ def machine() -> dict[str, str]:
         "commit": _commit(),
     }
     try:
-        from eggscene import headless
+        from eggscene.gl import headless
 
         headless.ensure_context()
         from pyglet.gl import gl_info
@@ -350,7 +350,8 @@ def pyrender_frame(scene_path: Path, size: tuple[int, int], runs: int, python: s
 def bench_frames(quick: bool, pyrender_python: str = sys.executable) -> list[Result]:
     from pyglet import gl
 
-    from eggscene import headless, load_scene
+    from eggscene import load_scene
+    from eggscene.gl import headless
 
     size = (800, 800)
     runs = 10 if quick else 60
@@ -513,9 +514,10 @@ def bench_interaction(quick: bool) -> list[Result]:
     from pyglet import gl
     from pyglet.window import mouse
 
-    from eggscene import headless, load_scene
-    from eggscene.app import SceneWindow
-    from eggscene.orbit import OrbitController
+    from eggscene import load_scene
+    from eggscene.app.orbit import OrbitController
+    from eggscene.app.window import SceneWindow
+    from eggscene.gl import headless
 
     path = SCENES / "two_lights.yaml"
     scene = load_scene(path)
@@ -617,8 +619,9 @@ def bench_reload(quick: bool) -> list[Result]:
     """Time from writing a changed scene file to the new scene drawn and read back, through
     the app's reloader (which polls every 0.25 s: that interval bounds the latency). The
     baseline is the same work without the file: load, set the scene, draw and read back."""
-    from eggscene import headless, load_scene
-    from eggscene.reload import SceneReloader
+    from eggscene import load_scene
+    from eggscene.app.reload import SceneReloader
+    from eggscene.gl import headless
 
     runs = 3 if quick else 10
     text = (SCENES / "two_lights.yaml").read_text()

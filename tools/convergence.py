@@ -5,7 +5,7 @@
 
 For each egg resolution (8 ... 1024) and shading mode (phong, gouraud, flat), the scene is
 drawn headless (RGBA8) and compared with a high-resolution float64 reference of the same scene
-(`eggscene.reference`, per-fragment shading of a `--reference-resolution` egg built in
+(`eggscene.cpu.reference`, per-fragment shading of a `--reference-resolution` egg built in
 float64: the limit every mode converges to). The error is in levels of 255, mean and max over
 the pixels covered in both images, and max over the interior ones (away from silhouettes,
 where a coarse polygon's outline differs from the smooth one by design). Beside it: the frame
@@ -33,9 +33,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eggscene import headless, reference
+from eggscene.config.loader import load_scene
+from eggscene.cpu import reference
 from eggscene.geometry import egg
-from eggscene.loader import load_scene
+from eggscene.gl import headless
 from eggscene.scene import Node, Scene
 from tools import _report
 

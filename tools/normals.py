@@ -7,7 +7,7 @@
 For each surface and dtype, on a sample of points (random interior points; the stiff places:
 the egg's poles u = 0, 1/2, 1 and points 1e-k away, k = 1..15, and its seam v = 0 / 1; the
 teapot's degenerate patch corners and points 1e-k away from them), the normal N = r_u x r_v
-from numerical partial derivatives (`eggscene.numerics.METHODS`, each over a sweep of steps h)
+from numerical partial derivatives (`tools.numerics.METHODS`, each over a sweep of steps h)
 and the analytic normal (`egg.normal`, `teapot.evaluate`) are compared with the exact normal
 (mpmath, 50 digits). Each row reports the median and maximum angle to it, the surface
 evaluations per normal and the run time per point (the minimum over repeats, after a warm-up,
@@ -39,9 +39,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from eggscene import numerics
 from eggscene.geometry import egg, teapot
-from tools import _report
+from tools import _report, numerics
 
 TOLERANCE_ULPS = {"egg": numerics.ANALYTIC_TOLERANCE_ULPS, "teapot": 32}
 """Ulps (of the dtype) of 1 radian the analytic normals may be off by. The egg's: its tests'

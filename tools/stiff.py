@@ -7,10 +7,10 @@
 Each rendered case is drawn headless twice: into an RGBA8 target (the picture) and into an
 RGBA32F one without the final clamp (`headless.render_float`), where a NaN or infinity the
 lighting produced would show. It passes when nothing raised, no pixel of the float image is
-NaN, and on chosen pixels the picture matches the formula (`eggscene.reference`, float64) to
+NaN, and on chosen pixels the picture matches the formula (`eggscene.cpu.reference`, float64) to
 within `MAX_LEVELS` of 255 and the float image matches the unclamped formula to within a
 relative `FLOAT_RTOL` (so that colours far above 1, which saturate the picture, are checked
-too); the formula is given the inputs as the renderer uploads them (`eggscene.uploads`: a
+too); the formula is given the inputs as the renderer uploads them (`eggscene.shading.uploads`: a
 value beyond float32's range is clipped to its largest). The chosen pixels are the interior
 ones (away from silhouettes) where the reference image is smooth (no neighbour more than
 `SMOOTH_LEVELS` away), since a highlight one pixel wide or a jump of a saturated colour says
@@ -35,12 +35,14 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from eggscene import headless, numerics, reference, uploads
+from eggscene.config.loader import load_scene_text
+from eggscene.cpu import reference
 from eggscene.geometry import egg
-from eggscene.loader import load_scene_text
-from eggscene.orbit import orbit_position
+from eggscene.geometry.orbit import orbit_position
+from eggscene.gl import headless
 from eggscene.scene import Scene
-from tools import _report
+from eggscene.shading import uploads
+from tools import _report, numerics
 
 MAX_LEVELS = 2.0
 """Largest allowed |picture - formula| on a chosen pixel, levels of 255 (as the GPU-vs-

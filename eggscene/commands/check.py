@@ -6,8 +6,8 @@ import argparse
 import sys
 
 from eggscene.commands.common import add_set_argument
+from eggscene.config.loader import load_scene
 from eggscene.errors import SceneError
-from eggscene.loader import load_scene
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -6,8 +6,8 @@ import argparse
 import math
 import sys
 
+from eggscene.config.loader import load_scene
 from eggscene.errors import SceneError
-from eggscene.loader import load_scene
 from eggscene.scene import WINDOW_SIZES, Scene
 
 

@@ -30,8 +30,8 @@ def run(args: argparse.Namespace) -> int:
     if scene is None:
         return 1
     # Imported here: loading pyglet is only worth it once the scene is known to be good.
-    from eggscene.headless import HeadlessUnavailable, render
-    from eggscene.program import ShaderError
+    from eggscene.gl.headless import HeadlessUnavailable, render
+    from eggscene.shading.program import ShaderError
 
     try:
         image = render(scene, size=args.size, time=args.time)

@@ -55,14 +55,14 @@ def run(args: argparse.Namespace) -> int:
     if reason:
         print(no_display_message(reason), file=sys.stderr)
         return EXIT_NO_DISPLAY
-    from eggscene.reload import FileWatcher
+    from eggscene.app.reload import FileWatcher
 
     watcher = FileWatcher(args.scene)  # before loading: an edit from now on is seen
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
     try:
-        from eggscene import app
+        from eggscene.app import window as app
 
         return app.run(Path(args.scene), scene, args.overrides, watcher=watcher)
     except Exception as error:
@@ -70,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
             shown = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
             print(no_display_message(f"cannot connect to {shown!r}"), file=sys.stderr)
             return EXIT_NO_DISPLAY
-        from eggscene.program import ShaderError
+        from eggscene.shading.program import ShaderError
 
         if isinstance(error, ShaderError):
             print(f"eggscene run: {error}", file=sys.stderr)

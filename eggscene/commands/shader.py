@@ -6,7 +6,9 @@ import argparse
 import sys
 
 from eggscene.commands.common import add_scene_argument, load_or_report
-from eggscene.program import ProgramKey, ShaderError, assemble, preprocess
+from eggscene.shading.assemble import assemble
+from eggscene.shading.diagnostics import preprocess
+from eggscene.shading.program import ProgramKey, ShaderError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

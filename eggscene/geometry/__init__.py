@@ -10,7 +10,7 @@ import importlib
 
 import numpy as np
 
-from eggscene.mesh import Mesh
+from eggscene.geometry.mesh import Mesh
 from eggscene.scene import Shape
 
 

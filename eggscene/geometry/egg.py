@@ -29,7 +29,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike, DTypeLike
 
-from eggscene.mesh import NORMAL_MODES, Mesh, with_normal_mode
+from eggscene.geometry.mesh import NORMAL_MODES, Mesh, with_normal_mode
 
 HEIGHT = 10.0
 """y of the apex u = 1/2; the bottom pole u = 0, 1 is at the origin."""
@@ -90,7 +90,8 @@ def mesh(resolution: int, normals: str = "analytic", dtype: DTypeLike = np.float
     resolution : int
         N, even, 4..2048 (even so that the apex u = 1/2 is a grid row).
     normals : {"analytic", "none", "faceted"}
-        "analytic": `normal` at each vertex; the others as `eggscene.mesh.with_normal_mode`.
+        "analytic": `normal` at each vertex; the others as
+        `eggscene.geometry.mesh.with_normal_mode`.
     dtype : float32 or float64
         Of positions and normals, which are also computed in it.
 

@@ -66,7 +66,7 @@ import numpy as np
 from numpy.typing import ArrayLike, DTypeLike
 
 from eggscene.geometry import teapot_data
-from eggscene.mesh import NORMAL_MODES, Mesh, with_normal_mode
+from eggscene.geometry.mesh import NORMAL_MODES, Mesh, with_normal_mode
 
 MIN_RESOLUTION = 2
 MAX_RESOLUTION = 256

@@ -6,8 +6,8 @@ import math
 
 from yaml.nodes import Node
 
+from eggscene.config.readers import Validator, fmt
 from eggscene.scene import Camera
-from eggscene.validate import Validator, fmt
 
 
 class CameraReader(Validator):

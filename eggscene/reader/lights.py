@@ -6,8 +6,8 @@ import math
 
 from yaml.nodes import Node
 
+from eggscene.config.readers import Validator, given_names
 from eggscene.scene import MAX_LIGHTS, Attenuation, Light, Orbit
-from eggscene.validate import Validator, given_names
 
 
 class LightReader(Validator):

@@ -6,9 +6,9 @@ import math
 
 from yaml.nodes import MappingNode, Node, SequenceNode
 
+from eggscene.config.readers import Validator, close_match, describe, given_names
 from eggscene.scene import NORMAL_MODES, SHAPES, Material, Rotation, Shape, Spin
 from eggscene.scene import Node as SceneNode
-from eggscene.validate import Validator, close_match, describe, given_names
 
 MAX_DEPTH = 32  # scene-graph nesting
 RESOLUTION = {"egg": (4, 2048, 64), "teapot": (2, 256, 8)}  # min, max, default

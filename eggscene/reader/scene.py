@@ -10,12 +10,12 @@ from pathlib import Path
 
 from yaml.nodes import MappingNode, Node, ScalarNode
 
-from eggscene import yamltree
+from eggscene.config import yamltree
+from eggscene.config.readers import describe
 from eggscene.reader.camera import CameraReader
 from eggscene.reader.lights import LightReader
 from eggscene.reader.objects import ObjectReader
 from eggscene.scene import BUTTONS, WINDOW_SIZES, Control, Lighting, Material, Scene, Window
-from eggscene.validate import describe
 
 FIXED_FUNCTION = {
     "model": "blinn",

@@ -1,0 +1,342 @@
+"""The interactive window: pyglet events in, controller calls out, the renderer draws.
+
+Everything the user changes lives in plain objects (`controllers.SceneControls`, bound to
+buttons by `input.InputMap`); this module only translates pyglet's events into their calls,
+draws, and reloads the scene file when it changes (`reload.SceneReloader`). A file that does
+not load, or loads but cannot be drawn, leaves the last good scene on screen and shows its
+problems, in the window and on stderr, until the file is fixed.
+
+Importing this module opens the display (pyglet.window does), so `commands.run` checks for
+one first.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+from collections.abc import Sequence
+from datetime import datetime
+from pathlib import Path
+from typing import TextIO
+
+import numpy as np
+import pyglet
+import pyglet.shapes
+import pyglet.text
+from PIL import Image
+from pyglet import gl
+from pyglet.window import key, mouse
+
+from eggscene.app import hud
+from eggscene.app.controllers import SceneControls
+from eggscene.app.input import ACTIONS, InputMap
+from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader
+from eggscene.gl.overlays import Overlays
+from eggscene.gl.renderer import Renderer
+from eggscene.scene import Scene
+
+MOUSE_BUTTONS = ((mouse.LEFT, "left"), (mouse.MIDDLE, "middle"), (mouse.RIGHT, "right"))
+KEY_ACTIONS = {getattr(key, name): action for name, action in ACTIONS.items()}
+FONT = ["DejaVu Sans Mono", "Menlo", "Consolas", "Liberation Mono", "monospace"]
+FONT_SIZE = 10
+MARGIN = 8
+HUD_REFRESH = 0.25  # seconds between frame-time updates on the HUD: readable, cheap
+ERROR_COLOR = (255, 110, 110, 255)
+
+
+def gl_config() -> gl.Config | None:
+    """A double-buffered config with a depth buffer: 24 bits if the screen has it, else 16."""
+    display = pyglet.display.get_display()
+    screen = display.get_default_screen()
+    for depth in (24, 16):
+        try:
+            return screen.get_best_config(gl.Config(double_buffer=True, depth_size=depth))
+        except pyglet.window.NoSuchConfigException:
+            continue
+    return None
+
+
+def screenshot_path(scene_path: Path, now: datetime | None = None) -> Path:
+    """`<scene stem>-<date>-<time>.png` beside the scene, never overwriting an earlier one."""
+    stamp = (now or datetime.now()).strftime("%Y%m%d-%H%M%S")
+    path = scene_path.with_name(f"{scene_path.stem}-{stamp}.png")
+    n = 1
+    while path.exists():
+        path = scene_path.with_name(f"{scene_path.stem}-{stamp}-{n}.png")
+        n += 1
+    return path
+
+
+def read_framebuffer(width: int, height: int) -> np.ndarray:
+    """(H, W, 3) uint8 of the bound framebuffer, top row first."""
+    pixels = np.empty((height, width, 3), dtype=np.uint8)
+    gl.glPixelStorei(gl.GL_PACK_ALIGNMENT, 1)
+    gl.glReadPixels(0, 0, width, height, gl.GL_RGB, gl.GL_UNSIGNED_BYTE, pixels.ctypes.data)
+    return pixels[::-1]
+
+
+class SceneWindow(pyglet.window.Window):
+    """A window on one scene file, reloaded when the file changes."""
+
+    def __init__(
+        self,
+        path: Path,
+        scene: Scene,
+        overrides: Sequence[str] = (),
+        out: TextIO = sys.stdout,
+        err: TextIO = sys.stderr,
+        watcher: FileWatcher | None = None,
+    ) -> None:
+        width, height = scene.window.size
+        super().__init__(
+            width, height, caption=scene.title, resizable=True, vsync=True, config=gl_config()
+        )
+        self.path, self.out, self.err = path, out, err
+        self.renderer = Renderer(scene)
+        self.overlays = Overlays()
+        self.reloader = SceneReloader(path, scene, overrides, watcher=watcher)
+        self._set_controls(SceneControls.from_scene(scene))
+        self.state = hud.View()
+        self.show_hud = True
+        self.time = 0.0  # animation clock, seconds; stands still while paused
+        self.frame_seconds: float | None = None
+        self._last_draw: float | None = None
+        self._hud_updated = 0.0
+        self._screenshot = False
+        self._fresh = False  # the scene was just reloaded and has not been drawn yet
+        self._previous: SceneControls | None = None  # the controls before a reload
+        self._hud_frame: float | None = None
+        # One single-line label per HUD line, drawn as one batch: while a light is dragged
+        # only its own line changes, and laying out one line costs a fraction of relaying
+        # the whole multi-line text (measured side by side: 0.2 ms for one line, 1.9 to 2.7 ms
+        # for the whole HUD).
+        self._hud_batch = pyglet.graphics.Batch()
+        self._hud_labels: list[pyglet.text.Label] = []
+        probe = pyglet.text.Label("M" * 32, font_name=FONT, font_size=FONT_SIZE)
+        self._char_width = max(probe.content_width / 32, 1.0)  # monospace: one advance
+        self._line_height = probe.content_height
+        self._hud_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 150))
+        self._hud_back_box = (0, 0, 1, 1)
+        self._errors = pyglet.text.Label(
+            "", x=MARGIN, y=MARGIN, font_name=FONT, font_size=FONT_SIZE, multiline=True,
+            width=max(width - 2 * MARGIN, 16), anchor_y="bottom", color=ERROR_COLOR,
+        )  # fmt: skip
+        self._errors_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
+        self._error_text = ""
+        self.frame_interval = refresh_interval(self)
+        # At the frame rate, not `schedule`'s every loop turn, which would spin a core.
+        pyglet.clock.schedule_interval(self.update, self.frame_interval)
+
+    # -- state ------------------------------------------------------------------------------
+
+    @property
+    def scene(self) -> Scene:
+        return self.controls.scene
+
+    def _set_controls(self, controls: SceneControls) -> None:
+        self.controls = controls
+        self.input = InputMap(controls)
+
+    def update(self, dt: float) -> None:
+        """Every frame: advance the spin unless paused, and look at the scene file."""
+        if not self.state.paused:
+            self.time += dt
+        result = self.reloader.poll()
+        if isinstance(result, Reloaded):
+            self._reloaded(result.scene)
+        elif isinstance(result, Failed):
+            self._failed(result, "did not load")
+
+    def _reloaded(self, scene: Scene) -> None:
+        old = self.scene
+        try:
+            self.renderer.set_scene(scene)
+        except Exception as error:  # a shader or a mesh that fails must not end the app
+            self.renderer.set_scene(old)
+            self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")
+            return
+        self._previous, self._fresh = self.controls, True
+        self._set_controls(self.controls.reloaded(scene))
+        self.overlays.forget(scene)
+        if scene.title != old.title:
+            self.set_caption(scene.title)
+        if scene.window.size != old.window.size:
+            self.set_size(*scene.window.size)
+        self._set_errors("")
+        print(f"{self.path}: reloaded", file=self.out, flush=True)
+
+    def _failed(self, failure: Failed, what: str) -> None:
+        print(f"{self.path} {what}; still showing the last good scene:\n{failure}",
+              file=self.err, flush=True)  # fmt: skip
+        self._set_errors(f"The scene {what}; showing the last good one:\n{failure}")
+
+    def _set_errors(self, text: str) -> None:
+        self._error_text = text
+        self._layout_errors()
+
+    def _layout_errors(self) -> None:
+        self._errors.width = max(self.width - 2 * MARGIN, 16)
+        columns = int((self.width - 2 * MARGIN) // self._char_width)
+        self._errors.text = hud.wrap(self._error_text, columns) if self._error_text else ""
+        height = self._errors.content_height if self._errors.text else 0
+        self._errors_back.position = (0, 0)
+        self._errors_back.width, self._errors_back.height = self.width, height + 2 * MARGIN
+
+    # -- events -----------------------------------------------------------------------------
+
+    def on_mouse_drag(self, x: int, y: int, dx: int, dy: int, buttons: int, modifiers: int) -> None:
+        self.input.drag(dx, dy, [name for bit, name in MOUSE_BUTTONS if buttons & bit])
+
+    def on_mouse_scroll(self, x: int, y: int, scroll_x: float, scroll_y: float) -> None:
+        self.input.scroll(scroll_y)
+
+    def on_key_press(self, symbol: int, modifiers: int) -> bool:
+        action = KEY_ACTIONS.get(symbol)
+        if action == "quit":
+            self.close()
+        elif action == "reset":
+            self.controls.reset()
+        elif action == "pause":
+            self._set_view(paused=not self.state.paused)
+        elif action == "hud":
+            self.show_hud = not self.show_hud
+        elif action == "markers":
+            self._set_view(markers=not self.state.markers)
+        elif action == "normals":
+            self._set_view(normals=not self.state.normals)
+        elif action in ("line", "point", "fill"):
+            self._set_view(polygon_mode=action)
+        elif action == "screenshot":
+            self._screenshot = True
+        return pyglet.event.EVENT_HANDLED
+
+    def _set_view(self, **changes: object) -> None:
+        self.state = dataclasses.replace(self.state, **changes)
+
+    def on_resize(self, width: int, height: int) -> None:
+        super().on_resize(width, height)
+        if hasattr(self, "_errors"):  # some platforms resize inside Window.__init__
+            self._layout_errors()
+
+    def on_close(self) -> None:
+        super().on_close()
+        pyglet.app.exit()
+
+    # -- drawing ----------------------------------------------------------------------------
+
+    def on_draw(self) -> None:
+        now = time.perf_counter()
+        if self._last_draw is not None:
+            dt = now - self._last_draw
+            self.frame_seconds = (
+                dt if self.frame_seconds is None else 0.9 * self.frame_seconds + 0.1 * dt
+            )
+        self._last_draw = now
+        try:
+            self._draw_scene()
+        except Exception as error:
+            if not self._fresh or self._previous is None:
+                raise
+            # The reloaded scene loaded but does not draw: back to the last one that did.
+            self.renderer.set_scene(self._previous.scene)
+            self._set_controls(self._previous)
+            self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")
+            self._draw_scene()
+        self._fresh = False
+        if self.show_hud:
+            self._draw_hud(now)
+        if self._errors.text:
+            self._errors_back.draw()
+            self._errors.draw()
+        if self._screenshot:
+            self._screenshot = False
+            self._save_screenshot()
+
+    def _draw_scene(self) -> None:
+        width, height = self.get_framebuffer_size()
+        camera = self.controls.camera
+        view, projection = camera.view_matrix(), camera.projection_matrix(width / max(height, 1))
+        positions = self.controls.light_positions()
+        self.renderer.draw(
+            size=(width, height),
+            time=self.time,
+            light_positions=positions,
+            camera=(view, projection),
+            polygon_mode=self.state.polygon_mode,
+        )
+        if self.state.markers:
+            self.overlays.draw_markers(self.scene, positions, view, projection)
+        if self.state.normals:
+            self.overlays.draw_normals(self.scene, self.time, view, projection)
+
+    def _draw_hud(self, now: float) -> None:
+        shown = self.frame_seconds
+        if now - self._hud_updated < HUD_REFRESH and self._hud_labels:
+            shown = self._hud_frame
+        else:
+            self._hud_updated, self._hud_frame = now, shown
+        columns = int((self.width - 2 * MARGIN) // self._char_width)
+        lines = hud.hud_lines(self.controls, shown, self.state, self.input.describe(), columns)
+        self._set_hud_lines(lines)
+        width = max((label.content_width for label in self._hud_labels), default=0)
+        height = len(lines) * self._line_height
+        back = (0, self.height - height - 2 * MARGIN, width + 2 * MARGIN, height + 2 * MARGIN)
+        if back != self._hud_back_box:  # each assignment re-uploads the rectangle's vertices
+            self._hud_back_box = back
+            self._hud_back.position = back[:2]
+            self._hud_back.width, self._hud_back.height = back[2:]
+        self._hud_back.draw()
+        self._hud_batch.draw()
+
+    def _set_hud_lines(self, lines: list[str]) -> None:
+        """Make the HUD's labels show `lines`, touching only the labels that change."""
+        labels = self._hud_labels
+        while len(labels) > len(lines):
+            labels.pop().delete()
+        for i, line in enumerate(lines):
+            y = self.height - MARGIN - i * self._line_height
+            if i == len(labels):
+                labels.append(
+                    pyglet.text.Label(
+                        line, x=MARGIN, y=y, font_name=FONT, font_size=FONT_SIZE,
+                        anchor_y="top", batch=self._hud_batch,
+                    )
+                )  # fmt: skip
+                continue
+            label = labels[i]
+            if label.text != line:
+                label.text = line
+            if label.y != y:
+                label.y = y
+
+    def _save_screenshot(self) -> None:
+        width, height = self.get_framebuffer_size()
+        path = screenshot_path(self.path)
+        try:
+            Image.fromarray(read_framebuffer(width, height)).save(path)
+        except OSError as error:
+            print(f"screenshot not saved: {error}", file=self.err, flush=True)
+            return
+        print(f"screenshot saved: {path}", file=self.out, flush=True)
+
+
+def refresh_interval(window: pyglet.window.Window) -> float:
+    """Seconds per frame at the screen's refresh rate (60 Hz when it does not say, as Xvfb)."""
+    try:
+        rate = window.screen.get_mode().rate
+    except Exception:  # not every platform reports modes
+        rate = 0
+    return 1.0 / (rate if rate and rate > 0 else 60)
+
+
+def run(
+    path: Path, scene: Scene, overrides: Sequence[str] = (), watcher: FileWatcher | None = None
+) -> int:
+    """Open the window on `scene` (loaded from `path`) and run until it is closed.
+
+    `watcher`, made before `scene` was loaded, sees an edit saved while the window opens.
+    """
+    window = SceneWindow(path, scene, overrides, watcher=watcher)
+    pyglet.app.run(window.frame_interval)
+    return 0

@@ -1,0 +1,368 @@
+"""The CPU lighting reference: the scene format's formula in float64, on the renderer's meshes.
+
+Pure numpy, no GL. `shade` evaluates the formula of SCENE_FORMAT.md at given eye-space points
+and is the single source of truth that tests and tools compare against; `render` rasterises a
+scene (`eggscene.cpu.raster`) with the same meshes, camera and shading mode as the GPU renderer,
+and `render_frame` also says which pixels are safe to compare (away from silhouettes).
+
+The formula, per channel, with every vector a unit vector in eye space::
+
+    I = ke + ka*Ga + sum over enabled lights [ ka*Ia*(att if attenuate_ambient else 1)
+                      + att * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
+    att = 1 / (constant + linear*d + quadratic*d^2)
+    S = R.V, R = reflect(-L, N)   (model phong)      S = N.H, H = normalize(L + V)   (blinn)
+    V = normalize(-p)             (viewer local)     V = (0, 0, 1)                (infinite)
+
+clamped to [0, 1]. Lighting is one-sided: normals are used as given, as OpenGL's default.
+Where it is evaluated depends on the shading mode, as in the GPU program: per fragment
+(phong), per vertex and then interpolated (gouraud), or once per triangle, at its centroid with
+its face normal, the colour filling the triangle (flat).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from eggscene.cpu import raster
+from eggscene.geometry import transform
+from eggscene.geometry.mesh import Mesh
+from eggscene.scene import MAX_LIGHTS, RGB, Attenuation, Light, Lighting, Material, Scene, Shape
+
+MIN_ATTENUATION_DENOMINATOR = 1e-6  # as lights_pars.glsl: att is at most 1e6
+
+
+@dataclass(frozen=True, eq=False)
+class EyeLight:
+    """A point light as the shader sees it: its position already in eye space.
+
+    Attributes
+    ----------
+    position : (3,) float64, eye space
+    ambient, diffuse, specular : RGB intensities Ia, Id, Is
+    attenuation : the 1 / (c + l d + q d^2) coefficients
+    """
+
+    position: np.ndarray
+    ambient: RGB
+    diffuse: RGB
+    specular: RGB
+    attenuation: Attenuation
+
+
+def eye_lights(lights: Sequence[Light], view: np.ndarray) -> tuple[EyeLight, ...]:
+    """The enabled `lights` moved into eye space by the world -> eye matrix `view` (4, 4)."""
+    out = []
+    for light in lights:
+        if not light.enabled:
+            continue
+        p = view @ np.append(light.world_position(), 1.0)
+        out.append(EyeLight(p[:3], light.ambient, light.diffuse, light.specular, light.attenuation))
+    if len(out) > MAX_LIGHTS:
+        raise ValueError(f"{len(out)} enabled lights; at most {MAX_LIGHTS} are supported")
+    return tuple(out)
+
+
+def shade(
+    points_eye: np.ndarray,
+    normals_eye: np.ndarray,
+    material: Material,
+    lights_eye: Sequence[EyeLight],
+    lighting: Lighting,
+    clamp: bool = True,
+) -> np.ndarray:
+    """Evaluate the lighting formula at points on a surface.
+
+    Parameters
+    ----------
+    points_eye : (N, 3) float, surface points, eye space
+    normals_eye : (N, 3) float, surface normals, eye space; normalised here (a zero normal
+        gives no diffuse or specular light)
+    material : ka, kd, ks, n and ke
+    lights_eye : the enabled lights, eye space (see `eye_lights`)
+    lighting : model, viewer, global ambient, attenuate_ambient, shininess limit
+    clamp : clip the result to [0, 1], as the framebuffer (and OpenGL per vertex) does
+
+    Returns
+    -------
+    (N, 3) float64 RGB
+    """
+    p = np.asarray(points_eye, dtype=np.float64).reshape(-1, 3)
+    n = _normalize(np.asarray(normals_eye, dtype=np.float64).reshape(-1, 3))
+    ka, kd, ks, ke = (
+        np.asarray(c, dtype=np.float64)
+        for c in (material.ambient, material.diffuse, material.specular, material.emission)
+    )
+    shininess = lighting.shininess(material)
+
+    if lighting.viewer == "local":
+        v = _normalize(-p)
+    elif lighting.viewer == "infinite":
+        v = np.broadcast_to(np.array([0.0, 0.0, 1.0]), p.shape)
+    else:
+        raise ValueError(f"unknown viewer {lighting.viewer!r}; expected 'local' or 'infinite'")
+    if lighting.model not in ("phong", "blinn"):
+        raise ValueError(f"unknown model {lighting.model!r}; expected 'phong' or 'blinn'")
+
+    color = np.broadcast_to(ke + ka * np.asarray(lighting.global_ambient), p.shape).copy()
+    for light in lights_eye:
+        to_light = np.asarray(light.position, dtype=np.float64) - p  # eye space
+        d = np.linalg.norm(to_light, axis=1)
+        l_dir = to_light / np.where(d > 0, d, 1.0)[:, None]
+        a = light.attenuation
+        # The shader's cap (lights_pars.glsl): with constant 0 and the light at the point,
+        # att is 1e6, not inf, so that att * 0 is 0, not NaN.
+        denominator = a.constant + a.linear * d + a.quadratic * d * d
+        att = 1.0 / np.maximum(denominator, MIN_ATTENUATION_DENOMINATOR)[:, None]
+        n_dot_l = np.einsum("ij,ij->i", n, l_dir)
+        lit = (n_dot_l > 0)[:, None]
+        if lighting.model == "phong":
+            r = 2 * n_dot_l[:, None] * n - l_dir  # reflect(-L, N)
+            s = np.einsum("ij,ij->i", r, v)
+        else:
+            s = np.einsum("ij,ij->i", n, _normalize(l_dir + v))
+        # 0^0 = 1: with n = 0 the specular factor is 1 wherever the light reaches (N.L > 0).
+        spec = np.where(lit, np.power(np.maximum(s, 0.0)[:, None], shininess), 0.0)
+        diffuse = np.maximum(n_dot_l, 0.0)[:, None]
+        ambient = ka * np.asarray(light.ambient)
+        color += ambient * att if lighting.attenuate_ambient else ambient
+        color += att * (
+            kd * np.asarray(light.diffuse) * diffuse + ks * np.asarray(light.specular) * spec
+        )
+    return np.clip(color, 0.0, 1.0) if clamp else color
+
+
+@dataclass(frozen=True, eq=False)
+class Frame:
+    """A rendered image and what each pixel shows; every array is top row first.
+
+    Attributes
+    ----------
+    color : (H, W, 3) float64 RGB in [0, 1] (unclamped with ``render_frame(clamp=False)``);
+        the background where nothing is drawn
+    covered : (H, W) bool, a triangle was drawn there
+    interior : (H, W) bool, covered, its 3x3 neighbourhood covered by the same object, and
+        no depth discontinuity (silhouette, self-occlusion) in that neighbourhood: the pixels a
+        comparison with another rasteriser can trust
+    item : (H, W) int64, index into ``scene.draw_items(time)`` of the object drawn, -1 if none
+    triangle : (H, W) int64, triangle of that object's mesh, -1 if none
+    depth_eye : (H, W) float64, distance along the view axis (-z eye), inf if none
+    edge_distance : (H, W) float64, pixels from the centre to the nearest edge of its
+        triangle (flat shading and faceted normals are discontinuous across edges), inf if
+        none
+    """
+
+    color: np.ndarray
+    covered: np.ndarray
+    interior: np.ndarray
+    item: np.ndarray
+    triangle: np.ndarray
+    depth_eye: np.ndarray
+    edge_distance: np.ndarray
+
+
+def render(
+    scene: Scene,
+    size: tuple[int, int] | None = None,
+    time: float = 0.0,
+    *,
+    meshes: Mapping[Shape, Mesh] | None = None,
+    mesh_dtype: type = np.float32,
+    clamp: bool = True,
+) -> np.ndarray:
+    """The scene's image as the formula says it should look.
+
+    Parameters
+    ----------
+    scene : the validated scene
+    size : (width, height) in pixels; default ``scene.window.size``
+    time : animation time in seconds (spinning nodes)
+    meshes : meshes to use instead of building ``scene``'s shapes (tests)
+    mesh_dtype : the dtype the shapes are built in; float32 by default so that the vertices
+        are exactly those the GPU renderer uploads (the arithmetic is float64 regardless)
+    clamp : clip each colour to [0, 1] (per vertex too, with gouraud); False gives the
+        unclamped formula, as ``headless.render_float(clamp=False)`` draws it (but for
+        gouraud vertex colours above 2^100: see `render_frame`)
+
+    Returns
+    -------
+    (H, W, 3) float64 RGB, in [0, 1] when `clamp`, top row first
+    """
+    frame = render_frame(scene, size, time, meshes=meshes, mesh_dtype=mesh_dtype, clamp=clamp)
+    return frame.color
+
+
+def coverage_mask(
+    scene: Scene,
+    size: tuple[int, int] | None = None,
+    time: float = 0.0,
+    *,
+    meshes: Mapping[Shape, Mesh] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(covered, interior): two (H, W) bool masks, top row first (see `Frame`)."""
+    frame = render_frame(scene, size, time, meshes=meshes)
+    return frame.covered, frame.interior
+
+
+def render_frame(
+    scene: Scene,
+    size: tuple[int, int] | None = None,
+    time: float = 0.0,
+    *,
+    meshes: Mapping[Shape, Mesh] | None = None,
+    mesh_dtype: type = np.float32,
+    clamp: bool = True,
+) -> Frame:
+    """Render `scene` and return the image with its coverage masks (see `render`).
+
+    With ``clamp=False`` the colours are left unclamped (per vertex too, with gouraud), as
+    `headless.render_float` draws them with ``clamp=False``; ``color`` may then leave [0, 1].
+    One difference: with gouraud the GPU caps each unclamped vertex colour at 2^100 (1.3e30)
+    before interpolating (`lit_vertex.glsl`: an inf, or float32's largest beside a small
+    colour, would interpolate to NaN) and this reference does not, so the two differ only
+    where a vertex colour is above 2^100.
+    """
+    width, height = size if size is not None else scene.window.size
+    view = scene.camera.view_matrix()
+    proj = scene.camera.projection_matrix(width / height)
+    lights = eye_lights(scene.lights, view)
+    lighting = scene.lighting
+    if lighting.shading not in ("phong", "gouraud", "flat"):
+        raise ValueError(f"unknown shading {lighting.shading!r}")
+
+    items = scene.draw_items(time)
+    built: dict[Shape, Mesh] = dict(meshes or {})
+    eye_pos, eye_nrm, tris, tri_item = [], [], [], []
+    offsets, tri_offsets = [0], [0]  # first vertex / triangle of each object, concatenated
+    for index, item in enumerate(items):
+        shape = item.node.shape
+        if shape not in built:
+            from eggscene import geometry  # only when the scene's own shapes are needed
+
+            built[shape] = geometry.build(shape, mesh_dtype)
+        mesh = built[shape]
+        model_view = view @ item.model_matrix
+        p = mesh.positions.astype(np.float64)
+        eye_pos.append(p @ model_view[:3, :3].T + model_view[:3, 3])
+        eye_nrm.append(mesh.normals.astype(np.float64) @ transform.normal_matrix(model_view).T)
+        tris.append(mesh.triangles.astype(np.int64) + offsets[-1])
+        tri_item.append(np.full(mesh.triangle_count, index))
+        offsets.append(offsets[-1] + mesh.vertex_count)
+        tri_offsets.append(tri_offsets[-1] + mesh.triangle_count)
+
+    background = np.asarray(scene.window.background, dtype=np.float64)
+    color = np.broadcast_to(background, (height * width, 3)).copy()
+    item_img = np.full(height * width, -1, dtype=np.int64)
+    tri_img = np.full(height * width, -1, dtype=np.int64)
+    depth_img = np.full(height * width, np.inf)
+    edge_img = np.full(height * width, np.inf)
+
+    if items:
+        positions = np.concatenate(eye_pos)  # (V, 3) eye space
+        normals = np.concatenate(eye_nrm)  # (V, 3) eye space, not yet unit
+        triangles = np.concatenate(tris)  # (T, 3) into the concatenated vertices
+        triangle_item = np.concatenate(tri_item)
+        clip = np.column_stack([positions, np.ones(len(positions))]) @ proj.T
+        frags = raster.rasterize(clip, triangles, (width, height))
+
+        corners = triangles[frags.triangle]  # (F, 3) vertex indices
+        w = frags.weights[:, :, None]
+        point = np.sum(w * positions[corners], axis=1)  # (F, 3) eye space
+        frag_item = triangle_item[frags.triangle]
+        for index, item in enumerate(items):
+            sel = frag_item == index
+            if not sel.any():
+                continue
+            material = item.node.material
+            if lighting.shading == "gouraud":
+                # Lit and clamped (unless `clamp` is off) per vertex, then interpolated, as
+                # GL_SMOOTH does.
+                lo, hi = offsets[index], offsets[index + 1]
+                vertex_color = shade(
+                    positions[lo:hi], normals[lo:hi], material, lights, lighting, clamp
+                )
+                rgb = np.sum(w[sel] * vertex_color[corners[sel] - lo], axis=1)
+            elif lighting.shading == "phong":
+                normal = np.sum(w[sel] * normals[corners[sel]], axis=1)
+                rgb = shade(point[sel], normal, material, lights, lighting, clamp)
+            else:
+                # One colour per triangle: lit once, at the centroid with the face normal.
+                drawn, which = np.unique(frags.triangle[sel], return_inverse=True)
+                a, b, c = (positions[triangles[drawn, i]] for i in range(3))  # eye space
+                # The face normal of the counter-clockwise winding in object space: a
+                # mirroring model-view (negative scale) reverses the winding in eye space.
+                face = np.cross(b - a, c - a)
+                if np.linalg.det((view @ item.model_matrix)[:3, :3]) < 0:
+                    face = -face
+                rgb = shade((a + b + c) / 3, face, material, lights, lighting, clamp)[which]
+            color[frags.pixel[sel]] = rgb
+        item_img[frags.pixel] = frag_item
+        tri_img[frags.pixel] = frags.triangle - np.asarray(tri_offsets)[frag_item]
+        depth_img[frags.pixel] = -point[:, 2]
+        edge_img[frags.pixel] = frags.edge_distance
+
+    def image(a: np.ndarray) -> np.ndarray:
+        # Window rows count up from the bottom; images are stored top row first.
+        return a.reshape(height, width, *a.shape[1:])[::-1].copy()
+
+    item_2d, depth_2d = image(item_img), image(depth_img)
+    footprint = 2 * np.tan(scene.camera.fov_y / 2) / height  # eye units per pixel per unit depth
+    return Frame(
+        color=image(color),
+        covered=item_2d >= 0,
+        interior=interior_mask(item_2d, depth_2d, footprint),
+        item=item_2d,
+        triangle=image(tri_img),
+        depth_eye=depth_2d,
+        edge_distance=image(edge_img),
+    )
+
+
+def interior_mask(
+    item: np.ndarray, depth: np.ndarray, footprint: float, tolerance: float = 1.0
+) -> np.ndarray:
+    """Pixels whose 3x3 neighbourhood shows one smooth piece of one object.
+
+    Parameters
+    ----------
+    item : (H, W) int, object index per pixel, -1 where nothing is drawn
+    depth : (H, W) float, distance along the view axis per pixel
+    footprint : size of a pixel in eye units at unit depth
+    tolerance : how many pixel footprints a second difference of depth may reach before the
+        pixel counts as a depth discontinuity
+
+    Returns
+    -------
+    (H, W) bool
+    """
+    h, w = item.shape
+    pad_item = np.pad(item, 1, constant_values=-1)
+    same = item >= 0
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            same &= pad_item[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w] == item
+
+    # A smooth surface has depth nearly linear across pixels; a jump (an edge of the object
+    # against itself, like the spout in front of the teapot's body) has a large second
+    # difference along some direction through the pixel.
+    z = np.where(np.isfinite(depth), depth, 0.0)
+    pad_z = np.pad(z, 1, mode="edge")
+    limit = tolerance * footprint * z
+    jump = np.zeros((h, w), dtype=bool)
+    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        before = pad_z[1 - dy : 1 - dy + h, 1 - dx : 1 - dx + w]
+        after = pad_z[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w]
+        jump |= np.abs(before - 2 * z + after) > limit
+    pad_jump = np.pad(jump, 1, constant_values=False)
+    near_jump = np.zeros((h, w), dtype=bool)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            near_jump |= pad_jump[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w]
+    return same & ~near_jump
+
+
+def _normalize(v: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.where(length > 0, length, 1.0)

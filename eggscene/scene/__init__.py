@@ -1,0 +1,30 @@
+"""The validated scene: frozen dataclasses that everything after loading works from.
+
+`eggscene.config.load_scene` builds these from YAML; nothing after it touches raw dicts.
+One module per concept, each with its field table (`eggscene.scene.fields`) beside its
+dataclass. Angles are radians, colours RGB tuples, positions world space unless said otherwise.
+"""
+
+from eggscene.scene.camera import Camera
+from eggscene.scene.control import Control
+from eggscene.scene.light import Attenuation, Light, Orbit
+from eggscene.scene.lighting import Lighting
+from eggscene.scene.material import Material
+from eggscene.scene.node import Node, Rotation, Shape, Spin
+from eggscene.scene.options import (
+    BUTTONS,
+    MAX_LIGHTS,
+    NORMAL_MODES,
+    RGB,
+    SHAPES,
+    WINDOW_SIZES,
+    Vec3,
+)
+from eggscene.scene.scene import DrawItem, Scene
+from eggscene.scene.window import Window
+
+__all__ = [
+    "BUTTONS", "MAX_LIGHTS", "NORMAL_MODES", "RGB", "SHAPES", "WINDOW_SIZES", "Vec3",
+    "Attenuation", "Camera", "Control", "DrawItem", "Lighting", "Light", "Material", "Node",
+    "Orbit", "Rotation", "Scene", "Shape", "Spin", "Window",
+]  # fmt: skip

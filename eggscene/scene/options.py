@@ -1,0 +1,12 @@
+"""Names and limits of the scene format that more than one layer uses, each written once."""
+
+from __future__ import annotations
+
+Vec3 = tuple[float, float, float]
+RGB = tuple[float, float, float]
+
+BUTTONS = ("left", "middle", "right")
+WINDOW_SIZES = (16, 8192)  # pixels, each side
+MAX_LIGHTS = 8  # as OpenGL 1.x guarantees; the loader, the program and the reference obey it
+SHAPES = ("egg", "teapot")
+NORMAL_MODES = ("analytic", "none", "faceted")  # an object's `normals`

@@ -1,0 +1,118 @@
+"""The lit shader program a scene gets: its key and its defines. No GL here.
+
+`ProgramKey` is both what produces the defines and the program cache's key: two scenes
+with equal keys get the same program, so what is left out of a program (a second light,
+attenuation, specular, emission) is exactly what the key says. `eggscene.shading.assemble`
+turns a key into GLSL; `eggscene.shading.diagnostics` reads what the driver says of it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from eggscene.scene import MAX_LIGHTS, Scene
+
+SHADINGS = ("phong", "gouraud", "flat")
+MODELS = ("phong", "blinn")
+VIEWERS = ("local", "infinite")
+
+
+class ShaderError(Exception):
+    """A shader chunk is missing, an include is malformed, or the driver rejected the GLSL."""
+
+
+@dataclass(frozen=True)
+class ProgramKey:
+    """Everything that changes the lit program's text; equal keys share one program.
+
+    Fields that cannot matter are normalised away in `__post_init__` (the specular model and
+    the viewer without specular, attenuated ambient without attenuation), so that scenes that
+    would compile to the same text get equal keys.
+
+    Attributes
+    ----------
+    num_point_lights : int, 0..8, the scene's enabled lights
+    shading : 'phong' (per fragment), 'gouraud' (per vertex) or 'flat' (once per triangle)
+    specular : 'phong' ((R.V)^n), 'blinn' ((N.H)^n) or None: no specular code at all
+    viewer : 'local' or 'infinite' with specular, else None
+    attenuation : bool, whether any light has attenuation other than (1, 0, 0)
+    attenuate_ambient : bool, whether the light's ambient term is attenuated too
+    emission : bool, whether any drawn material emits
+    clamp_output : bool, clamp the colour to [0, 1] (False only for NaN diagnostics, where
+        a clamp would hide a NaN on drivers whose min/max drop NaN, as llvmpipe's do)
+    """
+
+    num_point_lights: int = 1
+    shading: str = "phong"
+    specular: str | None = "phong"
+    viewer: str | None = "local"
+    attenuation: bool = False
+    attenuate_ambient: bool = False
+    emission: bool = False
+    clamp_output: bool = True
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.num_point_lights <= MAX_LIGHTS:
+            raise ValueError(
+                f"{self.num_point_lights} point lights; between 0 and {MAX_LIGHTS} allowed"
+            )
+        _check_choice("shading", self.shading, SHADINGS)
+        if self.specular is None or self.num_point_lights == 0:
+            object.__setattr__(self, "specular", None)
+            object.__setattr__(self, "viewer", None)
+        else:
+            _check_choice("specular", self.specular, MODELS)
+            _check_choice("viewer", self.viewer, VIEWERS)
+        if self.num_point_lights == 0:
+            object.__setattr__(self, "attenuation", False)
+        if not self.attenuation:
+            object.__setattr__(self, "attenuate_ambient", False)
+
+    @classmethod
+    def for_scene(cls, scene: Scene, clamp_output: bool = True) -> ProgramKey:
+        """The key of the program that draws `scene`: only what its drawn objects need."""
+        lights = scene.enabled_lights
+        materials = [item.node.material for item in scene.draw_items()]
+        specular = any(m.has_specular for m in materials) and any(
+            any(c > 0 for c in light.specular) for light in lights
+        )
+        lighting = scene.lighting
+        return cls(
+            num_point_lights=len(lights),
+            shading=lighting.shading,
+            specular=lighting.model if specular else None,
+            viewer=lighting.viewer,
+            attenuation=any(not light.attenuation.is_none for light in lights),
+            attenuate_ambient=lighting.attenuate_ambient,
+            emission=any(m.has_emission for m in materials),
+            clamp_output=clamp_output,
+        )
+
+    @property
+    def stages(self) -> tuple[str, ...]:
+        """The program's stages in pipeline order: a geometry stage only for flat shading,
+        which lights each triangle once there."""
+        if self.shading == "flat":
+            return ("vertex", "geometry", "fragment")
+        return ("vertex", "fragment")
+
+    def defines(self) -> tuple[tuple[str, str], ...]:
+        """(name, value) pairs, in order, each becoming `#define NAME VALUE`."""
+        out = [("NUM_POINT_LIGHTS", str(self.num_point_lights)), (f"SHADING_{self.shading}", "")]
+        if self.specular is not None:
+            out += [("USE_SPECULAR", ""), (f"SPECULAR_{self.specular}", "")]
+            out.append((f"VIEWER_{self.viewer}", ""))
+        if self.attenuation:
+            out.append(("USE_ATTENUATION", ""))
+        if self.attenuate_ambient:
+            out.append(("ATTENUATE_AMBIENT", ""))
+        if self.emission:
+            out.append(("USE_EMISSION", ""))
+        if self.clamp_output:
+            out.append(("CLAMP_OUTPUT", ""))
+        return tuple((name.upper(), value) for name, value in out)
+
+
+def _check_choice(name: str, value: object, choices: tuple[str, ...]) -> None:
+    if value not in choices:
+        raise ValueError(f"{name} {value!r}: expected one of {', '.join(choices)}")

@@ -1,0 +1,97 @@
+"""The window's own logic, driven without a screen: `SceneWindow` on pyglet's headless (EGL)
+window, its event handlers called directly. The real screen, real input and real grabs are
+tests/screen/test_app_xvfb.py's."""
+
+from __future__ import annotations
+
+import io
+import shutil
+import time
+import types
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from eggscene.app.reload import FileWatcher
+from eggscene.config.loader import load_scene
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture
+def window(gl_context, tmp_path: Path) -> Iterator[object]:
+    """The app's window on a copy of two_lights.yaml, watching the copy with no delay."""
+    import pyglet
+
+    from eggscene.app.window import SceneWindow
+
+    path = tmp_path / "two_lights.yaml"
+    shutil.copy(ROOT / "scenes" / "two_lights.yaml", path)
+    shared = pyglet.gl.current_context
+    win = SceneWindow(
+        path, load_scene(path), out=io.StringIO(), err=io.StringIO(),
+        watcher=FileWatcher(path, interval=0.0),
+    )  # fmt: skip
+    pyglet.clock.unschedule(win.update)  # the tests call update themselves
+    win.on_draw()
+    try:
+        yield win
+    finally:
+        win.close()
+        shared.set_current()
+
+
+def _update_until(win: object, condition: object, timeout: float = 3.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, "the window did not react to the file"
+        win.update(0.0)
+        time.sleep(0.01)
+
+
+def test_a_broken_file_shows_file_line_and_column_in_the_window(window: object):
+    path: Path = window.path
+    good = path.read_text()
+    broken = good.replace("    color: [1, 1, 0]", "    colr: [1, 1, 0]")
+    line = broken.splitlines().index("    colr: [1, 1, 0]") + 1
+    path.write_text(broken)
+    _update_until(window, lambda: window._errors.text)
+    # wrapped to the window's width, at spaces or inside the path: compare without them
+    shown = "".join(window._errors.text.split())
+    assert "didnotload;showingthelastgoodone" in shown
+    assert "".join(f"{path}:{line}:5: lights[1].colr: unknown key".split()) in shown
+    assert window.scene.lights[1].diffuse == (1.0, 1.0, 0.0), "the last good scene is kept"
+    window.on_draw()  # and it still draws
+
+    path.write_text(good.replace("color: [1, 1, 0]", "color: [1, 0, 0]"))
+    _update_until(window, lambda: not window._errors.text)
+    assert window.scene.lights[1].diffuse == (1.0, 0.0, 0.0)
+
+
+def test_dragging_a_light_relays_only_its_own_hud_line(window: object):
+    from pyglet.window import mouse
+
+    labels = list(window._hud_labels)
+    before = [label.text for label in labels]
+    window.on_mouse_drag(400, 400, 20, 0, mouse.LEFT, 0)  # the blue light, 0.5 deg/px
+    window.on_draw()
+    after = [label.text for label in window._hud_labels]
+    assert window._hud_labels == labels, "the same labels, not new ones"
+    changed = [i for i, (a, b) in enumerate(zip(before, after, strict=True)) if a != b]
+    assert [after[i].split()[0] for i in changed if not after[i].startswith("frame")] == ["blue"]
+    assert "55.0°" in next(text for text in after if text.startswith("blue"))
+
+
+def test_the_frame_interval_follows_the_screens_refresh_rate():
+    from eggscene.app.window import refresh_interval
+
+    def with_rate(rate: object) -> object:
+        mode = types.SimpleNamespace(rate=rate)
+        return types.SimpleNamespace(screen=types.SimpleNamespace(get_mode=lambda: mode))
+
+    assert refresh_interval(with_rate(75)) == pytest.approx(1 / 75)
+    assert refresh_interval(with_rate(0)) == pytest.approx(1 / 60)  # Xvfb says 0
+    assert refresh_interval(with_rate(None)) == pytest.approx(1 / 60)
+    broken = types.SimpleNamespace(screen=types.SimpleNamespace(get_mode=lambda: 1 / 0))
+    assert refresh_interval(broken) == pytest.approx(1 / 60)

@@ -1,0 +1,96 @@
+"""`python -m tools.bench --quick` produces every figure (no timing is asserted)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).parents[2]
+
+
+def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
+    out = tmp_path / "bench.json"
+    result = subprocess.run(
+        [sys.executable, "-m", "tools.bench", "--quick", "--json", str(out)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stderr
+    data = json.loads(out.read_text())
+    assert data["skipped"] == {}
+    machine = data["machine"]
+    for key in ("cpu", "cores", "python", "numpy", "pyglet", "gl_renderer", "gl_version", "commit"):
+        assert machine[key]
+    names = {row["name"] for row in data["results"]}
+    expected = {
+        "two_lights 800x800: vs empty frame",
+        "two_lights 800x800: vs pyrender",
+        "teapot 800x800: vs empty frame",
+        "teapot 800x800: vs pyrender",
+        "egg 64: vs cos/sin floor",
+        "egg 64: vs per-vertex loop",
+        "egg 256: vs cos/sin floor",
+        "egg 256: vs per-vertex loop",
+        "teapot 8 (default): vs per-vertex loop",
+        "drag: Python per motion event, app window (100 events)",
+        "drag: Python per frame (on_draw, HUD on), lights moving",
+        "drag: frame with moved lights, 800x800 (on_draw + glFinish)",
+        "eggscene check two_lights (cold process)",
+        "eggscene render two_lights 800x800 (cold process)",
+        "file written -> new scene drawn (0.25 s polling)",
+    }
+    assert expected <= names, expected - names
+    for row in data["results"]:
+        timing = row["timing"]
+        assert timing["median"] > 0 and timing["p25"] <= timing["median"] <= timing["p75"]
+        if row["baseline_timing"] is not None:
+            assert row["ratio"] == timing["median"] / row["baseline_timing"]["median"]
+        # every figure is a ratio to a baseline measured in the same run (pyrender's only
+        # when it is installed)
+        skipped = row["name"].endswith("vs pyrender") and "skipped" in row["extra"]
+        assert row["ratio"] is not None or skipped, row["name"]
+    by_name = {row["name"]: row for row in data["results"]}
+    drag = next(r for n, r in by_name.items() if n.startswith("drag: frame"))
+    assert drag["extra"]["uploads"] == 0, "moving a light must update uniforms only"
+    # counted on every glBufferData / glBufferSubData, not by the renderer itself
+    assert drag["extra"]["all_buffer_uploads_hud_off"] == 0, "with the HUD off, nothing at all"
+    assert drag["met"]
+    assert by_name["eggscene check two_lights (cold process)"]["met"], "check imported pyglet"
+    assert "ratio = this figure's median / its baseline's median" in result.stdout
+    assert "bench: mesh done in" in result.stderr, "progress goes to stderr"
+
+
+def test_json_to_stdout_replaces_the_table(gl_context):
+    result = subprocess.run(
+        [sys.executable, "-m", "tools.bench", "--quick", "--only", "mesh", "--json", "--quiet"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert result.returncode == 0, result.stderr
+    data = json.loads(result.stdout)
+    assert {row["section"] for row in data["results"]} == {"mesh"}
+    assert result.stderr == ""
+
+
+def test_the_upload_counter_sees_the_renderers_uploads_and_unpatches(gl_context):
+    from pyglet import gl
+
+    from eggscene.config.loader import load_scene
+    from eggscene.gl.renderer import Renderer
+    from tools.bench import UploadCounter
+
+    original = gl.glBufferData
+    counter = UploadCounter()
+    try:
+        renderer = Renderer(load_scene(ROOT / "scenes" / "teapot.yaml"))  # one mesh: 2 uploads
+    finally:
+        counter.close()
+    assert counter.count == renderer.upload_count == 2
+    assert gl.glBufferData is original
+    renderer.delete()

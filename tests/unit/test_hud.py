@@ -1,0 +1,96 @@
+"""The HUD's text: what it says about the lights, the frame and the bindings."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from eggscene.app.controllers import SceneControls
+from eggscene.app.hud import View, degrees, hud_lines, pack, signed_degrees, wrap
+from eggscene.app.input import InputMap
+from eggscene.config.loader import load_scene, load_scene_text
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+
+
+@pytest.fixture
+def controls() -> SceneControls:
+    return SceneControls.from_scene(load_scene(SCENES / "two_lights.yaml"))
+
+
+def lines_of(controls: SceneControls, **kwargs) -> list[str]:
+    args = {"frame_seconds": 0.02, "view": View(), "columns": 80, **kwargs}
+    return hud_lines(controls, bindings=InputMap(controls).describe(), **args)
+
+
+def test_title_lights_and_camera_in_degrees(controls: SceneControls):
+    lines = lines_of(controls)
+    assert lines[0] == "Egg lit by two coloured lights"
+    assert lines[1] == "blue    az   45.0°  el   20.0°  r 10.00"
+    assert lines[2] == "yellow  az  200.0°  el  -10.0°  r 12.00"
+    assert lines[3] == "camera  az   90.0°  el    0.0°  r 20.00"
+
+
+def test_the_hud_follows_a_drag(controls: SceneControls):
+    InputMap(controls).drag(-100, 0, ["left"])  # 45 - 50: wraps to 355
+    controls.lights["yellow"].zoom(0.5)
+    lines = lines_of(controls)
+    assert lines[1].startswith("blue    az  355.0°  el   20.0°")
+    assert lines[2].endswith("r 6.00")
+
+
+def test_frame_time_and_state(controls: SceneControls):
+    assert "frame 20.0 ms (50 fps)  fill" in lines_of(controls)
+    assert "frame --  line, paused" in lines_of(
+        controls, frame_seconds=None, view=View(paused=True, polygon_mode="line")
+    )
+
+
+def test_bindings_and_every_key_are_listed(controls: SceneControls):
+    text = "\n".join(lines_of(controls))
+    expected = [
+        *("left drag: blue light", "right drag: yellow light", "middle drag: camera"),
+        *("scroll: zoom", "R reset", "Space pause", "H HUD", "L markers", "N normals"),
+        *("W wireframe", "P points", "F filled", "S screenshot", "Esc quit"),
+    ]
+    assert [e for e in expected if e not in text] == []
+
+
+@pytest.mark.parametrize("columns", [30, 48, 100])
+def test_bindings_and_keys_fit_the_width(controls: SceneControls, columns: int):
+    lines = lines_of(controls, columns=columns)
+    tail = lines[lines.index("") + 1 :]
+    assert all(len(line) <= columns for line in tail)
+    assert len(tail) >= (6 if columns < 40 else 2)
+
+
+def test_a_fixed_light_says_where_it_is():
+    controls = SceneControls.from_scene(load_scene(SCENES / "teapot.yaml"))
+    assert any("fixed at (0, 0, 10)" in line for line in lines_of(controls))
+
+
+def test_degrees():
+    assert degrees(-math.pi / 2) == pytest.approx(270)
+    assert signed_degrees(math.radians(350)) == pytest.approx(-10)
+    assert signed_degrees(math.pi) == pytest.approx(180)
+
+
+def test_pack_and_wrap():
+    assert pack(["aa", "bb", "cc"], 6) == ["aa  bb", "cc"]
+    assert pack(["a" * 10, "b"], 4) == ["a" * 10, "b"]
+    path = "/tmp/" + "x" * 50 + "/s.yaml:3:5: lights[0].colr: unknown key"
+    wrapped = wrap(f"heading\n{path}", 20).splitlines()
+    assert wrapped[0] == "heading"
+    assert all(len(line) <= 20 for line in wrapped)
+    assert "".join(wrapped[1:]).replace(" ", "") == path.replace(" ", "")
+
+
+def test_short_light_names_line_up_with_the_camera():
+    scene = load_scene_text(
+        "lights: [{name: a, orbit: {radius: 5}}, {name: bb, position: [0, 0, 1]}]"
+    )
+    lines = lines_of(SceneControls.from_scene(scene))
+    assert lines[1].index("az") == lines[3].index("az")
+    assert lines[2].startswith("bb      fixed at")

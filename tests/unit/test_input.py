@@ -1,0 +1,146 @@
+"""Mouse bindings from the scene, driven by synthetic events (no window, no pyglet)."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from eggscene.app.controllers import SceneControls
+from eggscene.app.input import ACTIONS, KEYS, InputMap
+from eggscene.config.loader import load_scene, load_scene_text
+
+SCENES = Path(__file__).resolve().parents[2] / "scenes"
+
+
+@pytest.fixture
+def two_lights() -> tuple[SceneControls, InputMap]:
+    controls = SceneControls.from_scene(load_scene(SCENES / "two_lights.yaml"))
+    return controls, InputMap(controls)
+
+
+def angles(controls: SceneControls, name: str) -> tuple[float, float]:
+    c = controls.lights[name]
+    return c.azimuth, c.elevation
+
+
+def test_two_lights_binds_left_blue_right_yellow_middle_camera(two_lights):
+    controls, inputs = two_lights
+    assert inputs.bindings["left"].controller is controls.lights["blue"]
+    assert inputs.bindings["right"].controller is controls.lights["yellow"]
+    assert inputs.bindings["middle"].controller is controls.camera
+    assert inputs.describe() == [
+        "left drag: blue light",
+        "middle drag: camera",
+        "right drag: yellow light",
+        "scroll: zoom",
+    ]
+
+
+def test_left_drag_moves_blue_in_proportion_and_not_yellow(two_lights):
+    controls, inputs = two_lights
+    yellow = angles(controls, "yellow")
+    camera = controls.camera.eye()
+    assert inputs.drag(30, 0, ["left"])
+    assert angles(controls, "blue") == pytest.approx((math.radians(45 + 15), math.radians(20)))
+    assert inputs.drag(0, 8, ["left"])  # y up: the light goes up
+    assert angles(controls, "blue") == pytest.approx((math.radians(60), math.radians(24)))
+    assert angles(controls, "yellow") == yellow
+    assert controls.camera.eye() == pytest.approx(camera)
+
+
+def test_right_drag_moves_yellow_only(two_lights):
+    controls, inputs = two_lights
+    blue = angles(controls, "blue")
+    inputs.drag(-40, 0, ["right"])
+    assert angles(controls, "yellow")[0] == pytest.approx(math.radians(180))
+    assert angles(controls, "blue") == blue
+
+
+def test_a_drag_of_n_small_steps_is_one_big_step(two_lights):
+    controls, inputs = two_lights
+    for _ in range(100):
+        inputs.drag(1, -1, ["left"])
+    stepped = angles(controls, "blue")
+    controls.reset()
+    inputs.drag(100, -100, ["left"])
+    assert stepped == pytest.approx(angles(controls, "blue"))
+
+
+def test_angles_wrap_around(two_lights):
+    controls, inputs = two_lights
+    inputs.drag(720 * 2 + 20, 0, ["left"])  # two turns and 10 degrees
+    assert angles(controls, "blue")[0] == pytest.approx(math.radians(55))
+    inputs.drag(0, 2 * 180, ["left"])  # 180 degrees up: over the pole
+    assert angles(controls, "blue")[1] == pytest.approx(math.radians(200))
+
+
+def test_two_buttons_move_both_and_no_motion_moves_nothing(two_lights):
+    controls, inputs = two_lights
+    before = angles(controls, "blue"), angles(controls, "yellow")
+    assert not inputs.drag(0, 0, ["left", "right"])
+    assert (angles(controls, "blue"), angles(controls, "yellow")) == before
+    assert inputs.drag(10, 0, ["left", "right"])
+    assert angles(controls, "blue") != before[0] and angles(controls, "yellow") != before[1]
+
+
+def test_middle_drags_the_camera(two_lights):
+    controls, inputs = two_lights
+    inputs.drag(20, 0, ["middle"])
+    assert controls.camera.angles()[0] == pytest.approx(math.radians(90 + 10))
+    assert controls.camera.angles()[2] == pytest.approx(20)
+
+
+def test_scroll_zooms_within_near_and_far(two_lights):
+    controls, inputs = two_lights
+    assert inputs.scroll(1)
+    assert controls.camera.angles()[2] == pytest.approx(18)
+    inputs.scroll(500)
+    assert controls.camera.angles()[2] == pytest.approx(1)  # near
+    inputs.scroll(-500)
+    assert controls.camera.angles()[2] == pytest.approx(100)  # far
+    assert not inputs.scroll(0)
+
+
+def test_unbound_buttons_and_an_uncontrolled_camera_do_nothing():
+    scene = load_scene(SCENES / "teapot.yaml")
+    controls = SceneControls.from_scene(scene)
+    inputs = InputMap(controls)
+    eye = controls.camera.eye()
+    assert inputs.bindings == {}
+    assert not inputs.drag(10, 10, ["left", "middle", "right"])
+    assert not inputs.scroll(3)
+    assert controls.camera.eye() == pytest.approx(eye)
+    assert inputs.describe() == []
+
+
+def test_a_control_on_middle_for_a_light():
+    scene = load_scene_text(
+        """
+objects: [{name: egg, shape: egg}]
+lights: [{name: key, orbit: {radius: 3}, control: {button: middle, degrees_per_pixel: 2}}]
+"""
+    )
+    controls = SceneControls.from_scene(scene)
+    inputs = InputMap(controls)
+    inputs.drag(45, 0, ["middle"])
+    assert controls.lights["key"].position() == pytest.approx([0, 0, 3], abs=1e-12)
+
+
+def test_the_issues_keys_are_all_bound():
+    assert [k.shown for k in KEYS] == ["R", "Space", "H", "L", "N", "W", "P", "F", "S", "Esc"]
+    assert len(set(ACTIONS.values())) == len(KEYS)
+    assert {ACTIONS[k] for k in ("W", "P", "F")} == {"line", "point", "fill"}  # renderer's modes
+
+
+def test_the_app_state_imports_no_pyglet():
+    """Bindings, controllers, HUD text and reload run (and are tested) without a window."""
+    code = (
+        "import sys, eggscene.app.input, eggscene.app.controllers, eggscene.app.hud\n"
+        "import eggscene.app.reload\n"
+        "assert not [m for m in sys.modules if m.split('.')[0] == 'pyglet'], 'pyglet imported'"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)

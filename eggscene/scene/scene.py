@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from eggscene.errors import Problem
 from eggscene.scene.camera import Camera
 from eggscene.scene.light import Light
 from eggscene.scene.lighting import Lighting
@@ -35,6 +36,9 @@ class Scene:
     objects: tuple[Node, ...] = ()
     lights: tuple[Light, ...] = ()
     source: Path | None = None
+    # Located warnings from loading (a colour that looks like 0-255, an angle that looks like
+    # radians): the scene is valid, `check --strict` refuses it. Not part of equality.
+    warnings: tuple[Problem, ...] = field(default=(), compare=False)
 
     @property
     def enabled_lights(self) -> tuple[Light, ...]:

@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
+from eggscene.config import overrides as overrides_
 from eggscene.config import yamltree
 from eggscene.errors import Problem, SceneError
 from eggscene.reader import SceneReader
@@ -77,8 +78,8 @@ def load_scene_text(
         raise SceneError([_tree_problem(error)]) from None
     for override in overrides:
         try:
-            parts, value = yamltree.parse_override(override)
-            root = yamltree.apply_override(root, parts, value, f"--set {override}")
+            parts, value = overrides_.parse_override(override)
+            root = overrides_.apply_override(root, parts, value, f"--set {override}")
         except yamltree.TreeError as error:
             problems.append(_tree_problem(error))
     default_title = Path(name).stem if source is not None else "eggscene"

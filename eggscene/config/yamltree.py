@@ -3,8 +3,8 @@
 PyYAML's composer gives nodes with marks, which the loader needs to say where a mistake is.
 This module adds what plain `yaml.safe_load` lacks: duplicate keys are reported (PyYAML keeps
 the last one silently), oversized files and alias bombs are refused before they are expanded,
-and `--set KEY.PATH=VALUE` overrides are grafted onto the tree so they are validated the same
-way as the file.
+and `config.overrides` grafts `--set KEY.PATH=VALUE` values onto the tree so they are validated
+the same way as the file.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ MAX_NODES = 100_000  # after alias expansion; a real scene has a few hundred
 _constructor = yaml.constructor.SafeConstructor()
 
 
-class _Loader(yaml.SafeLoader):
+class Loader(yaml.SafeLoader):
     """PyYAML's safe loader, except that `1e-3` and `2.5e3` are numbers, as in YAML 1.2.
 
     YAML 1.1 (PyYAML) reads a float only with a dot and a signed exponent (`1.0e-3`), so a
@@ -30,7 +30,7 @@ class _Loader(yaml.SafeLoader):
     """
 
 
-_Loader.add_implicit_resolver(
+Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
     re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
     list("-+0123456789"),
@@ -72,7 +72,7 @@ def compose(text: str, file: str) -> Node | None:
             "a scene is a few kilobytes; is this the right file?",
         )
     try:
-        root = yaml.compose(text, Loader=_Loader)
+        root = yaml.compose(text, Loader=Loader)
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         place = Place(file, mark.line + 1, mark.column + 1) if mark else Place(file, None, None)
@@ -93,7 +93,7 @@ def compose(text: str, file: str) -> Node | None:
     except RecursionError:
         raise TreeError(Place(file, None, None), "YAML nesting is too deep") from None
     if root is not None:
-        _check_expanded_size(root, file)
+        check_expanded_size(root, file)
     return root
 
 
@@ -111,7 +111,7 @@ def _syntax_hint(error: yaml.MarkedYAMLError) -> str | None:
     return None
 
 
-def _check_expanded_size(root: Node, file: str, what: str = "document") -> None:
+def check_expanded_size(root: Node, file: str, what: str = "document") -> None:
     """Refuse a node graph that contains itself through an alias (`&a [*a]`, `&a {<<: *a}`)
     or expands to more than MAX_NODES (the 'billion laughs'): the readers walk it expanded.
     """
@@ -192,126 +192,3 @@ def mapping_items(
             names.add(k.value)
         kept.append((k, v))
     return kept + explicit
-
-
-# --- overrides -------------------------------------------------------------------------------
-
-_PATH_PART = re.compile(r"[^.\[\]]+|\[\d+\]")
-
-
-def parse_override(text: str) -> tuple[list[str | int], Node]:
-    """`KEY.PATH=VALUE` -> (path parts, value node); list indices become ints."""
-    label = f"--set {text}"
-    key, sep, value = text.partition("=")
-    if not sep or not key.strip():
-        raise TreeError(Place(label, None, None), "override must look like KEY.PATH=VALUE")
-    parts: list[str | int] = []
-    for part in _PATH_PART.findall(key.strip()):
-        if part.startswith("["):
-            parts.append(int(part[1:-1]))
-        elif part.isdigit():
-            parts.append(int(part))
-        else:
-            parts.append(part)
-    if not parts:
-        raise TreeError(Place(label, None, None), f"{key.strip()!r} names no key to set")
-    try:
-        loader = _Loader(value)
-        loader.name = label
-        node = loader.get_single_node()
-        loader.dispose()
-    except yaml.MarkedYAMLError as error:
-        raise TreeError(
-            Place(label, None, None), f"value is not valid YAML: {error.problem}"
-        ) from None
-    except yaml.YAMLError as error:  # e.g. a control character (ReaderError has no mark)
-        what = str(error).splitlines()[0]
-        raise TreeError(Place(label, None, None), f"value is not valid YAML: {what}") from None
-    if node is None:
-        node = ScalarNode("tag:yaml.org,2002:null", "", _mark(label), _mark(label))
-    _check_expanded_size(node, label, "value")
-    return parts, node
-
-
-def _mark(label: str) -> yaml.Mark:
-    return yaml.Mark(label, 0, 0, 0, None, None)
-
-
-def apply_override(root: Node | None, parts: list[str | int], value: Node, label: str) -> Node:
-    """Graft `value` at `parts` into the tree, creating mappings on the way; returns the root.
-
-    A name in a list's position picks the item whose `name` is that name, so
-    `lights.blue.orbit.azimuth` reaches the light called blue. The mappings and lists on the
-    way are copied, not changed: one of them may be an alias (`*p`) shared with other places,
-    which must keep the file's value.
-    """
-    if root is None:
-        root = MappingNode("tag:yaml.org,2002:map", [], _mark(label), _mark(label))
-    root = _unshared(root)
-    node: Node = root
-    for depth, part in enumerate(parts):
-        last = depth == len(parts) - 1
-        shown = ".".join(str(p) for p in parts[: depth + 1])
-        if isinstance(node, SequenceNode):
-            index = part if isinstance(part, int) else _index_by_name(node, part)
-            if index is None or not 0 <= index < len(node.value):
-                raise TreeError(
-                    Place(label, None, None),
-                    f"{shown}: no item {part!r} in this list",
-                    f"it has {len(node.value)} items" + _names_hint(node),
-                )
-            if last:
-                node.value[index] = value
-            else:
-                node.value[index] = _unshared(node.value[index])
-            node = node.value[index]
-        elif isinstance(node, MappingNode):
-            key = str(part)
-            for i, (k, v) in enumerate(node.value):
-                if isinstance(k, ScalarNode) and k.value == key:
-                    v = value if last else _unshared(v)
-                    node.value[i] = (k, v)
-                    node = v
-                    break
-            else:
-                child = (
-                    value
-                    if last
-                    else MappingNode("tag:yaml.org,2002:map", [], _mark(label), _mark(label))
-                )
-                node.value.append(
-                    (ScalarNode("tag:yaml.org,2002:str", key, _mark(label), _mark(label)), child)
-                )
-                node = child
-        else:
-            raise TreeError(Place(label, None, None), f"{shown}: cannot go inside a plain value")
-    return root
-
-
-def _unshared(node: Node) -> Node:
-    """A shallow copy of a mapping or list node (its items still shared); others as they are."""
-    if isinstance(node, MappingNode | SequenceNode):
-        return type(node)(
-            node.tag, list(node.value), node.start_mark, node.end_mark, node.flow_style
-        )
-    return node
-
-
-def _index_by_name(node: SequenceNode, name: str) -> int | None:
-    for i, item in enumerate(node.value):
-        if isinstance(item, MappingNode):
-            for k, v in item.value:
-                if getattr(k, "value", None) == "name" and getattr(v, "value", None) == name:
-                    return i
-    return None
-
-
-def _names_hint(node: SequenceNode) -> str:
-    names = [
-        v.value
-        for item in node.value
-        if isinstance(item, MappingNode)
-        for k, v in item.value
-        if getattr(k, "value", None) == "name" and isinstance(v, ScalarNode)
-    ]
-    return f", named {', '.join(names)}" if names else ""

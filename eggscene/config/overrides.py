@@ -1,0 +1,131 @@
+"""`--set KEY.PATH=VALUE` overrides: parsed as YAML and grafted onto the file's node tree, so
+that they are validated exactly as the file is, and located as `--set KEY.PATH=VALUE`."""
+
+from __future__ import annotations
+
+import re
+
+import yaml
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+
+from eggscene.config.yamltree import Loader, Place, TreeError, check_expanded_size
+
+_PATH_PART = re.compile(r"[^.\[\]]+|\[\d+\]")
+
+
+def parse_override(text: str) -> tuple[list[str | int], Node]:
+    """`KEY.PATH=VALUE` -> (path parts, value node); list indices become ints."""
+    label = f"--set {text}"
+    key, sep, value = text.partition("=")
+    if not sep or not key.strip():
+        raise TreeError(Place(label, None, None), "override must look like KEY.PATH=VALUE")
+    parts: list[str | int] = []
+    for part in _PATH_PART.findall(key.strip()):
+        if part.startswith("["):
+            parts.append(int(part[1:-1]))
+        elif part.isdigit():
+            parts.append(int(part))
+        else:
+            parts.append(part)
+    if not parts:
+        raise TreeError(Place(label, None, None), f"{key.strip()!r} names no key to set")
+    try:
+        loader = Loader(value)
+        loader.name = label
+        node = loader.get_single_node()
+        loader.dispose()
+    except yaml.MarkedYAMLError as error:
+        raise TreeError(
+            Place(label, None, None), f"value is not valid YAML: {error.problem}"
+        ) from None
+    except yaml.YAMLError as error:  # e.g. a control character (ReaderError has no mark)
+        what = str(error).splitlines()[0]
+        raise TreeError(Place(label, None, None), f"value is not valid YAML: {what}") from None
+    if node is None:
+        node = ScalarNode("tag:yaml.org,2002:null", "", _mark(label), _mark(label))
+    check_expanded_size(node, label, "value")
+    return parts, node
+
+
+def _mark(label: str) -> yaml.Mark:
+    return yaml.Mark(label, 0, 0, 0, None, None)
+
+
+def apply_override(root: Node | None, parts: list[str | int], value: Node, label: str) -> Node:
+    """Graft `value` at `parts` into the tree, creating mappings on the way; returns the root.
+
+    A name in a list's position picks the item whose `name` is that name, so
+    `lights.blue.orbit.azimuth` reaches the light called blue. The mappings and lists on the
+    way are copied, not changed: one of them may be an alias (`*p`) shared with other places,
+    which must keep the file's value.
+    """
+    if root is None:
+        root = MappingNode("tag:yaml.org,2002:map", [], _mark(label), _mark(label))
+    root = _unshared(root)
+    node: Node = root
+    for depth, part in enumerate(parts):
+        last = depth == len(parts) - 1
+        shown = ".".join(str(p) for p in parts[: depth + 1])
+        if isinstance(node, SequenceNode):
+            index = part if isinstance(part, int) else _index_by_name(node, part)
+            if index is None or not 0 <= index < len(node.value):
+                raise TreeError(
+                    Place(label, None, None),
+                    f"{shown}: no item {part!r} in this list",
+                    f"it has {len(node.value)} items" + _names_hint(node),
+                )
+            if last:
+                node.value[index] = value
+            else:
+                node.value[index] = _unshared(node.value[index])
+            node = node.value[index]
+        elif isinstance(node, MappingNode):
+            key = str(part)
+            for i, (k, v) in enumerate(node.value):
+                if isinstance(k, ScalarNode) and k.value == key:
+                    v = value if last else _unshared(v)
+                    node.value[i] = (k, v)
+                    node = v
+                    break
+            else:
+                child = (
+                    value
+                    if last
+                    else MappingNode("tag:yaml.org,2002:map", [], _mark(label), _mark(label))
+                )
+                node.value.append(
+                    (ScalarNode("tag:yaml.org,2002:str", key, _mark(label), _mark(label)), child)
+                )
+                node = child
+        else:
+            raise TreeError(Place(label, None, None), f"{shown}: cannot go inside a plain value")
+    return root
+
+
+def _unshared(node: Node) -> Node:
+    """A shallow copy of a mapping or list node (its items still shared); others as they are."""
+    if isinstance(node, MappingNode | SequenceNode):
+        return type(node)(
+            node.tag, list(node.value), node.start_mark, node.end_mark, node.flow_style
+        )
+    return node
+
+
+def _index_by_name(node: SequenceNode, name: str) -> int | None:
+    for i, item in enumerate(node.value):
+        if isinstance(item, MappingNode):
+            for k, v in item.value:
+                if getattr(k, "value", None) == "name" and getattr(v, "value", None) == name:
+                    return i
+    return None
+
+
+def _names_hint(node: SequenceNode) -> str:
+    names = [
+        v.value
+        for item in node.value
+        if isinstance(item, MappingNode)
+        for k, v in item.value
+        if getattr(k, "value", None) == "name" and isinstance(v, ScalarNode)
+    ]
+    return f", named {', '.join(names)}" if names else ""

@@ -21,145 +21,24 @@ headless use call `eggscene.gl.headless.select_headless()` (or `ensure_context()
 
 from __future__ import annotations
 
-import ctypes
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 import pyglet
 from pyglet import gl
-from pyglet.graphics.shader import Shader, ShaderException, ShaderProgram
 
 from eggscene import geometry
 from eggscene.geometry import transform
 from eggscene.geometry.mesh import Mesh
+from eggscene.gl.buffers import GpuMesh
+from eggscene.gl.program import LitProgram
+from eggscene.gl.state import SavedState
 from eggscene.scene import Material, Scene, Shape
 from eggscene.shading import uploads
-from eggscene.shading.assemble import ShaderSource
-from eggscene.shading.assemble import program_sources as _program_sources
-from eggscene.shading.diagnostics import format_compile_error
-from eggscene.shading.program import ProgramKey, ShaderError
+from eggscene.shading.program import ProgramKey
 
 POLYGON_MODES = {"fill": gl.GL_FILL, "line": gl.GL_LINE, "point": gl.GL_POINT}
-_FLOAT_P = ctypes.POINTER(gl.GLfloat)
-
-# Uniforms the renderer sets; those a program does not use have location -1, which GL ignores.
-_UNIFORMS = (
-    "u_model_view", "u_projection", "u_normal_matrix",
-    "u_ka", "u_kd", "u_ks", "u_ke", "u_shininess", "u_global_ambient",
-    "u_light_position", "u_light_ambient", "u_light_diffuse", "u_light_specular",
-    "u_light_attenuation",
-)  # fmt: skip
-
-
-def _driver_log(error: ShaderException) -> str:
-    """The driver's info log inside pyglet's compile-error message."""
-    text = str(error)
-    marker = "shader: \n"
-    return text.split(marker, 1)[1] if marker in text else text
-
-
-def _compile_stage(source: ShaderSource) -> Shader:
-    try:
-        return Shader(source.text, source.stage)
-    except ShaderException:
-        pass
-    # Recompile without #line directives: the log then has physical line numbers, which
-    # `source.origins` maps to chunks on every driver (Mesa drops #line's source numbers).
-    try:
-        Shader(source.flat_text, source.stage)
-    except ShaderException as error:
-        raise ShaderError(format_compile_error(source, _driver_log(error))) from None
-    raise ShaderError(f"the {source.stage} stage failed to compile only with #line directives")
-
-
-@dataclass
-class LitProgram:
-    """A linked lit program and its uniform locations (-1: not used by this program)."""
-
-    key: ProgramKey
-    program: ShaderProgram
-    locations: dict[str, int]
-
-    @classmethod
-    def compile(cls, key: ProgramKey, chunks: Mapping[str, str] | None = None) -> LitProgram:
-        # vertex and fragment, and for flat shading a geometry stage between them
-        shaders = tuple(_compile_stage(source) for source in _program_sources(key, chunks))
-        try:
-            program = ShaderProgram(*shaders)
-        except ShaderException as error:
-            raise ShaderError(f"GLSL link error:\n{error}") from None
-        locations = {name: gl.glGetUniformLocation(program.id, name.encode()) for name in _UNIFORMS}
-        return cls(key, program, locations)
-
-    def vec3(self, name: str, values: np.ndarray) -> None:
-        """Set a vec3 or vec3[] uniform from (3,) or (N, 3) float32 values."""
-        location = self.locations[name]
-        if location >= 0 and values.size:
-            gl.glUniform3fv(location, values.size // 3, values.ctypes.data_as(_FLOAT_P))
-
-    def matrix(self, name: str, m: np.ndarray) -> None:
-        """Set a mat3 or mat4 uniform from a row-major (3, 3) or (4, 4) float32 array."""
-        location = self.locations[name]
-        if location < 0:
-            return
-        setter = gl.glUniformMatrix4fv if m.shape == (4, 4) else gl.glUniformMatrix3fv
-        setter(location, 1, gl.GL_TRUE, m.ctypes.data_as(_FLOAT_P))
-
-    def float(self, name: str, value: float) -> None:
-        location = self.locations[name]
-        if location >= 0:
-            gl.glUniform1f(location, value)
-
-    def delete(self) -> None:
-        self.program.delete()
-
-
-class GpuMesh:
-    """A mesh in a vertex array: interleaved positions and normals (float32), uint32 indices.
-
-    Attribute 0 is the position, 1 the normal (object space), as `lit_vertex.glsl` declares.
-    """
-
-    def __init__(self, mesh: Mesh) -> None:
-        vertices = np.ascontiguousarray(
-            np.hstack([mesh.positions, mesh.normals]), dtype=np.float32
-        )  # (V, 6)
-        indices = np.ascontiguousarray(mesh.triangles, dtype=np.uint32)  # (T, 3)
-        self.index_count = int(indices.size)
-        self.closed = mesh.closed
-        p = mesh.positions.astype(np.float64)
-        self.bounds = np.stack([p.min(axis=0), p.max(axis=0)])  # (2, 3) object space
-        ids = (gl.GLuint * 2)()
-        vao = gl.GLuint()
-        gl.glGenVertexArrays(1, ctypes.byref(vao))
-        gl.glGenBuffers(2, ids)
-        self.vao, self.vbo, self.ibo = vao.value, ids[0], ids[1]
-        gl.glBindVertexArray(self.vao)
-        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, self.vbo)
-        gl.glBufferData(
-            gl.GL_ARRAY_BUFFER, vertices.nbytes, vertices.ctypes.data, gl.GL_STATIC_DRAW
-        )
-        gl.glBindBuffer(gl.GL_ELEMENT_ARRAY_BUFFER, self.ibo)
-        gl.glBufferData(
-            gl.GL_ELEMENT_ARRAY_BUFFER, indices.nbytes, indices.ctypes.data, gl.GL_STATIC_DRAW
-        )
-        stride = 6 * 4
-        for location, offset in ((0, 0), (1, 12)):
-            gl.glEnableVertexAttribArray(location)
-            gl.glVertexAttribPointer(location, 3, gl.GL_FLOAT, gl.GL_FALSE, stride, offset)
-        gl.glBindVertexArray(0)
-        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, 0)
-
-    uploads = 2  # glBufferData calls per mesh
-
-    def draw(self) -> None:
-        gl.glBindVertexArray(self.vao)
-        gl.glDrawElements(gl.GL_TRIANGLES, self.index_count, gl.GL_UNSIGNED_INT, 0)
-
-    def delete(self) -> None:
-        gl.glDeleteBuffers(2, (gl.GLuint * 2)(self.vbo, self.ibo))
-        gl.glDeleteVertexArrays(1, (gl.GLuint * 1)(self.vao))
 
 
 def _rgb(values: object) -> np.ndarray:
@@ -193,43 +72,6 @@ class _LightArrays:
                 ]
             ),
         )
-
-
-class _SavedState:
-    """Saves the GL state `draw` changes and restores it on exit."""
-
-    def __enter__(self) -> _SavedState:
-        self.viewport = (gl.GLint * 4)()
-        gl.glGetIntegerv(gl.GL_VIEWPORT, self.viewport)
-        self.clear_color = (gl.GLfloat * 4)()
-        gl.glGetFloatv(gl.GL_COLOR_CLEAR_VALUE, self.clear_color)
-        self.depth_test = gl.glIsEnabled(gl.GL_DEPTH_TEST)
-        self.cull_face = gl.glIsEnabled(gl.GL_CULL_FACE)
-        self.ints = {}
-        for name in (
-            gl.GL_DEPTH_FUNC,
-            gl.GL_CURRENT_PROGRAM,
-            gl.GL_VERTEX_ARRAY_BINDING,
-            gl.GL_FRONT_FACE,
-        ):
-            value = gl.GLint()
-            gl.glGetIntegerv(name, ctypes.byref(value))
-            self.ints[name] = value.value
-        mode = (gl.GLint * 2)()
-        gl.glGetIntegerv(gl.GL_POLYGON_MODE, mode)
-        self.polygon_mode = mode[0]
-        return self
-
-    def __exit__(self, *_: object) -> None:
-        gl.glViewport(*self.viewport)
-        gl.glClearColor(*self.clear_color)
-        (gl.glEnable if self.depth_test else gl.glDisable)(gl.GL_DEPTH_TEST)
-        (gl.glEnable if self.cull_face else gl.glDisable)(gl.GL_CULL_FACE)
-        gl.glDepthFunc(self.ints[gl.GL_DEPTH_FUNC])
-        gl.glFrontFace(self.ints[gl.GL_FRONT_FACE])
-        gl.glUseProgram(self.ints[gl.GL_CURRENT_PROGRAM])
-        gl.glBindVertexArray(self.ints[gl.GL_VERTEX_ARRAY_BINDING])
-        gl.glPolygonMode(gl.GL_FRONT_AND_BACK, self.polygon_mode)
 
 
 def _near_plane_reach(projection: np.ndarray) -> float:
@@ -383,7 +225,7 @@ class Renderer:
         else:
             view, projection = (np.asarray(m, dtype=np.float64) for m in camera)
         lit = self.program
-        with _SavedState():
+        with SavedState():
             gl.glViewport(0, 0, width, height)
             if clear:
                 gl.glClearColor(*scene.window.background, 1.0)

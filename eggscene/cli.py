@@ -7,8 +7,11 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
+
+from eggscene import __version__
 
 # name -> (module, one-line help); each module has add_arguments(parser) and run(args) -> int.
 COMMANDS = {
@@ -18,20 +21,61 @@ COMMANDS = {
     "run": ("eggscene.commands.run", "open a window with the scene; the mouse moves the lights"),
 }
 
+# Where every key of a scene file is described; the subcommands that read one say so too.
+FORMAT_REFERENCE = "docs/scene-format.md"
+# Printed as written (not re-wrapped: argparse would break the path at its hyphen).
+FORMAT_EPILOG = f"Scene file format (every key, its type, range, default): {FORMAT_REFERENCE}"
+
+# The status of a command whose output was closed early (`eggscene shader S | head`): what the
+# shell reports for a program ended by SIGPIPE, 128 + 13, as `yes | head` gives.
+EXIT_BROKEN_PIPE = 141
+
 
 def build_parser() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser]]:
     parser = argparse.ArgumentParser(
-        prog="eggscene", description="Config-driven Phong lighting scenes on pyglet."
+        prog="eggscene",
+        description="Config-driven Phong lighting scenes on pyglet.",
+        epilog=FORMAT_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     parsers = {
-        name: sub.add_parser(name, help=text, description=text)
+        # Every subcommand reads scene files, so each one's --help points at their format.
+        name: sub.add_parser(
+            name,
+            help=text,
+            description=text,
+            epilog=FORMAT_EPILOG,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
         for name, (_, text) in COMMANDS.items()
     }
     return parser, parsers
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one subcommand; its exit status.
+
+    A reader that stops early (`| head`) closes stdout under us: the next write raises
+    BrokenPipeError. Then stdout is pointed at /dev/null, so that the interpreter's last flush
+    at exit does not raise again, and the status is 141 as for a program ended by SIGPIPE
+    (Python ignores SIGPIPE, see "Note on SIGPIPE" in the `signal` module's documentation).
+    """
+    try:
+        try:
+            status = _main(argv)
+        except SystemExit:  # argparse's --help, --version and usage errors print, then exit
+            sys.stdout.flush()
+            raise
+        sys.stdout.flush()  # here, not at exit, so that a closed pipe is seen here
+        return status
+    except BrokenPipeError:
+        _discard_stdout()
+        return EXIT_BROKEN_PIPE
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser, parsers = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     # Only the chosen subcommand's module is imported (and only it adds its arguments).
@@ -47,3 +91,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(module.run(args))
     except KeyboardInterrupt:
         return 130
+
+
+def _discard_stdout() -> None:
+    """Point file descriptor 1 at /dev/null (when stdout is a real file: not under capture)."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, fd)
+    finally:
+        os.close(devnull)

@@ -11,7 +11,12 @@ from eggscene.errors import SceneError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("files", nargs="+", metavar="FILE", help="scene files to validate")
+    parser.add_argument(
+        "files",
+        nargs="+",
+        metavar="FILE",
+        help="scene files to validate (YAML, see docs/scene-format.md)",
+    )
     add_set_argument(parser)
 
 

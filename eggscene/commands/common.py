@@ -12,7 +12,7 @@ from eggscene.scene import WINDOW_SIZES, Scene
 
 
 def add_scene_argument(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("scene", help="a scene file (YAML, see SCENE_FORMAT.md)")
+    parser.add_argument("scene", help="a scene file (YAML, see docs/scene-format.md)")
     add_set_argument(parser)
 
 

@@ -1,0 +1,27 @@
+"""`--help` points at the scene format's reference, docs/scene-format.md."""
+
+from __future__ import annotations
+
+import pytest
+
+from eggscene.cli import COMMANDS, main
+
+
+@pytest.mark.parametrize("command", [[], ["check"], ["render"], ["run"], ["shader"]], ids=str)
+def test_help_names_the_format_reference(capsys, monkeypatch, command):
+    monkeypatch.setenv("COLUMNS", "60")  # narrow: the path must not be wrapped at its hyphen
+    with pytest.raises(SystemExit) as exit_:
+        main([*command, "--help"])
+    assert exit_.value.code == 0
+    out = capsys.readouterr().out
+    assert "docs/scene-format.md" in out
+    assert "SCENE_FORMAT" not in out
+
+
+def test_commands_stay_a_table_of_module_and_help():
+    assert all(
+        isinstance(module, str)
+        and module.startswith("eggscene.commands.")
+        and isinstance(text, str)
+        for module, text in COMMANDS.values()
+    )

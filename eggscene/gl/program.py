@@ -1,4 +1,10 @@
-"""The lit program in GL: compiling a key's GLSL, its uniform locations and setters.
+"""Shader programs in GL: compiling, linking, the uniforms a program must have, and setters.
+
+`Program` is the one idiom for every program eggscene draws with (the lit program, the
+overlays'): it is given the uniforms its GLSL must use and looks each one up once; a uniform
+the linked program lacks is a `ShaderError` naming it, not a location of -1 that every later
+glUniform call would silently ignore. `LitProgram` is the lit program of a `ProgramKey`, whose
+`uniforms()` says what it must have.
 
 A compile error is a `ShaderError` naming the chunk and line, with the chunk's numbered lines
 around the fault (`eggscene.shading.diagnostics`).
@@ -7,27 +13,17 @@ around the fault (`eggscene.shading.diagnostics`).
 from __future__ import annotations
 
 import ctypes
-from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Iterable, Mapping, Sequence
 
 import numpy as np
 from pyglet import gl
 from pyglet.graphics.shader import Shader, ShaderException, ShaderProgram
 
-from eggscene.shading.assemble import ShaderSource
-from eggscene.shading.assemble import program_sources as _program_sources
+from eggscene.shading.assemble import ShaderSource, program_sources
 from eggscene.shading.diagnostics import format_compile_error
 from eggscene.shading.program import ProgramKey, ShaderError
 
 _FLOAT_P = ctypes.POINTER(gl.GLfloat)
-
-# Uniforms the renderer sets; those a program does not use have location -1, which GL ignores.
-_UNIFORMS = (
-    "u_model_view", "u_projection", "u_normal_matrix",
-    "u_ka", "u_kd", "u_ks", "u_ke", "u_shininess", "u_global_ambient",
-    "u_light_position", "u_light_ambient", "u_light_diffuse", "u_light_specular",
-    "u_light_attenuation",
-)  # fmt: skip
 
 
 def _driver_log(error: ShaderException) -> str:
@@ -51,43 +47,116 @@ def _compile_stage(source: ShaderSource) -> Shader:
     raise ShaderError(f"the {source.stage} stage failed to compile only with #line directives")
 
 
-@dataclass
-class LitProgram:
-    """A linked lit program and its uniform locations (-1: not used by this program)."""
+def inline_source(name: str, stage: str, text: str) -> ShaderSource:
+    """A stage given as one text (no chunks, no includes), named `name` in its errors."""
+    lines = text.split("\n")
+    origins = tuple((name, i) for i in range(1, len(lines) + 1))
+    return ShaderSource(stage, text, (name,), origins, {name: text})
 
-    key: ProgramKey
-    program: ShaderProgram
-    locations: dict[str, int]
 
-    @classmethod
-    def compile(cls, key: ProgramKey, chunks: Mapping[str, str] | None = None) -> LitProgram:
-        # vertex and fragment, and for flat shading a geometry stage between them
-        shaders = tuple(_compile_stage(source) for source in _program_sources(key, chunks))
+def active_uniforms(program_id: int) -> set[str]:
+    """The names of a linked program's active uniforms, as glGetUniformLocation takes them:
+    an array of a basic type by its bare name (``u_x`` for ``u_x[0]``), a struct member
+    with its element (``u_s[1].m``)."""
+    count = gl.GLint()
+    gl.glGetProgramiv(program_id, gl.GL_ACTIVE_UNIFORMS, ctypes.byref(count))
+    names = set()
+    for index in range(count.value):
+        size, kind = gl.GLint(), gl.GLenum()
+        buffer = ctypes.create_string_buffer(256)
+        gl.glGetActiveUniform(program_id, index, 256, None, size, kind, buffer)
+        name = buffer.value.decode()
+        names.add(name[: -len("[0]")] if name.endswith("[0]") else name)
+    return names
+
+
+class Program:
+    """A linked program and the locations of the uniforms it must have.
+
+    Parameters
+    ----------
+    sources : its stages, in pipeline order
+    uniforms : the uniforms its GLSL must use, as glGetUniformLocation names them
+
+    Raises
+    ------
+    ShaderError
+        for a stage that does not compile (with the chunk, the line and the lines around
+        it), a program that does not link, or a uniform in `uniforms` that the linked
+        program does not have (not used where it should be, or optimised out)
+    """
+
+    def __init__(self, sources: Sequence[ShaderSource], uniforms: Iterable[str]) -> None:
+        shaders = tuple(_compile_stage(source) for source in sources)
         try:
-            program = ShaderProgram(*shaders)
+            self.program = ShaderProgram(*shaders)
         except ShaderException as error:
             raise ShaderError(f"GLSL link error:\n{error}") from None
-        locations = {name: gl.glGetUniformLocation(program.id, name.encode()) for name in _UNIFORMS}
-        return cls(key, program, locations)
+        names = tuple(uniforms)
+        self.locations = {
+            name: gl.glGetUniformLocation(self.program.id, name.encode()) for name in names
+        }
+        missing = [name for name in names if self.locations[name] < 0]
+        if missing:
+            self.program.delete()
+            raise ShaderError(
+                f"the linked program ({', '.join(s.stage for s in sources)}) has no active "
+                f"uniform {', '.join(missing)}: its GLSL does not use it where it should, or "
+                "it may have been optimised out by the driver"
+            )
+
+    def use(self) -> None:
+        gl.glUseProgram(self.program.id)
 
     def vec3(self, name: str, values: np.ndarray) -> None:
-        """Set a vec3 or vec3[] uniform from (3,) or (N, 3) float32 values."""
-        location = self.locations[name]
-        if location >= 0 and values.size:
+        """Set a vec3 or vec3[] uniform from (3,) or (N, 3) float32 values.
+
+        A name this program does not have is skipped: its key left that code out (no u_ks
+        in a program without specular)."""
+        location = self.locations.get(name)
+        if location is not None and values.size:
             gl.glUniform3fv(location, values.size // 3, values.ctypes.data_as(_FLOAT_P))
 
+    def floats(self, name: str, values: np.ndarray) -> None:
+        """Set a float or float[] uniform from (N,) float32 values (skipped as `vec3`)."""
+        location = self.locations.get(name)
+        if location is not None and values.size:
+            gl.glUniform1fv(location, values.size, values.ctypes.data_as(_FLOAT_P))
+
+    def float(self, name: str, value: float) -> None:
+        """Set a float uniform (skipped as `vec3`)."""
+        location = self.locations.get(name)
+        if location is not None:
+            gl.glUniform1f(location, value)
+
+    def integer(self, name: str, value: int) -> None:
+        """Set an int uniform (skipped as `vec3`)."""
+        location = self.locations.get(name)
+        if location is not None:
+            gl.glUniform1i(location, value)
+
     def matrix(self, name: str, m: np.ndarray) -> None:
-        """Set a mat3 or mat4 uniform from a row-major (3, 3) or (4, 4) float32 array."""
-        location = self.locations[name]
-        if location < 0:
+        """Set a mat3 or mat4 uniform from a row-major (3, 3) or (4, 4) float32 array
+        (skipped as `vec3`)."""
+        location = self.locations.get(name)
+        if location is None:
             return
         setter = gl.glUniformMatrix4fv if m.shape == (4, 4) else gl.glUniformMatrix3fv
         setter(location, 1, gl.GL_TRUE, m.ctypes.data_as(_FLOAT_P))
 
-    def float(self, name: str, value: float) -> None:
-        location = self.locations[name]
-        if location >= 0:
-            gl.glUniform1f(location, value)
-
     def delete(self) -> None:
         self.program.delete()
+
+
+class LitProgram(Program):
+    """The lit program of `key`: its stages assembled from the chunks, and every uniform of
+    `key.uniforms()` checked to be there."""
+
+    def __init__(self, key: ProgramKey, chunks: Mapping[str, str] | None = None) -> None:
+        # vertex and fragment, and for flat shading a geometry stage between them
+        super().__init__(program_sources(key, chunks), key.uniforms())
+        self.key = key
+
+    @classmethod
+    def compile(cls, key: ProgramKey, chunks: Mapping[str, str] | None = None) -> LitProgram:
+        return cls(key, chunks)

@@ -233,7 +233,7 @@ class Renderer:
             gl.glEnable(gl.GL_DEPTH_TEST)
             gl.glDepthFunc(gl.GL_LESS)
             gl.glPolygonMode(gl.GL_FRONT_AND_BACK, POLYGON_MODES[polygon_mode])
-            lit.program.use()
+            lit.use()
             lit.matrix("u_projection", projection.astype(np.float32))
             lit.vec3("u_global_ambient", _rgb(scene.lighting.global_ambient))
             lit.vec3("u_light_position", self.light_positions_eye(view, light_positions))

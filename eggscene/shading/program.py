@@ -96,6 +96,26 @@ class ProgramKey:
             return ("vertex", "geometry", "fragment")
         return ("vertex", "fragment")
 
+    def uniforms(self) -> tuple[str, ...]:
+        """The uniforms the program must have, as glGetUniformLocation names them: exactly
+        those its GLSL declares and uses under `defines()` (no u_ks without specular, no
+        u_normal_matrix for flat shading, which lights with face normals). A linked program
+        that lacks one is a `ShaderError` (`eggscene.gl.program`)."""
+        names = ["u_model_view", "u_projection", "u_ka", "u_global_ambient"]
+        if self.num_point_lights > 0:
+            # Without lights the normals light nothing, and the linker drops them; flat
+            # shading lights with face normals.
+            if self.shading != "flat":
+                names.append("u_normal_matrix")
+            names += ["u_kd", "u_light_position", "u_light_ambient", "u_light_diffuse"]
+        if self.specular is not None:
+            names += ["u_ks", "u_shininess", "u_light_specular"]
+        if self.emission:
+            names.append("u_ke")
+        if self.attenuation:
+            names.append("u_light_attenuation")
+        return tuple(names)
+
     def defines(self) -> tuple[tuple[str, str], ...]:
         """(name, value) pairs, in order, each becoming `#define NAME VALUE`."""
         out = [("NUM_POINT_LIGHTS", str(self.num_point_lights)), (f"SHADING_{self.shading}", "")]

@@ -276,3 +276,48 @@ def test_preprocess_conditionals():
     ])  # fmt: skip
     kept = preprocess(text).split()
     assert [w for w in kept if w.startswith(("yes", "no"))] == ["yes1", "yes2", "yes3"]
+
+
+# ---- uniforms ------------------------------------------------------------------------------
+
+
+def test_uniforms_follow_the_key():
+    base = set(ProgramKey(specular=None).uniforms())
+    assert "u_ks" not in base and "u_shininess" not in base and "u_ke" not in base
+    assert {"u_model_view", "u_projection", "u_normal_matrix", "u_ka", "u_kd"} <= base
+    specular = set(ProgramKey(specular="blinn").uniforms()) - base
+    assert {"u_ks", "u_shininess"} <= specular
+    assert "u_ke" in set(ProgramKey(emission=True).uniforms()) - base
+    attenuated = set(ProgramKey(specular=None, attenuation=True).uniforms()) - base
+    assert attenuated and all(name.startswith("u_light") for name in attenuated)
+    assert "u_normal_matrix" not in ProgramKey(shading="flat").uniforms()  # face normals
+    dark = set(ProgramKey(num_point_lights=0, emission=True).uniforms())
+    assert dark == {"u_model_view", "u_projection", "u_ka", "u_global_ambient", "u_ke"}
+
+
+def _base(uniform: str) -> str:
+    """`u_x` of `u_x`, `u_x[2]` and `u_x[2].member`."""
+    return re.split(r"[\[.]", uniform, maxsplit=1)[0]
+
+
+KEYS = [
+    ProgramKey(num_point_lights=n, shading=s, specular=m, attenuation=a, emission=e)
+    for n in (0, 1, 3)
+    for s in ("phong", "gouraud", "flat")
+    for m in (None, "phong")
+    for a in (False, True)
+    for e in (False, True)
+]
+
+
+@pytest.mark.parametrize("key", sorted(set(KEYS), key=repr), ids=repr)
+def test_each_expected_uniform_is_declared_and_used(key):
+    # The GL test (tests/gl/test_lit_program.py) holds the linked program to the same list; this
+    # one needs no driver: the compiled-in text declares each uniform and reads it.
+    code = code_of(key)
+    declared = set(re.findall(r"^\s*uniform\s+\w+\s+(\w+)", code, re.M))
+    expected = {_base(name) for name in key.uniforms()}
+    assert expected <= declared
+    for name in expected:
+        uses = re.findall(rf"\b{name}\b", code)
+        assert len(uses) >= 2, f"{name} is declared but never read"

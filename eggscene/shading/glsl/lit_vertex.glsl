@@ -8,7 +8,9 @@ layout(location = 1) in vec3 a_normal;    // object space, unit (or zero: see sa
 
 uniform mat4 u_model_view;     // object -> eye space
 uniform mat4 u_projection;     // eye -> clip space
+#if !defined(SHADING_FLAT)
 uniform mat3 u_normal_matrix;  // inverse transpose of u_model_view's 3x3: normals to eye space
+#endif
 
 #if defined(SHADING_GOURAUD)
 #include <safe_math>

@@ -16,7 +16,7 @@ from eggscene import __version__
 # name -> (module, one-line help); each module has add_arguments(parser) and run(args) -> int.
 COMMANDS = {
     "check": ("eggscene.commands.check", "validate scene files and print their problems"),
-    "render": ("eggscene.commands.render", "draw a scene headless to a PNG file"),
+    "render": ("eggscene.commands.render", "draw a scene headless to an image file"),
     "shader": ("eggscene.commands.shader", "print the GLSL program a scene gets"),
     "run": ("eggscene.commands.run", "open a window with the scene; the mouse moves the lights"),
 }

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from eggscene.commands.common import load_or_report, parse_size, save_png
+from eggscene.commands.common import load_or_report, parse_size, save_image
 from tools import xscreen
 from tools.xscreen import XScreenError
 
@@ -148,7 +148,7 @@ def main(argv: list[str] | None = None) -> int:
     except XScreenError as error:
         print(f"window_shot: {error}", file=sys.stderr)
         return 1
-    return save_png(image, str(args.output), "window_shot")
+    return save_image(image, str(args.output), "window_shot")
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 
 from eggscene.config.loader import load_scene
@@ -62,14 +63,55 @@ def finite_float(text: str) -> float:
     return value
 
 
-def save_png(image: object, path: str, prog: str) -> int:
-    """Write `image` ((H, W, 3) uint8) to `path` as PNG and say so on stdout; on failure say
-    why on stderr. The exit status: 0, or 1 when it could not be written."""
+# Output file extension -> (Pillow format, save options). Lossless where the format allows.
+IMAGE_FORMATS: dict[str, tuple[str, dict[str, object]]] = {
+    ".png": ("PNG", {}),
+    ".jpg": ("JPEG", {"quality": 95}),
+    ".jpeg": ("JPEG", {"quality": 95}),
+    ".webp": ("WEBP", {"lossless": True}),
+    ".bmp": ("BMP", {}),
+    ".tif": ("TIFF", {}),
+    ".tiff": ("TIFF", {}),
+}
+
+
+def image_format(path: str) -> str:
+    """The Pillow format for writing `path`, from its extension (any case); ValueError saying
+    which extension and which ones are supported."""
+    suffix = os.path.splitext(path)[1]
+    if suffix.lower() in IMAGE_FORMATS:
+        return IMAGE_FORMATS[suffix.lower()][0]
+    supported = ", ".join(IMAGE_FORMATS)
+    if not suffix:
+        raise ValueError(f"{path!r} has no extension to tell the image format ({supported})")
+    raise ValueError(f"cannot write {suffix!r} images; the extension must be one of {supported}")
+
+
+def output_image(text: str) -> str:
+    """An image path whose extension names a format we write, for -o (a usage error, exit
+    status 2, before anything is loaded or drawn)."""
+    try:
+        image_format(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+    return text
+
+
+def save_image(image: object, path: str, prog: str) -> int:
+    """Write `image` ((H, W, 3) uint8) to `path` in the format of its extension and say so on
+    stdout; on failure say why on stderr. The exit status: 0; 2 for an extension that names no
+    format we write; 1 when the file could not be written."""
     from PIL import Image
 
     try:
-        Image.fromarray(image).save(path, format="PNG")
-    except OSError as error:
+        image_format(path)
+    except ValueError as error:
+        print(f"{prog}: {error}", file=sys.stderr)
+        return 2
+    format_, options = IMAGE_FORMATS[os.path.splitext(path)[1].lower()]
+    try:
+        Image.fromarray(image).save(path, format=format_, **options)
+    except (OSError, KeyError) as error:  # KeyError: a Pillow built without this format
         print(f"{prog}: cannot write {path}: {error}", file=sys.stderr)
         return 1
     height, width = image.shape[:2]

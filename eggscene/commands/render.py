@@ -1,4 +1,5 @@
-"""`eggscene render SCENE -o OUT.png`: draw a scene headless (EGL) and write a PNG."""
+"""`eggscene render SCENE -o OUT.png`: draw a scene headless (EGL) and write an image, in the
+format of its extension (png, jpg / jpeg, webp, bmp, tif / tiff)."""
 
 from __future__ import annotations
 
@@ -9,14 +10,23 @@ from eggscene.commands.common import (
     add_scene_argument,
     finite_float,
     load_or_report,
+    output_image,
     parse_size,
-    save_png,
+    save_image,
 )
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scene_argument(parser)
-    parser.add_argument("-o", "--output", required=True, metavar="OUT.png", help="PNG to write")
+    parser.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        type=output_image,
+        metavar="OUT.png",
+        help="image to write, in the format of its extension: png, jpg / jpeg, webp, bmp, "
+        "tif / tiff",
+    )
     parser.add_argument(
         "--size", type=parse_size, metavar="WxH", help="image size (default: the window size)"
     )
@@ -41,4 +51,4 @@ def run(args: argparse.Namespace) -> int:
     except ShaderError as error:
         print(f"eggscene render: {error}", file=sys.stderr)
         return 1
-    return save_png(image, args.output, "eggscene render")
+    return save_image(image, args.output, "eggscene render")

@@ -1,15 +1,19 @@
-"""`eggscene render`'s arguments: a time that is not a finite number is a usage error (exit
-status 2, one line from argparse), before any scene is loaded or anything drawn."""
+"""`eggscene render`'s arguments: a time that is not a finite number, or an output whose
+extension names no image format, is a usage error (exit status 2, one line from argparse),
+before any scene is loaded or anything drawn; the output's format is its extension's."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
+import numpy as np
 import pytest
+from PIL import Image
 
 from eggscene import cli
 from eggscene.commands.common import finite_float
+from eggscene.gl import headless
 
 SCENE = str(Path(__file__).parents[2] / "scenes" / "two_lights.yaml")
 
@@ -48,3 +52,51 @@ def test_finite_float_takes_finite_numbers(text, value):
 def test_finite_float_refuses_the_rest(text):
     with pytest.raises(argparse.ArgumentTypeError, match="expected a finite number, not "):
         finite_float(text)
+
+
+# The output's format comes from its extension: what Pillow reads back from each.
+FORMATS = {"png": "PNG", "jpg": "JPEG", "jpeg": "JPEG", "webp": "WEBP", "bmp": "BMP",
+           "tif": "TIFF", "tiff": "TIFF", "JPG": "JPEG"}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def png_pixels(tmp_path_factory) -> np.ndarray:
+    out = tmp_path_factory.mktemp("png") / "x.png"
+    assert cli.main(["render", SCENE, "-o", str(out), "--size", "64x40"]) == 0
+    with Image.open(out) as image:
+        return np.asarray(image.convert("RGB"))
+
+
+@pytest.mark.parametrize("extension", FORMATS)
+def test_render_writes_the_format_of_the_extension(tmp_path, capsys, png_pixels, extension):
+    out = tmp_path / f"x.{extension}"
+    assert cli.main(["render", SCENE, "-o", str(out), "--size", "64x40"]) == 0
+    assert capsys.readouterr().out.strip() == f"{out}: 64x40"
+    with Image.open(out) as image:
+        assert image.format == FORMATS[extension]
+        assert image.size == (64, 40) and image.mode == "RGB"
+        pixels = np.asarray(image)
+    # The same picture: exactly, but for JPEG's loss.
+    error = np.abs(pixels.astype(int) - png_pixels)
+    assert error.max() == 0 if FORMATS[extension] != "JPEG" else error.mean() < 4
+
+
+@pytest.mark.parametrize("name", ["x.gif", "x.svg", "x", "x.png.bak"])
+def test_an_unknown_extension_is_refused_before_loading_or_drawing(
+    tmp_path, capsys, monkeypatch, name
+):
+    def no_render(*args, **kwargs):
+        raise AssertionError("rendered despite an output it cannot write")
+
+    monkeypatch.setattr(headless, "render", no_render)
+    out = tmp_path / name
+    missing_scene = str(tmp_path / "not-there.yaml")  # not even read: exit 2, not 1
+    for scene in (SCENE, missing_scene):
+        with pytest.raises(SystemExit) as exit_:
+            cli.main(["render", scene, "-o", str(out)])
+        assert exit_.value.code == 2
+        err = capsys.readouterr().err
+        assert "error: argument -o/--output: " in err
+        assert ".png, .jpg, .jpeg, .webp, .bmp, .tif, .tiff" in err
+        assert (f"'{Path(name).suffix}'" if Path(name).suffix else "has no extension") in err
+        assert not out.exists()

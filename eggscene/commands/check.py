@@ -1,11 +1,12 @@
-"""`eggscene check FILE...`: validate scenes without any GL (pyglet is never imported)."""
+"""`eggscene check FILE... [--strict]`: validate scenes without any GL (pyglet is never
+imported); --strict makes warnings errors."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from eggscene.commands.common import add_set_argument
+from eggscene.commands.common import add_set_argument, print_warnings
 from eggscene.config.loader import load_scene
 from eggscene.errors import SceneError
 
@@ -18,16 +19,29 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="scene files to validate (YAML, see docs/scene-format.md)",
     )
     add_set_argument(parser)
+    parser.add_argument(
+        "--strict",
+        action="store_true",
+        help="treat warnings as errors: a file with any is not ok (exit status 1)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
+    """0 when every file is valid (warnings allowed, unless --strict), else 1. Errors and
+    warnings go to stderr, each file found ok to stdout."""
     status = 0
     for path in args.files:
         try:
-            load_scene(path, overrides=args.overrides)
+            scene = load_scene(path, overrides=args.overrides)
         except SceneError as error:
             print(error, file=sys.stderr)
             status = 1
+            continue
+        warnings = print_warnings(scene)
+        if warnings and args.strict:
+            status = 1
+        elif warnings:
+            print(f"{path}: ok, {warnings} warning{'s' if warnings > 1 else ''}")
         else:
             print(f"{path}: ok")
     return status

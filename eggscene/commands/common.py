@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 import sys
+from typing import TextIO
 
 from eggscene.config.loader import load_scene
-from eggscene.errors import SceneError
+from eggscene.errors import Problem, SceneError
 from eggscene.scene import WINDOW_SIZES, Scene
 
 
@@ -30,12 +32,28 @@ def add_set_argument(parser: argparse.ArgumentParser) -> None:
 
 
 def load_or_report(path: str, overrides: list[str]) -> Scene | None:
-    """The scene at `path`, or None after printing its problems to stderr."""
+    """The scene at `path` (its warnings printed to stderr), or None after printing its
+    problems to stderr."""
     try:
-        return load_scene(path, overrides=overrides)
+        scene = load_scene(path, overrides=overrides)
     except SceneError as error:
         print(error, file=sys.stderr)
         return None
+    print_warnings(scene)
+    return scene
+
+
+def warning_line(problem: Problem) -> str:
+    """`FILE:LINE:COL: KEY.PATH: warning: message (hint)`: an error's form (Problem's own
+    str, so place and hint read the same) with `warning:` before the message."""
+    return str(dataclasses.replace(problem, message=f"warning: {problem.message}"))
+
+
+def print_warnings(scene: Scene, file: TextIO | None = None) -> int:
+    """Print each of the scene's warnings, one a line, to `file` (stderr); how many."""
+    for problem in scene.warnings:
+        print(warning_line(problem), file=file or sys.stderr)
+    return len(scene.warnings)
 
 
 def parse_size(text: str) -> tuple[int, int]:

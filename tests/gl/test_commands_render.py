@@ -5,6 +5,7 @@ before any scene is loaded or anything drawn; the output's format is its extensi
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +13,10 @@ import pytest
 from PIL import Image
 
 from eggscene import cli
+from eggscene.commands import common
 from eggscene.commands.common import finite_float
+from eggscene.config.loader import load_scene
+from eggscene.errors import Problem
 from eggscene.gl import headless
 
 SCENE = str(Path(__file__).parents[2] / "scenes" / "two_lights.yaml")
@@ -100,3 +104,20 @@ def test_an_unknown_extension_is_refused_before_loading_or_drawing(
         assert ".png, .jpg, .jpeg, .webp, .bmp, .tif, .tiff" in err
         assert (f"'{Path(name).suffix}'" if Path(name).suffix else "has no extension") in err
         assert not out.exists()
+
+
+def test_render_prints_the_scenes_warnings_and_still_draws(tmp_path, capsys, monkeypatch):
+    warning = Problem(SCENE, 7, 3, "camera.fov_y", "0.7854 looks like radians",
+                      "angles are degrees")  # fmt: skip
+
+    def loader(path, overrides=()):
+        return dataclasses.replace(load_scene(path, overrides=overrides), warnings=(warning,))
+
+    monkeypatch.setattr(common, "load_scene", loader)
+    out = tmp_path / "x.png"
+    assert cli.main(["render", SCENE, "-o", str(out), "--size", "32x32"]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == (
+        f"{SCENE}:7:3: camera.fov_y: warning: 0.7854 looks like radians (angles are degrees)\n"
+    )
+    assert captured.out == f"{out}: 32x32\n" and out.exists()

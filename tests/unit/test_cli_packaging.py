@@ -5,8 +5,12 @@ from __future__ import annotations
 
 import importlib.metadata
 import re
+import shutil
+import subprocess
 import tomllib
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).parents[2]
 PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
@@ -32,3 +36,52 @@ def test_pyglet_lower_bound_is_the_first_release_that_works():
 
 def test_installed_pyglet_meets_the_bound():
     assert _version(importlib.metadata.version("pyglet")) >= _lower_bound("pyglet")
+
+
+def test_the_licence_is_the_mit_licence_pyproject_names():
+    assert PROJECT["license"] == "MIT"
+    text = (ROOT / "LICENSE").read_text()
+    assert text.startswith("MIT License\n")
+    assert "Copyright (c) 2026 the eggscene authors" in text
+    assert "Permission is hereby granted, free of charge" in text
+
+
+def _git(*args: str) -> subprocess.CompletedProcess[str]:
+    if shutil.which("git") is None or not (ROOT / ".git").exists():
+        pytest.skip("not a git checkout")
+    return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True)
+
+
+# What the README's commands leave in a clone: `render -o teapot.png` in the working directory,
+# the benchmark's out.png, the window's screenshots beside the scene, `make bench`'s venv.
+OUTPUTS = [
+    "teapot.png",
+    "teapot.jpg",
+    "out.png",
+    "scenes/two_lights-20260714-093012.png",
+    "scenes/two_lights-20260714-093012-2.png",
+    ".venv-bench/bin/python",
+    ".venv/bin/eggscene",
+]
+COMMITTED = [
+    "docs/gallery/teapot.png",
+    "docs/gallery/two_lights_moved.png",
+    "docs/app_hud.png",
+    "docs/numerics/stiff.png",
+    "scenes/two_lights.yaml",
+]
+
+
+@pytest.mark.parametrize("path", OUTPUTS)
+def test_gitignore_covers_the_readmes_outputs(path):
+    assert _git("check-ignore", "-q", "--no-index", path).returncode == 0, path
+
+
+@pytest.mark.parametrize("path", COMMITTED)
+def test_gitignore_keeps_the_committed_pictures(path):
+    assert _git("check-ignore", "-q", "--no-index", path).returncode == 1, path
+
+
+def test_no_committed_file_is_ignored():
+    result = _git("ls-files", "--cached", "--ignored", "--exclude-standard")
+    assert result.returncode == 0 and result.stdout == ""

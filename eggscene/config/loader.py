@@ -1,21 +1,22 @@
 """`load_scene`: YAML text -> a frozen, validated `Scene`, with every problem reported at once.
 
 Phase one of two (see STYLE.md): this module reads the file safely, builds the node tree with
-`yamltree`, grafts the `--set` overrides on it and hands it to `reader.SceneReader`, which
-checks every key against SCENE_FORMAT.md, fills in defaults, converts degrees to radians,
-resolves materials and applies the preset. Problems are collected, not raised one by one;
+`yamltree`, grafts the `--set` overrides on it and hands it to `walker.Walker`, which
+checks every key against the concepts' field tables, fills in defaults, converts degrees to
+radians, resolves materials and applies the preset. Problems are collected, not raised one by one;
 one `SceneError` carries them all, in reading order. Nothing after it touches raw YAML.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from pathlib import Path
 
-from eggscene.config import overrides as overrides_
+from eggscene.config import overrides as grafts
 from eggscene.config import yamltree
+from eggscene.config.walker import Walker
 from eggscene.errors import Problem, SceneError
-from eggscene.reader import SceneReader
 from eggscene.scene import Scene
 
 
@@ -78,18 +79,19 @@ def load_scene_text(
         raise SceneError([_tree_problem(error)]) from None
     for override in overrides:
         try:
-            parts, value = overrides_.parse_override(override)
-            root = overrides_.apply_override(root, parts, value, f"--set {override}")
+            parts, value = grafts.parse_override(override)
+            root = grafts.apply_override(root, parts, value, f"--set {override}")
         except yamltree.TreeError as error:
             problems.append(_tree_problem(error))
     default_title = Path(name).stem if source is not None else "eggscene"
-    reader = SceneReader(name)
-    scene = reader.scene(root, default_title, source)
-    problems += reader.problems
+    walker = Walker(name)
+    scene = walker.scene(root, default_title, source)
+    problems += walker.problems
+    labels = [f"--set {o}" for o in overrides]
     if problems:
-        labels = [f"--set {o}" for o in overrides]
         raise SceneError(sorted(problems, key=lambda p: _reading_order(p, labels)))
-    return scene
+    warnings = sorted(scene.warnings, key=lambda p: _reading_order(p, labels))
+    return dataclasses.replace(scene, warnings=tuple(warnings))
 
 
 def _tree_problem(error: yamltree.TreeError) -> Problem:

@@ -45,6 +45,7 @@ class Validator:
     def __init__(self, file: str) -> None:
         self.file = file
         self.problems: list[Problem] = []
+        self.warnings: list[Problem] = []
 
     # --- reporting -------------------------------------------------------------------------
 
@@ -54,6 +55,13 @@ class Validator:
             return
         place = yamltree.place_of(node, self.file)
         self.problems.append(Problem(place.file, place.line, place.column, path, message, hint))
+
+    def warn(self, node: Node | None, path: str, message: str, hint: str | None = None) -> None:
+        """A located warning: the scene loads, `check --strict` refuses it."""
+        place = yamltree.place_of(node, self.file) if node is not None else None
+        line, column = (place.line, place.column) if place else (None, None)
+        self.warnings.append(Problem(place.file if place else self.file, line, column, path,
+                                     message, hint))  # fmt: skip
 
     def merge_error(self, path: str) -> Callable[[Node, str, str], None]:
         """What `yamltree.mapping_items` calls with a bad `<<` in the mapping at `path`."""
@@ -165,8 +173,8 @@ class Validator:
         if v is MISSING:
             return default
         if not isinstance(v, str) or not v.strip():
-            self.error(node, path, f"expected a non-empty string, got {describe(node)}",
-                       'e.g. "Egg lit by two lights"')  # fmt: skip
+            hint = _quote_hint(node) or 'e.g. "Egg lit by two lights"'
+            self.error(node, path, f"expected a non-empty string, got {describe(node)}", hint)
             return default
         return v
 
@@ -176,42 +184,38 @@ class Validator:
             return default
         if not isinstance(v, str) or v not in choices:
             hint = (
-                close_match(v, choices) if isinstance(v, str) else None
+                close_match(v, choices) if isinstance(v, str) else _quote_hint(node)
             ) or f"one of: {', '.join(choices)}"
             self.error(node, path, f"{describe(node)} is not allowed", hint)
             return default
         return v
 
     def numbers(
-        self, node: Node | None, path: str, count: int, default: tuple, **limits: float | bool
-    ) -> tuple:
+        self,
+        node: Node | None,
+        path: str,
+        count: int,
+        default: tuple | None,
+        example: tuple | None = None,
+        **limits: float | bool,
+    ) -> tuple | None:
+        """A list of `count` numbers, each within `limits`; `default` if any is wrong."""
         if node is None:
             return default
         if not isinstance(node, SequenceNode) or len(node.value) != count:
+            shown = _numbers_in(node, count) or (
+                ", ".join(fmt(x) for x in example) if example else ", ".join(["0.5"] * count)
+            )
             self.error(node, path, f"expected a list of {count} numbers, got {describe(node)}",
-                       f"e.g. [{', '.join(['0.5'] * count)}]")  # fmt: skip
+                       f"e.g. [{shown}]")  # fmt: skip
             return default
         found = len(self.problems)
         values = tuple(
-            self.number(item, f"{path}[{i}]", default[i], **limits)
-            for i, item in enumerate(node.value)
+            self.number(item, f"{path}[{i}]", None, **limits) for i, item in enumerate(node.value)
         )
         # One bad item gives the whole default: a mix of the file's and the default's items
         # (eye [0, 0, 0] from [x, 0, 0]) would raise problems the file does not have.
         return default if len(self.problems) > found else values
-
-    def rgb(self, node: Node | None, path: str, default: tuple, high: float = math.inf) -> tuple:
-        return self.numbers(node, path, 3, default, low=0.0, high=high)
-
-    def vec3(self, node: Node | None, path: str, default: tuple) -> tuple:
-        return self.numbers(node, path, 3, default)
-
-    def axis(self, node: Node | None, path: str, default: tuple) -> tuple:
-        axis = self.vec3(node, path, default)
-        if node is not None and all(c == 0 for c in axis):
-            self.error(node, path, "axis must not be zero", "e.g. [0, 1, 0]")
-            return default
-        return axis
 
     def items(self, node: Node | None, path: str) -> list[tuple[str, Node]]:
         if node is None:
@@ -233,7 +237,6 @@ class Validator:
         else:
             names[name] = path
 
-    # --- sections --------------------------------------------------------------------------
 
 
 _DECIMAL = re.compile(r"[-+]?[0-9][0-9_]*")
@@ -276,11 +279,33 @@ def describe(node: Node | None) -> str:
         if v is None:
             return "nothing (null)"
         if isinstance(v, bool):
+            if node.value.lower() not in ("true", "false"):  # YAML 1.1: on, off, yes, no, y, n
+                return f"{node.value} (which YAML reads as the boolean {str(v).lower()})"
             return f"{str(v).lower()} (a boolean)"
         if isinstance(v, int | float):
             return f"{fmt(v)} (a number)"
         return repr(v)
     return "nothing"
+
+
+def _numbers_in(node: Node | None, count: int) -> str | None:
+    """The numbers of a scalar such as `800x600` or `1 0 0`, as a list would hold them, when
+    there are `count` of them."""
+    if not isinstance(node, ScalarNode):
+        return None
+    found = re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", node.value)
+    rest = re.sub(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", "", node.value)
+    if len(found) == count and re.fullmatch(r"[\sx×,;*()\[\]]*", rest):
+        return ", ".join(found)
+    return None
+
+
+def _quote_hint(node: Node | None) -> str | None:
+    """For a plain word YAML 1.1 reads as a boolean (`on`, `no`): say how to keep it a word."""
+    if isinstance(node, ScalarNode) and node.style is None and node.tag.endswith(":bool"):
+        if node.value.lower() not in ("true", "false"):
+            return f'quote it to keep it a word: "{node.value}"'
+    return None
 
 
 def fmt(v: float) -> str:

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from eggscene.scene.fields import Checks, Choice, Field, Number, Table
+from eggscene.scene.options import BUTTONS
+
 
 @dataclass(frozen=True)
 class Control:
@@ -11,3 +14,27 @@ class Control:
 
     button: str
     degrees_per_pixel: float = 0.5
+
+
+def _check(c: Checks) -> None:
+    if c.given("button"):
+        c.claim("button", c.values["button"], "button")
+
+
+CONTROL = Table(
+    "control",
+    Control,
+    (
+        Field("button", Choice(BUTTONS), "the mouse button that drags it", required=True),
+        Field(
+            "degrees_per_pixel",
+            Number(low=-360.0, high=360.0, nonzero=True),
+            "degrees of azimuth (horizontal) and elevation (vertical) per pixel dragged",
+            hint="e.g. 0.5; a negative value turns the drag around",
+        ),
+    ),
+    doc="While the button is held, horizontal mouse motion changes the azimuth and vertical "
+    "motion the elevation, in proportion; angles wrap, and elevation passes over the pole. "
+    "One binding per button in a scene.",
+    check=_check,
+)

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from eggscene.scene.fields import COLOUR, Checks, Choice, Field, Flag, Table
 from eggscene.scene.material import Material
-from eggscene.scene.options import RGB
+from eggscene.scene.options import MODELS, PRESETS, RGB, SHADINGS, VIEWERS
 
 
 @dataclass(frozen=True)
@@ -24,3 +25,43 @@ class Lighting:
         if self.shininess_limit is None:
             return material.shininess
         return min(material.shininess, self.shininess_limit)
+
+
+# OpenGL 1.x's fixed-function lighting, as far as the formula goes; keys given beside the
+# preset override it.
+FIXED_FUNCTION = {
+    "model": "blinn",
+    "shading": "gouraud",
+    "viewer": "infinite",
+    "global_ambient": (0.2, 0.2, 0.2),
+    "attenuate_ambient": True,
+    "shininess_limit": 128.0,
+}
+
+
+def _check(c: Checks) -> None:
+    if c.values["preset"] == "fixed-function":
+        for key, value in FIXED_FUNCTION.items():
+            if not c.given(key):
+                c.values[key] = value
+
+
+LIGHTING = Table(
+    "lighting",
+    Lighting,
+    (
+        Field("model", Choice(MODELS),
+              "specular: phong (R.V)^n, the exercise's formula, or blinn (N.H)^n"),  # fmt: skip
+        Field("shading", Choice(SHADINGS), "phong: per fragment; gouraud: per vertex, "
+              "interpolated (GL_SMOOTH); flat: once per triangle, at its centroid"),  # fmt: skip
+        Field("viewer", Choice(VIEWERS),
+              "local: V from the point to the eye; infinite: V is the view axis"),  # fmt: skip
+        Field("global_ambient", COLOUR, "Ga, added as ka * Ga"),
+        Field("attenuate_ambient", Flag(), "whether each light's ambient term is attenuated too"),
+        Field("preset", Choice(PRESETS), "fixed-function: OpenGL 1.x semantics (blinn, gouraud, "
+              "infinite viewer, global ambient 0.2, ambient attenuated, shininess at most 128); "
+              "keys given beside it override it"),  # fmt: skip
+    ),
+    doc="How the formula is evaluated.",
+    check=_check,
+)

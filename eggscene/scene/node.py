@@ -1,12 +1,28 @@
-"""Scene-graph nodes and the shapes they draw."""
+"""Scene-graph nodes: shapes with their materials and transforms (the `objects` section)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from eggscene.scene.material import Material
+from eggscene.scene.fields import (
+    AXIS,
+    DEGREES,
+    VEC3,
+    Checks,
+    Field,
+    Items,
+    Number,
+    Reference,
+    Scale,
+    Section,
+    Table,
+    Text,
+    Variant,
+)
+from eggscene.scene.material import MATERIAL, Material
 from eggscene.scene.options import Vec3
+from eggscene.scene.shape import SHAPE_TABLES, Shape
 
 if TYPE_CHECKING:
     import numpy as np
@@ -22,16 +38,6 @@ class Rotation:
 class Spin:
     axis: Vec3 = (0.0, 1.0, 0.0)
     speed: float = 0.0  # radians per second
-
-
-@dataclass(frozen=True)
-class Shape:
-    """What a node draws: `kind` egg or teapot, `resolution`, `normals`, and `size` (teapot)."""
-
-    kind: str
-    resolution: int
-    normals: str = "analytic"
-    size: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -57,3 +63,56 @@ class Node:
         if self.spin is not None:
             m = m @ transform.rotate(self.spin.axis, self.spin.speed * time)
         return m @ transform.scale(self.scale)
+
+
+ROTATION = Table(
+    "rotation",
+    Rotation,
+    (
+        Field("axis", AXIS, "the axis, object space; not zero"),
+        Field("angle", DEGREES, "counter-clockwise looking down the axis"),
+    ),
+    doc="A fixed rotation about an axis through the node's origin.",
+)
+
+SPIN = Table(
+    "spin",
+    Spin,
+    (
+        Field("axis", AXIS, "the axis it spins about; not zero"),
+        Field("speed", Number(unit="degrees per second"), "the animation's angular speed"),
+    ),
+    doc="An animation: at time t the node is turned by speed * t about the axis, after its "
+    "rotation (the window's Space pauses it, `eggscene render --time` picks t).",
+)
+
+MAX_DEPTH = 32  # scene-graph nesting
+
+
+def _check_node(c: Checks) -> None:
+    if not c.given("shape") and c.given("material"):
+        c.error("material", "only a node with a shape takes this key",
+                "add 'shape: egg' or 'shape: teapot', or move it to a child")  # fmt: skip
+
+
+NODE = Table(
+    "object",
+    Node,
+    (
+        Field("name", Text(), "unique in the scene graph; `--set objects.NAME.KEY=...` "
+              "reaches it"),  # fmt: skip
+        Field("shape", Variant(SHAPE_TABLES), "what it draws; none: a group of its children"),
+        Field("material", Reference("materials", lambda: MATERIAL),
+              "a name from materials, or a material inline"),  # fmt: skip
+        Field("position", VEC3, "translation, parent space"),
+        Field("rotation", Section(lambda: ROTATION), "a fixed rotation"),
+        Field("scale", Scale(), "a number, or [x, y, z]; none zero (negative mirrors)"),
+        Field("spin", Section(lambda: SPIN), "a rotation that turns with time"),
+        Field("children", Items(lambda: NODE, scope="objects", max_depth=MAX_DEPTH),
+              "nodes whose transforms compose with this one's"),  # fmt: skip
+    ),
+    doc="A scene-graph node; its transform is T(position) R(rotation) R(spin t) S(scale), "
+    "composed with its parent's. A node without `shape` only groups its children.",
+    check=_check_node,
+    auto_name=lambda values: values["shape"].kind if values["shape"] is not None else "group",
+)

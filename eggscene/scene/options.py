@@ -10,3 +10,7 @@ WINDOW_SIZES = (16, 8192)  # pixels, each side
 MAX_LIGHTS = 8  # as OpenGL 1.x guarantees; the loader, the program and the reference obey it
 SHAPES = ("egg", "teapot")
 NORMAL_MODES = ("analytic", "none", "faceted")  # an object's `normals`
+MODELS = ("phong", "blinn")  # lighting.model: the specular term
+SHADINGS = ("phong", "gouraud", "flat")  # lighting.shading: where the formula is evaluated
+VIEWERS = ("local", "infinite")  # lighting.viewer
+PRESETS = ("fixed-function",)  # lighting.preset

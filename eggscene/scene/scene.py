@@ -7,12 +7,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from eggscene.errors import Problem
-from eggscene.scene.camera import Camera
-from eggscene.scene.light import Light
-from eggscene.scene.lighting import Lighting
-from eggscene.scene.material import Material
-from eggscene.scene.node import Node, Shape
-from eggscene.scene.window import Window
+from eggscene.scene.camera import CAMERA, Camera
+from eggscene.scene.fields import Checks, Field, Items, NamedMap, Section, Table, Text
+from eggscene.scene.light import LIGHT, Light
+from eggscene.scene.lighting import LIGHTING, Lighting
+from eggscene.scene.material import MATERIAL, Material
+from eggscene.scene.node import NODE, Node
+from eggscene.scene.options import MAX_LIGHTS
+from eggscene.scene.shape import Shape
+from eggscene.scene.window import WINDOW, Window
 
 if TYPE_CHECKING:
     import numpy as np
@@ -64,3 +67,38 @@ class Scene:
     def shapes(self) -> set[Shape]:
         """The distinct shapes the scene draws (what the renderer must build)."""
         return {item.node.shape for item in self.draw_items()}
+
+
+NEEDS = "a scene needs at least 'objects' and 'lights'; see docs/scene-format.md"
+
+
+def _check(c: Checks) -> None:
+    # A file of only a title (or only a window) shows nothing, like an empty file: an error.
+    # Objects without lights, or lights without objects, are a scene still being written.
+    if not c.given("objects") and not c.given("lights"):
+        c.error(None, "no 'objects' and no 'lights'", NEEDS)
+    elif not c.given("lights"):
+        c.warn(None, "no 'lights': only emission and the global ambient light the objects",
+               "add lights: [...], or write 'lights: []' to say so")  # fmt: skip
+    elif not c.given("objects"):
+        c.warn(None, "no 'objects': nothing is drawn",
+               "add objects: [...], or write 'objects: []' to say so")  # fmt: skip
+
+
+SCENE = Table(
+    "scene",
+    Scene,
+    (
+        Field("title", Text(), "the window's title and the HUD's heading (default: the file "
+              "name)"),  # fmt: skip
+        Field("window", Section(lambda: WINDOW), "the window's size and background"),
+        Field("camera", Section(lambda: CAMERA), "the camera"),
+        Field("lighting", Section(lambda: LIGHTING), "how the formula is evaluated"),
+        Field("materials", NamedMap(lambda: MATERIAL), "named materials for objects to use"),
+        Field("objects", Items(lambda: NODE, scope="objects"), "the scene graph"),
+        Field("lights", Items(lambda: LIGHT, scope="lights", max_items=MAX_LIGHTS),
+              "the point lights, at most 8"),  # fmt: skip
+    ),
+    doc="A scene is one YAML file: a mapping with these keys.",
+    check=_check,
+)

@@ -33,7 +33,7 @@ needs_teapot = pytest.mark.skipif(
 
 def fixed_function_lighting() -> Lighting:
     """The loader's own mapping of the preset, so the test follows SCENE_FORMAT.md's loader."""
-    return load_scene_text("lighting: {preset: fixed-function}").lighting
+    return load_scene_text("lighting: {preset: fixed-function}\nlights: []").lighting
 
 
 def preset_scene(name: str) -> Scene:

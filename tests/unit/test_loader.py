@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import textwrap
 from pathlib import Path
 
@@ -23,7 +24,18 @@ lights:
 
 
 def load(text: str, *overrides: str):
-    return load_scene_text(textwrap.dedent(text), name="s.yaml", overrides=overrides)
+    return load_scene_text(snippet(text), name="s.yaml", overrides=overrides)
+
+
+def snippet(text: str) -> str:
+    """`text` dedented; a snippet that is only about another section gets `lights: []` at
+    its end (its own places unchanged), since a file with neither objects nor lights is an
+    error of its own (test_a_file_with_neither_objects_nor_lights_is_refused)."""
+    text = textwrap.dedent(text)
+    tops = {line.split(":")[0] for line in text.splitlines() if re.match(r"[a-z_]+:", line)}
+    if tops and not tops & {"objects", "lights"}:
+        text = text.rstrip("\n") + "\nlights: []\n"
+    return text
 
 
 def problems(text: str, *overrides: str) -> list[str]:
@@ -124,7 +136,7 @@ def test_fixed_function_preset_and_override_beside_it():
     assert lighting.shininess(Material(shininess=500)) == 128
     lighting = load("lighting: {preset: fixed-function, shading: phong}").lighting
     assert lighting.shading == "phong" and lighting.model == "blinn"
-    assert load("{}").lighting.shininess(Material(shininess=500)) == 500
+    assert load("lights: []").lighting.shininess(Material(shininess=500)) == 500
 
 
 def test_scale_number_or_three_numbers():
@@ -221,7 +233,7 @@ def test_duplicate_material_names_are_reported():
         ("camera: {eye: [0, 0, .nan]}", "s.yaml:1:22: camera.eye[2]: expected a finite number"),
         ("camera: {eye: [0, 0, .inf]}", "s.yaml:1:22: camera.eye[2]: expected a finite number"),
         ("camera: {eye: [0, 0, '1']}", "s.yaml:1:22: camera.eye[2]: expected a number, got '1'"),
-        ("camera: {eye: [0, 0, yes]}", "s.yaml:1:22: camera.eye[2]: expected a number, got true"),
+        ("camera: {eye: [0, 0, yes]}", "s.yaml:1:22: camera.eye[2]: expected a number, got yes (which YAML reads as the boolean true)"),
         (
             "lighting: {model: phongg}",
             "s.yaml:1:19: lighting.model: 'phongg' is not allowed (did you mean 'phong'?)",

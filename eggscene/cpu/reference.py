@@ -30,8 +30,7 @@ from eggscene.cpu import raster
 from eggscene.geometry import transform
 from eggscene.geometry.mesh import Mesh
 from eggscene.scene import MAX_LIGHTS, RGB, Attenuation, Light, Lighting, Material, Scene, Shape
-
-MIN_ATTENUATION_DENOMINATOR = 1e-6  # as lights_pars.glsl: att is at most 1e6
+from eggscene.shading.constants import MIN_ATTENUATION_DENOMINATOR
 
 
 @dataclass(frozen=True, eq=False)
@@ -112,8 +111,8 @@ def shade(
         d = np.linalg.norm(to_light, axis=1)
         l_dir = to_light / np.where(d > 0, d, 1.0)[:, None]
         a = light.attenuation
-        # The shader's cap (lights_pars.glsl): with constant 0 and the light at the point,
-        # att is 1e6, not inf, so that att * 0 is 0, not NaN.
+        # The shader's floor (lights_pars.glsl, the same constant): with constant 0 and the
+        # light at the point, att is 1e6, not inf, so that att * 0 is 0, not NaN.
         denominator = a.constant + a.linear * d + a.quadratic * d * d
         att = 1.0 / np.maximum(denominator, MIN_ATTENUATION_DENOMINATOR)[:, None]
         n_dot_l = np.einsum("ij,ij->i", n, l_dir)
@@ -219,10 +218,11 @@ def render_frame(
 
     With ``clamp=False`` the colours are left unclamped (per vertex too, with gouraud), as
     `headless.render_float` draws them with ``clamp=False``; ``color`` may then leave [0, 1].
-    One difference: with gouraud the GPU caps each unclamped vertex colour at 2^100 (1.3e30)
-    before interpolating (`lit_vertex.glsl`: an inf, or float32's largest beside a small
-    colour, would interpolate to NaN) and this reference does not, so the two differ only
-    where a vertex colour is above 2^100.
+    One difference: with gouraud the GPU caps each unclamped vertex colour at
+    `shading.constants.GOURAUD_VERTEX_MAX` (2^100, 1.3e30) before interpolating
+    (`lit_vertex.glsl`: an inf, or float32's largest beside a small colour, would interpolate
+    to NaN) and this reference does not, so the two differ only where a vertex colour is
+    above it.
     """
     width, height = size if size is not None else scene.window.size
     view = scene.camera.view_matrix()

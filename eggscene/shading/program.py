@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from eggscene.scene import MAX_LIGHTS, Scene
+from eggscene.shading import constants
 
 SHADINGS = ("phong", "gouraud", "flat")
 MODELS = ("phong", "blinn")
@@ -117,7 +118,8 @@ class ProgramKey:
         return tuple(names)
 
     def defines(self) -> tuple[tuple[str, str], ...]:
-        """(name, value) pairs, in order, each becoming `#define NAME VALUE`."""
+        """(name, value) pairs, in order, each becoming `#define NAME VALUE`: the key's,
+        then the constants shared with Python (`eggscene.shading.constants`)."""
         out = [("NUM_POINT_LIGHTS", str(self.num_point_lights)), (f"SHADING_{self.shading}", "")]
         if self.specular is not None:
             out += [("USE_SPECULAR", ""), (f"SPECULAR_{self.specular}", "")]
@@ -130,7 +132,7 @@ class ProgramKey:
             out.append(("USE_EMISSION", ""))
         if self.clamp_output:
             out.append(("CLAMP_OUTPUT", ""))
-        return tuple((name.upper(), value) for name, value in out)
+        return tuple((name.upper(), value) for name, value in out) + constants.defines()
 
 
 def _check_choice(name: str, value: object, choices: tuple[str, ...]) -> None:

@@ -5,7 +5,8 @@ value beyond float32's range would become inf on the cast, and inf * 0 NaN in th
 The renderer therefore draws `as_uploaded(scene)`, with every colour, attenuation
 coefficient and shininess clipped to `FLOAT32_MAX`, and casts through `float32`; the tools
 hold the GPU to the formula evaluated on the same `as_uploaded(scene)`, the inputs it really
-has. (`safe_math.glsl`'s FLOAT_MAX is the same number, for the shader's own caps.)
+has. (`FLOAT32_MAX` lives in `constants`, which also gives it to the shader for its own
+caps.)
 """
 
 from __future__ import annotations
@@ -15,9 +16,9 @@ import dataclasses
 import numpy as np
 
 from eggscene.scene import Attenuation, Light, Material, Node, Scene
+from eggscene.shading.constants import FLOAT32_MAX
 
-FLOAT32_MAX = float(np.finfo(np.float32).max)
-"""float32's largest finite value, 3.4028235e38."""
+__all__ = ["FLOAT32_MAX", "as_uploaded", "float32"]
 
 
 def float32(values: object) -> np.ndarray:

@@ -63,8 +63,10 @@ def test_an_expected_uniform_the_program_lacks_is_an_error_naming_it(
 
 
 def test_an_overlay_style_program_checks_its_uniforms_too(gl_context):
-    vertex = "#version 330 core\nuniform float u_used;\nuniform float u_unused;\n" \
+    vertex = (
+        "#version 330 core\nuniform float u_used;\nuniform float u_unused;\n"
         "void main() { gl_Position = vec4(u_used); }\n"
+    )
     fragment = "#version 330 core\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n"
     sources = (
         program.inline_source("probe_vertex", "vertex", vertex),

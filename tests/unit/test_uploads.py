@@ -10,7 +10,8 @@ import numpy as np
 
 from eggscene.scene import Attenuation, Light, Lighting, Material, Node, Scene, Shape
 from eggscene.shading import uploads
-from eggscene.shading.assemble import _chunk_file
+from eggscene.shading.assemble import assemble
+from eggscene.shading.program import ProgramKey
 
 HUGE = (1e39, 1.0, 0.5)
 CLIPPED = (uploads.FLOAT32_MAX, 1.0, 0.5)
@@ -25,7 +26,8 @@ def scene_with(material: Material, light: Light, global_ambient=(0.0, 0.0, 0.0))
 
 def test_float32_max_is_float32s_largest_and_the_shaders():
     assert uploads.FLOAT32_MAX == float(np.finfo(np.float32).max)
-    literal = re.search(r"const float FLOAT_MAX = (\S+);", _chunk_file("safe_math")).group(1)
+    text = assemble(ProgramKey(), "fragment").text  # as safe_math's caps see it
+    literal = re.search(r"^#define FLOAT32_MAX (\S+)$", text, re.M).group(1)
     assert float(np.float32(literal)) == uploads.FLOAT32_MAX
 
 

@@ -15,14 +15,14 @@
 // - shininess n = 0: the specular factor is 1 wherever N.L > 0 (0^0 = 1, as OpenGL);
 // - a light inside a closed object: the outer surface faces away from it (N.L < 0), so it
 //   adds its ambient term only;
-// - colours as large as float32 allows (the renderer clips the file's values to FLOAT_MAX):
+// - colours as large as float32 allows (the renderer clips the file's values to FLOAT32_MAX):
 //   a product can overflow to +inf, and inf * 0 (att = 0 for a far light, a specular
 //   factor of 0, a light colour of 0) is NaN. So each light term multiplies its scalar
 //   factor (att * N.L, att * the specular factor, or att: finite, in [0, 1e6]) into the
-//   material colour first, caps that at FLOAT_MAX, and only then multiplies by the light's
+//   material colour first, caps that at FLOAT32_MAX, and only then multiplies by the light's
 //   colour. Every factor is finite and >= 0, so each term, and the sum, is finite or +inf,
 //   never NaN. The cap changes a value only where a material colour times its scalar factor
-//   passes FLOAT_MAX, so never for material colours up to FLOAT_MAX / 1e6 ~ 3.4e32: for
+//   passes FLOAT32_MAX, so never for material colours up to FLOAT32_MAX / 1e6 ~ 3.4e32: for
 //   those, each term and the sum are the formula's value in float32 arithmetic, +inf where
 //   that value overflows float32 (gouraud then caps it at the vertex, lit_vertex).
 

@@ -13,9 +13,9 @@ uniform vec3 u_light_specular[NUM_POINT_LIGHTS];  // Is
 // (constant, linear, quadratic): att = 1 / (c + l d + q d^2)
 uniform vec3 u_light_attenuation[NUM_POINT_LIGHTS];
 
-// The smallest denominator used: with constant = 0 and the light at the surface (d = 0) the
+// The smallest denominator used, MIN_ATTENUATION_DENOMINATOR (1e-6, #defined from
+// eggscene.shading.constants): with constant = 0 and the light at the surface (d = 0) the
 // formula's att is infinite; it is capped at 1e6 instead, which saturates to white.
-const float MIN_ATTENUATION_DENOMINATOR = 1e-6;
 
 float attenuation(vec3 k, float d)
 {

@@ -36,9 +36,10 @@ void main()
     v_color = clamp(v_color, 0.0, 1.0);  // per vertex, before interpolation, as OpenGL does
 #else
     // Unclamped (the float target): an inf would interpolate to NaN, and so can a colour near
-    // FLOAT_MAX beside a small one, since interpolation works with differences scaled by the
-    // triangle's screen size. A vertex colour is kept at most 2^100 (1.3e30): "beyond any
-    // colour", with 8 decades of room for the interpolation's intermediates.
+    // FLOAT32_MAX beside a small one, since interpolation works with differences scaled by
+    // the triangle's screen size. A vertex colour is kept at most GOURAUD_VERTEX_MAX (2^100,
+    // 1.3e30): "beyond any colour", with 8 decades of room for the interpolation's
+    // intermediates.
     v_color = min(v_color, vec3(GOURAUD_VERTEX_MAX));
 #endif
 #else

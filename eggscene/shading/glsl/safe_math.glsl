@@ -4,17 +4,14 @@
 // when a component passes ~1.8e19 (a light on a huge orbit). Scaling by the largest
 // component first keeps dot(u, u) in [1, 3] for any finite, non-zero v.
 
-// float32's largest value (eggscene.uploads.FLOAT32_MAX): the renderer clips every colour
-// uniform to it.
-const float FLOAT_MAX = 3.40282347e38;
-// The largest unclamped gouraud vertex colour (see lit_vertex): 2^100.
-const float GOURAUD_VERTEX_MAX = 1.2676506e30;
+// FLOAT32_MAX, float32's largest value, is #defined from eggscene.shading.constants: the
+// renderer clips every colour uniform to it.
 
-// `v` (>= 0, maybe +inf) with each component at most FLOAT_MAX. A colour times a factor can
-// overflow to +inf, and inf times a factor of 0 is NaN; capped first, it gives 0 instead.
+// `v` (>= 0, maybe +inf) with each component at most FLOAT32_MAX. A colour times a factor
+// can overflow to +inf, and inf times a factor of 0 is NaN; capped first, it gives 0 instead.
 vec3 capped(vec3 v)
 {
-    return min(v, vec3(FLOAT_MAX));
+    return min(v, vec3(FLOAT32_MAX));
 }
 
 // Unit vector along `v` and its length; the zero vector and length 0 when v = 0.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/eggscene.schema.json
 # Fig. 3 of the exercise: the same light and material on the parametric egg drawn as triangles
 # without normals. Every vertex gets OpenGL's default normal (0, 0, 1), so the egg looks flat:
 # lighting needs a normal at every vertex.

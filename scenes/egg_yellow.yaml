@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/eggscene.schema.json
 # Fig. 4 (task 1): the spinning egg with per-vertex normals from the surface's partial
 # derivatives, a white shiny material and one yellow light.
 title: "Fig. 4: the spinning egg lit by a yellow light"

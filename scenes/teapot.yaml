@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/eggscene.schema.json
 # Fig. 1 of the exercise: GLUT's solid teapot, white material (ka = kd = ks = 1, n = 20), lit by
 # one white point light at (0, 0, 10) with attenuation 1 / (1 + 0.05 d + 0.001 d^2).
 title: "Fig. 1: teapot lit by a white light"

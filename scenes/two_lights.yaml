@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/eggscene.schema.json
 # Fig. 6-7 (task 2): the egg at the origin lit by a blue and a yellow light. Each light moves on
 # its own sphere around the origin: drag with the left button to move the blue one, with the
 # right button to move the yellow one (horizontal motion: azimuth, vertical: elevation).

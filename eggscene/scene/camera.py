@@ -38,6 +38,8 @@ class Camera:
 
 
 def _check(c: Checks) -> None:
+    """`far` must be greater than `near`; `eye` and `target` must be different points, and
+    `up` neither zero nor along `eye - target`."""
     v = c.values
     near, far = v["near"], v["far"]
     if far <= near:

@@ -17,6 +17,7 @@ class Control:
 
 
 def _check(c: Checks) -> None:
+    """A button is bound at most once in a scene (by a light or the camera)."""
     if c.given("button"):
         c.claim("button", c.values["button"], "button")
 

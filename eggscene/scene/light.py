@@ -80,6 +80,7 @@ class Light:
 
 
 def _check_attenuation(c: Checks) -> None:
+    """`constant`, `linear` and `quadratic` must not all be 0."""
     if c.values["constant"] == c.values["linear"] == c.values["quadratic"] == 0:
         c.error(None, "constant, linear and quadratic are all 0",
                 "the light would be infinitely bright; use constant: 1")  # fmt: skip
@@ -115,6 +116,9 @@ ORBIT = Table(
 
 
 def _check_light(c: Checks) -> None:
+    """`color` sets `diffuse` and `specular` together: give it or them, not both. Give
+    `position` or `orbit`, not both; only an orbit light takes a `control`. Names are unique
+    among the lights."""
     v = c.values
     for key in ("diffuse", "specular"):
         if c.given("color") and c.given(key):

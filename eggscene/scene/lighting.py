@@ -40,6 +40,9 @@ FIXED_FUNCTION = {
 
 
 def _check(c: Checks) -> None:
+    """`preset: fixed-function` sets `model: blinn`, `shading: gouraud`, `viewer: infinite`,
+    `global_ambient: [0.2, 0.2, 0.2]`, `attenuate_ambient: true` and limits the shininess to
+    128, as OpenGL 1.x; each of those keys given beside the preset wins over it."""
     if c.values["preset"] == "fixed-function":
         for key, value in FIXED_FUNCTION.items():
             if not c.given(key):

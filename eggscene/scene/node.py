@@ -90,6 +90,9 @@ MAX_DEPTH = 32  # scene-graph nesting
 
 
 def _check_node(c: Checks) -> None:
+    """`material`, `resolution`, `normals` and `size` only on a node with a `shape`, and
+    only the shape's own keys (`size` is the teapot's). Names are unique in the whole scene
+    graph, children included; an unnamed node is called after its shape and a number."""
     if not c.given("shape") and c.given("material"):
         c.error("material", "only a node with a shape takes this key",
                 "add 'shape: egg' or 'shape: teapot', or move it to a child")  # fmt: skip

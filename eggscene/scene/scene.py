@@ -73,6 +73,8 @@ NEEDS = "a scene needs at least 'objects' and 'lights'; see docs/scene-format.md
 
 
 def _check(c: Checks) -> None:
+    """A file with neither `objects` nor `lights` is refused, like an empty one; a scene
+    with only one of them loads with a warning."""
     # A file of only a title (or only a window) shows nothing, like an empty file: an error.
     # Objects without lights, or lights without objects, are a scene still being written.
     if not c.given("objects") and not c.given("lights"):

@@ -29,6 +29,7 @@ NORMALS = Field(
 
 
 def _check_egg(c: Checks) -> None:
+    """`resolution` must be even."""
     resolution = c.values["resolution"]
     if resolution % 2:
         c.error("resolution", f"{resolution} is odd",

@@ -25,4 +25,5 @@ WINDOW = Table(
         ),
         Field("background", UNIT_COLOUR, "the clear colour, RGB in 0..1"),
     ),
+    doc="The window `eggscene run` opens, and the picture `eggscene render` draws.",
 )

@@ -233,7 +233,11 @@ def test_duplicate_material_names_are_reported():
         ("camera: {eye: [0, 0, .nan]}", "s.yaml:1:22: camera.eye[2]: expected a finite number"),
         ("camera: {eye: [0, 0, .inf]}", "s.yaml:1:22: camera.eye[2]: expected a finite number"),
         ("camera: {eye: [0, 0, '1']}", "s.yaml:1:22: camera.eye[2]: expected a number, got '1'"),
-        ("camera: {eye: [0, 0, yes]}", "s.yaml:1:22: camera.eye[2]: expected a number, got yes (which YAML reads as the boolean true)"),
+        (
+            "camera: {eye: [0, 0, yes]}",
+            "s.yaml:1:22: camera.eye[2]: expected a number, got yes (which YAML reads as the "
+            "boolean true)",
+        ),
         (
             "lighting: {model: phongg}",
             "s.yaml:1:19: lighting.model: 'phongg' is not allowed (did you mean 'phong'?)",

@@ -232,7 +232,10 @@ def _bounds(kind: Number) -> str:
         parts.append(f"{'<' if kind.high_open else '<='} {_num(kind.high)}")
     if kind.nonzero:
         parts.append("not 0")
-    return " and ".join(parts)
+    text = " and ".join(parts)
+    if kind.also:
+        text += ", or " + " or ".join(_num(x) for x in kind.also)
+    return text
 
 
 def _range(f: Field) -> str:

@@ -89,6 +89,9 @@ def _property(table: Table, f: Field, defs: dict[str, Any]) -> dict[str, Any]:
 
 def _number(kind: Number) -> dict[str, Any]:
     out: dict[str, Any] = {"type": "integer" if kind.integer else "number"}
+    if kind.also:
+        plain = Number(kind.low, kind.high, kind.low_open, kind.high_open, kind.integer)
+        return {"anyOf": [_number(plain), *({"const": _plain(x)} for x in kind.also)]}
     if kind.low > -math.inf:
         out["exclusiveMinimum" if kind.low_open else "minimum"] = _plain(kind.low)
     if kind.high < math.inf:

@@ -67,12 +67,15 @@ class _Checks:
     def warn(self, key: str | None, message: str, hint: str | None = None) -> None:
         self.walker.r.warn(*self._at(key), message, hint)
 
+    def section(self, key: str) -> Any:
+        return self.walker.top.get(key)
+
     def claim(self, what: str, value: str, key: str) -> None:
         node, path = self._at(key)
         first = self.walker.claims.setdefault((what, value), path)
         if first != path:
             self.walker.r.error(node, path, f"the {value} {what} is already bound",
-                                f"by {first}; one control per {what}")  # fmt: skip
+                                f"by {first}; one control per {what}")
 
 
 class Walker:
@@ -85,6 +88,7 @@ class Walker:
         self.given_names: dict[str, set[str]] = {}  # scope -> every name the file gives
         self.named: dict[str, dict[str, Any]] = {}  # NamedMap key -> name -> value
         self.depth: dict[str, int] = {}  # table name -> Items of it open now
+        self.top: dict[str, Any] = {}  # the outermost mapping's values, as they are read
 
     @property
     def problems(self) -> list:
@@ -123,6 +127,8 @@ class Walker:
         defaults: dict[str, Any], scope: str | None = None,
     ) -> Any:
         c = _Checks(self, node, m, path)
+        if not path:  # the document itself: later sections' checks may look at earlier ones
+            self.top = c.values
         c.values.update(defaults)  # field defaults, and attributes no field fills (a name)
         fields = [f for f in table.fields if not isinstance(f.kind, Items)]
         lists = [f for f in table.fields if isinstance(f.kind, Items)]
@@ -152,7 +158,7 @@ class Walker:
         if f.key not in m:
             if f.required:
                 options = f", one of: {', '.join(f.kind.options)}" if isinstance(
-                    f.kind, Choice) else ""  # fmt: skip
+                    f.kind, Choice) else ""
                 self.r.error(node, at, "missing key", (f.hint or f.doc) + options)
             return default
         value = self.value(f, m[f.key], at, default)
@@ -202,11 +208,21 @@ class Walker:
         raise TypeError(f"{path}: no reader for {kind!r}")
 
     def number(self, kind: Number, f: Field, node: Node, path: str) -> float | None:
+        raw = self.r.value(node)
+        if kind.also and type(raw) in (int, float) and raw in kind.also:
+            return math.radians(raw) if kind.degrees else float(raw)
+        found = len(self.r.problems)
         v = self.r.number(
             node, path, None, low=kind.low, high=kind.high, low_open=kind.low_open,
             high_open=kind.high_open, integer=kind.integer,
-        )  # fmt: skip
+        )
         if v is None:
+            if kind.also and len(self.r.problems) > found and "out of range" in (
+                self.r.problems[-1].message
+            ):
+                also = " or ".join(f"{x:g}" for x in kind.also)
+                last = self.r.problems[-1]
+                self.r.problems[-1] = dataclasses.replace(last, hint=f"{last.hint}, or {also}")
             return None
         if kind.nonzero and v == 0:
             self.r.error(node, path, "must not be 0", f.hint)
@@ -216,7 +232,7 @@ class Walker:
             if degrees is not None and v != 0:
                 sign = "-" if v < 0 else ""
                 self.r.warn(node, path, f"{v:g} looks like radians; angles are degrees",
-                            f"did you mean {sign}{degrees}?")  # fmt: skip
+                            f"did you mean {sign}{degrees}?")
             return math.radians(v)
         return v
 
@@ -229,7 +245,7 @@ class Walker:
             node, path, kind.count, None, example=example if isinstance(example, tuple) else None,
             low=item.low, high=item.high, low_open=item.low_open, high_open=item.high_open,
             integer=item.integer,
-        )  # fmt: skip
+        )
         if values is None:
             if kind.colour and isinstance(node, SequenceNode):
                 self._colour_hint(node, path)
@@ -239,7 +255,7 @@ class Walker:
             return None
         if kind.colour and _looks_0_255([self.r.value(n) for n in node.value]):
             self.r.warn(node, path, f"{_list(values)} looks like 0-255; colours are 0..1",
-                            f"e.g. {_list(tuple(round(x / 255, 3) for x in values))}")  # fmt: skip
+                            f"e.g. {_list(tuple(round(x / 255, 3) for x in values))}")
         return values
 
     def _colour_hint(self, node: SequenceNode, path: str) -> None:
@@ -249,7 +265,7 @@ class Walker:
             self.r.problems[-1] = dataclasses.replace(
                 self.r.problems[-1], hint=f"colours are 0..1, not 0-255: e.g. "
                 f"{_list(tuple(round(x / 255, 3) for x in raw))}",
-            )  # fmt: skip
+            )
 
     def scale(self, f: Field, node: Node, path: str) -> tuple | None:
         if isinstance(node, SequenceNode):
@@ -259,7 +275,7 @@ class Walker:
             scale = None if s is None else (s, s, s)
         if scale is not None and any(x == 0 for x in scale):
             self.r.error(node, path, "a scale must not be zero",
-                         "a zero scale flattens the object and breaks its normals")  # fmt: skip
+                         "a zero scale flattens the object and breaks its normals")
             return None
         return scale
 
@@ -268,15 +284,15 @@ class Walker:
         table = kind.table()
         if kind.max_items is not None and len(entries) > kind.max_items:
             self.r.error(node, path, f"{len(entries)} {path}, at most {kind.max_items}",
-                         "OpenGL 1.x has eight lights; so does eggscene")  # fmt: skip
+                         "OpenGL 1.x has eight lights; so does eggscene")
         if kind.scope not in self.given_names:
             nested = next((f.key for f in table.fields if isinstance(f.kind, Items)
-                           and f.kind.scope == kind.scope), None)  # fmt: skip
+                           and f.kind.scope == kind.scope), None)
             self.given_names[kind.scope] = given_names(node, nested=nested)
         depth = self.depth.get(table.name, 0)
         if kind.max_depth is not None and depth > kind.max_depth:
             self.r.error(node, path, f"objects nest deeper than {kind.max_depth} levels",
-                         "move some children up a level")  # fmt: skip
+                         "move some children up a level")
             return ()
         self.depth[table.name] = depth + 1
         try:
@@ -300,7 +316,7 @@ class Walker:
             name = key.value if isinstance(key, ScalarNode) else None
             if not name:
                 self.r.error(key, path, f"a {table.name} name must be a plain string",
-                             "e.g. white_shiny")  # fmt: skip
+                             "e.g. white_shiny")
                 continue
             if name in seen:
                 first = yamltree.place_of(seen[name], self.r.file)
@@ -320,7 +336,7 @@ class Walker:
         if not isinstance(name, str):
             self.r.error(node, path, f"expected a {table.name} name or a mapping, got "
                          f"{describe(node)}", f"a name from {kind.section}, or e.g. "
-                         "{diffuse: [1, 1, 1]}")  # fmt: skip
+                         "{diffuse: [1, 1, 1]}")
             return None
         defined = self.named.get(kind.section, {})
         if name not in defined:
@@ -341,7 +357,7 @@ class Walker:
             options = " or ".join(f"'{f.key}: {o}'" for o in kind.options)
             for key in sorted(own & m.keys(), key=list(m).index):
                 self.r.error(m[key], _join(path, key), f"only a node with a {f.key} takes this "
-                             "key", f"add {options}, or move it to a child")  # fmt: skip
+                             "key", f"add {options}, or move it to a child")
             return None
         chosen = self.r.choice(m[f.key], _join(path, f.key), kind.options, None)
         if chosen is None:
@@ -350,7 +366,7 @@ class Walker:
         for key in sorted((own - set(table.keys)) & m.keys(), key=list(m).index):
             owners = [o for o in kind.options if key in kind.tables[o]().keys]
             self.r.error(m[key], _join(path, key), f"{chosen} takes no {key}",
-                         f"{key} is the {' and the '.join(owners)}'s")  # fmt: skip
+                         f"{key} is the {' and the '.join(owners)}'s")
         return self.build(table, node, {k: m[k] for k in table.keys if k in m}, path,
                           {"kind": chosen})
 

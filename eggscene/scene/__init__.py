@@ -27,4 +27,4 @@ __all__ = [
     "BUTTONS", "MAX_LIGHTS", "NORMAL_MODES", "RGB", "SHAPES", "WINDOW_SIZES", "Vec3",
     "Attenuation", "Camera", "Control", "DrawItem", "Lighting", "Light", "Material", "Node",
     "Orbit", "Rotation", "Scene", "Shape", "Spin", "Window",
-]  # fmt: skip
+]

@@ -46,24 +46,24 @@ def _check(c: Checks) -> None:
         given = "far" if c.given("far") else "near"  # near alone can pass the default far
         c.error(given, f"far ({near_far(far)}) must be greater than near ({near_far(near)})",
                 None if c.given("far") else f"far is {near_far(far)} unless given; "
-                "give a larger far")  # fmt: skip
+                "give a larger far")
     view = tuple(e - t for e, t in zip(v["eye"], v["target"], strict=True))
     if not all(math.isfinite(x) for x in view):
         # The camera orbits its target at this distance (and projects with it): it must be
         # a float, not only eye and target.
         c.error("eye", "eye and target are further apart than a float can hold",
-                "keep |eye - target| below about 1.8e308, e.g. move the target nearer")  # fmt: skip
+                "keep |eye - target| below about 1.8e308, e.g. move the target nearer")
     elif all(x == 0 for x in view):
         c.error("eye", "eye and target are the same point",
-                "move the eye away from the point it looks at")  # fmt: skip
+                "move the eye away from the point it looks at")
     elif all(x == 0 for x in v["up"]):
         c.error("up", "up is the zero vector, which has no direction",
-                "give the direction that is up on the screen, e.g. [0, 1, 0]")  # fmt: skip
+                "give the direction that is up on the screen, e.g. [0, 1, 0]")
     elif math.hypot(*_cross(_unit(view), _unit(v["up"]))) <= 1e-9:
         # The sine of the angle between them, from unit vectors: |view| may be 1e300 or
         # |up| 1e-300, whose squares overflow or underflow.
         c.error("up", "up is parallel to the view direction (eye - target)",
-                "choose an up vector across the line of sight, e.g. [0, 1, 0]")  # fmt: skip
+                "choose an up vector across the line of sight, e.g. [0, 1, 0]")
 
 
 def near_far(x: float) -> str:
@@ -92,7 +92,7 @@ CAMERA = Table(
         Field("target", VEC3, "the point it looks at, world space"),
         Field("up", VEC3, "the direction that is up on the screen; not along eye - target"),
         Field("fov_y", Number(low=0.0, high=180.0, low_open=True, high_open=True,
-                              unit="degrees"), "the vertical field of view"),  # fmt: skip
+                              unit="degrees"), "the vertical field of view"),
         Field("near", Number(low=0.0, low_open=True), "the near clipping plane's distance"),
         Field("far", Number(low=0.0, low_open=True), "the far clipping plane's distance, > near"),
         Field("control", Section(lambda: CONTROL),

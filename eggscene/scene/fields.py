@@ -31,6 +31,7 @@ class Number:
     integer: bool = False
     nonzero: bool = False
     unit: str | None = None  # "degrees" or "degrees per second": radians in the dataclass
+    also: tuple[float, ...] = ()  # values allowed outside the range (a spot's cutoff of 180)
 
     @property
     def degrees(self) -> bool:
@@ -184,6 +185,11 @@ class Checks(Protocol):
 
     def warn(self, key: str | None, message: str, hint: str | None = None) -> None:
         """Report a warning at `key`'s value: the scene still loads."""
+        ...
+
+    def section(self, key: str) -> Any:
+        """The scene's top-level `key` as read so far (sections are read in the scene
+        table's order: `lighting` before `objects`), or None."""
         ...
 
     def claim(self, what: str, value: str, key: str) -> None:

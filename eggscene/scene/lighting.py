@@ -20,6 +20,7 @@ class Lighting:
     attenuate_ambient: bool = False
     preset: str | None = None
     shininess_limit: float | None = None
+    two_sided: bool = False  # GL_LIGHT_MODEL_TWO_SIDE
 
     def shininess(self, material: Material) -> float:
         if self.shininess_limit is None:
@@ -54,16 +55,18 @@ LIGHTING = Table(
     Lighting,
     (
         Field("model", Choice(MODELS),
-              "specular: phong (R.V)^n, the exercise's formula, or blinn (N.H)^n"),  # fmt: skip
+              "specular: phong (R.V)^n, the exercise's formula, or blinn (N.H)^n"),
         Field("shading", Choice(SHADINGS), "phong: per fragment; gouraud: per vertex, "
-              "interpolated (GL_SMOOTH); flat: once per triangle, at its centroid"),  # fmt: skip
+              "interpolated (GL_SMOOTH); flat: once per triangle, at its centroid"),
         Field("viewer", Choice(VIEWERS),
-              "local: V from the point to the eye; infinite: V is the view axis"),  # fmt: skip
+              "local: V from the point to the eye; infinite: V is the view axis"),
         Field("global_ambient", COLOUR, "Ga, added as ka * Ga"),
         Field("attenuate_ambient", Flag(), "whether each light's ambient term is attenuated too"),
+        Field("two_sided", Flag(), "back faces (wound clockwise on screen) are lit with the "
+              "flipped normal -N and the object's back_material (GL_LIGHT_MODEL_TWO_SIDE)"),
         Field("preset", Choice(PRESETS), "fixed-function: OpenGL 1.x semantics (blinn, gouraud, "
               "infinite viewer, global ambient 0.2, ambient attenuated, shininess at most 128); "
-              "keys given beside it override it"),  # fmt: skip
+              "keys given beside it override it"),
     ),
     doc="How the formula is evaluated.",
     check=_check,

@@ -47,6 +47,7 @@ class Node:
     name: str
     shape: Shape | None = None
     material: Material = field(default_factory=Material)
+    back_material: Material | None = None  # with lighting.two_sided; None: `material`
     position: Vec3 = (0.0, 0.0, 0.0)
     rotation: Rotation = field(default_factory=Rotation)
     scale: Vec3 = (1.0, 1.0, 1.0)
@@ -90,12 +91,18 @@ MAX_DEPTH = 32  # scene-graph nesting
 
 
 def _check_node(c: Checks) -> None:
-    """`material`, `resolution`, `normals` and `size` only on a node with a `shape`, and
-    only the shape's own keys (`size` is the teapot's). Names are unique in the whole scene
-    graph, children included; an unnamed node is called after its shape and a number."""
-    if not c.given("shape") and c.given("material"):
-        c.error("material", "only a node with a shape takes this key",
-                "add 'shape: egg' or 'shape: teapot', or move it to a child")  # fmt: skip
+    """`material`, `back_material`, `resolution`, `normals` and `size` only on a node with a
+    `shape`, and only the shape's own keys (`size` is the teapot's). A `back_material` without
+    `lighting.two_sided` is never seen (a warning). Names are unique in the whole scene graph,
+    children included; an unnamed node is called after its shape and a number."""
+    for key in ("material", "back_material"):
+        if not c.given("shape") and c.given(key):
+            c.error(key, "only a node with a shape takes this key",
+                    "add 'shape: egg' or 'shape: teapot', or move it to a child")
+    lighting = c.section("lighting")
+    if c.given("back_material") and not (lighting is not None and lighting.two_sided):
+        c.warn("back_material", "back_material is used only with lighting.two_sided",
+               "add lighting: {two_sided: true}, or remove it")
 
 
 NODE = Table(
@@ -103,16 +110,19 @@ NODE = Table(
     Node,
     (
         Field("name", Text(), "unique in the scene graph; `--set objects.NAME.KEY=...` "
-              "reaches it"),  # fmt: skip
+              "reaches it"),
         Field("shape", Variant(SHAPE_TABLES), "what it draws; none: a group of its children"),
         Field("material", Reference("materials", lambda: MATERIAL),
-              "a name from materials, or a material inline"),  # fmt: skip
+              "a name from materials, or a material inline"),
+        Field("back_material", Reference("materials", lambda: MATERIAL),
+              "the back faces' material with lighting.two_sided (GL_BACK); default: "
+              "material"),
         Field("position", VEC3, "translation, parent space"),
         Field("rotation", Section(lambda: ROTATION), "a fixed rotation"),
         Field("scale", Scale(), "a number, or [x, y, z]; none zero (negative mirrors)"),
         Field("spin", Section(lambda: SPIN), "a rotation that turns with time"),
         Field("children", Items(lambda: NODE, scope="objects", max_depth=MAX_DEPTH),
-              "nodes whose transforms compose with this one's"),  # fmt: skip
+              "nodes whose transforms compose with this one's"),
     ),
     doc="A scene-graph node; its transform is T(position) R(rotation) R(spin t) S(scale), "
     "composed with its parent's. A node without `shape` only groups its children.",

@@ -14,3 +14,4 @@ MODELS = ("phong", "blinn")  # lighting.model: the specular term
 SHADINGS = ("phong", "gouraud", "flat")  # lighting.shading: where the formula is evaluated
 VIEWERS = ("local", "infinite")  # lighting.viewer
 PRESETS = ("fixed-function",)  # lighting.preset
+LIGHT_TYPES = ("point", "directional", "spot")  # lights[].type

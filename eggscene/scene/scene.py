@@ -81,10 +81,10 @@ def _check(c: Checks) -> None:
         c.error(None, "no 'objects' and no 'lights'", NEEDS)
     elif not c.given("lights"):
         c.warn(None, "no 'lights': only emission and the global ambient light the objects",
-               "add lights: [...], or write 'lights: []' to say so")  # fmt: skip
+               "add lights: [...], or write 'lights: []' to say so")
     elif not c.given("objects"):
         c.warn(None, "no 'objects': nothing is drawn",
-               "add objects: [...], or write 'objects: []' to say so")  # fmt: skip
+               "add objects: [...], or write 'objects: []' to say so")
 
 
 SCENE = Table(
@@ -92,14 +92,14 @@ SCENE = Table(
     Scene,
     (
         Field("title", Text(), "the window's title and the HUD's heading (default: the file "
-              "name)"),  # fmt: skip
+              "name)"),
         Field("window", Section(lambda: WINDOW), "the window's size and background"),
         Field("camera", Section(lambda: CAMERA), "the camera"),
         Field("lighting", Section(lambda: LIGHTING), "how the formula is evaluated"),
         Field("materials", NamedMap(lambda: MATERIAL), "named materials for objects to use"),
         Field("objects", Items(lambda: NODE, scope="objects"), "the scene graph"),
         Field("lights", Items(lambda: LIGHT, scope="lights", max_items=MAX_LIGHTS),
-              "the point lights, at most 8"),  # fmt: skip
+              "the point lights, at most 8"),
     ),
     doc="A scene is one YAML file: a mapping with these keys.",
     check=_check,

@@ -34,7 +34,7 @@ def _check_egg(c: Checks) -> None:
     if resolution % 2:
         c.error("resolution", f"{resolution} is odd",
                 "the egg's resolution must be even so that its apex u = 1/2 is a grid line; "
-                f"try {resolution + 1}")  # fmt: skip
+                f"try {resolution + 1}")
         c.values["resolution"] = 64
 
 
@@ -43,7 +43,7 @@ EGG = Table(
     Shape,
     (
         Field("resolution", Number(low=4, high=2048, integer=True), "N, even: u and v are each "
-              "divided into N equal steps, two triangles per grid cell", default=64),  # fmt: skip
+              "divided into N equal steps, two triangles per grid cell", default=64),
         NORMALS,
     ),
     doc="The exercise's parametric egg, u, v in [0, 1], height 10 (y from 0 to 10). N is even "
@@ -56,7 +56,7 @@ TEAPOT = Table(
     Shape,
     (
         Field("resolution", Number(low=2, high=256, integer=True),
-              "points per Bezier patch edge, as freeglut's grid", default=8),  # fmt: skip
+              "points per Bezier patch edge, as freeglut's grid", default=8),
         Field("size", Number(low=0.0, low_open=True), "as glutSolidTeapot(size)"),
         NORMALS,
     ),

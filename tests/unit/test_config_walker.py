@@ -93,4 +93,4 @@ def test_warnings_come_in_reading_order_and_from_set_too():
         "s.yaml:1:42", "s.yaml:2:18", "--set lights.0.orbit.azimuth=1.5708:1:1"
     ]
     assert found[2].endswith("lights[0].orbit.azimuth: 1.5708 looks like radians; angles are "
-                             "degrees (did you mean 90?)")  # fmt: skip
+                             "degrees (did you mean 90?)")

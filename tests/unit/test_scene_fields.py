@@ -48,8 +48,9 @@ def test_every_table_names_only_attributes_of_its_dataclass_and_documents_each_k
             assert f.doc and not f.doc.endswith("."), (table.name, f.key)
 
 
-def test_lights_and_their_fields_are_one_table():
-    keys = {f.key for f in LIGHT.fields}
-    assert {"name", "color", "diffuse", "specular", "ambient", "attenuation", "enabled",
-            "position", "orbit", "control"} == keys  # fmt: skip
+def test_every_attribute_of_a_light_or_a_material_is_a_key_of_its_table():
+    assert {f.name for f in LIGHT.fields} - {None} == {f.name for f in dataclasses.fields(Light)}
+    assert {f.name for f in MATERIAL.fields} == {f.name for f in dataclasses.fields(Material)} - {
+        "name"  # a material's name is its key in `materials`
+    }
     assert LIGHT.cls is Light and isinstance(LIGHT.field("name").kind, Text)

@@ -24,6 +24,7 @@ from eggscene.shading.diagnostics import format_compile_error
 from eggscene.shading.program import ProgramKey, ShaderError
 
 _FLOAT_P = ctypes.POINTER(gl.GLfloat)
+_SETTERS = {"vec3": (gl.glUniform3fv, 3), "float": (gl.glUniform1fv, 1)}  # (setter, floats each)
 
 
 def _driver_log(error: ShaderException) -> str:
@@ -108,36 +109,36 @@ class Program:
     def use(self) -> None:
         gl.glUseProgram(self.program.id)
 
-    def vec3(self, name: str, values: np.ndarray) -> None:
-        """Set a vec3 or vec3[] uniform from (3,) or (N, 3) float32 values.
+    def set(self, name: str, glsl_type: str, values: np.ndarray) -> None:
+        """Set a uniform of `glsl_type` ('vec3' or 'float'), or an array of them, from
+        float32 `values`: (3,) or (N, 3) for vec3, (1,) or (N,) for float.
 
         A name this program does not have is skipped: its key left that code out (no u_ks
         in a program without specular)."""
         location = self.locations.get(name)
         if location is not None and values.size:
-            gl.glUniform3fv(location, values.size // 3, values.ctypes.data_as(_FLOAT_P))
+            setter, size = _SETTERS[glsl_type]
+            setter(location, values.size // size, values.ctypes.data_as(_FLOAT_P))
 
-    def floats(self, name: str, values: np.ndarray) -> None:
-        """Set a float or float[] uniform from (N,) float32 values (skipped as `vec3`)."""
-        location = self.locations.get(name)
-        if location is not None and values.size:
-            gl.glUniform1fv(location, values.size, values.ctypes.data_as(_FLOAT_P))
+    def vec3(self, name: str, values: np.ndarray) -> None:
+        """Set a vec3 or vec3[] uniform from (3,) or (N, 3) float32 values (as `set`)."""
+        self.set(name, "vec3", values)
 
     def float(self, name: str, value: float) -> None:
-        """Set a float uniform (skipped as `vec3`)."""
+        """Set a float uniform (skipped as `set`)."""
         location = self.locations.get(name)
         if location is not None:
             gl.glUniform1f(location, value)
 
     def integer(self, name: str, value: int) -> None:
-        """Set an int uniform (skipped as `vec3`)."""
+        """Set an int uniform (skipped as `set`)."""
         location = self.locations.get(name)
         if location is not None:
             gl.glUniform1i(location, value)
 
     def matrix(self, name: str, m: np.ndarray) -> None:
         """Set a mat3 or mat4 uniform from a row-major (3, 3) or (4, 4) float32 array
-        (skipped as `vec3`)."""
+        (skipped as `set`)."""
         location = self.locations.get(name)
         if location is None:
             return

@@ -6,10 +6,15 @@ one draw call per object: moving a light or the camera, or spinning an object, u
 vertex data. `upload_count` counts the buffer uploads (glBufferData calls) so that a
 benchmark can assert it.
 
-Light positions are world space; `draw` moves them to eye space with the view matrix only
-(float64, on the CPU), so they stay put when an object spins or the camera moves. Normals go
-through the normal matrix, the inverse transpose of the model-view matrix's 3x3; flat shading
-does not use them: its geometry stage lights each triangle once, with its face normal.
+The lights' uniforms are packed by walking `shading.lights.MEMBERS`, the table their GLSL
+struct is generated from. Light positions are world space; `draw` moves them to eye space
+with the view matrix only (float64, on the CPU), so they stay put when an object spins or
+the camera moves; the lights' other values are set once per scene (a program keeps its
+uniforms between frames).
+
+Normals go through the normal matrix, the inverse transpose of the model-view matrix's 3x3;
+flat shading does not use them: its geometry stage lights each triangle once, with its face
+normal.
 
 The uniforms are float32: the scene is drawn as `uploads.as_uploaded` gives it (colours,
 attenuation and shininess clipped to float32's largest), and every value is cast with
@@ -35,41 +40,47 @@ from eggscene.gl.buffers import GpuMesh
 from eggscene.gl.program import LitProgram
 from eggscene.gl.state import SavedState
 from eggscene.scene import Material, Scene, Shape
-from eggscene.shading import uploads
+from eggscene.shading import lights, uploads
 from eggscene.shading.program import ProgramKey
 
 POLYGON_MODES = {"fill": gl.GL_FILL, "line": gl.GL_LINE, "point": gl.GL_POINT}
 
 
 def _rgb(values: object) -> np.ndarray:
-    """(N, 3) float32 of a scene's values (colours, attenuation coefficients)."""
+    """(N, 3) float32 of a scene's colours."""
     return uploads.float32(values).reshape(-1, 3)
 
 
-@dataclass(frozen=True, eq=False)
-class _LightArrays:
-    """The enabled lights' fixed uniforms, (N, 3) float32 each, in the scene's order (of a
-    scene already `uploads.as_uploaded`)."""
+def _values(value: object) -> np.ndarray:
+    """(3,) or (1,) float32 of a vec3 or float value."""
+    return uploads.float32(value).reshape(-1)
 
-    names: tuple[str, ...]
-    ambient: np.ndarray
-    diffuse: np.ndarray
-    specular: np.ndarray
-    attenuation: np.ndarray
+
+@dataclass(frozen=True, eq=False)
+class _LightUniforms:
+    """The enabled lights' uniforms, walked off the table `shading.lights.MEMBERS`.
+
+    Attributes
+    ----------
+    positions : the uniform of each enabled light's position (eye space, set each frame)
+    values : (uniform, GLSL type, float32 value) of every other member the key has, for a
+        scene already `uploads.as_uploaded`
+    """
+
+    positions: tuple[str, ...]
+    values: tuple[tuple[str, str, np.ndarray], ...]
 
     @classmethod
-    def of(cls, scene: Scene) -> _LightArrays:
-        lights = scene.enabled_lights
+    def of(cls, scene: Scene, key: ProgramKey) -> _LightUniforms:
+        members = lights.members({name for name, _ in key.defines()})
+        enabled = scene.enabled_lights
         return cls(
-            tuple(light.name for light in lights),
-            _rgb([light.ambient for light in lights]),
-            _rgb([light.diffuse for light in lights]),
-            _rgb([light.specular for light in lights]),
-            _rgb(
-                [
-                    (a.constant, a.linear, a.quadratic)
-                    for a in (light.attenuation for light in lights)
-                ]
+            tuple(lights.uniform_name(i, lights.POSITION) for i in range(len(enabled))),
+            tuple(
+                (lights.uniform_name(i, m), m.glsl_type, _values(m.value(light)))
+                for i, light in enumerate(enabled)
+                for m in members
+                if m is not lights.POSITION
             ),
         )
 
@@ -134,6 +145,8 @@ class Renderer:
         self._given_meshes = dict(meshes or {})
         self._programs: dict[ProgramKey, LitProgram] = {}
         self._meshes: dict[Shape, GpuMesh] = {}
+        # the light values (all but the positions) each program was last given
+        self._holds: dict[ProgramKey, _LightUniforms] = {}
         self.set_scene(scene)
 
     @property
@@ -152,6 +165,11 @@ class Renderer:
             self._programs[key] = LitProgram.compile(key, self._chunks)
         return self._programs[key]
 
+    def mesh(self, shape: Shape) -> GpuMesh:
+        """The GPU mesh `shape` is drawn with (a shape of the current scene), uploaded once
+        and shared, so that the overlays draw the same vertices."""
+        return self._meshes[shape]
+
     def set_scene(self, scene: Scene) -> None:
         """Draw `scene` from now on (live reload): reuses cached programs and meshes, uploads
         the shapes that are new and frees those no longer drawn."""
@@ -167,7 +185,7 @@ class Renderer:
             self._meshes.pop(shape).delete()
         self.scene, self.key = scene, key
         self._uploaded = uploads.as_uploaded(scene)  # what the float32 uniforms can hold
-        self._lights = _LightArrays.of(self._uploaded)
+        self._lights = _LightUniforms.of(self._uploaded, key)
 
     def light_positions_eye(
         self, view: np.ndarray, light_positions: Mapping[str, object] | None = None
@@ -236,11 +254,13 @@ class Renderer:
             lit.use()
             lit.matrix("u_projection", projection.astype(np.float32))
             lit.vec3("u_global_ambient", _rgb(scene.lighting.global_ambient))
-            lit.vec3("u_light_position", self.light_positions_eye(view, light_positions))
-            lit.vec3("u_light_ambient", self._lights.ambient)
-            lit.vec3("u_light_diffuse", self._lights.diffuse)
-            lit.vec3("u_light_specular", self._lights.specular)
-            lit.vec3("u_light_attenuation", self._lights.attenuation)
+            positions = self.light_positions_eye(view, light_positions)  # (N, 3) eye space
+            for name, position in zip(self._lights.positions, positions, strict=True):
+                lit.set(name, "vec3", position)
+            if self._holds.get(self.key) is not self._lights:  # a program keeps its uniforms
+                for name, glsl_type, value in self._lights.values:
+                    lit.set(name, glsl_type, value)
+                self._holds[self.key] = self._lights
             gl.glCullFace(gl.GL_BACK)
             eye = np.linalg.inv(view)[:3, 3]  # world space
             reach = _near_plane_reach(projection)

@@ -16,7 +16,6 @@ with equal keys get the same program, so what is left out of a program (a second
 attenuation, specular, emission) is exactly what the key says.
 """
 
-
 from __future__ import annotations
 
 import re
@@ -25,6 +24,7 @@ from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
+from eggscene.shading import lights
 from eggscene.shading.program import ProgramKey, ShaderError
 
 STAGES = {"vertex": "lit_vertex", "geometry": "lit_geometry", "fragment": "lit_fragment"}
@@ -33,15 +33,22 @@ CHUNK_DIR = Path(__file__).parent / "glsl"
 _INCLUDE = re.compile(r"^\s*#\s*include\s*<([^>]*)>\s*(//.*)?$")
 _VERSION = re.compile(r"^\s*#\s*version\b")
 
+GENERATED = {lights.CHUNK: lights.declaration}
+"""Chunks written by Python from a table, by name: included like the files, so that their
+declarations cannot drift from the code that fills them."""
+
+
 @cache
 def _chunk_file(name: str) -> str | None:
+    if name in GENERATED:
+        return GENERATED[name]()
     path = CHUNK_DIR / f"{name}.glsl"
     return path.read_text(encoding="utf-8") if path.is_file() else None
 
 
 def chunk_names() -> tuple[str, ...]:
-    """The chunks shipped in `eggscene/glsl/`, sorted."""
-    return tuple(sorted(p.stem for p in CHUNK_DIR.glob("*.glsl")))
+    """The chunks shipped in `eggscene/shading/glsl/` and the generated ones, sorted."""
+    return tuple(sorted({*(p.stem for p in CHUNK_DIR.glob("*.glsl")), *GENERATED}))
 
 
 @dataclass(frozen=True)

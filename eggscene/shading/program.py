@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from eggscene.scene import MAX_LIGHTS, Scene
-from eggscene.shading import constants
+from eggscene.shading import constants, lights
 
 SHADINGS = ("phong", "gouraud", "flat")
 MODELS = ("phong", "blinn")
@@ -108,14 +108,13 @@ class ProgramKey:
             # shading lights with face normals.
             if self.shading != "flat":
                 names.append("u_normal_matrix")
-            names += ["u_kd", "u_light_position", "u_light_ambient", "u_light_diffuse"]
+            names.append("u_kd")
         if self.specular is not None:
-            names += ["u_ks", "u_shininess", "u_light_specular"]
+            names += ["u_ks", "u_shininess"]
         if self.emission:
             names.append("u_ke")
-        if self.attenuation:
-            names.append("u_light_attenuation")
-        return tuple(names)
+        defined = {name for name, _ in self.defines()}
+        return (*names, *lights.uniform_names(self.num_point_lights, defined))
 
     def defines(self) -> tuple[tuple[str, str], ...]:
         """(name, value) pairs, in order, each becoming `#define NAME VALUE`: the key's,

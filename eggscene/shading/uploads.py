@@ -15,7 +15,8 @@ import dataclasses
 
 import numpy as np
 
-from eggscene.scene import Attenuation, Light, Material, Node, Scene
+from eggscene.scene import Light, Material, Node, Scene
+from eggscene.shading import lights
 from eggscene.shading.constants import FLOAT32_MAX
 
 __all__ = ["FLOAT32_MAX", "as_uploaded", "float32"]
@@ -47,14 +48,8 @@ def as_uploaded(scene: Scene) -> Scene:
         return dataclasses.replace(n, material=material(n.material), children=children)
 
     def light(li: Light) -> Light:
-        a = li.attenuation
-        return dataclasses.replace(
-            li,
-            ambient=_rgb(li.ambient),
-            diffuse=_rgb(li.diffuse),
-            specular=_rgb(li.specular),
-            attenuation=Attenuation(*_rgb((a.constant, a.linear, a.quadratic))),
-        )
+        # every value the lights' uniform table uploads (the position is clipped in eye space)
+        return lights.uploaded(li, lambda v: _rgb(v) if isinstance(v, tuple) else _scalar(v))
 
     uploaded = dataclasses.replace(
         scene,
@@ -74,3 +69,7 @@ def _clipped(values: object) -> np.ndarray:
 
 def _rgb(values: tuple[float, ...]) -> tuple[float, ...]:
     return tuple(float(x) for x in _clipped(values))
+
+
+def _scalar(value: float) -> float:
+    return float(_clipped(value))

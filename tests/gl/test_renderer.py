@@ -318,13 +318,15 @@ def test_values_beyond_float32_are_uploaded_as_its_largest(renderer, target):
     draw(renderer, target, scene)
     assert renderer.scene is scene  # drawn as uploads.as_uploaded(scene) clips it
     lit = renderer.program
-    names = ("u_ka", "u_kd", "u_ks", "u_ke", "u_shininess", "u_global_ambient", "u_light_ambient",
-             "u_light_diffuse", "u_light_specular", "u_light_attenuation")  # fmt: skip
+    names = ("u_ka", "u_kd", "u_ks", "u_ke", "u_shininess", "u_global_ambient",
+             "u_lights[0].ambient", "u_lights[0].diffuse", "u_lights[0].specular",
+             "u_lights[0].constant", "u_lights[0].linear", "u_lights[0].quadratic")  # fmt: skip
+    scalars = ("u_shininess", "u_lights[0].constant", "u_lights[0].linear", "u_lights[0].quadratic")
     for name in names:
         assert lit.locations[name] >= 0, f"{name} is not used by the program"
         value = (gl.GLfloat * 3)()
         gl.glGetUniformfv(lit.program.id, lit.locations[name], value)
-        count = 1 if name == "u_shininess" else 3
+        count = 1 if name in scalars else 3
         assert list(value)[:count] == [FLOAT32_MAX] * count, name
 
 
@@ -494,6 +496,31 @@ def test_program_cache(gl_context, sphere):
         assert renderer.key.num_point_lights == 2
         renderer.set_scene(make_scene())
         assert renderer.program is first and renderer.program_count == 2
+    finally:
+        renderer.delete()
+
+
+def test_a_shared_program_gets_each_scenes_light_values(gl_context, sphere, target):
+    # The lights' values (all but the positions) are set once per scene in its program, which
+    # keeps them between frames: a scene of the same key must still get its own.
+    def alone(scene: Scene) -> np.ndarray:
+        fresh = Renderer(scene, meshes={SPHERE: sphere})
+        try:
+            return draw(fresh, target, scene)
+        finally:
+            fresh.delete()
+
+    red = make_scene((replace(LIGHT, diffuse=(1.0, 0.0, 0.0), ambient=(0.0, 0.2, 0.0)),))
+    blue = make_scene((replace(LIGHT, diffuse=(0.0, 0.0, 1.0)),))
+    expected = {"red": alone(red), "blue": alone(blue)}
+    renderer = Renderer(red, meshes={SPHERE: sphere})
+    try:
+        for name, scene in (("red", red), ("blue", blue), ("red", red), ("blue", blue)):
+            renderer.set_scene(scene)
+            for _ in range(2):  # the second frame sets only the positions
+                target.draw(renderer)
+                assert np.array_equal(target.read(), expected[name]), name
+        assert renderer.program_count == 1
     finally:
         renderer.delete()
 

@@ -44,7 +44,7 @@ def test_key_leaves_out_what_the_scene_does_not_use():
     code = code_of(key)
     for absent in ("u_ks", "u_shininess", "specular_power(", "attenuation(", "u_ke", "reflect("):
         assert absent not in code
-    assert "u_light_position[NUM_POINT_LIGHTS]" in code
+    assert "uniform Light u_lights[NUM_POINT_LIGHTS];" in code
 
 
 def test_key_puts_in_what_the_scene_uses():
@@ -64,7 +64,7 @@ def test_key_puts_in_what_the_scene_uses():
 
 def test_no_lights_no_light_code():
     code = code_of(ProgramKey.for_scene(scene_with(())))
-    assert "u_light_" not in code and "for (int i" not in code
+    assert "u_lights" not in code and "struct Light" not in code and "for (int i" not in code
     assert "u_global_ambient" in code
 
 
@@ -151,6 +151,7 @@ def test_includes_resolved_with_line_directives():
         "safe_math",
         "material_pars",
         "lights_pars",
+        "light_uniforms",  # generated (eggscene.shading.lights)
         "lighting",
     }
     lines = source.text.split("\n")
@@ -289,7 +290,12 @@ def test_uniforms_follow_the_key():
     assert {"u_ks", "u_shininess"} <= specular
     assert "u_ke" in set(ProgramKey(emission=True).uniforms()) - base
     attenuated = set(ProgramKey(specular=None, attenuation=True).uniforms()) - base
-    assert attenuated and all(name.startswith("u_light") for name in attenuated)
+    assert attenuated == {"u_lights[0].constant", "u_lights[0].linear", "u_lights[0].quadratic"}
+    two = ProgramKey(num_point_lights=2, specular="phong").uniforms()
+    for i in (0, 1):
+        for member in ("position", "ambient", "diffuse", "specular"):
+            assert f"u_lights[{i}].{member}" in two
+    assert not [name for name in two if name.endswith((".constant", ".linear", ".quadratic"))]
     assert "u_normal_matrix" not in ProgramKey(shading="flat").uniforms()  # face normals
     dark = set(ProgramKey(num_point_lights=0, emission=True).uniforms())
     assert dark == {"u_model_view", "u_projection", "u_ka", "u_global_ambient", "u_ke"}
@@ -321,3 +327,12 @@ def test_each_expected_uniform_is_declared_and_used(key):
     for name in expected:
         uses = re.findall(rf"\b{name}\b", code)
         assert len(uses) >= 2, f"{name} is declared but never read"
+    # a light's field: declared in the struct (as compiled in) and read off a Light
+    struct = re.search(r"struct Light \{(.*?)\};", code, re.S)
+    fields = {name.rpartition(".")[2] for name in key.uniforms() if "." in name}
+    assert (struct is not None) == bool(fields)
+    if struct is not None:
+        assert set(re.findall(r"^\s*\w+\s+(\w+);", struct.group(1), re.M)) == fields
+        rest = code.replace(struct.group(0), "")
+        for field in fields:
+            assert re.search(rf"\.{field}\b", rest), f"the light's {field} is never read"

@@ -41,28 +41,28 @@ vec3 shade(vec3 p, vec3 n)  // p: eye space point; n: eye space unit normal, or 
 #endif
 #endif
     for (int i = 0; i < NUM_POINT_LIGHTS; ++i) {
-        float d;                                                        // light to point distance
-        vec3 l = direction_and_length(u_light_position[i] - p, d);     // eye space, unit or zero
+        float d;                                                     // light to point distance
+        vec3 l = direction_and_length(u_lights[i].position - p, d);  // eye space, unit or zero
 #if defined(USE_ATTENUATION)
-        float att = attenuation(u_light_attenuation[i], d);
+        float att = attenuation(u_lights[i], d);
 #else
         const float att = 1.0;
 #endif
 #if defined(ATTENUATE_AMBIENT)
-        color += capped(u_ka * att) * u_light_ambient[i];
+        color += capped(u_ka * att) * u_lights[i].ambient;
 #else
-        color += u_ka * u_light_ambient[i];
+        color += u_ka * u_lights[i].ambient;
 #endif
         float n_dot_l = dot(n, l);
         if (n_dot_l > 0.0) {
-            color += capped(u_kd * (att * n_dot_l)) * u_light_diffuse[i];
+            color += capped(u_kd * (att * n_dot_l)) * u_lights[i].diffuse;
 #if defined(USE_SPECULAR)
 #if defined(SPECULAR_BLINN)
             float s = dot(n, safe_normalize(l + v));
 #else
             float s = dot(reflect(-l, n), v);
 #endif
-            color += capped(u_ks * (att * specular_power(s, u_shininess))) * u_light_specular[i];
+            color += capped(u_ks * (att * specular_power(s, u_shininess))) * u_lights[i].specular;
 #endif
         }
     }

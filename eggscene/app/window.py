@@ -158,7 +158,6 @@ class SceneWindow(pyglet.window.Window):
             return
         self._previous, self._fresh = self.controls, True
         self._set_controls(self.controls.reloaded(scene))
-        self.overlays.forget(scene)
         if scene.title != old.title:
             self.set_caption(scene.title)
         if scene.window.size != old.window.size:
@@ -268,7 +267,7 @@ class SceneWindow(pyglet.window.Window):
         if self.state.markers:
             self.overlays.draw_markers(self.scene, positions, view, projection)
         if self.state.normals:
-            self.overlays.draw_normals(self.scene, self.time, view, projection)
+            self.overlays.draw_normals(self.renderer, self.time, view, projection)
 
     def _draw_hud(self, now: float) -> None:
         shown = self.frame_seconds

@@ -64,6 +64,12 @@ class GpuMesh:
         gl.glBindVertexArray(self.vao)
         gl.glDrawElements(gl.GL_TRIANGLES, self.index_count, gl.GL_UNSIGNED_INT, 0)
 
+    def draw_points(self) -> None:
+        """Draw each vertex once, as a point (with the program in use; the normals overlay
+        makes a segment of each)."""
+        gl.glBindVertexArray(self.vao)
+        gl.glDrawArrays(gl.GL_POINTS, 0, self.vertex_count)
+
     def delete(self) -> None:
         gl.glDeleteBuffers(2, (gl.GLuint * 2)(self.vbo, self.ibo))
         gl.glDeleteVertexArrays(1, (gl.GLuint * 1)(self.vao))

@@ -20,18 +20,17 @@ from datetime import datetime
 from pathlib import Path
 from typing import TextIO
 
-import numpy as np
 import pyglet
 import pyglet.shapes
 import pyglet.text
 from PIL import Image
-from pyglet import gl
 from pyglet.window import key, mouse
 
 from eggscene.app import hud
 from eggscene.app.controllers import SceneControls
 from eggscene.app.input import ACTIONS, InputMap
 from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader
+from eggscene.gl import screen
 from eggscene.gl.overlays import Overlays
 from eggscene.gl.renderer import Renderer
 from eggscene.scene import Scene
@@ -45,18 +44,6 @@ HUD_REFRESH = 0.25  # seconds between frame-time updates on the HUD: readable, c
 ERROR_COLOR = (255, 110, 110, 255)
 
 
-def gl_config() -> gl.Config | None:
-    """A double-buffered config with a depth buffer: 24 bits if the screen has it, else 16."""
-    display = pyglet.display.get_display()
-    screen = display.get_default_screen()
-    for depth in (24, 16):
-        try:
-            return screen.get_best_config(gl.Config(double_buffer=True, depth_size=depth))
-        except pyglet.window.NoSuchConfigException:
-            continue
-    return None
-
-
 def screenshot_path(scene_path: Path, now: datetime | None = None) -> Path:
     """`<scene stem>-<date>-<time>.png` beside the scene, never overwriting an earlier one."""
     stamp = (now or datetime.now()).strftime("%Y%m%d-%H%M%S")
@@ -66,14 +53,6 @@ def screenshot_path(scene_path: Path, now: datetime | None = None) -> Path:
         path = scene_path.with_name(f"{scene_path.stem}-{stamp}-{n}.png")
         n += 1
     return path
-
-
-def read_framebuffer(width: int, height: int) -> np.ndarray:
-    """(H, W, 3) uint8 of the bound framebuffer, top row first."""
-    pixels = np.empty((height, width, 3), dtype=np.uint8)
-    gl.glPixelStorei(gl.GL_PACK_ALIGNMENT, 1)
-    gl.glReadPixels(0, 0, width, height, gl.GL_RGB, gl.GL_UNSIGNED_BYTE, pixels.ctypes.data)
-    return pixels[::-1]
 
 
 class SceneWindow(pyglet.window.Window):
@@ -89,8 +68,9 @@ class SceneWindow(pyglet.window.Window):
         watcher: FileWatcher | None = None,
     ) -> None:
         width, height = scene.window.size
+        config = screen.window_config()
         super().__init__(
-            width, height, caption=scene.title, resizable=True, vsync=True, config=gl_config()
+            width, height, caption=scene.title, resizable=True, vsync=True, config=config
         )
         self.path, self.out, self.err = path, out, err
         self.renderer = Renderer(scene)
@@ -111,7 +91,7 @@ class SceneWindow(pyglet.window.Window):
         # only its own line changes, and laying out one line costs a fraction of relaying
         # the whole multi-line text (measured side by side: 0.2 ms for one line, 1.9 to 2.7 ms
         # for the whole HUD).
-        self._hud_batch = pyglet.graphics.Batch()
+        self._hud_batch = screen.Batch()
         self._hud_labels: list[pyglet.text.Label] = []
         probe = pyglet.text.Label("M" * 32, font_name=FONT, font_size=FONT_SIZE)
         self._char_width = max(probe.content_width / 32, 1.0)  # monospace: one advance
@@ -313,7 +293,7 @@ class SceneWindow(pyglet.window.Window):
         width, height = self.get_framebuffer_size()
         path = screenshot_path(self.path)
         try:
-            Image.fromarray(read_framebuffer(width, height)).save(path)
+            Image.fromarray(screen.read_framebuffer(width, height)).save(path)
         except OSError as error:
             print(f"screenshot not saved: {error}", file=self.err, flush=True)
             return

@@ -38,10 +38,10 @@ from eggscene.cpu import reference
 from eggscene.geometry import egg
 from eggscene.gl import headless
 from eggscene.scene import Node, Scene
+from eggscene.scene.options import SHADINGS
 from tools import _report
 
 RESOLUTIONS = (8, 16, 32, 64, 128, 256, 512, 1024)
-SHADINGS = ("phong", "gouraud", "flat")
 MEAN_LEVELS = 0.5
 MAX_LEVELS = 2.0
 

@@ -259,6 +259,8 @@ def _default(table: Table, f: Field) -> str:
         return "none"
     if f.required:
         return ""
+    if f.key == "name" and table.auto_name is not None:
+        return "automatic (e.g. `light0`, `egg1`)"
     if isinstance(f.kind, Section | Reference):
         return "none" if table.default(f) is None else f"{f.kind.table().name}'s defaults"
     value = table.file_default(f)

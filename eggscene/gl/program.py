@@ -24,7 +24,11 @@ from eggscene.shading.diagnostics import format_compile_error
 from eggscene.shading.program import ProgramKey, ShaderError
 
 _FLOAT_P = ctypes.POINTER(gl.GLfloat)
-_SETTERS = {"vec3": (gl.glUniform3fv, 3), "float": (gl.glUniform1fv, 1)}  # (setter, floats each)
+_SETTERS = {  # (setter, floats each)
+    "vec4": (gl.glUniform4fv, 4),
+    "vec3": (gl.glUniform3fv, 3),
+    "float": (gl.glUniform1fv, 1),
+}
 
 
 def _driver_log(error: ShaderException) -> str:
@@ -110,7 +114,7 @@ class Program:
         gl.glUseProgram(self.program.id)
 
     def set(self, name: str, glsl_type: str, values: np.ndarray) -> None:
-        """Set a uniform of `glsl_type` ('vec3' or 'float'), or an array of them, from
+        """Set a uniform of `glsl_type` ('vec4', 'vec3' or 'float'), or an array of them, from
         float32 `values`: (3,) or (N, 3) for vec3, (1,) or (N,) for float.
 
         A name this program does not have is skipped: its key left that code out (no u_ks

@@ -62,25 +62,24 @@ class _LightUniforms:
 
     Attributes
     ----------
-    positions : the uniform of each enabled light's position (eye space, set each frame)
+    per_frame : the members of `lights.PER_FRAME` the key has (eye space, set each frame)
     values : (uniform, GLSL type, float32 value) of every other member the key has, for a
         scene already `uploads.as_uploaded`
     """
 
-    positions: tuple[str, ...]
+    per_frame: tuple[lights.Member, ...]
     values: tuple[tuple[str, str, np.ndarray], ...]
 
     @classmethod
     def of(cls, scene: Scene, key: ProgramKey) -> _LightUniforms:
         members = lights.members({name for name, _ in key.defines()})
-        enabled = scene.enabled_lights
         return cls(
-            tuple(lights.uniform_name(i, lights.POSITION) for i in range(len(enabled))),
+            tuple(m for m in members if m in lights.PER_FRAME),
             tuple(
                 (lights.uniform_name(i, m), m.glsl_type, _values(m.value(light)))
-                for i, light in enumerate(enabled)
+                for i, light in enumerate(scene.enabled_lights)
                 for m in members
-                if m is not lights.POSITION
+                if m not in lights.PER_FRAME
             ),
         )
 
@@ -190,23 +189,32 @@ class Renderer:
     def light_positions_eye(
         self, view: np.ndarray, light_positions: Mapping[str, object] | None = None
     ) -> np.ndarray:
-        """(N, 3) float32 eye-space positions of the enabled lights.
+        """(N, 4) float32 eye-space GL positions of the enabled lights (w = 0: directional,
+        xyz the unit vector towards it); see `eye_light_geometry`."""
+        return self.eye_light_geometry(view, light_positions)[0]
 
-        `light_positions` maps light names to (3,) world positions that replace the scene's.
+    def eye_light_geometry(
+        self, view: np.ndarray, light_positions: Mapping[str, object] | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(positions (N, 4), spot axes (N, 3)), float32, eye space, of the enabled lights
+        (`shading.lights.eye_geometry`).
+
+        `light_positions` maps light names to (3,) world positions that replace the scene's
+        (a dragged orbit): a spot keeps aiming at its target or orbit centre, a directional
+        orbit light's direction follows (`Light.travel_direction`).
         """
         overrides = dict(light_positions or {})
         unknown = overrides.keys() - {light.name for light in self.scene.lights}
         if unknown:
             raise KeyError(f"no light named {', '.join(sorted(unknown))} in the scene")
-        world = np.array(
-            [
-                overrides.get(light.name, light.world_position())
-                for light in self.scene.enabled_lights
-            ],
-            dtype=np.float64,
-        ).reshape(-1, 3)
-        eye = world @ view[:3, :3].T + view[:3, 3]  # eye space, float64
-        return uploads.float32(eye)  # a finite float64 beyond float32 stays finite
+        frames = [
+            lights.eye_geometry(light, view, overrides.get(light.name))
+            for light in self.scene.enabled_lights
+        ]
+        positions = np.array([f[0] for f in frames], dtype=np.float64).reshape(-1, 4)
+        axes = np.array([f[1] for f in frames], dtype=np.float64).reshape(-1, 3)
+        # a finite float64 beyond float32 stays finite
+        return uploads.float32(positions), uploads.float32(axes)
 
     def draw(
         self,
@@ -254,9 +262,12 @@ class Renderer:
             lit.use()
             lit.matrix("u_projection", projection.astype(np.float32))
             lit.vec3("u_global_ambient", _rgb(scene.lighting.global_ambient))
-            positions = self.light_positions_eye(view, light_positions)  # (N, 3) eye space
-            for name, position in zip(self._lights.positions, positions, strict=True):
-                lit.set(name, "vec3", position)
+            geometry_eye = dict(
+                zip(lights.PER_FRAME, self.eye_light_geometry(view, light_positions), strict=True)
+            )  # eye space: (N, 4) positions, (N, 3) spot axes
+            for member in self._lights.per_frame:
+                for i, value in enumerate(geometry_eye[member]):
+                    lit.set(lights.uniform_name(i, member), member.glsl_type, value)
             if self._holds.get(self.key) is not self._lights:  # a program keeps its uniforms
                 for name, glsl_type, value in self._lights.values:
                     lit.set(name, glsl_type, value)
@@ -286,15 +297,18 @@ class Renderer:
                 lit.matrix("u_model_view", model_view.astype(np.float32))
                 lit.matrix("u_normal_matrix", _normal_matrix(model_view))
                 self._set_material(lit, item.node.material)
+                if self.key.two_sided:
+                    self._set_material(lit, item.node.back_material or item.node.material,
+                                       "u_back_")
                 mesh.draw()
 
-    def _set_material(self, lit: LitProgram, material: Material) -> None:
-        lit.vec3("u_ka", _rgb(material.ambient))
-        lit.vec3("u_kd", _rgb(material.diffuse))
-        lit.vec3("u_ks", _rgb(material.specular))
-        lit.vec3("u_ke", _rgb(material.emission))
+    def _set_material(self, lit: LitProgram, material: Material, prefix: str = "u_") -> None:
+        lit.vec3(f"{prefix}ka", _rgb(material.ambient))
+        lit.vec3(f"{prefix}kd", _rgb(material.diffuse))
+        lit.vec3(f"{prefix}ks", _rgb(material.specular))
+        lit.vec3(f"{prefix}ke", _rgb(material.emission))
         # as_uploaded's material: n <= float32's largest (inf would make pow(1, n) NaN)
-        lit.float("u_shininess", self._uploaded.lighting.shininess(material))
+        lit.float(f"{prefix}shininess", self._uploaded.lighting.shininess(material))
 
     def delete(self) -> None:
         """Free the programs and buffers (in this renderer's context)."""

@@ -1,4 +1,4 @@
-"""The point lights as the shader sees them: one table, from a scene `Light` to GLSL.
+"""The lights as the shader sees them: one table, from a scene `Light` to GLSL.
 
 `MEMBERS` lists the fields of GLSL's `struct Light`, each under the name of the scene's
 attribute it comes from (`linear` is `light.attenuation.linear` in Python and
@@ -6,16 +6,20 @@ attribute it comes from (`linear` is `light.attenuation.linear` in Python and
 (the generated chunk `light_uniforms`, included by `lights_pars.glsl`), the uniforms a
 program must have (`ProgramKey.uniforms`), what the upload policy clips (`uploads`) and
 what the renderer packs. A new light key touches `scene/light.py`, this table, the GLSL
-chunk that uses it and the CPU reference. No GL here.
+chunk that uses it and the CPU reference. `eye_geometry` gives the members set each frame
+(the position, with w = 0 for a directional light, and a spot's axis), for the renderer and
+the CPU reference alike. No GL here.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable, Collection
 from dataclasses import dataclass
-from functools import reduce
 from itertools import groupby
+
+import numpy as np
 
 from eggscene.scene import Light
 
@@ -32,14 +36,18 @@ class Member:
 
     Attributes
     ----------
-    name : the GLSL field's name, and the last part of `source`
-    glsl_type : 'vec3' or 'float'
+    name : the GLSL field's name: the last part of `source`, prefixed by `convert`'s name
+        when the value is converted (`cos_cutoff` is cos(spot.cutoff))
+    glsl_type : 'vec4', 'vec3' or 'float'
     source : the attribute path of its value on a scene `Light` (already
-        `uploads.as_uploaded`), e.g. 'attenuation.linear'; None for the position, which the
-        renderer moves into eye space each frame
+        `uploads.as_uploaded`), e.g. 'attenuation.linear'; None for the members set each
+        frame (`PER_FRAME`: the position and the spot's axis, moved into eye space)
     define : the #define the field exists under (None: always), so that a program without
         specular neither declares nor expects the light's specular colour
     comment : what it is, for the declaration
+    default : the value when `source` passes through None (a point light's `spot`, in a
+        program that also draws a spot): the one that changes nothing
+    convert : applied to the scene's value before it is uploaded (math.cos for the cutoff)
     """
 
     name: str
@@ -47,17 +55,34 @@ class Member:
     source: str | None
     define: str | None
     comment: str
+    default: object = None
+    convert: Callable[[float], float] | None = None
 
-    def value(self, light: Light) -> object:
-        """Its value for `light`: a (3,) tuple for a vec3, a float for a float."""
+    def scene_value(self, light: Light) -> object:
+        """The scene's value (before `convert`), or None when `source` passes through None."""
         if self.source is None:
             raise ValueError(f"{self.name} is set each frame, not read off the scene's light")
-        return reduce(getattr, self.source.split("."), light)
+        value: object = light
+        for part in self.source.split("."):
+            if value is None:
+                return None
+            value = getattr(value, part)
+        return value
+
+    def value(self, light: Light) -> object:
+        """Its uploaded value for `light`: a (3,) tuple for a vec3, a float for a float."""
+        value = self.scene_value(light)
+        if value is None:
+            value = self.default
+        return self.convert(value) if self.convert is not None else value
 
     def replaced(self, light: Light, value: object) -> Light:
-        """`light` with this member's value replaced by `value` (for the upload policy)."""
+        """`light` with this member's scene value replaced by `value` (for the upload
+        policy); `light` itself when it has none (no `spot`)."""
         if self.source is None:
             raise ValueError(f"{self.name} is not a value of the scene's light")
+        if self.scene_value(light) is None:
+            return light
         return _replaced(light, self.source, value)
 
 
@@ -68,8 +93,17 @@ def _replaced(obj: object, path: str, value: object) -> object:
 
 
 # fmt: off
-POSITION = Member("position", "vec3", None, None, "eye space, set each frame")
-"""The one member the renderer computes each frame (world space moved by the view)."""
+POSITION = Member("position", "vec4", None, None,
+                  "eye space, set each frame; w = 0: directional, xyz unit, towards it")
+"""The light's place in eye space (world space moved by the view), w = 1; for a directional
+light (-direction, 0) moved by the view's rotation, as GL_POSITION."""
+
+SPOT_DIRECTION = Member("spot_direction", "vec3", None, "USE_SPOT",
+                        "D, the cone's axis, eye space, unit; set each frame")
+"""A spot's axis in eye space (moved by the view's rotation); zero for other lights."""
+
+PER_FRAME = (POSITION, SPOT_DIRECTION)
+"""The members the renderer computes each frame (`eye_geometry`), not read off the light."""
 
 MEMBERS = (
     POSITION,
@@ -79,6 +113,11 @@ MEMBERS = (
     Member("constant",  "float", "attenuation.constant",  "USE_ATTENUATION", "att = 1 / (constant"),
     Member("linear",    "float", "attenuation.linear",    "USE_ATTENUATION", "  + linear d"),
     Member("quadratic", "float", "attenuation.quadratic", "USE_ATTENUATION", "  + quadratic d^2)"),
+    SPOT_DIRECTION,
+    Member("cos_cutoff", "float", "spot.cutoff",          "USE_SPOT",        "cos(cutoff)",
+           default=math.pi, convert=math.cos),
+    Member("exponent",  "float", "spot.exponent",         "USE_SPOT",        "(-L.D)^exponent",
+           default=0.0),
 )
 # fmt: on
 """The struct's fields in declaration order."""
@@ -100,11 +139,49 @@ def uniform_name(index: int, member: Member) -> str:
 
 
 def uploaded(light: Light, clip: Callable[[object], object]) -> Light:
-    """`light` with `clip` applied to every value the table uploads (not the position)."""
+    """`light` with `clip` applied to every scene value the table uploads (not the members
+    set each frame)."""
     for m in MEMBERS:
-        if m.source is not None:
-            light = m.replaced(light, clip(m.value(light)))
+        if m.source is not None and m.scene_value(light) is not None:
+            light = m.replaced(light, clip(m.scene_value(light)))
     return light
+
+
+def eye_geometry(
+    light: Light, view: np.ndarray, position: object | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The members set each frame: (position (4,), spot axis (3,)), float64, eye space.
+
+    Parameters
+    ----------
+    light : an enabled light
+    view : (4, 4) world -> eye matrix
+    position : (3,) world position replacing the light's own (an orbit being dragged); a
+        spot then keeps aiming at its target or its orbit's centre and a directional orbit
+        light shines from it towards its centre (`Light.travel_direction`)
+
+    Returns
+    -------
+    position : (x, y, z, 1), the light's place in eye space; for a directional light
+        (-direction, 0), the unit vector towards it moved by the view's rotation only, as
+        OpenGL moves a GL_POSITION with w = 0
+    spot_direction : a spot's unit axis moved by the view's rotation; zero for other lights
+    """
+    rotation = view[:3, :3]
+    here = None if position is None else np.asarray(position, dtype=np.float64)
+    axis = np.zeros(3)
+    if light.type == "directional":
+        towards = _unit(rotation @ -light.travel_direction(here))
+        return np.append(towards, 0.0), axis
+    world = light.world_position() if here is None else here
+    if light.type == "spot":
+        axis = _unit(rotation @ light.travel_direction(here))
+    return np.append(world @ rotation.T + view[:3, 3], 1.0), axis
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    length = float(np.linalg.norm(v))
+    return v / length if length > 0 else v
 
 
 def declaration() -> str:

@@ -39,6 +39,9 @@ class ProgramKey:
     attenuation : bool, whether any light has attenuation other than (1, 0, 0)
     attenuate_ambient : bool, whether the light's ambient term is attenuated too
     emission : bool, whether any drawn material emits
+    directional : bool, whether any light is directional (GL_POSITION w = 0)
+    spot : bool, whether any light is a spot (its cone and exponent)
+    two_sided : bool, back faces lit with -N and the back material (GL_LIGHT_MODEL_TWO_SIDE)
     clamp_output : bool, clamp the colour to [0, 1] (False only for NaN diagnostics, where
         a clamp would hide a NaN on drivers whose min/max drop NaN, as llvmpipe's do)
     """
@@ -50,6 +53,9 @@ class ProgramKey:
     attenuation: bool = False
     attenuate_ambient: bool = False
     emission: bool = False
+    directional: bool = False
+    spot: bool = False
+    two_sided: bool = False
     clamp_output: bool = True
 
     def __post_init__(self) -> None:
@@ -65,7 +71,8 @@ class ProgramKey:
             _check_choice("specular", self.specular, MODELS)
             _check_choice("viewer", self.viewer, VIEWERS)
         if self.num_point_lights == 0:
-            object.__setattr__(self, "attenuation", False)
+            for name in ("attenuation", "directional", "spot", "two_sided"):
+                object.__setattr__(self, name, False)  # without lights both sides look alike
         if not self.attenuation:
             object.__setattr__(self, "attenuate_ambient", False)
 
@@ -73,11 +80,14 @@ class ProgramKey:
     def for_scene(cls, scene: Scene, clamp_output: bool = True) -> ProgramKey:
         """The key of the program that draws `scene`: only what its drawn objects need."""
         lights = scene.enabled_lights
+        lighting = scene.lighting
         materials = [item.node.material for item in scene.draw_items()]
+        if lighting.two_sided:
+            materials += [item.node.back_material or item.node.material
+                          for item in scene.draw_items()]
         specular = any(m.has_specular for m in materials) and any(
             any(c > 0 for c in light.specular) for light in lights
         )
-        lighting = scene.lighting
         return cls(
             num_point_lights=len(lights),
             shading=lighting.shading,
@@ -86,6 +96,9 @@ class ProgramKey:
             attenuation=any(not light.attenuation.is_none for light in lights),
             attenuate_ambient=lighting.attenuate_ambient,
             emission=any(m.has_emission for m in materials),
+            directional=any(light.type == "directional" for light in lights),
+            spot=any(light.type == "spot" for light in lights),
+            two_sided=lighting.two_sided,
             clamp_output=clamp_output,
         )
 
@@ -113,6 +126,8 @@ class ProgramKey:
             names += ["u_ks", "u_shininess"]
         if self.emission:
             names.append("u_ke")
+        if self.two_sided:
+            names += [f"u_back_{name[2:]}" for name in names if name in _MATERIAL_UNIFORMS]
         defined = {name for name, _ in self.defines()}
         return (*names, *lights.uniform_names(self.num_point_lights, defined))
 
@@ -129,9 +144,19 @@ class ProgramKey:
             out.append(("ATTENUATE_AMBIENT", ""))
         if self.emission:
             out.append(("USE_EMISSION", ""))
+        if self.directional:
+            out.append(("USE_DIRECTIONAL", ""))
+        if self.spot:
+            out.append(("USE_SPOT", ""))
+        if self.two_sided:
+            out.append(("TWO_SIDED", ""))
         if self.clamp_output:
             out.append(("CLAMP_OUTPUT", ""))
         return tuple((name.upper(), value) for name, value in out) + constants.defines()
+
+
+_MATERIAL_UNIFORMS = ("u_ka", "u_kd", "u_ks", "u_shininess", "u_ke")
+"""The material's uniforms; with two_sided each has a u_back_ twin for the back faces."""
 
 
 def _check_choice(name: str, value: object, choices: tuple[str, ...]) -> None:

@@ -45,7 +45,10 @@ def as_uploaded(scene: Scene) -> Scene:
 
     def node(n: Node) -> Node:
         children = tuple(node(c) for c in n.children)
-        return dataclasses.replace(n, material=material(n.material), children=children)
+        back = None if n.back_material is None else material(n.back_material)
+        return dataclasses.replace(
+            n, material=material(n.material), back_material=back, children=children
+        )
 
     def light(li: Light) -> Light:
         # every value the lights' uniform table uploads (the position is clipped in eye space)

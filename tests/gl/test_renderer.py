@@ -529,15 +529,15 @@ def test_compile_error_names_the_chunk_with_numbered_lines(gl_context, sphere):
     from eggscene.shading.assemble import _chunk_file
 
     broken = _chunk_file("lighting").replace(
-        "vec3 color = u_ka * u_global_ambient;", "vec3 color = u_ka * u_no_such_uniform;"
+        "vec3 color = m.ka * u_global_ambient;", "vec3 color = m.ka * u_no_such_uniform;"
     )
-    fault = broken.split("\n").index("    vec3 color = u_ka * u_no_such_uniform;") + 1
+    fault = broken.split("\n").index("    vec3 color = m.ka * u_no_such_uniform;") + 1
     with pytest.raises(ShaderError) as error:
         Renderer(make_scene(), chunks={"lighting": broken}, meshes={SPHERE: sphere})
     message = str(error.value)
     assert f"lighting.glsl:{fault}:" in message
     assert "u_no_such_uniform" in message
-    assert f"> {fault} |     vec3 color = u_ka * u_no_such_uniform;" in message
+    assert f"> {fault} |     vec3 color = m.ka * u_no_such_uniform;" in message
     assert f"  {fault - 1} | " in message and f"  {fault + 1} | " in message
 
 

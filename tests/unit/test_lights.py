@@ -4,11 +4,13 @@ generated from it, each field under its define. No GL here."""
 from __future__ import annotations
 
 import dataclasses
+import math
 import re
 
 import pytest
 
 from eggscene.scene import Attenuation, Light
+from eggscene.scene.light import Spot
 from eggscene.shading import lights
 from eggscene.shading.assemble import program_sources
 from eggscene.shading.diagnostics import preprocess
@@ -16,27 +18,33 @@ from eggscene.shading.program import ProgramKey
 
 LIGHT = Light("key", diffuse=(0.1, 0.2, 0.3), specular=(0.4, 0.5, 0.6), ambient=(0.7, 0.8, 0.9),
               attenuation=Attenuation(1.5, 0.25, 0.125))  # fmt: skip
+SPOT_LIGHT = Light("lamp", type="spot", spot=Spot(direction=(0, -1, 0), cutoff=0.5, exponent=4))
 
 
 def test_each_member_is_named_as_the_scene_names_it():
     for member in lights.MEMBERS:
         if member.source is None:
-            assert member is lights.POSITION
+            assert member in lights.PER_FRAME
             continue
         *path, last = member.source.split(".")
-        assert member.name == last  # `linear` stays `linear`
-        owner = LIGHT
+        converted = member.convert.__name__ + "_" if member.convert is not None else ""
+        assert member.name == converted + last  # `linear` stays `linear`; cos(cutoff) cos_cutoff
+        owner = SPOT_LIGHT
         for part in path:
             owner = getattr(owner, part)
         assert last in {f.name for f in dataclasses.fields(owner)}
     assert lights.POSITION.name in {f.name for f in dataclasses.fields(Light)}
+    assert lights.PER_FRAME == (lights.POSITION, lights.SPOT_DIRECTION)
 
 
 def test_values_come_off_the_scene_light():
     values = {m.name: m.value(LIGHT) for m in lights.MEMBERS if m.source is not None}
     assert values == {"ambient": (0.7, 0.8, 0.9), "diffuse": (0.1, 0.2, 0.3),
                       "specular": (0.4, 0.5, 0.6), "constant": 1.5, "linear": 0.25,
-                      "quadratic": 0.125}  # fmt: skip
+                      "quadratic": 0.125, "cos_cutoff": -1.0, "exponent": 0.0}  # fmt: skip
+    spot = {m.name: m.value(SPOT_LIGHT) for m in lights.MEMBERS if m.define == "USE_SPOT"
+            and m.source is not None}  # fmt: skip
+    assert spot == {"cos_cutoff": math.cos(0.5), "exponent": 4.0}
     with pytest.raises(ValueError, match="set each frame"):
         lights.POSITION.value(LIGHT)
 

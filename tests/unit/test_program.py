@@ -85,11 +85,11 @@ def test_shading_defines_choose_the_stage_that_lights(shading):
     code = {source.stage: preprocess(source.text) for source in program_sources(key)}
     assert tuple(code) == key.stages
     assert ("geometry" in code) == (shading == "flat")
-    assert ("shade(p.xyz, n)" in code["vertex"]) == (shading == "gouraud")
-    assert ("shade(v_position, n)" in code["fragment"]) == (shading == "phong")
+    assert ("shade(p.xyz, n, front_material())" in code["vertex"]) == (shading == "gouraud")
+    assert ("shade(v_position, n, front_material())" in code["fragment"]) == (shading == "phong")
     assert ("shade(" in code["fragment"]) == (shading == "phong")
     if shading == "flat":
-        assert "shade((a + b + c) / 3.0, n)" in code["geometry"]
+        assert "shade((a + b + c) / 3.0, n, front_material())" in code["geometry"]
         assert "flat out vec3 g_color;" in code["geometry"]
         assert "flat in vec3 g_color;" in code["fragment"]
 
@@ -208,7 +208,7 @@ def test_shipped_chunks():
 
 
 def broken_lighting() -> tuple[dict[str, str], int]:
-    text = _chunk_file("lighting").replace("vec3 color = u_ka", "vec3 color = u_nope", 1)
+    text = _chunk_file("lighting").replace("vec3 color = m.ka", "vec3 color = u_nope", 1)
     return {"lighting": text}, text.split("\n").index(
         "    vec3 color = u_nope * u_global_ambient;"
     ) + 1

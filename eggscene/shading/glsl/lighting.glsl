@@ -1,36 +1,50 @@
-// The exercise's lighting formula (SCENE_FORMAT.md), per channel, for one surface point:
+// The exercise's lighting formula (SCENE_FORMAT.md), per channel, for one surface point,
+// extended to the whole of OpenGL 1.x's (format v2):
 //
-//   I = ke + ka*Ga + sum over lights [ ka*Ia*(att if attenuate_ambient else 1)
-//                    + att * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
+//   I = ke + ka*Ga + sum over lights [ ka*Ia*spot*(att if attenuate_ambient else 1)
+//                    + att*spot * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
 //   S = R.V, R = reflect(-L, N) (model phong)  or  S = N.H, H = normalize(L + V) (blinn)
+//   L = normalize(position - p), or for a directional light (w = 0) the unit vector
+//       position.xyz towards it, with att = 1
+//   spot = 1 (point and directional lights, cutoff 180), else 0 outside the cone and
+//          max(-L.D, 0)^exponent inside (lights_pars: spot_factor)
+//
+// The spot factor multiplies the light's ambient term too, always, as the OpenGL 1.x
+// specification writes it (section 2.14.1: att_i * spot_i * (acm*acli + ...)): a spot's own
+// ambient lights only its cone. The attenuation multiplies it only with attenuate_ambient
+// (the exercise's formula does not; OpenGL, the fixed-function preset, does).
 //
 // Every vector is in eye space: the eye at the origin looking down -z.
-// Lighting is one-sided, as OpenGL's default: N is used as given, also on back faces, so a
-// back face is lit as the front face at the same point would be.
+// Lighting is one-sided by default, as OpenGL's: N is used as given, also on back faces. With
+// TWO_SIDED the caller lights a back face (gl_FrontFacing false: wound clockwise on screen,
+// as glFrontFace decides it) with -N and the back material, as GL_LIGHT_MODEL_TWO_SIDE.
 // Cases that would give NaN, and what they give instead:
 // - a zero normal N (zero-length vertex normal or an interpolated normal that cancels):
 //   N.L = 0, so only the ambient terms and emission light the point;
 // - a light exactly at the point (d = 0, L undefined): L = 0, so that light adds its ambient
-//   term only (att is evaluated at d = 0);
-// - shininess n = 0: the specular factor is 1 wherever N.L > 0 (0^0 = 1, as OpenGL);
+//   term only (att is evaluated at d = 0; a spot there adds nothing: -L.D = 0 is outside
+//   every cone);
+// - shininess n = 0: the specular factor is 1 wherever N.L > 0 (0^0 = 1, as OpenGL); spot
+//   exponent 0: the spot factor is 1 inside the cone, also where -L.D = 0;
 // - a light inside a closed object: the outer surface faces away from it (N.L < 0), so it
 //   adds its ambient term only;
 // - colours as large as float32 allows (the renderer clips the file's values to FLOAT32_MAX):
 //   a product can overflow to +inf, and inf * 0 (att = 0 for a far light, a specular
 //   factor of 0, a light colour of 0) is NaN. So each light term multiplies its scalar
-//   factor (att * N.L, att * the specular factor, or att: finite, in [0, 1e6]) into the
-//   material colour first, caps that at FLOAT32_MAX, and only then multiplies by the light's
-//   colour. Every factor is finite and >= 0, so each term, and the sum, is finite or +inf,
-//   never NaN. The cap changes a value only where a material colour times its scalar factor
-//   passes FLOAT32_MAX, so never for material colours up to FLOAT32_MAX / 1e6 ~ 3.4e32: for
-//   those, each term and the sum are the formula's value in float32 arithmetic, +inf where
-//   that value overflows float32 (gouraud then caps it at the vertex, lit_vertex).
+//   factor (att * spot * N.L, att * spot * the specular factor, or att * spot: finite, in
+//   [0, 1e6]) into the material colour first, caps that at FLOAT32_MAX, and only then
+//   multiplies by the light's colour. Every factor is finite and >= 0, so each term, and the
+//   sum, is finite or +inf, never NaN. The cap changes a value only where a material colour
+//   times its scalar factor passes FLOAT32_MAX, so never for material colours up to
+//   FLOAT32_MAX / 1e6 ~ 3.4e32: for those, each term and the sum are the formula's value in
+//   float32 arithmetic, +inf where that value overflows float32 (gouraud then caps it at the
+//   vertex, lit_vertex).
 
-vec3 shade(vec3 p, vec3 n)  // p: eye space point; n: eye space unit normal, or zero
+vec3 shade(vec3 p, vec3 n, Material m)  // p: eye space point; n: eye space unit normal, or 0
 {
-    vec3 color = u_ka * u_global_ambient;
+    vec3 color = m.ka * u_global_ambient;
 #if defined(USE_EMISSION)
-    color += u_ke;
+    color += m.ke;
 #endif
 #if NUM_POINT_LIGHTS > 0
 #if defined(USE_SPECULAR)
@@ -41,28 +55,44 @@ vec3 shade(vec3 p, vec3 n)  // p: eye space point; n: eye space unit normal, or 
 #endif
 #endif
     for (int i = 0; i < NUM_POINT_LIGHTS; ++i) {
-        float d;                                                     // light to point distance
-        vec3 l = direction_and_length(u_lights[i].position - p, d);  // eye space, unit or zero
+        float d;  // light to point distance (0 for a directional light)
+        vec3 l;   // eye space, unit or zero: towards the light
+#if defined(USE_DIRECTIONAL)
+        if (u_lights[i].position.w == 0.0) {
+            l = u_lights[i].position.xyz;  // unit, moved by the view's rotation on the CPU
+            d = 0.0;
+        } else {
+            l = direction_and_length(u_lights[i].position.xyz - p, d);
+        }
+#else
+        l = direction_and_length(u_lights[i].position.xyz - p, d);
+#endif
 #if defined(USE_ATTENUATION)
         float att = attenuation(u_lights[i], d);
 #else
-        const float att = 1.0;
+        float att = 1.0;
 #endif
 #if defined(ATTENUATE_AMBIENT)
-        color += capped(u_ka * att) * u_lights[i].ambient;
+        float ambient_att = att;
 #else
-        color += u_ka * u_lights[i].ambient;
+        float ambient_att = 1.0;
 #endif
+#if defined(USE_SPOT)
+        float spot = spot_factor(u_lights[i], l);
+        att *= spot;
+        ambient_att *= spot;
+#endif
+        color += capped(m.ka * ambient_att) * u_lights[i].ambient;
         float n_dot_l = dot(n, l);
         if (n_dot_l > 0.0) {
-            color += capped(u_kd * (att * n_dot_l)) * u_lights[i].diffuse;
+            color += capped(m.kd * (att * n_dot_l)) * u_lights[i].diffuse;
 #if defined(USE_SPECULAR)
 #if defined(SPECULAR_BLINN)
             float s = dot(n, safe_normalize(l + v));
 #else
             float s = dot(reflect(-l, n), v);
 #endif
-            color += capped(u_ks * (att * specular_power(s, u_shininess))) * u_lights[i].specular;
+            color += capped(m.ks * (att * specular_power(s, m.shininess))) * u_lights[i].specular;
 #endif
         }
     }

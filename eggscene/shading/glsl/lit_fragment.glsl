@@ -1,12 +1,20 @@
 #version 330 core
 // The fragment stage of the lit program: per-fragment lighting for phong shading; for
 // gouraud shading the vertex colours interpolated, for flat shading the triangle's one
-// colour (lit in lit_geometry).
+// colour (lit in lit_geometry). With TWO_SIDED a back face (gl_FrontFacing false: clockwise
+// on screen, as glFrontFace decides it) takes its back colour, lit with -N and the back
+// material, as GL_LIGHT_MODEL_TWO_SIDE.
 
 #if defined(SHADING_GOURAUD)
 in vec3 v_color;        // lit and clamped at the vertices
+#if defined(TWO_SIDED)
+in vec3 v_back_color;   // the same, for the back face
+#endif
 #elif defined(SHADING_FLAT)
 flat in vec3 g_color;   // lit and clamped once per triangle, not interpolated
+#if defined(TWO_SIDED)
+flat in vec3 g_back_color;
+#endif
 #else
 #include <safe_math>
 #include <material_pars>
@@ -20,13 +28,22 @@ layout(location = 0) out vec4 frag_color;
 
 void main()
 {
-#if defined(SHADING_GOURAUD)
+#if defined(SHADING_GOURAUD) && defined(TWO_SIDED)
+    vec3 color = gl_FrontFacing ? v_color : v_back_color;
+#elif defined(SHADING_GOURAUD)
     vec3 color = v_color;
+#elif defined(SHADING_FLAT) && defined(TWO_SIDED)
+    vec3 color = gl_FrontFacing ? g_color : g_back_color;
 #elif defined(SHADING_FLAT)
     vec3 color = g_color;
 #else
     vec3 n = safe_normalize(v_normal);  // eye space
-    vec3 color = shade(v_position, n);
+#if defined(TWO_SIDED)
+    vec3 color = gl_FrontFacing ? shade(v_position, n, front_material())
+                                : shade(v_position, -n, back_material());
+#else
+    vec3 color = shade(v_position, n, front_material());
+#endif
 #endif
 #if defined(CLAMP_OUTPUT)
     color = clamp(color, 0.0, 1.0);

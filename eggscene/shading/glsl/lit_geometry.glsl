@@ -16,6 +16,9 @@ uniform mat4 u_model_view;  // object -> eye space
 
 in vec3 v_position[];   // eye space, the corners in the mesh's winding order
 flat out vec3 g_color;  // the triangle's lit colour, clamped as the framebuffer would
+#if defined(TWO_SIDED)
+flat out vec3 g_back_color;  // the same for its back face (-N, the back material)
+#endif
 
 void main()
 {
@@ -26,13 +29,22 @@ void main()
     if (determinant(mat3(u_model_view)) < 0.0) {
         n = -n;
     }
-    vec3 color = shade((a + b + c) / 3.0, n);  // at the centroid, eye space
+    vec3 color = shade((a + b + c) / 3.0, n, front_material());  // at the centroid, eye space
+#if defined(TWO_SIDED)
+    vec3 back_color = shade((a + b + c) / 3.0, -n, back_material());
+#endif
 #if defined(CLAMP_OUTPUT)
     color = clamp(color, 0.0, 1.0);
+#if defined(TWO_SIDED)
+    back_color = clamp(back_color, 0.0, 1.0);
+#endif
 #endif
     for (int i = 0; i < 3; ++i) {  // the same winding out as in, so culling is unchanged
         gl_Position = gl_in[i].gl_Position;  // clip space
         g_color = color;
+#if defined(TWO_SIDED)
+        g_back_color = back_color;
+#endif
         EmitVertex();
     }
     EndPrimitive();

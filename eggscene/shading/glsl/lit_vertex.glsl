@@ -18,6 +18,9 @@ uniform mat3 u_normal_matrix;  // inverse transpose of u_model_view's 3x3: norma
 #include <lights_pars>
 #include <lighting>
 out vec3 v_color;  // lit colour of this vertex, clamped as OpenGL clamps it
+#if defined(TWO_SIDED)
+out vec3 v_back_color;  // the same for the back face: -N and the back material
+#endif
 #else
 out vec3 v_position;  // eye space: to the fragment stage (phong), the geometry stage (flat)
 #if defined(SHADING_PHONG)
@@ -31,9 +34,15 @@ void main()
     gl_Position = u_projection * p;                 // clip space
 #if defined(SHADING_GOURAUD)
     vec3 n = safe_normalize(u_normal_matrix * a_normal);  // eye space
-    v_color = shade(p.xyz, n);
+    v_color = shade(p.xyz, n, front_material());
+#if defined(TWO_SIDED)
+    v_back_color = shade(p.xyz, -n, back_material());
+#endif
 #if defined(CLAMP_OUTPUT)
     v_color = clamp(v_color, 0.0, 1.0);  // per vertex, before interpolation, as OpenGL does
+#if defined(TWO_SIDED)
+    v_back_color = clamp(v_back_color, 0.0, 1.0);
+#endif
 #else
     // Unclamped (the float target): an inf would interpolate to NaN, and so can a colour near
     // FLOAT32_MAX beside a small one, since interpolation works with differences scaled by
@@ -41,6 +50,9 @@ void main()
     // 1.3e30): "beyond any colour", with 8 decades of room for the interpolation's
     // intermediates.
     v_color = min(v_color, vec3(GOURAUD_VERTEX_MAX));
+#if defined(TWO_SIDED)
+    v_back_color = min(v_back_color, vec3(GOURAUD_VERTEX_MAX));
+#endif
 #endif
 #else
     v_position = p.xyz;

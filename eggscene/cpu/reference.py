@@ -7,13 +7,20 @@ and `render_frame` also says which pixels are safe to compare (away from silhoue
 
 The formula, per channel, with every vector a unit vector in eye space::
 
-    I = ke + ka*Ga + sum over enabled lights [ ka*Ia*(att if attenuate_ambient else 1)
-                      + att * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
-    att = 1 / (constant + linear*d + quadratic*d^2)
+    I = ke + ka*Ga + sum over enabled lights [ ka*Ia*spot*(att if attenuate_ambient else 1)
+                      + att*spot * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
+    att = 1 / (constant + linear*d + quadratic*d^2)     (1 for a directional light)
+    L = normalize(position - p), or a directional light's -direction (GL's w = 0)
+    spot = 1 (point, directional, cutoff 180); 0 where -L.D < cos(cutoff); else (-L.D)^exponent
     S = R.V, R = reflect(-L, N)   (model phong)      S = N.H, H = normalize(L + V)   (blinn)
     V = normalize(-p)             (viewer local)     V = (0, 0, 1)                (infinite)
 
-clamped to [0, 1]. Lighting is one-sided: normals are used as given, as OpenGL's default.
+clamped to [0, 1]. The spot factor multiplies the light's ambient term too, always, as the
+OpenGL 1.x specification (2.14.1: att * spot * (acm*acli + ...)); the attenuation only with
+attenuate_ambient (lighting.glsl says the same). Lighting is one-sided: normals are used as
+given, as OpenGL's default; with `lighting.two_sided` a back face (clockwise on screen, for a
+mirrored node counter-clockwise, as the renderer's glFrontFace) is lit with -N and the node's
+back material.
 Where it is evaluated depends on the shading mode, as in the GPU program: per fragment
 (phong), per vertex and then interpolated (gouraud), or once per triangle, at its centroid with
 its face normal, the colour filling the triangle (flat).
@@ -30,18 +37,24 @@ from eggscene.cpu import raster
 from eggscene.geometry import transform
 from eggscene.geometry.mesh import Mesh
 from eggscene.scene import MAX_LIGHTS, RGB, Attenuation, Light, Lighting, Material, Scene, Shape
+from eggscene.shading import lights as light_table
 from eggscene.shading.constants import MIN_ATTENUATION_DENOMINATOR
 
 
 @dataclass(frozen=True, eq=False)
 class EyeLight:
-    """A point light as the shader sees it: its position already in eye space.
+    """A light as the shader sees it: its position (and axis) already in eye space.
 
     Attributes
     ----------
-    position : (3,) float64, eye space
+    position : (3,) float64, eye space; for a directional light (w = 0) the unit vector
+        towards it
     ambient, diffuse, specular : RGB intensities Ia, Id, Is
     attenuation : the 1 / (c + l d + q d^2) coefficients
+    w : 1 for a point or spot light, 0 for a directional one (GL_POSITION's w)
+    spot_direction : (3,) float64 unit, eye space, a spot's axis; None: no cone
+    cutoff : the cone's half-angle in radians, pi for none
+    exponent : spot = (-L.D)^exponent inside the cone
     """
 
     position: np.ndarray
@@ -49,16 +62,40 @@ class EyeLight:
     diffuse: RGB
     specular: RGB
     attenuation: Attenuation
+    w: float = 1.0
+    spot_direction: np.ndarray | None = None
+    cutoff: float = np.pi
+    exponent: float = 0.0
 
 
-def eye_lights(lights: Sequence[Light], view: np.ndarray) -> tuple[EyeLight, ...]:
-    """The enabled `lights` moved into eye space by the world -> eye matrix `view` (4, 4)."""
+def eye_lights(
+    lights: Sequence[Light],
+    view: np.ndarray,
+    light_positions: Mapping[str, object] | None = None,
+) -> tuple[EyeLight, ...]:
+    """The enabled `lights` moved into eye space by the world -> eye matrix `view` (4, 4),
+    as the renderer moves them (`shading.lights.eye_geometry`); `light_positions` maps names
+    to (3,) world positions that replace the lights' own (dragged orbits)."""
     out = []
+    overrides = dict(light_positions or {})
     for light in lights:
         if not light.enabled:
             continue
-        p = view @ np.append(light.world_position(), 1.0)
-        out.append(EyeLight(p[:3], light.ambient, light.diffuse, light.specular, light.attenuation))
+        position, axis = light_table.eye_geometry(light, view, overrides.get(light.name))
+        spot = light.spot if light.type == "spot" else None
+        out.append(
+            EyeLight(
+                position[:3],
+                light.ambient,
+                light.diffuse,
+                light.specular,
+                light.attenuation,
+                w=float(position[3]),
+                spot_direction=axis if spot is not None else None,
+                cutoff=spot.cutoff if spot is not None else np.pi,
+                exponent=spot.exponent if spot is not None else 0.0,
+            )
+        )
     if len(out) > MAX_LIGHTS:
         raise ValueError(f"{len(out)} enabled lights; at most {MAX_LIGHTS} are supported")
     return tuple(out)
@@ -107,14 +144,19 @@ def shade(
 
     color = np.broadcast_to(ke + ka * np.asarray(lighting.global_ambient), p.shape).copy()
     for light in lights_eye:
-        to_light = np.asarray(light.position, dtype=np.float64) - p  # eye space
-        d = np.linalg.norm(to_light, axis=1)
-        l_dir = to_light / np.where(d > 0, d, 1.0)[:, None]
+        if light.w == 0:  # directional: the unit vector towards it, no distance
+            l_dir = np.broadcast_to(np.asarray(light.position, dtype=np.float64), p.shape)
+            d = np.zeros(len(p))
+        else:
+            to_light = np.asarray(light.position, dtype=np.float64) - p  # eye space
+            d = np.linalg.norm(to_light, axis=1)
+            l_dir = to_light / np.where(d > 0, d, 1.0)[:, None]
         a = light.attenuation
         # The shader's floor (lights_pars.glsl, the same constant): with constant 0 and the
         # light at the point, att is 1e6, not inf, so that att * 0 is 0, not NaN.
         denominator = a.constant + a.linear * d + a.quadratic * d * d
         att = 1.0 / np.maximum(denominator, MIN_ATTENUATION_DENOMINATOR)[:, None]
+        spot = spot_factor(light, l_dir)[:, None]
         n_dot_l = np.einsum("ij,ij->i", n, l_dir)
         lit = (n_dot_l > 0)[:, None]
         if lighting.model == "phong":
@@ -125,12 +167,24 @@ def shade(
         # 0^0 = 1: with n = 0 the specular factor is 1 wherever the light reaches (N.L > 0).
         spec = np.where(lit, np.power(np.maximum(s, 0.0)[:, None], shininess), 0.0)
         diffuse = np.maximum(n_dot_l, 0.0)[:, None]
-        ambient = ka * np.asarray(light.ambient)
+        ambient = ka * np.asarray(light.ambient) * spot
         color += ambient * att if lighting.attenuate_ambient else ambient
-        color += att * (
+        color += att * spot * (
             kd * np.asarray(light.diffuse) * diffuse + ks * np.asarray(light.specular) * spec
         )
     return np.clip(color, 0.0, 1.0) if clamp else color
+
+
+def spot_factor(light: EyeLight, l_dir: np.ndarray) -> np.ndarray:
+    """(N,) OpenGL 1.x's spot factor at points whose unit (or zero) directions towards the
+    light are `l_dir` (N, 3), eye space: 1 without a cone (cutoff pi); 0 where -L.D <
+    cos(cutoff); else (-L.D)^exponent, 0^0 = 1."""
+    if light.spot_direction is None or light.cutoff >= np.pi:
+        return np.ones(len(l_dir))
+    c = -(l_dir @ np.asarray(light.spot_direction, dtype=np.float64))  # -L.D
+    inside = c >= np.cos(light.cutoff)
+    # numpy's 0.0 ** 0 is 1, as OpenGL's; c >= cos(cutoff) >= 0 inside (cutoff <= 90)
+    return np.where(inside, np.power(np.clip(c, 0.0, 1.0), light.exponent), 0.0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -275,28 +329,56 @@ def render_frame(
             sel = frag_item == index
             if not sel.any():
                 continue
-            material = item.node.material
+            front_material = item.node.material
+            back_material = item.node.back_material or front_material
+            mirrored = np.linalg.det((view @ item.model_matrix)[:3, :3]) < 0
+
+            def lit(points, normals_, front, _f=front_material, _b=back_material):
+                """The colour at `points` of each side: the front's where `front`, else
+                the back's (-N, the back material) with two_sided."""
+                out = shade(points, normals_, _f, lights, lighting, clamp)
+                if lighting.two_sided and not np.all(front):
+                    back = shade(points, -normals_, _b, lights, lighting, clamp)
+                    out = np.where(np.asarray(front)[:, None], out, back)
+                return out
+
+            # A triangle is front-facing when counter-clockwise on screen (for a mirrored
+            # node clockwise: the renderer flips glFrontFace): under a perspective camera the
+            # sign of its eye-space normal towards the eye.
+            frag_tri = frags.triangle[sel]
+            if lighting.two_sided:
+                a, b, c = (positions[triangles[frag_tri, i]] for i in range(3))  # eye space
+                ccw = np.einsum("ij,ij->i", np.cross(b - a, c - a), -a) > 0
+                front = ccw != mirrored
+            else:
+                front = np.ones(len(frag_tri), dtype=bool)
             if lighting.shading == "gouraud":
                 # Lit and clamped (unless `clamp` is off) per vertex, then interpolated, as
-                # GL_SMOOTH does.
+                # GL_SMOOTH does; with two_sided both sides' colours, the face choosing.
                 lo, hi = offsets[index], offsets[index + 1]
-                vertex_color = shade(
-                    positions[lo:hi], normals[lo:hi], material, lights, lighting, clamp
+                vertex_front = shade(
+                    positions[lo:hi], normals[lo:hi], front_material, lights, lighting, clamp
                 )
-                rgb = np.sum(w[sel] * vertex_color[corners[sel] - lo], axis=1)
+                rgb = np.sum(w[sel] * vertex_front[corners[sel] - lo], axis=1)
+                if lighting.two_sided and not np.all(front):
+                    vertex_back = shade(positions[lo:hi], -normals[lo:hi], back_material,
+                                        lights, lighting, clamp)  # fmt: skip
+                    back_rgb = np.sum(w[sel] * vertex_back[corners[sel] - lo], axis=1)
+                    rgb = np.where(front[:, None], rgb, back_rgb)
             elif lighting.shading == "phong":
                 normal = np.sum(w[sel] * normals[corners[sel]], axis=1)
-                rgb = shade(point[sel], normal, material, lights, lighting, clamp)
+                rgb = lit(point[sel], normal, front)
             else:
                 # One colour per triangle: lit once, at the centroid with the face normal.
-                drawn, which = np.unique(frags.triangle[sel], return_inverse=True)
+                drawn, which = np.unique(frag_tri, return_inverse=True)
                 a, b, c = (positions[triangles[drawn, i]] for i in range(3))  # eye space
                 # The face normal of the counter-clockwise winding in object space: a
                 # mirroring model-view (negative scale) reverses the winding in eye space.
                 face = np.cross(b - a, c - a)
-                if np.linalg.det((view @ item.model_matrix)[:3, :3]) < 0:
+                if mirrored:
                     face = -face
-                rgb = shade((a + b + c) / 3, face, material, lights, lighting, clamp)[which]
+                ccw = np.einsum("ij,ij->i", np.cross(b - a, c - a), -a) > 0
+                rgb = lit((a + b + c) / 3, face, ccw != mirrored)[which]
             color[frags.pixel[sel]] = rgb
         item_img[frags.pixel] = frag_item
         tri_img[frags.pixel] = frags.triangle - np.asarray(tri_offsets)[frag_item]

@@ -83,6 +83,11 @@ def orbiting(name: str, color, radius: float, azimuth: float, elevation: float) 
     )
 
 
+MIRROR_NODE = {
+    "rotation": Rotation(axis=(0.0, 1.0, 0.0), angle=math.radians(40)),
+    "scale": (-1.0, 1.0, 1.0),
+}
+
 OPTIONS: dict[str, Scene] = {
     "phong model, phong shading, local viewer": egg_scene(),
     "blinn model": egg_scene(Lighting(model="blinn")),
@@ -138,6 +143,130 @@ OPTIONS: dict[str, Scene] = {
         lights=(dataclasses.replace(KEY_LIGHT, attenuation=EXERCISE_ATT),),
     ),
 }
+
+# ---- issue 12: directional and spot lights, two-sided lighting -----------------------------
+
+AMBIENT_SCENE = Lighting(global_ambient=(0.15, 0.15, 0.15))  # an unlit egg is still drawn
+
+
+def spot(name: str = "lamp", position=(0.0, 6.0, 10.0), cutoff: float = 40.0,
+         exponent: float = 4.0, **spot_keys: object) -> Light:
+    from eggscene.scene.light import Spot
+
+    cone = Spot(cutoff=math.radians(cutoff), exponent=exponent, **spot_keys)
+    return Light(name, type="spot", ambient=(0.1, 0.1, 0.1), position=position, spot=cone)
+
+
+def inside_the_egg(shading: str = "phong", **lighting: object) -> Scene:
+    """The camera and a point light inside the egg: only back faces are seen, lit (with
+    two_sided) by -N and the red back material."""
+    scene = egg_scene(
+        Lighting(shading=shading, two_sided=True, **lighting),
+        lights=(Light("inner", ambient=(0.1, 0.1, 0.1), position=(0.5, 1.0, 0.5)),),
+        back_material=Material(ambient=(0.2, 0.05, 0.05), diffuse=(0.9, 0.2, 0.1),
+                               specular=(0.6, 0.6, 0.6), shininess=12),  # fmt: skip
+    )
+    camera = Camera(eye=(0.0, -1.0, 2.5), target=(0.0, 0.5, -3.0), fov_y=math.radians(60),
+                    near=0.1)  # fmt: skip
+    return dataclasses.replace(scene, camera=camera)
+
+
+SUN = Light("sun", type="directional", position=None, direction=(-0.6, -0.5, -1.0),
+            ambient=(0.1, 0.1, 0.1), diffuse=(1.0, 0.9, 0.7), specular=(1.0, 0.9, 0.7))  # fmt: skip
+LIGHT_TYPES: dict[str, Scene] = {
+    "directional light": egg_scene(lights=(SUN,)),
+    "directional light on an orbit": egg_scene(
+        lights=(dataclasses.replace(orbiting("sun", (1, 1, 1), 10, 60, 30), type="directional",
+                                    attenuation=Attenuation()),)  # fmt: skip
+    ),
+    "directional and point light, blinn, infinite viewer": egg_scene(
+        Lighting(model="blinn", viewer="infinite"), lights=(SUN, KEY_LIGHT)
+    ),
+    "spot, the egg inside the cone": egg_scene(AMBIENT_SCENE, lights=(spot(cutoff=60),)),
+    "spot, the egg outside the cone": egg_scene(
+        AMBIENT_SCENE, lights=(spot(direction=(0.0, 1.0, 0.0)), KEY_LIGHT)
+    ),
+    "spot, the cone's edge across the egg, exponent 0": egg_scene(
+        AMBIENT_SCENE, lights=(spot(cutoff=14, exponent=0.0),)
+    ),
+    "spot, exponent 40, cutoff 90": egg_scene(
+        AMBIENT_SCENE, lights=(spot(cutoff=90, exponent=40.0, target=(0.0, 2.0, 0.0)),)
+    ),
+    "spot with attenuation and attenuated ambient": egg_scene(
+        Lighting(attenuate_ambient=True, global_ambient=(0.1, 0.1, 0.1)),
+        lights=(dataclasses.replace(spot(cutoff=25, exponent=2), ambient=(0.4, 0.4, 0.4),
+                                    attenuation=EXERCISE_ATT),)  # fmt: skip
+    ),
+    "spot, gouraud": egg_scene(
+        Lighting(shading="gouraud", global_ambient=(0.15, 0.15, 0.15)),
+        lights=(spot(cutoff=30, exponent=8),),
+    ),
+    "spot, flat": egg_scene(
+        Lighting(shading="flat", global_ambient=(0.15, 0.15, 0.15)),
+        lights=(spot(cutoff=30, exponent=8),),
+    ),
+    "two-sided, back material, inside the egg": inside_the_egg(),
+    "two-sided, inside the egg, gouraud": inside_the_egg("gouraud"),
+    "two-sided, inside the egg, flat": inside_the_egg("flat"),
+    "two-sided, inside the egg, a spot and the sun": dataclasses.replace(
+        inside_the_egg(), lights=(spot(position=(0.0, 2.0, 0.0), target=(0.0, -3.0, -2.0),
+                                       cutoff=35, exponent=2), SUN)  # fmt: skip
+    ),
+    "two-sided, mirrored node, outside": egg_scene(
+        Lighting(two_sided=True), back_material=Material(diffuse=(1, 0, 0)), **MIRROR_NODE
+    ),
+}
+
+
+def cone_edges(scene: Scene, time: float = 0.0) -> np.ndarray:
+    """(H, W) bool: pixels whose reference colour changes when a spot's cutoff moves by
+    0.05 degrees either way: the cone's edge, where the spot factor jumps and float32's
+    cos(cutoff) may put a pixel on the other side."""
+    def moved(delta: float) -> np.ndarray:
+        lights = tuple(
+            dataclasses.replace(li, spot=dataclasses.replace(
+                li.spot, cutoff=min(li.spot.cutoff + delta, math.pi / 2)))
+            if li.type == "spot" and li.spot.cutoff < math.pi else li
+            for li in scene.lights
+        )  # fmt: skip
+        return reference.render(dataclasses.replace(scene, lights=lights), SIZE, time)
+
+    step = math.radians(0.05)
+    return np.any(np.abs(moved(step) - moved(-step)) > 0, axis=2)
+
+
+@pytest.mark.parametrize("label", list(LIGHT_TYPES))
+def test_gpu_matches_reference_per_light_type(gpu, table, label):
+    scene = LIGHT_TYPES[label]
+    edge = cone_edges(scene) if any(li.type == "spot" for li in scene.lights) else None
+    mean, worst = compare(gpu, scene, 0.0, label, table, exclude=edge)
+    assert mean <= MEAN_LIMIT and worst <= MAX_LIMIT, f"{label}: mean {mean:.3f} max {worst:.3f}"
+
+
+def test_the_spot_and_back_cases_show_what_they_claim(gpu):
+    # Not vacuous: the cone's edge crosses the egg, the outside spot lights nothing, and the
+    # inside of the egg is red (its back material), not the front's grey.
+    edge_scene = LIGHT_TYPES["spot, the cone's edge across the egg, exponent 0"]
+    assert cone_edges(edge_scene).sum() > 5
+    frame = reference.render_frame(edge_scene, SIZE)
+    brightness = frame.color.sum(axis=2)[frame.interior]
+    unlit = np.isclose(brightness, brightness.min())
+    assert 0.1 < unlit.mean() < 0.9  # both sides of the edge are on the egg
+    outside = reference.render_frame(LIGHT_TYPES["spot, the egg outside the cone"], SIZE)
+    no_spot = dataclasses.replace(LIGHT_TYPES["spot, the egg outside the cone"],
+                                  lights=(KEY_LIGHT,))  # fmt: skip
+    np.testing.assert_allclose(outside.color, reference.render(no_spot, SIZE))
+    inside = gpu.render(LIGHT_TYPES["two-sided, back material, inside the egg"], SIZE)
+    centre = inside[40:56, 40:56].reshape(-1, 3).astype(int)
+    assert np.all(centre[:, 0] > centre[:, 1] + 20)
+    one_sided = dataclasses.replace(
+        LIGHT_TYPES["two-sided, back material, inside the egg"],
+        lighting=Lighting(two_sided=False),
+    )
+    grey = gpu.render(one_sided, SIZE)[40:56, 40:56].reshape(-1, 3).astype(int)
+    assert np.abs(grey[:, 0] - grey[:, 1]).max() < 30
+
+
 # The shapes' normal modes (SCENE_FORMAT.md, objects.normals), on the same egg.
 for _mode in ("none", "faceted"):
     _scene = egg_scene()
@@ -172,10 +301,12 @@ def table():
             print(f"  {label:<44} {pixels:6d} {mean:7.3f} {worst:7.3f}")
 
 
-def compare(gpu, scene: Scene, time: float, label: str, table) -> tuple[float, float]:
+def compare(
+    gpu, scene: Scene, time: float, label: str, table, exclude: np.ndarray | None = None
+) -> tuple[float, float]:
     image = gpu.render(scene, SIZE, time)
     frame = reference.render_frame(scene, SIZE, time)
-    mask = frame.interior
+    mask = frame.interior if exclude is None else frame.interior & ~exclude
     faceted = any(item.node.shape.normals == "faceted" for item in scene.draw_items(time))
     if scene.lighting.shading == "flat" or faceted:  # the colour jumps at triangle edges
         mask = mask & (frame.edge_distance > FLAT_EDGE_MARGIN)

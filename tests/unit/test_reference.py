@@ -502,3 +502,42 @@ def test_chunked_rasterisation_gives_the_same_fragments(monkeypatch):
     np.testing.assert_array_equal(chunked.pixel, whole.pixel)
     np.testing.assert_array_equal(chunked.triangle, whole.triangle)
     np.testing.assert_allclose(chunked.weights, whole.weights)
+
+
+# --- issue 12: directional and spot lights --------------------------------------------------
+
+
+def test_a_directional_light_has_no_distance_and_no_attenuation():
+    sun = Light("sun", type="directional", position=None, direction=(0, 0, -1))
+    (eye,) = reference.eye_lights([sun], Camera(eye=(0, 0, 20)).view_matrix())
+    assert eye.w == 0 and np.allclose(eye.position, [0, 0, 1])  # towards it, eye space
+    m = Material(ambient=(0, 0, 0), diffuse=(1, 1, 1), specular=(0, 0, 0))
+    far = shade([[0, 0, -1e6], [5, 5, -3]], [[0, 0, 1], [0, 0, 1]], m, [eye], Lighting())
+    np.testing.assert_allclose(far, 1.0)
+
+
+def test_the_spot_factor_is_opengls():
+    def factor(cutoff_deg, exponent, c):
+        light = reference.EyeLight(np.zeros(3), (0, 0, 0), (1, 1, 1), (0, 0, 0), Attenuation(),
+                                   spot_direction=np.array([0.0, 0.0, -1.0]),
+                                   cutoff=np.radians(cutoff_deg), exponent=exponent)  # fmt: skip
+        l_dir = np.array([[0.0, np.sqrt(1 - c * c), c]])  # -L.D = c
+        return float(reference.spot_factor(light, l_dir)[0])
+
+    assert factor(30, 2, np.cos(np.radians(29))) == pytest.approx(np.cos(np.radians(29)) ** 2)
+    assert factor(30, 2, np.cos(np.radians(31))) == 0.0
+    assert factor(90, 0, 1e-3) == 1.0 and factor(90, 0, 0.0) == 0.0  # 6e-17 > 0: outside
+    assert factor(0, 5, 1.0) == 1.0 and factor(0, 5, 0.999) == 0.0
+    assert factor(180, 128, -1.0) == 1.0  # no cone
+
+
+
+def test_the_spot_factor_multiplies_the_ambient_term_too():
+    from eggscene.scene.light import Spot
+
+    aimed_away = Light("lamp", type="spot", position=(0, 0, 10), ambient=(0.5, 0.5, 0.5),
+                       spot=Spot(direction=(0, 0, 1), cutoff=np.radians(10)))  # fmt: skip
+    lights = reference.eye_lights([aimed_away], Camera(eye=(0, 0, 20)).view_matrix())
+    m = Material(ambient=(1, 1, 1), diffuse=(1, 1, 1), specular=(1, 1, 1))
+    out = shade([[0, 0, -20]], [[0, 0, 1]], m, lights, Lighting())
+    np.testing.assert_allclose(out, 0.0)

@@ -8,8 +8,11 @@ script in a subprocess, which:
   ``eglBindAPI(EGL_OPENGL_API)``), so it never meets pyglet's context in the test process;
 - draws into an RGBA8 framebuffer object (a default pbuffer may be RGB565);
 - sets the lights with glLightfv while the view matrix is loaded (world-space lights, as the
-  exercise does), the material with glMaterialfv, the light model with glLightModel
-  (global ambient, local or infinite viewer, one-sided), glShadeModel(GL_SMOOTH);
+  exercise does: GL_POSITION with w = 0 for a directional light, GL_SPOT_DIRECTION /
+  GL_SPOT_CUTOFF / GL_SPOT_EXPONENT for a spot), the material with glMaterialfv (GL_FRONT and
+  GL_BACK, the node's back_material), the light model with glLightModel (global ambient,
+  local or infinite viewer, GL_LIGHT_MODEL_TWO_SIDE), glShadeModel(GL_SMOOTH), and
+  glFrontFace(GL_CW) for a mirrored node, as the renderer does;
 - draws each mesh with client vertex arrays (glVertexPointer / glNormalPointer), the same
   triangles the other renderers draw;
 - writes glReadPixels' RGB bytes, top row first, to an ``.npy`` file.
@@ -72,13 +75,32 @@ def render_fixed_function(
         No compatibility-profile EGL context is available.
     """
     width, height = size if size is not None else scene.window.size
-    request = pack_scene(scene, (width, height), time, meshes=meshes)
+    (image,) = render_fixed_function_many(
+        [scene], (width, height), [time], meshes=meshes, timeout=timeout
+    )
+    return image
+
+
+def render_fixed_function_many(
+    scenes: list[Scene],
+    size: tuple[int, int],
+    times: list[float] | None = None,
+    *,
+    meshes: Mapping[Shape, Mesh] | None = None,
+    timeout: float = 120.0,
+) -> list[np.ndarray]:
+    """`render_fixed_function` for many scenes in one child and one context (a property test
+    draws hundreds): a list of (H, W, 3) uint8 images, in order."""
+    times = list(times) if times is not None else [0.0] * len(scenes)
     with tempfile.TemporaryDirectory(prefix="eggscene-ff-") as tmp:
-        req_path, out_path = Path(tmp) / "request.npz", Path(tmp) / "image.npy"
-        np.savez(req_path, **request)
+        args = []
+        for i, (scene, time) in enumerate(zip(scenes, times, strict=True)):
+            req_path, out_path = Path(tmp) / f"request{i}.npz", Path(tmp) / f"image{i}.npy"
+            np.savez(req_path, **pack_scene(scene, size, time, meshes=meshes))
+            args += [str(req_path), str(out_path)]
         env = dict(os.environ, PYOPENGL_PLATFORM="egl")
         proc = subprocess.run(
-            [sys.executable, str(Path(__file__).resolve()), str(req_path), str(out_path)],
+            [sys.executable, str(Path(__file__).resolve()), *args],
             env=env,
             capture_output=True,
             text=True,
@@ -88,7 +110,7 @@ def render_fixed_function(
             raise FixedFunctionUnavailable(proc.stderr.strip().splitlines()[-1])
         if proc.returncode != 0:
             raise RuntimeError(f"fixed-function child failed ({proc.returncode}):\n{proc.stderr}")
-        return np.load(out_path)
+        return [np.load(path) for path in args[1::2]]
 
 
 def pack_scene(
@@ -129,12 +151,21 @@ def pack_scene(
         "projection": camera.projection_matrix(width / height),
         "global_ambient": np.asarray(lighting.global_ambient, dtype=np.float32),
         "local_viewer": np.array(lighting.viewer == "local"),
+        "two_sided": np.array(lighting.two_sided),
         "light_count": np.array(len(lights)),
         "item_count": np.array(len(items)),
     }
     for i, light in enumerate(lights):
         a = light.attenuation
-        out[f"light{i}_position"] = np.append(light.world_position(), 1.0)  # world space
+        # world space, as GL_POSITION: w = 0 for a directional light, towards it
+        if light.type == "directional":
+            out[f"light{i}_position"] = np.append(-light.travel_direction(), 0.0)
+        else:
+            out[f"light{i}_position"] = np.append(light.world_position(), 1.0)
+        if light.type == "spot":
+            out[f"light{i}_spot_direction"] = light.travel_direction()  # world space
+            out[f"light{i}_spot_cutoff"] = np.array(np.degrees(light.spot.cutoff))
+            out[f"light{i}_spot_exponent"] = np.array(light.spot.exponent)
         out[f"light{i}_ambient"] = np.asarray(light.ambient, dtype=np.float32)
         out[f"light{i}_diffuse"] = np.asarray(light.diffuse, dtype=np.float32)
         out[f"light{i}_specular"] = np.asarray(light.specular, dtype=np.float32)
@@ -143,6 +174,7 @@ def pack_scene(
     built: dict[Shape, Mesh] = dict(meshes or {})
     for i, item in enumerate(items):
         shape, material = item.node.shape, item.node.material
+        back = item.node.back_material or material
         if shape not in built:
             from eggscene import geometry
 
@@ -154,7 +186,12 @@ def pack_scene(
         out[f"item{i}_triangles"] = np.ascontiguousarray(mesh.triangles, dtype=np.uint32)
         for key in ("ambient", "diffuse", "specular", "emission"):
             out[f"item{i}_{key}"] = np.asarray(getattr(material, key), dtype=np.float32)
+            out[f"item{i}_back_{key}"] = np.asarray(getattr(back, key), dtype=np.float32)
         out[f"item{i}_shininess"] = np.array(lighting.shininess(material))
+        out[f"item{i}_back_shininess"] = np.array(lighting.shininess(back))
+        n = lighting.shininess(back)
+        if not 0 <= n <= 128:
+            raise ValueError(f"{item.node.name}: back shininess {n} outside OpenGL's [0, 128]")
     return out
 
 
@@ -213,7 +250,6 @@ def _draw(req: Mapping[str, np.ndarray]) -> np.ndarray:
     from OpenGL import GL
 
     width, height = (int(v) for v in req["size"])
-    _make_context(width, height)
 
     fbo = GL.glGenFramebuffers(1)
     GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, fbo)
@@ -240,7 +276,7 @@ def _draw(req: Mapping[str, np.ndarray]) -> np.ndarray:
     GL.glEnable(GL.GL_NORMALIZE)
     GL.glLightModelfv(GL.GL_LIGHT_MODEL_AMBIENT, _rgba(req["global_ambient"]))
     GL.glLightModeli(GL.GL_LIGHT_MODEL_LOCAL_VIEWER, int(bool(req["local_viewer"])))
-    GL.glLightModeli(GL.GL_LIGHT_MODEL_TWO_SIDE, GL.GL_FALSE)
+    GL.glLightModeli(GL.GL_LIGHT_MODEL_TWO_SIDE, int(bool(req["two_sided"])))
 
     GL.glMatrixMode(GL.GL_PROJECTION)
     GL.glLoadMatrixd(np.ascontiguousarray(req["projection"].T))  # GL wants column-major
@@ -261,20 +297,32 @@ def _draw(req: Mapping[str, np.ndarray]) -> np.ndarray:
         GL.glLightf(light, GL.GL_CONSTANT_ATTENUATION, c)
         GL.glLightf(light, GL.GL_LINEAR_ATTENUATION, lin)
         GL.glLightf(light, GL.GL_QUADRATIC_ATTENUATION, q)
+        if f"light{i}_spot_direction" in req:  # world space, moved by the view as loaded
+            direction = tuple(float(c) for c in req[f"light{i}_spot_direction"])
+            GL.glLightfv(light, GL.GL_SPOT_DIRECTION, direction)
+            GL.glLightf(light, GL.GL_SPOT_CUTOFF, float(req[f"light{i}_spot_cutoff"]))
+            GL.glLightf(light, GL.GL_SPOT_EXPONENT, float(req[f"light{i}_spot_exponent"]))
+        else:
+            GL.glLightf(light, GL.GL_SPOT_CUTOFF, 180.0)
+            GL.glLightf(light, GL.GL_SPOT_EXPONENT, 0.0)
         GL.glEnable(light)
 
     GL.glEnableClientState(GL.GL_VERTEX_ARRAY)
     GL.glEnableClientState(GL.GL_NORMAL_ARRAY)
     for i in range(int(req["item_count"])):
-        GL.glLoadMatrixd(np.ascontiguousarray((view @ req[f"item{i}_model"]).T))
-        for key, name in (
-            ("ambient", GL.GL_AMBIENT),
-            ("diffuse", GL.GL_DIFFUSE),
-            ("specular", GL.GL_SPECULAR),
-            ("emission", GL.GL_EMISSION),
-        ):
-            GL.glMaterialfv(GL.GL_FRONT_AND_BACK, name, _rgba(req[f"item{i}_{key}"]))
-        GL.glMaterialf(GL.GL_FRONT_AND_BACK, GL.GL_SHININESS, float(req[f"item{i}_shininess"]))
+        model_view = view @ req[f"item{i}_model"]
+        GL.glLoadMatrixd(np.ascontiguousarray(model_view.T))
+        # A mirroring transform winds the outside clockwise on screen: front as the renderer.
+        GL.glFrontFace(GL.GL_CW if np.linalg.det(model_view[:3, :3]) < 0 else GL.GL_CCW)
+        for face, prefix in ((GL.GL_FRONT, ""), (GL.GL_BACK, "back_")):
+            for key, name in (
+                ("ambient", GL.GL_AMBIENT),
+                ("diffuse", GL.GL_DIFFUSE),
+                ("specular", GL.GL_SPECULAR),
+                ("emission", GL.GL_EMISSION),
+            ):
+                GL.glMaterialfv(face, name, _rgba(req[f"item{i}_{prefix}{key}"]))
+            GL.glMaterialf(face, GL.GL_SHININESS, float(req[f"item{i}_{prefix}shininess"]))
         positions = np.ascontiguousarray(req[f"item{i}_positions"], dtype=np.float32)
         normals = np.ascontiguousarray(req[f"item{i}_normals"], dtype=np.float32)
         triangles = np.ascontiguousarray(req[f"item{i}_triangles"], dtype=np.uint32)
@@ -289,14 +337,21 @@ def _draw(req: Mapping[str, np.ndarray]) -> np.ndarray:
     GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
     data = GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
     image = np.frombuffer(data, dtype=np.uint8).reshape(height, width, 3)
+    GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, 0)
+    GL.glDeleteRenderbuffers(2, [color_rb, depth_rb])
+    GL.glDeleteFramebuffers(1, [fbo])
+    for i in range(int(req["light_count"])):  # the next request starts from GL's defaults
+        GL.glDisable(GL.GL_LIGHT0 + i)
     return image[::-1].copy()  # glReadPixels starts at the bottom row
 
 
 def _main(argv: list[str]) -> int:
-    request_path, out_path = argv
-    with np.load(request_path) as req:
-        image = _draw(dict(req))
-    np.save(out_path, image)
+    """argv: request.npz image.npy pairs, drawn in one context."""
+    _make_context(1, 1)
+    for request_path, out_path in zip(argv[::2], argv[1::2], strict=True):
+        with np.load(request_path) as req:
+            image = _draw(dict(req))
+        np.save(out_path, image)
     return 0
 
 

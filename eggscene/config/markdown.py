@@ -13,10 +13,13 @@ import math
 import textwrap
 from collections.abc import Iterator
 
+from eggscene.config.expression import MAX_DEPTH, MAX_LENGTH
 from eggscene.scene.fields import (
     Choice,
+    Expression,
     Field,
     Flag,
+    Grid,
     Items,
     NamedMap,
     Number,
@@ -221,6 +224,10 @@ def _type(f: Field) -> str:
         return f"a name from `{kind.section}`, or a {_link(kind.table())}"
     if isinstance(kind, Scale):
         return "number or [x, y, z]"
+    if isinstance(kind, Expression):
+        return "formula in u, v" if kind.count == 1 else f"list of {kind.count} formulas"
+    if isinstance(kind, Grid):
+        return "integer or [nu, nv]"
     raise TypeError(f"{f.key}: no type for {kind!r}")
 
 
@@ -251,6 +258,10 @@ def _range(f: Field) -> str:
         return f"at most {kind.max_items}"
     if isinstance(kind, Scale):
         return "none 0"
+    if isinstance(kind, Expression):
+        return f"at most {MAX_LENGTH:,} characters, {MAX_DEPTH} levels of nesting"
+    if isinstance(kind, Grid):
+        return f"each {kind.low}..{kind.high}"
     return ""
 
 

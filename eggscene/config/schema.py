@@ -13,10 +13,13 @@ import json
 import math
 from typing import Any
 
+from eggscene.config.expression import MAX_LENGTH
 from eggscene.scene.fields import (
     Choice,
+    Expression,
     Field,
     Flag,
+    Grid,
     Items,
     NamedMap,
     Number,
@@ -82,7 +85,7 @@ def _property(table: Table, f: Field, defs: dict[str, Any]) -> dict[str, Any]:
     unit = f.kind.unit if isinstance(f.kind, Number) else None
     out["description"] = f"{f.doc} ({unit})" if unit else f.doc
     default = table.file_default(f)
-    if default is not None and isinstance(f.kind, Number | Vector | Flag | Choice):
+    if default is not None and isinstance(f.kind, Number | Vector | Flag | Choice | Grid):
         out["default"] = list(default) if isinstance(default, tuple) else default
     return out
 
@@ -139,6 +142,15 @@ def _kind(f: Field, defs: dict[str, Any]) -> dict[str, Any]:
     if isinstance(kind, Scale):
         nonzero = Number(nonzero=True)
         return {"anyOf": [_number(nonzero), _vector(Vector(3, nonzero))]}
+    if isinstance(kind, Expression):
+        text = {"type": "string", "minLength": 1, "maxLength": MAX_LENGTH, "pattern": r"\S"}
+        if kind.count == 1:
+            return {"anyOf": [text, {"type": "number"}]}
+        return {"type": "array", "items": text, "minItems": kind.count, "maxItems": kind.count}
+    if isinstance(kind, Grid):
+        steps = {"type": "integer", "minimum": kind.low, "maximum": kind.high}
+        return {"anyOf": [steps, {"type": "array", "items": steps, "minItems": 2,
+                                  "maxItems": 2}]}  # fmt: skip
     raise TypeError(f"{f.key}: no schema for {kind!r}")
 
 

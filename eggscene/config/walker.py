@@ -17,13 +17,15 @@ from typing import Any
 
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from eggscene.config import yamltree
+from eggscene.config import formulas, yamltree
 from eggscene.config.readers import Validator, close_match, describe, given_names
 from eggscene.scene import Scene
 from eggscene.scene.fields import (
     Choice,
+    Expression,
     Field,
     Flag,
+    Grid,
     Items,
     NamedMap,
     Number,
@@ -205,6 +207,8 @@ class Walker:
             return self.reference(kind, node, path)
         if isinstance(kind, Scale):
             return self.scale(f, node, path)
+        if isinstance(kind, Expression | Grid):
+            return formulas.read(self.r, f, node, path)
         raise TypeError(f"{path}: no reader for {kind!r}")
 
     def number(self, kind: Number, f: Field, node: Node, path: str) -> float | None:

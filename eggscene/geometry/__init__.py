@@ -19,4 +19,20 @@ def build(shape: Shape, dtype: type = np.float32) -> Mesh:
     module = importlib.import_module(f"eggscene.geometry.{shape.kind}")
     if shape.kind == "teapot":
         return module.mesh(shape.resolution, size=shape.size, normals=shape.normals, dtype=dtype)
+    if shape.kind == "parametric":
+        return module.mesh(shape, dtype=dtype)
     return module.mesh(shape.resolution, normals=shape.normals, dtype=dtype)
+
+
+def vertex_count(shape: Shape) -> int:
+    """The vertices `build(shape)` uploads, at most, computed without building it: exact for
+    the egg, before welding for the teapot (32 patches of R x R points) and parametric
+    shapes ((nu + 1)(nv + 1)), three per triangle when `faceted`."""
+    if shape.kind == "egg":
+        n = shape.resolution
+        return 3 * (2 * n * n - 4 * n) if shape.normals == "faceted" else n * n - 2 * n + 2
+    if shape.kind == "teapot":
+        r = shape.resolution
+        return 3 * 64 * (r - 1) ** 2 if shape.normals == "faceted" else 32 * r * r
+    module = importlib.import_module(f"eggscene.geometry.{shape.kind}")
+    return int(module.vertex_count(shape))

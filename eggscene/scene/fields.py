@@ -60,6 +60,22 @@ class Text:
 
 
 @dataclass(frozen=True)
+class Expression:
+    """A formula in u and v as a string (`eggscene.config.expression`), or a list of
+    `count` of them; checked while reading, each problem at its character."""
+
+    count: int = 1
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A number of steps N (both directions), or [nu, nv]: integers in low..high."""
+
+    low: int
+    high: int
+
+
+@dataclass(frozen=True)
 class Choice:
     """One of `options`."""
 
@@ -121,7 +137,7 @@ class Variant:
 
 Kind = (
     Number | Vector | Flag | Text | Choice | Section | Items | NamedMap | Reference | Scale
-) | Variant
+) | Variant | Expression | Grid
 
 
 class _FromDataclass:

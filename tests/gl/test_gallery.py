@@ -30,6 +30,9 @@ GALLERY = {
     "egg_yellow": ("Fig. 4", "egg_yellow", ()),
     "two_lights": ("Fig. 6", "two_lights", ()),
     "two_lights_moved": ("Fig. 7", "two_lights", MOVED),
+    "egg_parametric": ("Fig. 4, the egg as formulas", "egg_parametric", ()),
+    "egg_given_normals": ("the exercise's N by hand", "egg_given_normals", ()),
+    "torus": ("a parametric torus", "torus", ()),
 }
 
 

@@ -33,6 +33,7 @@ GALLERY = {
     "egg_parametric": ("Fig. 4, the egg as formulas", "egg_parametric", ()),
     "egg_given_normals": ("the exercise's N by hand", "egg_given_normals", ()),
     "torus": ("a parametric torus", "torus", ()),
+    "three_light_types": ("point, directional and spot lights", "three_light_types", ()),
 }
 
 

@@ -124,6 +124,14 @@ def light(**keys: object) -> dict:
     return out
 
 
+def spot(cutoff: float, exponent: float, position: list[float] | None = None,
+         target: list[float] | None = None) -> dict:
+    """A spot at the key light's place (or `position`) aimed at the egg's centre (or
+    `target`)."""
+    cone = {"cutoff": cutoff, "exponent": exponent, "target": target or [0, 0, 0]}
+    return light(type="spot", position=position or KEY_LIGHT["position"], spot=cone)
+
+
 def _surface_point(u: float, v: float) -> list[float]:
     """World position of egg (u, v), the egg placed at `EGG_AT`."""
     return [float(c) for c in egg.position(u, v) + np.asarray(EGG_AT, dtype=float)]
@@ -187,6 +195,26 @@ def cases(quick: bool) -> dict[str, list[tuple[str, Callable[[], dict]]]]:
             ("material diffuse 4, light 1e38",
              lambda: scene_dict(size, material={"diffuse": [4, 4, 4], "specular": [0, 0, 0]},
                                 lights=[light(color=[1e38, 1e38, 1e38])])),
+        ],
+        "light types": [
+            *((f"spot cutoff {c:g}",
+               lambda c=c: scene_dict(size, lights=[spot(cutoff=c, exponent=2)]))
+              for c in (0, 89.999, 90, 180)),
+            *((f"spot exponent {e:g}",
+               lambda e=e: scene_dict(size, lights=[spot(cutoff=30, exponent=e)]))
+              for e in (0, 128)),
+            ("spot on the surface",
+             lambda: scene_dict(size, lights=[spot(position=on_surface, cutoff=90,
+                                                   exponent=0, target=[0, 0, 0])])),
+            ("directional light at grazing incidence",  # along the view's silhouette
+             lambda: scene_dict(size, lights=[{"name": "sun", "type": "directional",
+                                                "direction": [1, 0, 1e-7]}])),
+            ("two-sided, the teapot's open rim",
+             lambda: scene_dict(size, {"shape": "teapot", "resolution": 8, "size": 3.5,
+                                       "position": [0, 0, 0], "rotation": {"axis": [1, 0, 0],
+                                                                           "angle": 60},
+                                       "back_material": {"diffuse": [1, 0, 0]}},
+                                lighting={"two_sided": True})),
         ],
     }  # fmt: skip
     return out
@@ -370,7 +398,7 @@ def run(
 
 
 GROUPS = ("geometry", "resolution", "shininess", "attenuation", "light place", "elevation",
-          "colour")  # fmt: skip
+          "colour", "light types")  # fmt: skip
 
 
 def parser() -> argparse.ArgumentParser:

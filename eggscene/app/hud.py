@@ -85,10 +85,13 @@ def hud_lines(
     width = max([len("camera")] + [len(light.name) for light in scene.lights])
     for light in scene.lights:
         name = light.name.ljust(width)
-        off = "" if light.enabled else "  (off)"
+        off = f"  {light.type}" + ("" if light.enabled else "  (off)")
         c = controls.lights.get(light.name)
         if c is not None:
             lines.append(f"{name}  {orbit_text(c.azimuth, c.elevation, c.radius)}{off}")
+        elif light.position is None:  # a directional light given by its direction
+            x, y, z = light.travel_direction()
+            lines.append(f"{name}  towards ({x:.2f}, {y:.2f}, {z:.2f}){off}")
         else:
             x, y, z = light.world_position()
             lines.append(f"{name}  fixed at ({x:g}, {y:g}, {z:g}){off}")

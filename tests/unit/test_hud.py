@@ -28,8 +28,8 @@ def lines_of(controls: SceneControls, **kwargs) -> list[str]:
 def test_title_lights_and_camera_in_degrees(controls: SceneControls):
     lines = lines_of(controls)
     assert lines[0] == "Egg lit by two coloured lights"
-    assert lines[1] == "blue    az   45.0°  el   20.0°  r 10.00"
-    assert lines[2] == "yellow  az  200.0°  el  -10.0°  r 12.00"
+    assert lines[1] == "blue    az   45.0°  el   20.0°  r 10.00  point"
+    assert lines[2] == "yellow  az  200.0°  el  -10.0°  r 12.00  point"
     assert lines[3] == "camera  az   90.0°  el    0.0°  r 20.00"
 
 
@@ -38,7 +38,7 @@ def test_the_hud_follows_a_drag(controls: SceneControls):
     controls.lights["yellow"].zoom(0.5)
     lines = lines_of(controls)
     assert lines[1].startswith("blue    az  355.0°  el   20.0°")
-    assert lines[2].endswith("r 6.00")
+    assert lines[2].endswith("r 6.00  point")
 
 
 def test_frame_time_and_state(controls: SceneControls):
@@ -94,3 +94,18 @@ def test_short_light_names_line_up_with_the_camera():
     lines = lines_of(SceneControls.from_scene(scene))
     assert lines[1].index("az") == lines[3].index("az")
     assert lines[2].startswith("bb      fixed at")
+
+
+def test_each_light_says_its_type():
+    scene = load_scene(SCENES / "three_light_types.yaml")
+    lines = lines_of(SceneControls.from_scene(scene))
+    assert lines[1].startswith("lamp    az  150.0°") and lines[1].endswith("  point")
+    assert lines[2].startswith("sky     az   40.0°") and lines[2].endswith("  directional")
+    assert lines[3].startswith("spot    az  110.0°") and lines[3].endswith("  spot")
+    fixed = load_scene_text(
+        "lights: [{name: sun, type: directional, direction: [0, -2, 0]}]\n"
+        "objects: [{name: egg, shape: egg}]"
+    )
+    assert lines_of(SceneControls.from_scene(fixed))[1] == (
+        "sun     towards (0.00, -1.00, 0.00)  directional"
+    )

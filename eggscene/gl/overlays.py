@@ -149,6 +149,9 @@ class Overlays:
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
             for light in scene.lights:
+                if light.name not in light_positions and light.position is None \
+                        and light.orbit is None:
+                    continue  # a directional light given by its direction is at infinity
                 center = np.asarray(light_positions.get(light.name, light.world_position()))
                 size = MARKER_SIZE * 2 * half_height * max(np.linalg.norm(center - eye), 1e-6)
                 program.vec3("u_center", _f32(center))

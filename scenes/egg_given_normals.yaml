@@ -1,12 +1,14 @@
 # yaml-language-server: $schema=../docs/eggscene.schema.json
 # The exercise's own normal formula, r_u x r_v with x_u, x_v, ... by hand: zero at the
 # poles and pointing inward on u > 1/2, so that half is dark (only the ambient term lights it).
-# `python -m tools.normals scenes/egg_given_normals.yaml` says where.
+# Seen from the side, with the light beside the camera: the half towards -z (u < 1/2) is
+# lit, the half towards +z is dark. `python -m tools.normals scenes/egg_given_normals.yaml`
+# says where.
 title: "The exercise's normal formula given by hand: the dark inward half"
 window: {size: [800, 800], background: [0, 0, 0]}
 
 camera:
-  eye: [0, 0, 20]
+  eye: [20, 0, 0]
   target: [0, 0, 0]
   fov_y: 70
 
@@ -39,4 +41,4 @@ lights:
     color: [1, 1, 0]
     ambient: [0.1, 0.1, 0.1]
     attenuation: {constant: 1, linear: 0.05, quadratic: 0.001}
-    position: [6, 6, 10]
+    position: [20, 8, 6]

@@ -3,6 +3,8 @@
     python -m tools.normals                      # egg and teapot, float64 and float32
     python -m tools.normals --full               # every (method, h, dtype) row, not just the best
     python -m tools.normals --json out.json --plot docs/numerics/work_precision.png
+    python -m tools.normals SCENE [--plot errors.png]   # every object of a scene
+                                                        # (tools/normals_scene.py)
 
 For each surface and dtype, on a sample of points (random interior points; the stiff places:
 the egg's poles u = 0, 1/2, 1 and points 1e-k away, k = 1..15, and its seam v = 0 / 1; the
@@ -503,6 +505,19 @@ def parser() -> argparse.ArgumentParser:
         "4th-order central, Richardson, complex step, over a sweep of h) against mpmath.",
         epilog="Exit status 1 when an analytic normal fails or exceeds its tolerance.",
     )
+    p.add_argument(
+        "scene",
+        nargs="?",
+        help="a scene file: check the normals of each of its objects instead (egg, teapot, "
+        "parametric derived or given, meshes); --random, --seed, --json and --plot apply",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="with a scene: override a key, as eggscene render --set does",
+    )
     p.add_argument("--surface", choices=("egg", "teapot", "all"), default="all")
     p.add_argument("--dtype", choices=("float64", "float32", "all"), default="all")
     p.add_argument(
@@ -553,6 +568,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         import mpmath  # noqa: F401
     except ImportError:
         p.error("the exact references need mpmath: pip install mpmath (or eggscene[tools])")
+    if args.scene is not None:
+        from tools import normals_scene
+
+        return normals_scene.main(args)
 
     samples = []
     if args.surface in ("egg", "all"):

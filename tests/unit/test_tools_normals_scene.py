@@ -1,0 +1,109 @@
+"""tools.normals SCENE: every object's normals against their reference, on the seed scenes."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from tools import normals as tool
+from tools import normals_scene
+
+pytest.importorskip("mpmath")
+
+GIVEN = "scenes/egg_given_normals.yaml"
+DERIVED = "scenes/egg_parametric.yaml"
+SMALL = ["--random", "20", "--quiet"]
+
+
+def _run(capsys, scene: str, *extra: str) -> tuple[int, dict]:
+    code = tool.main([scene, *SMALL, "--json", "-", *extra])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def test_given_normals_egg_fails_with_the_inward_half_and_zero_poles(capsys):
+    code, data = _run(capsys, GIVEN, "--set", "objects[0].children[0].resolution=16")
+    assert code == 1 and data["ok"] is False
+    (egg,) = data["objects"]
+    assert egg["name"] == "egg" and egg["normals"] == "given"
+    assert egg["points"] == 17 * 17 + 20
+    assert egg["failures"]["zero"] == 3 * 17  # the rows u = 0, 1/2, 1
+    assert egg["failures"]["nan"] == 0
+    # u > 1/2 points inward: the grid rows 9..15 and about half the random points
+    assert 7 * 17 <= egg["failures"]["inward"] <= 7 * 17 + 20
+    assert egg["max"] > 3.1  # an inward normal: about pi from the exact one
+    assert {"zero", "inward"} == set(egg["failed_at"])
+
+
+def test_derived_egg_passes_within_a_few_ulps(capsys):
+    code, data = _run(capsys, DERIVED, "--set", "objects[0].children[0].resolution=16")
+    assert code == 0 and data["ok"] is True
+    (egg,) = data["objects"]
+    assert egg["failures"] == {"nan": 0, "zero": 0, "inward": 0}
+    assert egg["max"] <= normals_scene.PARAMETRIC_TOLERANCE_ULPS * np.finfo(float).eps
+    assert egg["median"] < 1e-15
+    assert len(egg["worst"]) == normals_scene.WORST and egg["worst"][0]["angle"] == egg["max"]
+    # the positions alone agree with the reference: complex step to rounding, central to 1e-9
+    methods = egg["methods"]
+    assert methods["complex h=1e-20"]["max"] < 1e-13
+    assert 1e-13 < methods["central h=1e-06"]["max"] < 1e-7
+
+
+def test_a_slightly_wrong_given_formula_is_over_tolerance(tmp_path, capsys):
+    """A torus whose given normal is tilted by 1e-9: outward, finite, and still caught."""
+    scene = tmp_path / "t.yaml"
+    text = open("scenes/torus.yaml").read()
+    scene.write_text(text)
+    code, data = _run(capsys, str(scene), "--set", "objects[0].resolution=[16, 8]")
+    assert code == 0, data
+    tilted = ('["cos(2*pi*v) * cos(2*pi*u)", "sin(2*pi*v) + 1e-9", '
+              '"cos(2*pi*v) * sin(2*pi*u)"]')  # fmt: skip
+    code, data = _run(
+        capsys,
+        str(scene),
+        "--set",
+        "objects[0].resolution=[16, 8]",
+        "--set",
+        "objects[0].normals=given",
+        "--set",
+        f"objects[0].normal={tilted}",
+    )
+    (torus,) = data["objects"]
+    assert code == 1 and torus["over_tolerance"] > 0, torus
+    assert torus["failures"]["inward"] == 0 and 1e-11 < torus["max"] <= 1.01e-9
+
+
+@pytest.mark.parametrize(("mode", "ok"), [("faceted", True), ("none", False)])
+def test_meshes_are_checked_against_their_faces(capsys, mode, ok):
+    code, data = _run(
+        capsys,
+        DERIVED,
+        "--set",
+        "objects[0].children[0].resolution=8",
+        "--set",
+        f"objects[0].children[0].normals={mode}",
+    )
+    (egg,) = data["objects"]
+    assert (code == 0) is ok and egg["normals"] == mode
+    if not ok:  # (0, 0, 1) everywhere: the half facing -z is inward
+        assert egg["failures"]["inward"] > egg["points"] // 4
+
+
+def test_the_heat_map_is_drawn(tmp_path, capsys):
+    path = tmp_path / "heat.png"
+    code = tool.main(
+        [GIVEN, *SMALL, "--set", "objects[0].children[0].resolution=16", "--plot", str(path)]
+    )
+    assert code == 1 and "FAIL: egg" in capsys.readouterr().out
+    with Image.open(path) as image:
+        pixels = np.asarray(image.convert("RGB")).reshape(-1, 3).astype(int)
+    # the inward half in the colour map's top colour (pale yellow), the poles in cyan
+    assert ((pixels[:, 0] > 230) & (pixels[:, 1] > 230) & (pixels[:, 2] < 190)).sum() > 1000
+    assert ((pixels[:, 0] < 60) & (pixels[:, 1] > 200) & (pixels[:, 2] > 200)).sum() > 10
+
+
+def test_an_unreadable_scene_is_exit_2(tmp_path, capsys):
+    assert tool.main([str(tmp_path / "missing.yaml"), "--quiet"]) == 2
+    assert "tools.normals" in capsys.readouterr().err

@@ -1,7 +1,11 @@
 """What the app draws over the lit scene: light markers and normals as line segments (GL).
 
 Both are unlit, drawn with the same view and projection as the scene and with depth test, so
-a light behind the egg is hidden by it as it would be. They use small programs of their own
+a light behind the egg is hidden by it as it would be. A marker's shape says the light's type:
+an octahedron for a point light, an octahedron and a cone opening along the axis for a spot,
+an arrow along the light's travel direction for a directional one (from its orbit point, or
+for one given by its direction only, from outside the scene's bounding sphere towards it).
+Each shape is uploaded once; a frame sets uniforms only. They use small programs of their own
 (the renderer's program lights meshes) in the renderer's idiom: a `Program` whose uniforms are
 checked when it links, `GpuMesh` buffers and `SavedState`. The normals are drawn from the
 renderer's own mesh of each shape (a geometry stage turns each vertex into a segment), so no
@@ -10,36 +14,60 @@ shape is built or uploaded twice.
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 from collections.abc import Mapping
 
 import numpy as np
 from pyglet import gl
 
+from eggscene import geometry
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl.buffers import GpuMesh
 from eggscene.gl.program import Program, inline_source
 from eggscene.gl.renderer import Renderer
 from eggscene.gl.state import SavedState
-from eggscene.scene import Scene
+from eggscene.scene import Light, Scene, Shape
 
 MARKER_SIZE = 0.025  # marker radius as a fraction of the view's height at the light's depth
+# In units of that radius: a spot's cone and a directional light's arrow, along +z.
+CONE_LENGTH, CONE_RADIUS = 4.0, 1.6
+ARROW_LENGTH, ARROW_SHAFT, ARROW_HEAD, ARROW_HEAD_LENGTH = 5.0, 0.35, 1.1, 1.8
+SHADE_FLOOR = 0.4  # a cone's or an arrow's face seen edge-on, as a fraction of the colour
+OUTSIDE = 1.15  # a direction-only light's arrow ends this many scene radii from its centre
 NORMAL_LENGTH = 0.04  # normal segment length as a fraction of the object's diagonal
 MAX_NORMALS = 20_000  # more would be a solid brush; dense meshes show every k-th vertex
 
 _MARKER_VERTEX = """#version 330 core
-layout(location = 0) in vec3 a_position;  // the unit octahedron
+layout(location = 0) in vec3 a_position;  // marker space, in marker radii: +z the light's way
 uniform mat4 u_view_projection;  // world -> clip space
 uniform vec3 u_center;  // world space
-uniform float u_size;  // world units
-void main() { gl_Position = u_view_projection * vec4(u_center + u_size * a_position, 1.0); }
+uniform mat3 u_frame;   // marker -> world rotation
+uniform float u_size;   // world units
+out vec3 v_world;       // world space
+void main() {
+    v_world = u_center + u_size * (u_frame * a_position);
+    gl_Position = u_view_projection * vec4(v_world, 1.0);
+}
 """
 _MARKER_FRAGMENT = """#version 330 core
+// Flat in the light's colour; a cone or an arrow darkened where its faces turn away from the
+// eye (by the face's own normal, from the derivatives), so that its shape reads.
+in vec3 v_world;  // world space
 uniform vec3 u_color;
+uniform vec3 u_eye;       // world space
+uniform float u_shading;  // 0: flat (a point light's octahedron), 1: shaded
 out vec4 color;
-void main() { color = vec4(u_color, 1.0); }
+void main() {
+    vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));  // world space
+    float facing = abs(dot(n, normalize(u_eye - v_world)));
+    color = vec4(u_color * mix(1.0, SHADE_FLOOR + (1.0 - SHADE_FLOOR) * facing, u_shading), 1.0);
+}
 """
-_MARKER_UNIFORMS = ("u_view_projection", "u_center", "u_size", "u_color")
+_MARKER_UNIFORMS = (
+    "u_view_projection", "u_center", "u_frame", "u_size", "u_color", "u_eye", "u_shading"
+)  # fmt: skip
 
 _NORMAL_VERTEX = """#version 330 core
 layout(location = 0) in vec3 a_position;  // object space, the renderer's mesh
@@ -98,6 +126,88 @@ def _octahedron() -> Mesh:
     return Mesh(corners, corners.copy(), triangles, closed=True)
 
 
+def _solid(rings: list[tuple[float, float]], segments: int = 16) -> Mesh:
+    """A solid of revolution around +z through `rings` of (z, radius), in order; a ring of
+    radius 0 is a single point (an apex, or the centre that closes an end). No face culling,
+    so the winding does not matter."""
+    angles = np.linspace(0.0, 2 * math.pi, segments, endpoint=False)
+    points: list[tuple[float, float, float]] = []
+    indices: list[np.ndarray] = []  # per ring, (segments,) the vertex of each angle
+    for z, radius in rings:
+        if radius == 0:
+            indices.append(np.full(segments, len(points)))
+            points.append((0.0, 0.0, z))
+        else:
+            indices.append(len(points) + np.arange(segments))
+            points += [(radius * math.cos(t), radius * math.sin(t), z) for t in angles]
+    triangles = []
+    for low, high in zip(indices, indices[1:], strict=False):
+        nxt = np.roll(np.arange(segments), -1)
+        quads = np.stack([low, low[nxt], high[nxt], high], axis=1)  # (S, 4)
+        for t in np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]):
+            if len(set(t.tolist())) == 3:  # an apex makes half the quads' triangles empty
+                triangles.append(t)
+    positions = np.array(points, dtype=np.float32)
+    return Mesh(positions, positions.copy(), np.array(triangles, dtype=np.uint32), closed=True)
+
+
+def _merged(*meshes: Mesh) -> Mesh:
+    offsets = np.cumsum([0] + [m.vertex_count for m in meshes[:-1]])
+    return Mesh(
+        np.concatenate([m.positions for m in meshes]),
+        np.concatenate([m.normals for m in meshes]),
+        np.concatenate([m.triangles + np.uint32(o) for m, o in zip(meshes, offsets, strict=True)]),
+    )
+
+
+def _spot_marker() -> Mesh:
+    """The octahedron where the spot is, and a cone from it opening along +z, its base closed."""
+    cone = _solid([(0.0, 0.0), (CONE_LENGTH, CONE_RADIUS), (CONE_LENGTH, 0.0)])
+    return _merged(_octahedron(), cone)
+
+
+def _arrow() -> Mesh:
+    """A shaft from the origin along +z and a head whose tip is at z = `ARROW_LENGTH`."""
+    neck = ARROW_LENGTH - ARROW_HEAD_LENGTH
+    return _solid([(0.0, 0.0), (0.0, ARROW_SHAFT), (neck, ARROW_SHAFT), (neck, ARROW_HEAD),
+                   (ARROW_LENGTH, 0.0)], segments=12)  # fmt: skip
+
+
+def frame(direction: np.ndarray) -> np.ndarray:
+    """(3, 3) rotation, marker -> world space, whose third column is the unit `direction`."""
+    z = np.asarray(direction, dtype=np.float64)
+    helper = np.array([0.0, 1.0, 0.0]) if abs(z[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    x = np.cross(helper, z)
+    x /= np.linalg.norm(x)
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+@functools.lru_cache(maxsize=64)
+def _coarse_box(shape: Shape) -> np.ndarray:
+    """(2, 3) object space: the box around a coarse build of `shape`, close enough to place a
+    marker outside it, and cheap (the renderer's mesh is not at hand here)."""
+    coarse = {"egg": {"resolution": 8}, "teapot": {"resolution": 3},
+              "parametric": {"grid": (16, 16)}}[shape.kind]  # fmt: skip
+    positions = geometry.build(dataclasses.replace(shape, normals="none", **coarse)).positions
+    return np.stack([positions.min(axis=0), positions.max(axis=0)]).astype(np.float64)
+
+
+def scene_sphere(scene: Scene) -> tuple[np.ndarray, float]:
+    """(centre (3,), radius), world space, around every object at time 0; with no objects,
+    the camera's target and a third of its distance from the eye."""
+    corners = []
+    for item in scene.draw_items():
+        box = _coarse_box(item.node.shape)
+        local = np.array(np.meshgrid(*box.T, indexing="ij")).reshape(3, -1).T  # (8, 3)
+        corners.append(local @ item.model_matrix[:3, :3].T + item.model_matrix[:3, 3])
+    if not corners:
+        target = np.asarray(scene.camera.target, dtype=np.float64)
+        return target, float(np.linalg.norm(np.asarray(scene.camera.eye) - target)) / 3
+    points = np.concatenate(corners)
+    center = (points.min(axis=0) + points.max(axis=0)) / 2
+    return center, max(float(np.linalg.norm(points - center, axis=1).max()), 1e-6)
+
+
 def marker_color(diffuse: tuple[float, float, float], enabled: bool) -> tuple[float, ...]:
     """The light's own colour, so that the marker says which light it is; a light with no
     diffuse colour gets grey, a disabled one a third of its colour."""
@@ -120,7 +230,11 @@ class Overlays:
         self._markers = Program(
             (
                 inline_source("marker_vertex", "vertex", _MARKER_VERTEX),
-                inline_source("marker_fragment", "fragment", _MARKER_FRAGMENT),
+                inline_source(
+                    "marker_fragment",
+                    "fragment",
+                    _MARKER_FRAGMENT.replace("SHADE_FLOOR", f"{SHADE_FLOOR:.3f}"),
+                ),
             ),
             _MARKER_UNIFORMS,
         )
@@ -132,7 +246,12 @@ class Overlays:
             ),
             _NORMAL_UNIFORMS,
         )
-        self._octahedron = GpuMesh(_octahedron())
+        self._shapes = {
+            "point": GpuMesh(_octahedron()),
+            "spot": GpuMesh(_spot_marker()),
+            "directional": GpuMesh(_arrow()),
+        }
+        self._spheres: dict[int, tuple[Scene, tuple[np.ndarray, float]]] = {}
 
     def draw_markers(
         self,
@@ -141,23 +260,57 @@ class Overlays:
         view: np.ndarray,
         projection: np.ndarray,
     ) -> None:
-        """A small octahedron in each light's colour at its position (world space)."""
+        """Each light's marker in its colour (see the module): at its position (world space),
+        the dragged one from `light_positions` if there is one, turned along its direction."""
         eye = np.linalg.inv(view)[:3, 3]  # world space
-        half_height = math.tan(scene.camera.fov_y / 2)
+        scale = MARKER_SIZE * 2 * math.tan(scene.camera.fov_y / 2)  # per unit of depth
         program = self._markers
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
+            program.vec3("u_eye", _f32(eye))
             for light in scene.lights:
-                if light.name not in light_positions and light.position is None \
-                        and light.orbit is None:
-                    continue  # a directional light given by its direction is at infinity
-                center = np.asarray(light_positions.get(light.name, light.world_position()))
-                size = MARKER_SIZE * 2 * half_height * max(np.linalg.norm(center - eye), 1e-6)
+                center, rotation, size = self._placement(
+                    scene, light, light_positions.get(light.name), eye, scale
+                )
                 program.vec3("u_center", _f32(center))
+                program.matrix("u_frame", _f32(rotation))
                 program.float("u_size", float(size))
                 program.vec3("u_color", _f32(marker_color(light.diffuse, light.enabled)))
-                self._octahedron.draw()
+                program.float("u_shading", 0.0 if light.type == "point" else 1.0)
+                self._shapes[light.type].draw()
+
+    def _placement(
+        self,
+        scene: Scene,
+        light: Light,
+        dragged: np.ndarray | None,
+        eye: np.ndarray,
+        scale: float,
+    ) -> tuple[np.ndarray, np.ndarray, float]:
+        """(centre (3,) world space, frame (3, 3), size in world units) of `light`'s marker."""
+        if light.type == "point":
+            center = light.world_position() if dragged is None else np.asarray(dragged)
+            return center, np.eye(3), scale * max(float(np.linalg.norm(center - eye)), 1e-6)
+        direction = light.travel_direction(dragged)  # world space, unit
+        if light.type == "directional" and light.orbit is None and dragged is None:
+            # At infinity: the arrow ends just outside the scene, on the side the light comes
+            # from, and points in.
+            middle, radius = self._sphere(scene)
+            tip = middle - direction * radius * OUTSIDE
+            size = scale * max(float(np.linalg.norm(tip - eye)), 1e-6)
+            return tip - direction * ARROW_LENGTH * size, frame(direction), size
+        center = light.world_position() if dragged is None else np.asarray(dragged)
+        size = scale * max(float(np.linalg.norm(center - eye)), 1e-6)
+        return center, frame(direction), size
+
+    def _sphere(self, scene: Scene) -> tuple[np.ndarray, float]:
+        """`scene_sphere(scene)`, computed once per scene object (a reload makes a new one)."""
+        cached = self._spheres.get(id(scene))
+        if cached is None or cached[0] is not scene:
+            self._spheres = {id(scene): (scene, scene_sphere(scene))}
+            cached = self._spheres[id(scene)]
+        return cached[1]
 
     def draw_normals(
         self, renderer: Renderer, time: float, view: np.ndarray, projection: np.ndarray
@@ -182,10 +335,11 @@ class Overlays:
                 mesh.draw_points()
 
     def delete(self) -> None:
-        """Free the programs and the marker's buffers (in this context)."""
+        """Free the programs and the markers' buffers (in this context)."""
         self._markers.delete()
         self._normals.delete()
-        self._octahedron.delete()
+        for mesh in self._shapes.values():
+            mesh.delete()
 
 
 def _f32(values: object) -> np.ndarray:

@@ -19,6 +19,7 @@ COMMANDS = {
     "render": ("eggscene.commands.render", "draw a scene headless to an image file"),
     "shader": ("eggscene.commands.shader", "print the GLSL program a scene gets"),
     "run": ("eggscene.commands.run", "open a window with the scene; the mouse moves the lights"),
+    "export": ("eggscene.commands.export", "write the drawn meshes to .obj / .ply / .stl / .glb"),
     "schema": (
         "eggscene.commands.schema",
         "print the scene format as a JSON Schema, or (--markdown) its reference",

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 
@@ -25,12 +25,33 @@ class Problem:
         return f"{text} ({self.hint})" if self.hint else text
 
 
+MAX_SHOWN = 50  # problems printed of one load; a file with thousands is one mistake repeated
+
+
+def report(problems: Sequence[Problem], limit: int = MAX_SHOWN) -> str:
+    """The first `limit` of `problems`, one a line, and how many more there are."""
+    lines = [str(p) for p in problems[:limit]]
+    if len(problems) > limit:
+        more = len(problems) - limit
+        lines.append(f"... and {more:,} more problem{'s' if more > 1 else ''} "
+                     f"({len(problems):,} in all)")  # fmt: skip
+    return "\n".join(lines)
+
+
+def listing(names: Iterable[str], limit: int = 10) -> str:
+    """`a, b, c`: at most `limit` of `names`, then `and N more`, so that a hint stays a line."""
+    names = list(names)
+    shown = ", ".join(names[:limit])
+    return f"{shown} and {len(names) - limit:,} more" if len(names) > limit else shown
+
+
 class SceneError(Exception):
-    """A scene that could not be loaded; `problems` lists every mistake found in one pass."""
+    """A scene that could not be loaded; `problems` lists every mistake found in one pass
+    (its str, the first MAX_SHOWN of them and a count)."""
 
     def __init__(self, problems: Iterable[Problem]) -> None:
         self.problems: tuple[Problem, ...] = tuple(problems)
-        super().__init__("\n".join(str(p) for p in self.problems))
+        super().__init__(report(self.problems))
 
     def __str__(self) -> str:
-        return "\n".join(str(p) for p in self.problems)
+        return report(self.problems)

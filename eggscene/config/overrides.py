@@ -8,42 +8,68 @@ import re
 import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
-from eggscene.config.yamltree import Loader, Place, TreeError, check_expanded_size
+from eggscene.config.yamltree import (
+    MAX_NESTING,
+    Loader,
+    Place,
+    TreeError,
+    check_expanded_size,
+)
+from eggscene.errors import listing
 
-_PATH_PART = re.compile(r"[^.\[\]]+|\[\d+\]")
+_PATH_PART = re.compile(r"[^.\[\]]+|\[[0-9]+\]")
+_INDEX = re.compile(r"[0-9]+")  # ASCII digits: int() also reads '٣', and isdigit() passes '²'
+MAX_INDEX_DIGITS = 9  # no list in a scene has a billion items; int() refuses 4,300 digits
+
+
+MAX_SHOWN = 100  # characters of a key path shown in a message
+
+
+def label(text: str) -> str:
+    """How the override `text` is named as a place in messages: `--set KEY.PATH=VALUE`."""
+    return f"--set {text}"
 
 
 def parse_override(text: str) -> tuple[list[str | int], Node]:
     """`KEY.PATH=VALUE` -> (path parts, value node); list indices become ints."""
-    label = f"--set {text}"
+    label_ = label(text)
     key, sep, value = text.partition("=")
     if not sep or not key.strip():
-        raise TreeError(Place(label, None, None), "override must look like KEY.PATH=VALUE")
+        raise TreeError(Place(label_, None, None), "override must look like KEY.PATH=VALUE")
     parts: list[str | int] = []
     for part in _PATH_PART.findall(key.strip()):
-        if part.startswith("["):
-            parts.append(int(part[1:-1]))
-        elif part.isdigit():
-            parts.append(int(part))
+        digits = part[1:-1] if part.startswith("[") else part
+        if _INDEX.fullmatch(digits):
+            if len(digits) > MAX_INDEX_DIGITS:
+                raise TreeError(
+                    Place(label_, None, None), f"index {digits[:12]}... ({len(digits)} digits) "
+                    "is too large", "list items are counted from 0; or give the item's name",
+                )  # fmt: skip
+            parts.append(int(digits))
         else:
             parts.append(part)
     if not parts:
-        raise TreeError(Place(label, None, None), f"{key.strip()!r} names no key to set")
+        raise TreeError(Place(label_, None, None), f"{key.strip()!r} names no key to set")
     try:
         loader = Loader(value)
-        loader.name = label
+        loader.name = label_
         node = loader.get_single_node()
         loader.dispose()
     except yaml.MarkedYAMLError as error:
         raise TreeError(
-            Place(label, None, None), f"value is not valid YAML: {error.problem}"
+            Place(label_, None, None), f"value is not valid YAML: {error.problem}"
         ) from None
     except yaml.YAMLError as error:  # e.g. a control character (ReaderError has no mark)
         what = str(error).splitlines()[0]
-        raise TreeError(Place(label, None, None), f"value is not valid YAML: {what}") from None
+        raise TreeError(Place(label_, None, None), f"value is not valid YAML: {what}") from None
+    except RecursionError:
+        raise TreeError(
+            Place(label_, None, None), f"value nests too deep (over {MAX_NESTING} levels)",
+            "a value is a number, a list or a small mapping",
+        ) from None
     if node is None:
-        node = ScalarNode("tag:yaml.org,2002:null", "", _mark(label), _mark(label))
-    check_expanded_size(node, label, "value")
+        node = ScalarNode("tag:yaml.org,2002:null", "", _mark(label_), _mark(label_))
+    check_expanded_size(node, label_, "value")
     return parts, node
 
 
@@ -65,13 +91,13 @@ def apply_override(root: Node | None, parts: list[str | int], value: Node, label
     node: Node = root
     for depth, part in enumerate(parts):
         last = depth == len(parts) - 1
-        shown = ".".join(str(p) for p in parts[: depth + 1])
+        shown = _short(".".join(str(p) for p in parts[: depth + 1]))
         if isinstance(node, SequenceNode):
             index = part if isinstance(part, int) else _index_by_name(node, part)
             if index is None or not 0 <= index < len(node.value):
                 raise TreeError(
                     Place(label, None, None),
-                    f"{shown}: no item {part!r} in this list",
+                    f"{shown}: no item {_short(repr(part))} in this list",
                     f"it has {len(node.value)} items" + _names_hint(node),
                 )
             if last:
@@ -102,6 +128,10 @@ def apply_override(root: Node | None, parts: list[str | int], value: Node, label
     return root
 
 
+def _short(text: str) -> str:
+    return text if len(text) <= MAX_SHOWN else f"{text[:MAX_SHOWN]}..."
+
+
 def _unshared(node: Node) -> Node:
     """A shallow copy of a mapping or list node (its items still shared); others as they are."""
     if isinstance(node, MappingNode | SequenceNode):
@@ -128,4 +158,4 @@ def _names_hint(node: SequenceNode) -> str:
         for k, v in item.value
         if getattr(k, "value", None) == "name" and isinstance(v, ScalarNode)
     ]
-    return f", named {', '.join(names)}" if names else ""
+    return f", named {listing(names)}" if names else ""

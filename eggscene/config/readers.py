@@ -39,6 +39,12 @@ def close_match(word: str, choices: Sequence[str]) -> str | None:
     return f"did you mean {match[0]!r}?" if match else None
 
 
+# Names compared by difflib in one load: each comparison costs microseconds, and thousands of
+# near-miss names against thousands of defined ones took minutes. Past the budget, hints list
+# names instead (only the first problems are shown anyway).
+SUGGESTION_BUDGET = 100_000
+
+
 class Validator:
     """Reads values out of a node tree, collecting problems instead of raising."""
 
@@ -46,6 +52,14 @@ class Validator:
         self.file = file
         self.problems: list[Problem] = []
         self.warnings: list[Problem] = []
+        self._comparisons_left = SUGGESTION_BUDGET
+
+    def suggest(self, word: str, choices: Sequence[str]) -> str | None:
+        """`close_match`, while this load's budget of comparisons lasts; then None."""
+        if len(choices) > self._comparisons_left:
+            return None
+        self._comparisons_left -= len(choices)
+        return close_match(word, choices)
 
     # --- reporting -------------------------------------------------------------------------
 
@@ -100,7 +114,7 @@ class Validator:
                     key,
                     where,
                     "unknown key",
-                    close_match(k, keys) or f"known keys here: {', '.join(keys)}",
+                    self.suggest(k, keys) or f"known keys here: {', '.join(keys)}",
                 )
             seen[k] = value
         return {k: v for k, v in seen.items() if k in keys}
@@ -184,7 +198,7 @@ class Validator:
             return default
         if not isinstance(v, str) or v not in choices:
             hint = (
-                close_match(v, choices) if isinstance(v, str) else _quote_hint(node)
+                self.suggest(v, choices) if isinstance(v, str) else _quote_hint(node)
             ) or f"one of: {', '.join(choices)}"
             self.error(node, path, f"{describe(node)} is not allowed", hint)
             return default

@@ -18,7 +18,9 @@ from typing import Any
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from eggscene.config import formulas, yamltree
-from eggscene.config.readers import Validator, close_match, describe, given_names
+from eggscene.config.budget import MeshBudget
+from eggscene.config.readers import Validator, describe, given_names
+from eggscene.errors import listing
 from eggscene.scene import Scene
 from eggscene.scene.fields import (
     Choice,
@@ -38,6 +40,7 @@ from eggscene.scene.fields import (
     Vector,
 )
 from eggscene.scene.scene import NEEDS, SCENE
+from eggscene.scene.shape import Shape
 
 # Radian values people type for common angles (to 4 digits), which in a degrees field are
 # almost certainly a mistake: 1.5708 degrees is not a right angle.
@@ -91,6 +94,11 @@ class Walker:
         self.named: dict[str, dict[str, Any]] = {}  # NamedMap key -> name -> value
         self.depth: dict[str, int] = {}  # table name -> Items of it open now
         self.top: dict[str, Any] = {}  # the outermost mapping's values, as they are read
+        # (scope, prefix) -> the number after the last automatic name: every number below it
+        # is taken, and stays taken, so the search for a free one starts there (not at 0 each
+        # time, which made tens of thousands of unnamed objects quadratic)
+        self.next_number: dict[tuple[str, str], int] = {}
+        self.budget = MeshBudget()  # the vertices the scene's distinct shapes build
 
     @property
     def problems(self) -> list:
@@ -171,9 +179,10 @@ class Walker:
         name = c.values.get("name")
         if name is None:
             prefix = table.auto_name(c.values) if table.auto_name else table.name
-            n = len(names)
+            n = max(len(names), self.next_number.get((scope, prefix), 0))
             while f"{prefix}{n}" in names or f"{prefix}{n}" in self.given_names[scope]:
                 n += 1
+            self.next_number[scope, prefix] = n + 1
             c.values["name"] = name = f"{prefix}{n}"
             names[name] = "(automatic)"
         else:
@@ -344,8 +353,8 @@ class Walker:
             return None
         defined = self.named.get(kind.section, {})
         if name not in defined:
-            hint = close_match(name, list(defined)) or (
-                f"defined: {', '.join(defined)}" if defined else f"no {kind.section} are defined"
+            hint = self.r.suggest(name, list(defined)) or (
+                f"defined: {listing(defined)}" if defined else f"no {kind.section} are defined"
             )
             self.r.error(node, path, f"unknown {table.name} {name!r}", hint)
             return None
@@ -371,8 +380,11 @@ class Walker:
             owners = [o for o in kind.options if key in kind.tables[o]().keys]
             self.r.error(m[key], _join(path, key), f"{chosen} takes no {key}",
                          f"{key} is the {' and the '.join(owners)}'s")
-        return self.build(table, node, {k: m[k] for k in table.keys if k in m}, path,
-                          {"kind": chosen})
+        shape = self.build(table, node, {k: m[k] for k in table.keys if k in m}, path,
+                           {"kind": chosen})
+        if isinstance(shape, Shape):
+            self.budget.add(shape, node, path, self.r)
+        return shape
 
 
 def _looks_0_255(values: list) -> bool:

@@ -17,9 +17,11 @@ import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 MAX_FILE_BYTES = 1_000_000
-MAX_NODES = 100_000  # after alias expansion; a real scene has a few hundred
+MAX_NODES = 100_000  # values repeated through aliases; a real scene has a few hundred
+MAX_NESTING = 100  # mappings and lists inside each other; objects nest 32 deep, 2 levels each
 
-_constructor = yaml.constructor.SafeConstructor()
+# YAML's line breaks (PyYAML's reader counts each, and CR LF as one).
+_LINE_BREAK = re.compile("\r\n|[\r\n\x85\u2028\u2029]")
 
 
 class Loader(yaml.SafeLoader):
@@ -81,8 +83,7 @@ def compose(text: str, file: str) -> Node | None:
             what = f"{error.context}, {what}"
         raise TreeError(place, f"YAML syntax error: {what}", _syntax_hint(error)) from None
     except yaml.reader.ReaderError as error:  # a character YAML forbids; no mark, a position
-        before = text[: error.position]
-        place = Place(file, before.count("\n") + 1, len(before) - before.rfind("\n"))
+        place = place_at(text, error.position, file)
         raise TreeError(
             place,
             f"character U+{error.character:04X} is not allowed in YAML",
@@ -90,11 +91,47 @@ def compose(text: str, file: str) -> Node | None:
         ) from None
     except yaml.YAMLError as error:
         raise TreeError(Place(file, None, None), f"YAML error: {error}") from None
-    except RecursionError:
-        raise TreeError(Place(file, None, None), "YAML nesting is too deep") from None
+    except RecursionError:  # the composer recurses: say where the nesting got too deep
+        raise TreeError(
+            too_deep(text, file), f"YAML nesting is too deep (over {MAX_NESTING} levels)",
+            "a scene nests a few levels; is a bracket left open?",
+        ) from None
+    if isinstance(root, ScalarNode) and root.tag.endswith(":null") and not root.value:
+        return None  # `---` alone, or with comments: as empty as an empty file
     if root is not None:
         check_expanded_size(root, file)
     return root
+
+
+def place_at(text: str, position: int, file: str) -> Place:
+    """The line and column of character `position` of `text`, counting every YAML line break
+    (CR alone, as old Mac files have, included)."""
+    line, start = 1, 0
+    for m in _LINE_BREAK.finditer(text, 0, position):
+        line, start = line + 1, m.end()
+    return Place(file, line, position - start + 1)
+
+
+def too_deep(text: str, file: str) -> Place:
+    """Where the nesting of `text` first goes past MAX_NESTING (the scanner is iterative: it
+    walks any depth), or the file's start when it does not (the stack was short for another
+    reason)."""
+    depth = 0
+    opening = (yaml.FlowSequenceStartToken, yaml.FlowMappingStartToken,
+               yaml.BlockSequenceStartToken, yaml.BlockMappingStartToken)  # fmt: skip
+    closing = (yaml.FlowSequenceEndToken, yaml.FlowMappingEndToken, yaml.BlockEndToken)
+    try:
+        for token in yaml.scan(text, Loader=Loader):
+            if isinstance(token, opening):
+                depth += 1
+                if depth > MAX_NESTING:
+                    mark = token.start_mark
+                    return Place(file, mark.line + 1, mark.column + 1)
+            elif isinstance(token, closing):
+                depth -= 1
+    except yaml.YAMLError:
+        pass
+    return Place(file, None, None)
 
 
 def _syntax_hint(error: yaml.MarkedYAMLError) -> str | None:
@@ -113,12 +150,14 @@ def _syntax_hint(error: yaml.MarkedYAMLError) -> str | None:
 
 def check_expanded_size(root: Node, file: str, what: str = "document") -> None:
     """Refuse a node graph that contains itself through an alias (`&a [*a]`, `&a {<<: *a}`)
-    or expands to more than MAX_NODES (the 'billion laughs'): the readers walk it expanded.
+    or whose aliases repeat more than MAX_NODES values (the 'billion laughs'): the readers walk
+    it expanded. A large file without aliases is not refused here (its size is bounded).
     """
-    count, stack = 0, [(root, False)]
+    count, stack = 0, [(root, False, 1)]
+    seen: set[int] = set()  # ids of the distinct nodes: count - len(seen) values are repeats
     inside: set[int] = set()  # ids of the mappings and lists enclosing the node at hand
     while stack:
-        node, leaving = stack.pop()
+        node, leaving, depth = stack.pop()
         if leaving:
             inside.discard(id(node))
             continue
@@ -129,7 +168,8 @@ def check_expanded_size(root: Node, file: str, what: str = "document") -> None:
                 "an alias (*name) cannot be used inside the value its anchor (&name) names",
             )
         count += 1
-        if count > MAX_NODES:
+        seen.add(id(node))
+        if count - len(seen) > MAX_NODES:
             raise TreeError(
                 place_of(root, file),
                 f"{what} expands to more than {MAX_NODES:,} values through aliases; refused",
@@ -140,15 +180,40 @@ def check_expanded_size(root: Node, file: str, what: str = "document") -> None:
         elif isinstance(node, MappingNode):
             children = [part for pair in node.value for part in pair]
         else:
+            if isinstance(node, ScalarNode) and not node.value.isascii():
+                _check_encodable(node, file)
             continue
+        if depth > MAX_NESTING:
+            raise TreeError(
+                place_of(node, file), f"YAML nesting is too deep (over {MAX_NESTING} levels)",
+                "a scene nests a few levels; is a bracket left open?",
+            )
         inside.add(id(node))
-        stack.append((node, True))
-        stack.extend((child, False) for child in children)
+        stack.append((node, True, depth))
+        stack.extend((child, False, depth + 1) for child in children)
+
+
+def _check_encodable(node: ScalarNode, file: str) -> None:
+    """Refuse a string with a lone surrogate (`"\\ud800"`, a valid YAML escape): it is no
+    text, and a window title or a terminal cannot show it (UTF-8 cannot encode it)."""
+    try:
+        node.value.encode("utf-8")
+    except UnicodeEncodeError as error:
+        code = ord(node.value[error.start])
+        raise TreeError(
+            place_of(node, file), f"text with a lone surrogate (U+{code:04X}) cannot be shown",
+            "a \\uD800-\\uDFFF escape is half of a pair; write the character itself, "
+            "or \\U0001F600 for one beyond U+FFFF",
+        ) from None
 
 
 def scalar(node: ScalarNode) -> object:
-    """The Python value of a scalar node under YAML 1.1's safe rules (int, float, bool, ...)."""
-    return _constructor.construct_object(node)
+    """The Python value of a scalar node under YAML 1.1's safe rules (int, float, bool, ...).
+
+    A constructor of its own each time: one shared by every load keeps, in its
+    `constructed_objects`, every node it ever read (and so every file's tree), for good.
+    """
+    return yaml.constructor.SafeConstructor().construct_object(node)
 
 
 def mapping_items(

@@ -67,6 +67,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     at exit does not raise again, and the status is 141 as for a program ended by SIGPIPE
     (Python ignores SIGPIPE, see "Note on SIGPIPE" in the `signal` module's documentation).
     """
+    _never_fail_to_print()
     try:
         try:
             status = _main(argv)
@@ -96,6 +97,19 @@ def _main(argv: Sequence[str] | None) -> int:
         return int(module.run(args))
     except KeyboardInterrupt:
         return 130
+
+
+def _never_fail_to_print() -> None:
+    """Let stdout and stderr show any text: a file name that is not UTF-8 reaches us as lone
+    surrogates, which a strict UTF-8 stdout refuses to encode (a crash after the work was
+    done). Such characters are printed as \\xNN escapes instead."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            try:
+                reconfigure(errors="backslashreplace")
+            except (ValueError, OSError):  # a stream that cannot change its encoding
+                pass
 
 
 def _discard_stdout() -> None:

@@ -6,8 +6,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from eggscene.commands.common import add_set_argument, print_warnings
-from eggscene.config.loader import load_scene
+from eggscene.commands.common import add_set_argument, print_warnings, shown
+from eggscene.config.loader import load_scene, load_scene_bytes, read_stream_bytes
 from eggscene.errors import SceneError
 
 
@@ -16,7 +16,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "files",
         nargs="+",
         metavar="FILE",
-        help="scene files to validate (YAML, see docs/scene-format.md)",
+        help="scene files to validate (YAML, see docs/scene-format.md); - reads standard "
+        "input",
     )
     add_set_argument(parser)
     parser.add_argument(
@@ -32,7 +33,11 @@ def run(args: argparse.Namespace) -> int:
     status = 0
     for path in args.files:
         try:
-            scene = load_scene(path, overrides=args.overrides)
+            if path == "-":  # asked for: standard input, read to its end (bounded)
+                raw = read_stream_bytes(sys.stdin.buffer, "<stdin>")
+                scene = load_scene_bytes(raw, "<stdin>", overrides=args.overrides)
+            else:
+                scene = load_scene(path, overrides=args.overrides)
         except SceneError as error:
             print(error, file=sys.stderr)
             status = 1
@@ -41,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
         if warnings and args.strict:
             status = 1
         elif warnings:
-            print(f"{path}: ok, {warnings} warning{'s' if warnings > 1 else ''}")
+            print(f"{shown(path)}: ok, {warnings} warning{'s' if warnings > 1 else ''}")
         else:
-            print(f"{path}: ok")
+            print(f"{shown(path)}: ok")
     return status

@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import math
 import os
+import re
+import stat
 import sys
-from typing import TextIO
+import tempfile
+from collections.abc import Callable
+from typing import BinaryIO, TextIO
 
-from eggscene.config.loader import load_scene
+from eggscene.config.loader import load_scene, shown
 from eggscene.errors import Problem, SceneError
 from eggscene.scene import WINDOW_SIZES, Scene
 
@@ -43,6 +48,19 @@ def load_or_report(path: str, overrides: list[str]) -> Scene | None:
     return scene
 
 
+def is_shader_exception(error: BaseException) -> bool:
+    """pyglet's ShaderException (its own shaders, the HUD's text, or ours) derives from
+    BaseException, not Exception, so that `except Exception` lets it through as a traceback.
+    Told by name: pyglet.graphics may only be imported in eggscene.gl."""
+    return any(cls.__name__ == "ShaderException" for cls in type(error).__mro__)
+
+
+def one_line(error: BaseException) -> str:
+    """`Type: first line of the message`: a GL failure as one line of output."""
+    lines = [line.strip() for line in str(error).strip().splitlines() if line.strip()]
+    return f"{type(error).__name__}: {lines[0]}" if lines else type(error).__name__
+
+
 def warning_line(problem: Problem) -> str:
     """`FILE:LINE:COL: KEY.PATH: warning: message (hint)`: an error's form (Problem's own
     str, so place and hint read the same) with `warning:` before the message."""
@@ -68,6 +86,16 @@ def parse_size(text: str) -> tuple[int, int]:
     if not (low <= w <= high and low <= h <= high):
         raise argparse.ArgumentTypeError(f"size {w}x{h} out of range: each side {low}..{high}")
     return w, h
+
+
+# A negative number in any float form (-1e308, -.5, -5), so that `--time -1e308` is a value:
+# argparse's own pattern knows only -5 and -0.5, and takes the rest for an option.
+NEGATIVE_NUMBER = re.compile(r"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
+
+
+def accept_negative_numbers(parser: argparse.ArgumentParser) -> None:
+    """Let `parser`'s options take negative numbers in exponent form as values."""
+    parser._negative_number_matcher = NEGATIVE_NUMBER  # argparse's hook for this
 
 
 def finite_float(text: str) -> float:
@@ -128,10 +156,48 @@ def save_image(image: object, path: str, prog: str) -> int:
         return 2
     format_, options = IMAGE_FORMATS[os.path.splitext(path)[1].lower()]
     try:
-        Image.fromarray(image).save(path, format=format_, **options)
+        write_atomically(path, lambda f: Image.fromarray(image).save(f, format=format_,
+                                                                     **options))  # fmt: skip
     except (OSError, KeyError) as error:  # KeyError: a Pillow built without this format
-        print(f"{prog}: cannot write {path}: {error}", file=sys.stderr)
+        print(f"{prog}: cannot write {shown(path)}: {error}", file=sys.stderr)
         return 1
     height, width = image.shape[:2]
-    print(f"{path}: {width}x{height}")
+    print(f"{shown(path)}: {width}x{height}")
     return 0
+
+
+def write_atomically(path: str, write: Callable[[BinaryIO], object]) -> None:
+    """Call `write(file)` on a temporary file beside `path`, then rename it to `path`: the old
+    file stays whole until the new one is, and a failed write (a full disk) leaves no
+    truncated file behind, only the old one."""
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, temporary = tempfile.mkstemp(dir=directory, prefix=f".{os.path.basename(path)}.",
+                                     suffix=".tmp")  # fmt: skip
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        try:  # the permissions a new file gets (mkstemp's are 0600), or the old file's
+            mode = stat.S_IMODE(os.stat(path).st_mode)
+        except OSError:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        os.chmod(temporary, mode)
+        os.replace(temporary, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(temporary)
+        raise
+
+
+def same_file(a: str, b: str) -> bool:
+    """Whether paths `a` and `b` name one file: the same path once resolved (symlinks and
+    `..` followed), or an existing file reached twice (a hard link)."""
+    try:
+        if os.path.realpath(a) == os.path.realpath(b):
+            return True
+        return os.path.samefile(a, b)
+    except (OSError, ValueError):
+        return False

@@ -14,7 +14,12 @@ import sys
 from collections.abc import Mapping
 from pathlib import Path
 
-from eggscene.commands.common import add_scene_argument, load_or_report
+from eggscene.commands.common import (
+    add_scene_argument,
+    is_shader_exception,
+    load_or_report,
+    one_line,
+)
 
 EXIT_NO_DISPLAY = 2
 
@@ -65,7 +70,15 @@ def run(args: argparse.Namespace) -> int:
         from eggscene.app import window as app
 
         return app.run(Path(args.scene), scene, args.overrides, watcher=watcher)
-    except Exception as error:
+    except (KeyboardInterrupt, SystemExit):
+        raise
+    except BaseException as error:  # pyglet's ShaderException is a BaseException
+        if not isinstance(error, Exception) and not is_shader_exception(error):
+            raise
+        if is_shader_exception(error) and not os.environ.get("EGGSCENE_TRACEBACK"):
+            print(f"eggscene run: the driver refused a shader: {one_line(error)}",
+                  file=sys.stderr)  # fmt: skip
+            return 1
         if _is_no_display(error):
             shown = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
             print(no_display_message(f"cannot connect to {shown!r}"), file=sys.stderr)

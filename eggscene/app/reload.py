@@ -2,25 +2,31 @@
 
 Polling, not inotify: it needs no extra dependency, works the same on every platform and
 filesystem, and 4 checks a second of one small file cost nothing. A change is a different
-content hash; the stat (mtime, size) only decides whether to read the file, except while
-its mtime is within a couple of seconds of now, where a coarse-mtime filesystem could hide a
-second edit with the same size (the "racy" case, as git calls it), so it is hashed anyway.
+content hash, and the content is hashed at every check: a same-size rewrite whose mtime was
+put back (cp -p, rsync -t, tar) leaves the stat as it was. The read is the loader's: a regular
+file only, opened without blocking (a FIFO swapped in is not waited on) and never past the
+loader's limit (a symlink to /dev/zero or a 5 GB file costs no more than 1 MB).
+
+In the window, `SceneReloader(background=True)` watches and loads in a thread of its own, so
+that checking a huge file never stops the frame loop; the UI thread takes the results in
+`poll()`, and the last good scene is only ever changed there.
 """
 
 from __future__ import annotations
 
 import hashlib
+import queue
+import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from eggscene.config.loader import load_scene
-from eggscene.errors import Problem, SceneError
+from eggscene.config.loader import load_scene, read_scene_bytes
+from eggscene.errors import Problem, SceneError, report
 from eggscene.scene import Scene
 
 POLL_SECONDS = 0.25
-RACY_SECONDS = 2.0
 
 
 class FileWatcher:
@@ -36,21 +42,16 @@ class FileWatcher:
         self.interval = interval
         self.clock = clock
         self._next = clock() + interval
-        self._stat = self._read_stat()
         self._digest = self._read_digest()
 
-    def _read_stat(self) -> tuple[int, int] | None:
-        try:
-            st = self.path.stat()
-        except OSError:
-            return None
-        return st.st_mtime_ns, st.st_size
-
     def _read_digest(self) -> bytes | None:
+        """The hash of what loading the file would read: its bytes (bounded), or what the
+        loader says of it (missing, a FIFO, too large...), so that each change of either is
+        one change."""
         try:
-            return hashlib.sha256(self.path.read_bytes()).digest()
-        except OSError:
-            return None
+            return hashlib.sha256(read_scene_bytes(self.path)).digest()
+        except SceneError as error:
+            return hashlib.sha256(str(error).encode("utf-8", "backslashreplace")).digest()
 
     def changed(self) -> bool:
         """True once for each change of the file's content (appearing or vanishing included)."""
@@ -58,11 +59,6 @@ class FileWatcher:
         if now < self._next:
             return False
         self._next = now + self.interval
-        stat = self._read_stat()
-        racy = stat is not None and time.time() - stat[0] / 1e9 < RACY_SECONDS
-        if stat == self._stat and not racy:
-            return False
-        self._stat = stat
         digest = self._read_digest()
         if digest == self._digest:
             return False
@@ -84,7 +80,7 @@ class Failed:
     problems: tuple[Problem, ...]
 
     def __str__(self) -> str:
-        return "\n".join(str(p) for p in self.problems)
+        return report(self.problems)
 
 
 class SceneReloader:
@@ -101,6 +97,7 @@ class SceneReloader:
         overrides: Sequence[str] = (),
         watcher: FileWatcher | None = None,
         loader: Callable[[Path, Sequence[str]], Scene] = load_scene,
+        background: bool = False,
     ) -> None:
         self.path = Path(path)
         self.overrides = list(overrides)
@@ -108,23 +105,62 @@ class SceneReloader:
         self.problems: tuple[Problem, ...] = ()
         self.watcher = watcher or FileWatcher(self.path)
         self._loader = loader
+        self.background = background
+        self._results: queue.SimpleQueue = queue.SimpleQueue()
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
 
     def poll(self) -> Reloaded | Failed | None:
-        """Reload if the file changed; None when it did not."""
+        """Reload if the file changed; None when it did not. With `background`, the newest
+        result the thread has finished since the last poll (never waiting for one)."""
+        if not self.background:
+            return self._take(self._check())
+        if self._thread is None:
+            self._thread = threading.Thread(target=self._watch, name="scene-reload",
+                                            daemon=True)  # fmt: skip
+            self._thread.start()
+        outcome = None
+        while True:
+            try:
+                outcome = self._results.get_nowait()
+            except queue.Empty:
+                break
+        return self._take(outcome)
+
+    def close(self) -> None:
+        """Stop the background thread (if any) and wait for it."""
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=5)
+
+    def _watch(self) -> None:
+        while not self._stop.wait(self.watcher.interval / 4):
+            outcome = self._check()
+            if outcome is not None:
+                self._results.put(outcome)
+
+    def _check(self) -> Scene | tuple[Problem, ...] | None:
+        """A loaded scene, the problems of a failed load, or None when the file is as it was.
+        Touches no state but the watcher's: it may run in the thread."""
         if not self.watcher.changed():
             return None
         try:
-            scene = self._loader(self.path, self.overrides)
+            return self._loader(self.path, self.overrides)
         except SceneError as error:
-            self.problems = error.problems
-            return Failed(error.problems)
+            return error.problems
         except Exception as error:  # a loader bug must not end the app; report it as such
             message = f"could not load ({type(error).__name__}: {error}); this is a bug"
-            self.problems = (Problem(str(self.path), None, None, "", message),)
-            return Failed(self.problems)
-        self._previous, self.scene = self.scene, scene
+            return (Problem(str(self.path), None, None, "", message),)
+
+    def _take(self, outcome: Scene | tuple[Problem, ...] | None) -> Reloaded | Failed | None:
+        if outcome is None:
+            return None
+        if isinstance(outcome, tuple):
+            self.problems = outcome
+            return Failed(outcome)
+        self._previous, self.scene = self.scene, outcome
         self.problems = ()
-        return Reloaded(scene)
+        return Reloaded(outcome)
 
     def reject(self, message: str) -> Failed:
         """The scene just reloaded could not be drawn (a shader failed, say): go back to the

@@ -75,7 +75,8 @@ class SceneWindow(pyglet.window.Window):
         self.path, self.out, self.err = path, out, err
         self.renderer = Renderer(scene)
         self.overlays = Overlays()
-        self.reloader = SceneReloader(path, scene, overrides, watcher=watcher)
+        # Watched and loaded in a thread: checking a huge file must not stop the frames.
+        self.reloader = SceneReloader(path, scene, overrides, watcher=watcher, background=True)
         self._set_controls(SceneControls.from_scene(scene))
         self.state = hud.View()
         self.show_hud = True
@@ -199,6 +200,7 @@ class SceneWindow(pyglet.window.Window):
             self._layout_errors()
 
     def on_close(self) -> None:
+        self.reloader.close()
         super().on_close()
         pyglet.app.exit()
 

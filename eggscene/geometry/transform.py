@@ -5,7 +5,14 @@ Pure numpy: the renderer, the CPU reference and the tools share them.
 
 from __future__ import annotations
 
+import math
+from fractions import Fraction
+
 import numpy as np
+
+# 1 / tan(fov_y / 2) at most: a field of view of 1e-320 degrees would give inf (and NaN in
+# the shader); at this it is the view of a point, finite in float32.
+MAX_FOCAL = 1e30
 
 
 def translate(offset: np.ndarray | tuple[float, float, float]) -> np.ndarray:
@@ -56,9 +63,19 @@ def look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> np.ndarray:
     return m
 
 
+def angle_at(speed: float, time: float) -> float:
+    """`speed * time` radians, reduced to [0, 2 pi) before it can overflow: the product of
+    two finite floats (a spin of 1e308 degrees per second at t = 1e308) may be inf, whose
+    cosine is NaN. Exact (rational) arithmetic when the product is large."""
+    angle = speed * time
+    if math.isfinite(angle) and abs(angle) < 1e15:
+        return angle
+    return float((Fraction(speed) * Fraction(time)) % Fraction(math.tau))
+
+
 def perspective(fov_y: float, aspect: float, near: float, far: float) -> np.ndarray:
     """Eye -> clip space, as gluPerspective with `fov_y` in radians."""
-    f = 1.0 / np.tan(fov_y / 2)
+    f = min(1.0 / math.tan(fov_y / 2), MAX_FOCAL)
     m = np.zeros((4, 4))
     m[0, 0] = f / aspect
     m[1, 1] = f

@@ -8,7 +8,6 @@ from typing import TYPE_CHECKING
 from eggscene.scene.fields import (
     AXIS,
     DEGREES,
-    VEC3,
     Checks,
     Field,
     Items,
@@ -19,10 +18,11 @@ from eggscene.scene.fields import (
     Table,
     Text,
     Variant,
+    Vector,
 )
 from eggscene.scene.material import MATERIAL, Material
 from eggscene.scene.options import Vec3
-from eggscene.scene.shape import SHAPE_TABLES, Shape
+from eggscene.scene.shape import EXTENT_LIMIT, SHAPE_TABLES, Shape
 
 if TYPE_CHECKING:
     import numpy as np
@@ -62,7 +62,7 @@ class Node:
             self.rotation.axis, self.rotation.angle
         )
         if self.spin is not None:
-            m = m @ transform.rotate(self.spin.axis, self.spin.speed * time)
+            m = m @ transform.rotate(self.spin.axis, transform.angle_at(self.spin.speed, time))
         return m @ transform.scale(self.scale)
 
 
@@ -99,6 +99,12 @@ def _check_node(c: Checks) -> None:
         if not c.given("shape") and c.given(key):
             c.error(key, "only a node with a shape takes this key",
                     "add 'shape: egg' or 'shape: teapot', or move it to a child")
+    scale = c.values.get("scale")
+    if c.given("scale") and scale is not None and not all(
+            1 / EXTENT_LIMIT <= abs(x) <= EXTENT_LIMIT for x in scale):
+        c.error("scale", f"a scale of {', '.join(f'{x:g}' for x in scale)} is out of range",
+                "each must be 1e-30 <= |s| <= 1e30: the GPU's float32 matrices and their "
+                "inverse (for the normals) hold no more")
     lighting = c.section("lighting")
     if c.given("back_material") and not (lighting is not None and lighting.two_sided):
         c.warn("back_material", "back_material is used only with lighting.two_sided",
@@ -117,9 +123,11 @@ NODE = Table(
         Field("back_material", Reference("materials", lambda: MATERIAL),
               "the back faces' material with lighting.two_sided (GL_BACK); default: "
               "material"),
-        Field("position", VEC3, "translation, parent space"),
+        Field("position", Vector(3, Number(low=-EXTENT_LIMIT, high=EXTENT_LIMIT)),
+              "translation, parent space; within +-1e30, as float32 matrices can hold"),
         Field("rotation", Section(lambda: ROTATION), "a fixed rotation"),
-        Field("scale", Scale(), "a number, or [x, y, z]; none zero (negative mirrors)"),
+        Field("scale", Scale(), "a number, or [x, y, z]; none zero (negative mirrors); each "
+              "1e-30 <= |s| <= 1e30, as float32 matrices (and their inverse) can hold"),
         Field("spin", Section(lambda: SPIN), "a rotation that turns with time"),
         Field("children", Items(lambda: NODE, scope="objects", max_depth=MAX_DEPTH),
               "nodes whose transforms compose with this one's"),

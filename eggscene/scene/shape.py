@@ -28,6 +28,11 @@ class Shape:
     normal: tuple[str, ...] = ()
 
 
+# The largest scale, offset or size a node or shape may have, and 1 / the smallest scale: the
+# GPU's matrices and vertices are float32 (largest 3.4e38), and beyond this a scene would
+# reach inf or NaN there (a vertex of 1e39, the inverse of a scale of 1e-39).
+EXTENT_LIMIT = 1e30
+
 NORMALS = Field(
     "normals",
     Choice(NORMAL_MODES),
@@ -66,7 +71,9 @@ TEAPOT = Table(
     (
         Field("resolution", Number(low=2, high=256, integer=True),
               "points per Bezier patch edge, as freeglut's grid", default=8),
-        Field("size", Number(low=0.0, low_open=True), "as glutSolidTeapot(size)"),
+        Field("size", Number(low=0.0, high=EXTENT_LIMIT, low_open=True),
+              "as glutSolidTeapot(size); at most 1e30, so that its float32 vertices stay "
+              "finite"),
         NORMALS,
     ),
     doc="GLUT's solid teapot, as `glutSolidTeapot(size)` draws it.",

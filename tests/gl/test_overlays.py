@@ -5,6 +5,7 @@ upload); the GL state left as it was."""
 from __future__ import annotations
 
 import ctypes
+import math
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ from conftest import uv_sphere
 
 from eggscene.gl.headless import Offscreen
 from eggscene.scene import Camera, Light, Lighting, Material, Node, Scene, Shape, Window
+from eggscene.scene.light import Orbit, Spot
 
 overlays = pytest.importorskip(
     "eggscene.gl.overlays", reason="pyglet's OpenGL (EGL) cannot be loaded here"
@@ -120,3 +122,161 @@ def test_the_gl_state_is_left_as_it_was(drawn):
     layer.draw_normals(renderer, 0.0, view, projection)
     assert state() == expected
     gl.glDepthFunc(gl.GL_LESS)
+
+
+# Markers by type, drawn alone over black at 128 x 128 (marker radius 0.025 * 128 = 3.2 px),
+# the camera on +z 20 from the origin; each light green, so a marker's pixels are the green
+# ones.
+BIG = (128, 128)
+GREEN = (0.0, 1.0, 0.0)
+EGG = Node("egg", shape=Shape("egg", 8), material=Material(), position=(0.0, -5.0, 0.0))
+
+
+def lights_scene(*lights: Light, objects: tuple[Node, ...] = ()) -> Scene:
+    return Scene(title="markers", window=Window(BIG, (0.0, 0.0, 0.0)),
+                 camera=Camera(eye=(0.0, 0.0, 20.0)), lighting=Lighting(), objects=objects,
+                 lights=lights)  # fmt: skip
+
+
+@pytest.fixture
+def blank(gl_context):
+    """draw(scene, positions) -> (mask (H, W) of the markers' pixels, view, projection)."""
+    from pyglet import gl
+
+    layer = overlays.Overlays()
+    target = Offscreen(BIG)
+
+    def draw(s: Scene, positions: dict | None = None) -> tuple[np.ndarray, ...]:
+        view, projection = s.camera.view_matrix(), s.camera.projection_matrix(1.0)
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, target.fbo)
+        gl.glViewport(0, 0, *BIG)
+        gl.glClearColor(0.0, 0.0, 0.0, 1.0)
+        gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
+        layer.draw_markers(s, positions or {}, view, projection)
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, 0)
+        image = target.read().astype(int)
+        assert (image[..., 0] == 0).all() and (image[..., 2] == 0).all(), "green only"
+        return image[..., 1] > 50, view, projection
+
+    try:
+        yield draw
+    finally:
+        target.close()
+        layer.delete()
+
+
+def at(point: object, view: np.ndarray, projection: np.ndarray) -> np.ndarray:
+    """(row, column) as floats, top row first, of a world-space point on the BIG target."""
+    clip = projection @ view @ np.append(np.asarray(point, dtype=np.float64), 1.0)
+    x, y = clip[:2] / clip[3]
+    return np.array([(1 - y) / 2 * BIG[1], (x + 1) / 2 * BIG[0]])
+
+
+def near(mask: np.ndarray, pixel: np.ndarray, radius: int = 1) -> bool:
+    """Whether a marker pixel is within `radius` of `pixel` (row, column)."""
+    row, col = (int(c) for c in pixel)
+    return bool(mask[row - radius : row + radius + 1, col - radius : col + radius + 1].any())
+
+
+def sides(mask: np.ndarray, origin: np.ndarray, towards: np.ndarray, margin: float):
+    """(ahead, behind): the marker pixels more than `margin` px from `origin` (row, column)
+    along the screen direction to the pixel `towards`, and against it."""
+    way = (towards - origin) / np.linalg.norm(towards - origin)
+    rows, cols = np.nonzero(mask)
+    t = (np.stack([rows + 0.5, cols + 0.5], axis=1) - origin) @ way
+    return int((t > margin).sum()), int((t < -margin).sum())
+
+
+def unit(v: object) -> np.ndarray:
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.linalg.norm(v)
+
+
+@pytest.mark.parametrize("axis", [(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, -1.0, 0.5)])
+def test_a_spot_marker_is_at_the_spot_and_its_cone_opens_along_its_axis(blank, axis):
+    here = np.array([1.0, 3.0, 0.0])
+    spot = Light("lamp", diffuse=GREEN, position=tuple(here), type="spot",
+                 spot=Spot(direction=axis, cutoff=0.3))  # fmt: skip
+    mask, view, projection = blank(lights_scene(spot))
+    origin = at(here, view, projection)
+    assert near(mask, origin)
+    ahead, behind = sides(mask, origin, at(here + unit(axis), view, projection), margin=4.5)
+    assert ahead > 25, "the cone reaches about 4 marker radii (13 px) along the axis"
+    assert behind == 0, "nothing of it beyond the octahedron on the other side"
+
+
+def test_a_point_marker_is_the_same_on_every_side(blank):
+    here = np.array([1.0, 3.0, 0.0])
+    mask, view, projection = blank(lights_scene(Light("bulb", diffuse=GREEN, position=here)))
+    origin = at(here, view, projection)
+    assert near(mask, origin, radius=0)
+    for way in ((1, 0, 0), (0, 1, 0)):
+        ahead, behind = sides(mask, origin, at(here + way, view, projection), margin=1.0)
+        assert ahead > 0 and behind > 0
+    rows, cols = np.nonzero(mask)
+    reach = np.hypot(rows + 0.5 - origin[0], cols + 0.5 - origin[1]).max()
+    assert reach < 4.5, "an octahedron of radius 3.2 px, no cone or arrow"
+
+
+def test_a_directional_orbit_light_points_from_its_orbit_point_to_the_centre(blank):
+    orbit = Orbit(radius=8.0, azimuth=0.0, elevation=math.radians(30.0))
+    sky = Light("sky", diffuse=GREEN, position=None, orbit=orbit, type="directional")
+    mask, view, projection = blank(lights_scene(sky))
+    here = orbit.position()  # (6.93, 4, 0)
+    origin = at(here, view, projection)
+    assert near(mask, origin)
+    ahead, behind = sides(mask, origin, at((0.0, 0.0, 0.0), view, projection), margin=2.0)
+    assert ahead > 25, "an arrow of about 5 marker radii (16 px) towards the centre"
+    assert behind == 0
+
+
+def test_a_directional_light_given_by_its_direction_is_an_arrow_into_the_scene(blank):
+    sun = Light("sun", diffuse=GREEN, position=None, type="directional",
+                direction=(-1.0, 0.0, 0.0))  # fmt: skip
+    s = lights_scene(sun, objects=(EGG,))
+    center, radius = overlays.scene_sphere(s)
+    assert np.allclose(center, (0.0, 0.0, 0.0), atol=1e-6)  # the egg from y = -5 to 5
+    assert 6.0 < radius < 7.5  # its box's half-diagonal, (3.4, 5, 3.4) coarsely
+    mask, view, projection = blank(s)
+    assert mask.sum() > 20, "drawn, though it has no position"
+    rows, cols = np.nonzero(mask)
+    assert cols.min() > at((radius, 0.0, 0.0), view, projection)[1], "outside the scene"
+    assert abs(rows.mean() - at(center, view, projection)[0]) < 1.5, "on the side it comes from"
+    heights = np.array([mask[:, c].sum() for c in range(cols.min(), cols.max() + 1)])
+    widest = cols.min() + int(np.argmax(heights))
+    assert widest < (cols.min() + cols.max()) / 2, "its head is the end towards the scene"
+
+
+@pytest.mark.parametrize("target", [None, (-4.0, 0.0, 0.0)])
+def test_a_dragged_spot_marker_moves_and_keeps_aiming_at_its_target(blank, target):
+    orbit = Orbit(radius=8.0)  # at (8, 0, 0), around the origin
+    spot = Light("lamp", diffuse=GREEN, position=None, orbit=orbit, type="spot",
+                 spot=Spot(target=target, cutoff=0.3))  # fmt: skip
+    s = lights_scene(spot)
+    aim = np.zeros(3) if target is None else np.array(target)
+    dragged = np.array([0.0, 8.0, 0.0])
+    mask, view, projection = blank(s, {"lamp": dragged})
+    origin = at(dragged, view, projection)
+    assert near(mask, origin)
+    assert not near(mask, at(orbit.position(), view, projection), radius=3)
+    ahead, behind = sides(mask, origin, at(dragged + unit(aim - dragged), view, projection),
+                          margin=4.5)  # fmt: skip
+    assert ahead > 25 and behind == 0, "the cone turned to point at the target from there"
+
+
+def test_markers_of_every_type_upload_nothing_per_frame(blank):
+    from tools.bench import UploadCounter
+
+    s = lights_scene(
+        Light("bulb", diffuse=GREEN, position=(1.0, 3.0, 0.0)),
+        Light("lamp", diffuse=GREEN, position=None, orbit=Orbit(radius=8.0), type="spot"),
+        Light("sun", diffuse=GREEN, position=None, type="directional", direction=(0, -1, 0)),
+        objects=(EGG,),
+    )
+    counter = UploadCounter()
+    try:
+        for dragged in ({}, {"lamp": np.array([0.0, 8.0, 0.0])}):
+            blank(s, dragged)
+    finally:
+        counter.close()
+    assert counter.count == 0, "each marker's shape is uploaded once, when the overlays start"

@@ -391,6 +391,7 @@ def plot(checks: Sequence[Check], path: str) -> None:
         mid, half = (lo + hi) / 2, (hi - lo).max() / 2
         for setter, m in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), mid[[0, 2, 1]], strict=True):
             setter(m - half, m + half)
+        ax.set_box_aspect((1, 1, 1))  # equal limits and an equal box: the egg keeps its shape
         ax.set_xlabel("x"), ax.set_ylabel("z"), ax.set_zlabel("y")
         ax.view_init(elev=20, azim=-20)
         f = c.summary()["failures"]

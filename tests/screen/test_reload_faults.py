@@ -1,0 +1,137 @@
+"""Live reload under file faults (issue 16), on Xvfb: one window, a dragged light, and the
+scene file truncated, half written, deleted, made a directory, renamed over, swapped for a
+FIFO and for a 2 GB sparse file, one after the other.
+
+After each fault the app must be alive, show the error box and, above it, exactly the last
+good picture with the blue light where the drag left it; a good file put back reloads with
+the drag kept. The window, its fixtures and the picture helpers are test_app_xvfb's (see its
+docstring for why the blue channel is the blue light's picture alone).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from tests.screen import test_app_xvfb as screen
+from tests.screen.test_app_xvfb import (
+    AMBIENT,
+    BLUE,
+    BOX_ABOVE_TEXT,
+    App,
+    _changes,
+    _error_pixels,
+    _error_top,
+    _first_changed_row,
+    _highlight,
+)
+
+# test_app_xvfb's fixtures, found by pytest under these names: the same Xvfb per module,
+# the same copy of the scene and the same App.
+xdisplay, scene_copy, start_app = screen.xdisplay, screen.scene_copy, screen.start_app
+
+FAILED = "still showing the last good scene"  # the app's stderr, once per failed reload
+
+
+def _put(path: Path, data: bytes) -> None:
+    """Write `data` to `path` as an editor's atomic save does: a file beside, renamed over."""
+    beside = path.with_name(path.name + ".saving")
+    beside.write_bytes(data)
+    os.replace(beside, path)
+
+
+def _remove(path: Path) -> None:
+    """Whatever is at `path` now (a file, a FIFO, a directory) gone."""
+    if path.is_dir() and not path.is_symlink():
+        path.rmdir()
+    elif path.exists() or path.is_symlink():
+        path.unlink()
+
+
+def _faults(good: bytes) -> list[tuple[str, Callable[[Path], None]]]:
+    """(name, apply(path)): each leaves `path` a scene that cannot load, in a different way
+    from the one before (so that the watcher sees a change and the error text is new)."""
+    broken = good.replace(b"    color: [1, 1, 0]", b"    colr: [1, 1, 0]")
+    assert broken != good
+
+    def truncate(path: Path) -> None:
+        with path.open("r+b") as file:  # in place, as an editor truncates before writing
+            file.truncate(0)
+
+    def half(path: Path) -> None:
+        path.write_bytes(good[: len(good) // 2])
+
+    def directory(path: Path) -> None:
+        _remove(path)
+        path.mkdir()
+
+    def rename_over(path: Path) -> None:
+        _remove(path)  # the directory: a file cannot be renamed over it
+        _put(path, broken)
+
+    def fifo(path: Path) -> None:
+        _remove(path)
+        os.mkfifo(path)
+
+    def huge(path: Path) -> None:
+        _remove(path)
+        subprocess.run(["truncate", "-s", "2G", str(path)], check=True)  # sparse: no disk
+
+    return [
+        ("truncated to 0 bytes", truncate),
+        ("half written", half),
+        ("deleted", _remove),
+        ("a directory", directory),
+        ("a broken file renamed over it", rename_over),
+        ("a FIFO", fifo),
+        ("a 2 GB sparse file", huge),
+    ]
+
+
+def test_faults_keep_the_last_good_scene_and_the_dragged_light(
+    start_app: Callable[..., App], scene_copy: Path
+):
+    app = start_app()
+    good = scene_copy.read_bytes()
+    start = app.grab()
+    app.drag(1, 120, 0)  # the blue light from azimuth 45 to 105 degrees
+    dragged = app.wait_for(lambda image: not np.array_equal(image, start), "the drag")
+    highlight = _highlight(dragged[..., BLUE])
+    assert (highlight - _highlight(start[..., BLUE]))[1] < -15, "the drag moved the blue light"
+    egg = dragged.max(axis=2) > AMBIENT - 5
+
+    previous = dragged
+    for name, apply in _faults(good):
+        failures = app.stderr().count(FAILED)
+        apply(scene_copy)
+        shown = app.wait_for(
+            lambda image, failures=failures, previous=previous: (
+                app.stderr().count(FAILED) > failures
+                and _error_pixels(image) > 50
+                and not np.array_equal(image, previous)
+            ),  # this fault's message drawn
+            f"the error for the file {name}",
+            timeout=5,
+        )
+        app.alive()
+        # Only the error's box changed: above it the picture is the last good one, pixel for
+        # pixel, with the blue light's highlight (so the light) where the drag put it.
+        first = _first_changed_row(shown, dragged)
+        assert first >= _error_top(shown) - BOX_ABOVE_TEXT, f"{name}: {_changes(shown, dragged)}"
+        assert highlight[0] < first, f"{name}: the error box covers the dragged highlight"
+        assert egg[:first].sum() > 0.8 * egg.sum(), f"{name}: the box covers most of the egg"
+        previous = shown
+
+    _remove(scene_copy)
+    reloads = app.stdout().count("reloaded")
+    _put(scene_copy, good)
+    app.wait_for(
+        lambda image: app.stdout().count("reloaded") > reloads and np.array_equal(image, dragged),
+        "the good file reloaded, the blue light still dragged",
+        timeout=5,
+    )
+    app.alive()

@@ -5,7 +5,10 @@ filesystem, and 4 checks a second of one small file cost nothing. A change is a 
 content hash, and the content is hashed at every check: a same-size rewrite whose mtime was
 put back (cp -p, rsync -t, tar) leaves the stat as it was. The read is the loader's: a regular
 file only, opened without blocking (a FIFO swapped in is not waited on) and never past the
-loader's limit (a symlink to /dev/zero or a 5 GB file costs no more than 1 MB).
+loader's limit (a symlink to /dev/zero or a 5 GB file costs no more than 1 MB). The mesh
+files the last good scene reads (`shape: mesh`) are watched too, by their stat: size, mtime,
+ctime and inode (ctime cannot be put back, and a mesh may be 64 MB, too much to hash 4
+times a second).
 
 In the window, `SceneReloader(background=True)` watches and loads in a thread of its own, so
 that checking a huge file never stops the frame loop; the UI thread takes the results in
@@ -42,7 +45,25 @@ class FileWatcher:
         self.interval = interval
         self.clock = clock
         self._next = clock() + interval
+        self.also: tuple[Path, ...] = ()  # the scene's mesh files
         self._digest = self._read_digest()
+        self._also_digest = self._stat_digest()
+
+    def watch_also(self, paths: Sequence[str | Path]) -> None:
+        """Watch these files too (a scene's meshes), as they are now; the scene file's own
+        last content is kept, so that an edit saved meanwhile is still a change."""
+        self.also = tuple(Path(p) for p in paths)
+        self._also_digest = self._stat_digest()
+
+    def _stat_digest(self) -> bytes:
+        h = hashlib.sha256()
+        for path in self.also:
+            try:
+                s = path.stat()
+                h.update(repr((s.st_size, s.st_mtime_ns, s.st_ctime_ns, s.st_ino)).encode())
+            except OSError as error:
+                h.update(repr(error.errno).encode())
+        return h.digest()
 
     def _read_digest(self) -> bytes | None:
         """The hash of what loading the file would read: its bytes (bounded), or what the
@@ -59,11 +80,17 @@ class FileWatcher:
         if now < self._next:
             return False
         self._next = now + self.interval
-        digest = self._read_digest()
-        if digest == self._digest:
+        digest, also = self._read_digest(), self._stat_digest()
+        if (digest, also) == (self._digest, self._also_digest):
             return False
-        self._digest = digest
+        self._digest, self._also_digest = digest, also
         return True
+
+
+def mesh_files(scene: Scene) -> list[str]:
+    """The files the scene's `shape: mesh` objects read."""
+    shapes = {item.node.shape for item in scene.draw_items()}
+    return sorted({s.file for s in shapes if s.kind == "mesh" and s.file})
 
 
 @dataclass(frozen=True)
@@ -104,6 +131,7 @@ class SceneReloader:
         self.scene = self._previous = scene
         self.problems: tuple[Problem, ...] = ()
         self.watcher = watcher or FileWatcher(self.path)
+        self.watcher.watch_also(mesh_files(scene))
         self._loader = loader
         self.background = background
         self._results: queue.SimpleQueue = queue.SimpleQueue()
@@ -145,7 +173,9 @@ class SceneReloader:
         if not self.watcher.changed():
             return None
         try:
-            return self._loader(self.path, self.overrides)
+            scene = self._loader(self.path, self.overrides)
+            self.watcher.watch_also(mesh_files(scene))
+            return scene
         except SceneError as error:
             return error.problems
         except Exception as error:  # a loader bug must not end the app; report it as such

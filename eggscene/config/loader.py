@@ -10,14 +10,13 @@ one `SceneError` carries them all, in reading order. Nothing after it touches ra
 from __future__ import annotations
 
 import dataclasses
-import os
-import stat
 from collections.abc import Sequence
 from pathlib import Path
 from typing import BinaryIO
 
 from eggscene.config import overrides as grafts
 from eggscene.config import yamltree
+from eggscene.config.files import Unreadable, read_regular
 from eggscene.config.walker import Walker
 from eggscene.errors import Problem, SceneError
 from eggscene.scene import Scene
@@ -50,22 +49,9 @@ def shown(path: str | Path) -> str:
     return text
 
 
-def _kind(mode: int) -> str | None:
-    """What a file that is not a regular one is, in a word or two; None for a regular file."""
-    for test, what in ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO (named pipe)"),
-                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
-                       (stat.S_ISSOCK, "a socket")):  # fmt: skip
-        if test(mode):
-            return what
-    return None if stat.S_ISREG(mode) else "not a regular file"
-
-
 def read_scene_bytes(path: str | Path, name: str | None = None) -> bytes:
-    """The bytes of the scene file at `path`: a regular file of at most MAX_FILE_BYTES.
-
-    Opened without blocking, so that a FIFO (or a device such as /dev/zero, a directory) is
-    refused at once instead of waiting for a writer, and never read past the limit, so that a
-    huge or endless file costs no more than the limit.
+    """The bytes of the scene file at `path`: a regular file of at most MAX_FILE_BYTES, read
+    by `files.read_regular` (without blocking, never past the limit).
 
     Raises
     ------
@@ -73,38 +59,11 @@ def read_scene_bytes(path: str | Path, name: str | None = None) -> bytes:
         saying what the file is, or why it could not be read.
     """
     name = shown(Path(path)) if name is None else name
-
-    def refuse(message: str, hint: str | None = None) -> SceneError:
-        return SceneError([Problem(name, None, None, "", message, hint)])
-
     try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-    except FileNotFoundError:
-        raise refuse("no such file") from None
-    except OSError as error:
-        raise refuse(f"cannot read: {error.strerror}") from None
-    try:
-        what = _kind(os.fstat(fd).st_mode)
-        if what is not None:
-            raise refuse(f"is {what}, not a scene file",
-                         "a scene is a regular file, not over the "
-                         f"{yamltree.MAX_FILE_BYTES:,}-byte limit")
-        chunks, left = [], yamltree.MAX_FILE_BYTES + 1
-        while left > 0:  # a regular file: read() returns what there is, then b""
-            chunk = os.read(fd, min(left, 1 << 20))
-            if not chunk:
-                break
-            chunks.append(chunk)
-            left -= len(chunk)
-    except OSError as error:
-        raise refuse(f"cannot read: {error.strerror}") from None
-    finally:
-        os.close(fd)
-    raw = b"".join(chunks)
-    if len(raw) > yamltree.MAX_FILE_BYTES:
-        raise refuse(f"file is over the {yamltree.MAX_FILE_BYTES:,}-byte limit",
-                     "a scene is a few kilobytes; is this the right file?")  # fmt: skip
-    return raw
+        return read_regular(path, yamltree.MAX_FILE_BYTES, "scene",
+                            "a scene is a few kilobytes; is this the right file?")
+    except Unreadable as error:
+        raise SceneError([Problem(name, None, None, "", error.message, error.hint)]) from None
 
 
 def read_stream_bytes(stream: BinaryIO, name: str) -> bytes:
@@ -153,7 +112,7 @@ def load_scene_text(
         except yamltree.TreeError as error:
             problems.append(_tree_problem(error))
     default_title = Path(name).stem if source is not None else "eggscene"
-    walker = Walker(name)
+    walker = Walker(name, source)
     scene = walker.scene(root, default_title, source)
     problems += walker.problems
     labels = [grafts.label(o) for o in overrides]

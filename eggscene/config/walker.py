@@ -57,6 +57,7 @@ class _Checks:
     def __init__(self, walker: Walker, node: Node, m: dict[str, Node], path: str) -> None:
         self.walker, self.node, self.m, self.path = walker, node, m, path
         self.values: dict[str, Any] = {}
+        self.directory = walker.directory
 
     def given(self, key: str) -> bool:
         return key in self.m
@@ -86,8 +87,11 @@ class _Checks:
 class Walker:
     """Reads one file's node tree by the tables; `problems` and `warnings` say what it found."""
 
-    def __init__(self, file: str) -> None:
+    def __init__(self, file: str, source: Path | None = None) -> None:
         self.r = Validator(file)
+        # where the files a scene names (a mesh's `file`) are: beside the scene file, or in
+        # the working directory for a scene without one (standard input)
+        self.directory = source.parent if source is not None else Path()
         self.claims: dict[tuple[str, str], str] = {}  # (what, value) -> key path of the claim
         self.names: dict[str, dict[str, str]] = {}  # scope -> item name -> its key path
         self.given_names: dict[str, set[str]] = {}  # scope -> every name the file gives

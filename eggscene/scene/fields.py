@@ -17,6 +17,7 @@ import dataclasses
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Protocol
 
 
@@ -190,6 +191,7 @@ class Checks(Protocol):
 
     values: dict[str, Any]
     path: str
+    directory: Path  # the files the scene names are relative to it (the scene file's folder)
 
     def given(self, key: str) -> bool:
         """Whether the file gives `key` in this mapping (with a value that could be read)."""

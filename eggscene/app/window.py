@@ -204,6 +204,12 @@ class SceneWindow(pyglet.window.Window):
         super().on_close()
         pyglet.app.exit()
 
+    def close(self) -> None:
+        # Closed by the program, not the user (on_close is not called then): the reload
+        # thread must stop too, or it polls the file for the rest of the process.
+        self.reloader.close()
+        super().close()
+
     # -- drawing ----------------------------------------------------------------------------
 
     def on_draw(self) -> None:

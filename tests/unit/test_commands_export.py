@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import importlib.util
+import sys
 
 import numpy as np
 import pytest
@@ -90,8 +90,8 @@ def test_usage_errors_exit_2(tmp_path, capsys):
     assert not (tmp_path / "x.obj").exists()
 
 
-@pytest.mark.skipif(importlib.util.find_spec("trimesh") is not None, reason="trimesh installed")
-def test_binary_formats_without_trimesh_say_so(tmp_path, capsys):
+def test_binary_formats_without_trimesh_say_so(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "trimesh", None)  # `import trimesh` fails, as uninstalled
     assert main(["export", TORUS, "-o", str(tmp_path / "x.glb")]) == 2
     err = capsys.readouterr().err
     assert "trimesh" in err and ".obj" in err

@@ -514,3 +514,24 @@ def test_no_display_is_one_line_and_status_2(display: str | None):
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and "no display" in lines[0]
     assert "eggscene render" in lines[0] and "xvfb-run" in lines[0]
+
+
+@pytest.mark.parametrize(
+    "override",
+    [{"MESA_GLSL_VERSION_OVERRIDE": "120"},
+     {"MESA_GLSL_VERSION_OVERRIDE": "120", "MESA_GL_VERSION_OVERRIDE": "2.1"}],
+    ids=["glsl-1.20", "gl-2.1"],
+)  # fmt: skip
+def test_a_driver_too_old_is_one_line_and_a_failure(xdisplay: str, override: dict[str, str]):
+    """Mesa told to offer only GLSL 1.20 (and GL 2.1): on Xvfb's llvmpipe no 3.3 context can be
+    made (a driver that made one would refuse the shaders instead); either way one line."""
+    env = {**xscreen.display_env(xdisplay), **override}
+    env.pop("EGGSCENE_TRACEBACK", None)
+    result = subprocess.run(
+        [sys.executable, "-m", "eggscene", "run", str(SCENE)],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    assert result.returncode != 0
+    assert "Traceback" not in result.stderr, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("eggscene run: "), result.stderr

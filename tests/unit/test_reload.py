@@ -187,3 +187,22 @@ def test_an_edit_saved_while_the_window_opens_is_reloaded(scene_file: Path, cloc
     event = reloader.poll()
     assert isinstance(event, Reloaded)
     assert event.scene.lights[1].diffuse == (1, 0, 0)
+
+
+def test_a_changed_mesh_file_reloads_the_scene(tmp_path: Path, clock: Clock):
+    pytest.importorskip("trimesh", reason="shape: mesh reads files through trimesh")
+    tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+    (tmp_path / "m.obj").write_text(tri)
+    path = tmp_path / "mesh.yaml"
+    path.write_text("lights: []\nobjects:\n  - {name: m, shape: mesh, file: m.obj}\n")
+    reloader = SceneReloader(path, load_scene(path), watcher=FileWatcher(path, clock=clock))
+    first = reloader.scene.objects[0].shape
+    clock.tick()
+    assert reloader.poll() is None
+    (tmp_path / "m.obj").write_text(tri.replace("v 0 1 0", "v 0 2.5 0"))  # the scene file unchanged
+    clock.tick()
+    outcome = reloader.poll()
+    assert isinstance(outcome, Reloaded)
+    assert outcome.scene.objects[0].shape.digest != first.digest
+    clock.tick()
+    assert reloader.poll() is None

@@ -20,23 +20,6 @@ MAX_VERTICES = 5_000_000
 BYTES_PER_VERTEX = 24  # float32 position and normal
 
 
-def vertex_count(shape: Shape) -> int:
-    """The vertices building `shape` gives, at most: exact for the egg; the teapot's 32
-    patches of R x R points before welding; three per triangle when `faceted`; a mesh's as
-    its file gave at load."""
-    if shape.kind == "egg":
-        n = shape.resolution
-        return 3 * (2 * n * n - 4 * n) if shape.normals == "faceted" else n * n - 2 * n + 2
-    if shape.kind == "teapot":
-        r = shape.resolution
-        return 3 * 64 * (r - 1) ** 2 if shape.normals == "faceted" else 32 * r * r
-    if shape.kind == "mesh":
-        return shape.vertices
-    # a surface on a grid of nu x nv cells (no numpy here: `check` imports none)
-    nu, nv = shape.grid
-    return 3 * 2 * nu * nv if shape.normals == "faceted" else (nu + 1) * (nv + 1)
-
-
 class MeshBudget:
     """The distinct shapes of one load and their vertices; reports the first over budget."""
 
@@ -50,7 +33,7 @@ class MeshBudget:
         if shape in self.shapes:
             return
         self.shapes.add(shape)
-        self.total += vertex_count(shape)
+        self.total += shape.vertex_count()
         if self.total > self.limit and not self.reported:
             self.reported = True
             megabytes = self.total * BYTES_PER_VERTEX / 1e6

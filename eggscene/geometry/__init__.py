@@ -29,17 +29,5 @@ def build(shape: Shape, dtype: type = np.float32) -> Mesh:
 
 
 def vertex_count(shape: Shape) -> int:
-    """The vertices `build(shape)` uploads, at most, computed without building it: exact for
-    the egg, before welding for the teapot (32 patches of R x R points) and parametric
-    shapes ((nu + 1)(nv + 1)), three per triangle when `faceted`; a mesh's as its file was
-    read at load."""
-    if shape.kind == "egg":
-        n = shape.resolution
-        return 3 * (2 * n * n - 4 * n) if shape.normals == "faceted" else n * n - 2 * n + 2
-    if shape.kind == "teapot":
-        r = shape.resolution
-        return 3 * 64 * (r - 1) ** 2 if shape.normals == "faceted" else 32 * r * r
-    if shape.kind == "mesh":
-        return shape.vertices
-    module = importlib.import_module(f"eggscene.geometry.{shape.kind}")
-    return int(module.vertex_count(shape))
+    """The vertices `build(shape)` uploads, at most (`Shape.vertex_count`, without building)."""
+    return shape.vertex_count()

@@ -330,12 +330,6 @@ def mesh(shape: Shape, dtype: DTypeLike = np.float32) -> Mesh:
     return with_normal_mode(base, mode)
 
 
-def vertex_count(shape: Shape) -> int:
-    """At most this many vertices (before welding; exact for `faceted`), without building."""
-    nu, nv = shape.grid
-    return 6 * nu * nv if shape.normals == "faceted" else (nu + 1) * (nv + 1)
-
-
 def nonfinite(values: Mapping[str, object], keys: Sequence[str]) -> list[tuple[str, str]]:
     """(key, message) for each formula among `keys` of a parametric table's `values` that is
     not finite somewhere on its grid: the innermost part that stops being finite, and the

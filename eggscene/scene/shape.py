@@ -49,6 +49,23 @@ class Shape:
     fit: float | None = None
     vertices: int = 0
 
+    def vertex_count(self) -> int:
+        """The vertices building this shape gives, at most, computed from its fields alone (no
+        numpy: `check` budgets meshes with it): exact for the egg; the teapot's 32 patches of
+        R x R points before welding; a parametric grid's (nu + 1)(nv + 1) before welding;
+        three per triangle when `faceted`; a mesh's as its file gave at load."""
+        faceted = self.normals == "faceted"
+        if self.kind == "egg":
+            n = self.resolution
+            return 3 * (2 * n * n - 4 * n) if faceted else n * n - 2 * n + 2
+        if self.kind == "teapot":
+            r = self.resolution
+            return 3 * 64 * (r - 1) ** 2 if faceted else 32 * r * r
+        if self.kind == "mesh":
+            return self.vertices
+        nu, nv = self.grid
+        return 6 * nu * nv if faceted else (nu + 1) * (nv + 1)
+
 
 # The largest scale, offset or size a node or shape may have, and 1 / the smallest scale: the
 # GPU's matrices and vertices are float32 (largest 3.4e38), and beyond this a scene would

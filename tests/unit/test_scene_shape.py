@@ -20,5 +20,8 @@ def test_the_eggs_count_is_exact(resolution: int, normals: str):
 def test_the_teapots_count_bounds_what_it_builds(resolution: int, normals: str):
     shape = Shape("teapot", resolution, normals)
     # an upper bound: welding (and, faceted, dropping the collapsed corners' triangles)
-    # only removes vertices
-    assert build(shape).vertex_count <= shape.vertex_count() <= 2 * build(shape).vertex_count
+    # only removes vertices; at the default resolution and above it is within 30 %
+    built = build(shape).vertex_count
+    assert built <= shape.vertex_count()
+    if resolution >= 8:
+        assert shape.vertex_count() <= 1.3 * built

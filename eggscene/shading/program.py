@@ -11,11 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from eggscene.scene import MAX_LIGHTS, Scene
+from eggscene.scene.options import MODELS, SHADINGS, VIEWERS
 from eggscene.shading import constants, lights
-
-SHADINGS = ("phong", "gouraud", "flat")
-MODELS = ("phong", "blinn")
-VIEWERS = ("local", "infinite")
 
 
 class ShaderError(Exception):

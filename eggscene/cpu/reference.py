@@ -101,6 +101,66 @@ def eye_lights(
     return tuple(out)
 
 
+@dataclass(frozen=True, eq=False)
+class LightTerms:
+    """One light's part of the formula at N points; every vector unit, eye space.
+
+    Attributes
+    ----------
+    to_light : (N, 3) L, towards the light
+    distance : (N,) d, from the point to the light; 0 for a directional light (no distance)
+    attenuation : (N,) att = 1 / (constant + linear d + quadratic d^2), the shader's floor
+        on the denominator included
+    spot : (N,) the spot factor (1 without a cone)
+    n_dot_l : (N,) N.L
+    reflected : (N, 3) R = reflect(-L, N) (model phong) or H = unit(L + V) (blinn)
+    s : (N,) R.V (phong) or N.H (blinn)
+    specular_factor : (N,) max(S, 0)^n where N.L > 0, else 0
+    ambient : (N, 3) ka*Ia*spot (times att with attenuate_ambient)
+    diffuse : (N, 3) att*spot*kd*Id*max(N.L, 0)
+    specular : (N, 3) att*spot*ks*Is*specular_factor
+    """
+
+    to_light: np.ndarray
+    distance: np.ndarray
+    attenuation: np.ndarray
+    spot: np.ndarray
+    n_dot_l: np.ndarray
+    reflected: np.ndarray
+    s: np.ndarray
+    specular_factor: np.ndarray
+    ambient: np.ndarray
+    diffuse: np.ndarray
+    specular: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Terms:
+    """The formula at N points, term by term (`shade_terms`); eye space.
+
+    Attributes
+    ----------
+    normal : (N, 3) N, unit (zero where the given normal was zero)
+    view : (N, 3) V, unit, towards the eye
+    emission : (3,) ke
+    global_ambient : (3,) ka*Ga
+    lights : one `LightTerms` per enabled light, in order
+    unclamped : (N, 3) the sum of every term, before clamping
+    """
+
+    normal: np.ndarray
+    view: np.ndarray
+    emission: np.ndarray
+    global_ambient: np.ndarray
+    lights: tuple[LightTerms, ...]
+    unclamped: np.ndarray
+
+    @property
+    def clamped(self) -> np.ndarray:
+        """(N, 3) the sum clipped to [0, 1], as the framebuffer (and GL per vertex) does."""
+        return np.clip(self.unclamped, 0.0, 1.0)
+
+
 def shade(
     points_eye: np.ndarray,
     normals_eye: np.ndarray,
@@ -125,6 +185,19 @@ def shade(
     -------
     (N, 3) float64 RGB
     """
+    terms = shade_terms(points_eye, normals_eye, material, lights_eye, lighting)
+    return terms.clamped if clamp else terms.unclamped
+
+
+def shade_terms(
+    points_eye: np.ndarray,
+    normals_eye: np.ndarray,
+    material: Material,
+    lights_eye: Sequence[EyeLight],
+    lighting: Lighting,
+) -> Terms:
+    """The lighting formula at points on a surface, every term of it kept (see `shade`,
+    which sums these; `eggscene explain` prints them)."""
     p = np.asarray(points_eye, dtype=np.float64).reshape(-1, 3)
     n = _normalize(np.asarray(normals_eye, dtype=np.float64).reshape(-1, 3))
     ka, kd, ks, ke = (
@@ -142,7 +215,9 @@ def shade(
     if lighting.model not in ("phong", "blinn"):
         raise ValueError(f"unknown model {lighting.model!r}; expected 'phong' or 'blinn'")
 
-    color = np.broadcast_to(ke + ka * np.asarray(lighting.global_ambient), p.shape).copy()
+    global_ambient = ka * np.asarray(lighting.global_ambient, dtype=np.float64)
+    color = np.broadcast_to(ke + global_ambient, p.shape).copy()
+    terms = []
     for light in lights_eye:
         if light.w == 0:  # directional: the unit vector towards it, no distance
             l_dir = np.broadcast_to(np.asarray(light.position, dtype=np.float64), p.shape)
@@ -160,19 +235,26 @@ def shade(
         n_dot_l = np.einsum("ij,ij->i", n, l_dir)
         lit = (n_dot_l > 0)[:, None]
         if lighting.model == "phong":
-            r = 2 * n_dot_l[:, None] * n - l_dir  # reflect(-L, N)
-            s = np.einsum("ij,ij->i", r, v)
+            reflected = 2 * n_dot_l[:, None] * n - l_dir  # R = reflect(-L, N)
+            s = np.einsum("ij,ij->i", reflected, v)
         else:
-            s = np.einsum("ij,ij->i", n, _normalize(l_dir + v))
+            reflected = _normalize(l_dir + v)  # H
+            s = np.einsum("ij,ij->i", n, reflected)
         # 0^0 = 1: with n = 0 the specular factor is 1 wherever the light reaches (N.L > 0).
         spec = np.where(lit, np.power(np.maximum(s, 0.0)[:, None], shininess), 0.0)
         diffuse = np.maximum(n_dot_l, 0.0)[:, None]
         ambient = ka * np.asarray(light.ambient) * spot
-        color += ambient * att if lighting.attenuate_ambient else ambient
-        color += att * spot * (
-            kd * np.asarray(light.diffuse) * diffuse + ks * np.asarray(light.specular) * spec
-        )
-    return np.clip(color, 0.0, 1.0) if clamp else color
+        if lighting.attenuate_ambient:
+            ambient = ambient * att
+        diffuse_term = att * spot * (kd * np.asarray(light.diffuse) * diffuse)
+        specular_term = att * spot * (ks * np.asarray(light.specular) * spec)
+        color += ambient
+        color += diffuse_term + specular_term
+        terms.append(
+            LightTerms(l_dir, d, att[:, 0], spot[:, 0], n_dot_l, reflected, s, spec[:, 0],
+                       np.broadcast_to(ambient, p.shape), diffuse_term, specular_term)
+        )  # fmt: skip
+    return Terms(n, v, ke, global_ambient, tuple(terms), color)
 
 
 def spot_factor(light: EyeLight, l_dir: np.ndarray) -> np.ndarray:
@@ -259,34 +341,77 @@ def coverage_mask(
     return frame.covered, frame.interior
 
 
-def render_frame(
+@dataclass(frozen=True, eq=False)
+class Drawn:
+    """What the rasteriser drew: the scene's meshes in eye space and the visible fragments,
+    for `render_frame` and for explaining one pixel (`eggscene.cpu.explain`).
+
+    Attributes
+    ----------
+    size : (width, height) in pixels
+    view : (4, 4) world -> eye matrix
+    lights : the enabled lights, eye space
+    items : ``scene.draw_items(time)``
+    positions : (V, 3) float64, every item's vertices concatenated, eye space
+    normals : (V, 3) float64, their normals, eye space, not yet unit
+    triangles : (T, 3) int64, into `positions`
+    triangle_item : (T,) int64, the item each triangle belongs to
+    offsets : (len(items) + 1,) first vertex of each item (and the total)
+    triangle_offsets : (len(items) + 1,) first triangle of each item (and the total)
+    fragments : the visible fragment of every covered pixel (window rows, bottom first)
+    """
+
+    size: tuple[int, int]
+    view: np.ndarray
+    lights: tuple[EyeLight, ...]
+    items: tuple
+    positions: np.ndarray
+    normals: np.ndarray
+    triangles: np.ndarray
+    triangle_item: np.ndarray
+    offsets: np.ndarray
+    triangle_offsets: np.ndarray
+    fragments: raster.Fragments
+
+    def mirrored(self, index: int) -> bool:
+        """Whether item `index`'s model-view mirrors (negative scale): the renderer then
+        flips glFrontFace."""
+        model_view = self.view @ self.items[index].model_matrix
+        return bool(np.linalg.det(model_view[:3, :3]) < 0)
+
+    def faces(self, triangles: np.ndarray, mirrored: bool) -> tuple[np.ndarray, np.ndarray]:
+        """(face normals (K, 3) eye space, not unit; front (K,) bool) of these triangles.
+
+        The face normal is that of the counter-clockwise winding in object space (a
+        mirroring model-view reverses the winding in eye space). A triangle is front-facing
+        when counter-clockwise on screen (for a mirrored node clockwise): under a
+        perspective camera the sign of its eye-space normal towards the eye.
+        """
+        a, b, c = (self.positions[self.triangles[triangles, i]] for i in range(3))
+        cross = np.cross(b - a, c - a)
+        ccw = np.einsum("ij,ij->i", cross, -a) > 0
+        return (-cross if mirrored else cross), ccw != mirrored
+
+    def centroids(self, triangles: np.ndarray) -> np.ndarray:
+        """(K, 3) eye space: where flat shading lights these triangles."""
+        a, b, c = (self.positions[self.triangles[triangles, i]] for i in range(3))
+        return (a + b + c) / 3
+
+
+def draw(
     scene: Scene,
     size: tuple[int, int] | None = None,
     time: float = 0.0,
     *,
     meshes: Mapping[Shape, Mesh] | None = None,
     mesh_dtype: type = np.float32,
-    clamp: bool = True,
-) -> Frame:
-    """Render `scene` and return the image with its coverage masks (see `render`).
-
-    With ``clamp=False`` the colours are left unclamped (per vertex too, with gouraud), as
-    `headless.render_float` draws them with ``clamp=False``; ``color`` may then leave [0, 1].
-    One difference: with gouraud the GPU caps each unclamped vertex colour at
-    `shading.constants.GOURAUD_VERTEX_MAX` (2^100, 1.3e30) before interpolating
-    (`lit_vertex.glsl`: an inf, or float32's largest beside a small colour, would interpolate
-    to NaN) and this reference does not, so the two differ only where a vertex colour is
-    above it.
-    """
+) -> Drawn:
+    """Build the scene's meshes (as the GPU renderer uploads them), move them into eye space
+    and rasterise them (see `render_frame`)."""
     width, height = size if size is not None else scene.window.size
     view = scene.camera.view_matrix()
     proj = scene.camera.projection_matrix(width / height)
-    lights = eye_lights(scene.lights, view)
-    lighting = scene.lighting
-    if lighting.shading not in ("phong", "gouraud", "flat"):
-        raise ValueError(f"unknown shading {lighting.shading!r}")
-
-    items = scene.draw_items(time)
+    items = tuple(scene.draw_items(time))
     built: dict[Shape, Mesh] = dict(meshes or {})
     eye_pos, eye_nrm, tris, tri_item = [], [], [], []
     offsets, tri_offsets = [0], [0]  # first vertex / triangle of each object, concatenated
@@ -306,6 +431,61 @@ def render_frame(
         offsets.append(offsets[-1] + mesh.vertex_count)
         tri_offsets.append(tri_offsets[-1] + mesh.triangle_count)
 
+    if items:
+        positions = np.concatenate(eye_pos)
+        normals = np.concatenate(eye_nrm)
+        triangles = np.concatenate(tris)
+        triangle_item = np.concatenate(tri_item)
+    else:
+        positions, normals = np.zeros((0, 3)), np.zeros((0, 3))
+        triangles, triangle_item = np.zeros((0, 3), np.int64), np.zeros(0, np.int64)
+    clip = np.column_stack([positions, np.ones(len(positions))]) @ proj.T
+    return Drawn(
+        size=(width, height),
+        view=view,
+        lights=eye_lights(scene.lights, view),
+        items=items,
+        positions=positions,
+        normals=normals,
+        triangles=triangles,
+        triangle_item=triangle_item,
+        offsets=np.asarray(offsets),
+        triangle_offsets=np.asarray(tri_offsets),
+        fragments=raster.rasterize(clip, triangles, (width, height)),
+    )
+
+
+def render_frame(
+    scene: Scene,
+    size: tuple[int, int] | None = None,
+    time: float = 0.0,
+    *,
+    meshes: Mapping[Shape, Mesh] | None = None,
+    mesh_dtype: type = np.float32,
+    clamp: bool = True,
+    drawn: Drawn | None = None,
+) -> Frame:
+    """Render `scene` and return the image with its coverage masks (see `render`); `drawn`
+    is `draw`'s result for the same scene, size and time, when the caller has it already.
+
+    With ``clamp=False`` the colours are left unclamped (per vertex too, with gouraud), as
+    `headless.render_float` draws them with ``clamp=False``; ``color`` may then leave [0, 1].
+    One difference: with gouraud the GPU caps each unclamped vertex colour at
+    `shading.constants.GOURAUD_VERTEX_MAX` (2^100, 1.3e30) before interpolating
+    (`lit_vertex.glsl`: an inf, or float32's largest beside a small colour, would interpolate
+    to NaN) and this reference does not, so the two differ only where a vertex colour is
+    above it.
+    """
+    lighting = scene.lighting
+    if lighting.shading not in ("phong", "gouraud", "flat"):
+        raise ValueError(f"unknown shading {lighting.shading!r}")
+    if drawn is None:
+        drawn = draw(scene, size, time, meshes=meshes, mesh_dtype=mesh_dtype)
+    width, height = drawn.size
+    lights = drawn.lights
+    positions, normals, triangles = drawn.positions, drawn.normals, drawn.triangles
+    offsets = drawn.offsets
+
     background = np.asarray(scene.window.background, dtype=np.float64)
     color = np.broadcast_to(background, (height * width, 3)).copy()
     item_img = np.full(height * width, -1, dtype=np.int64)
@@ -313,25 +493,19 @@ def render_frame(
     depth_img = np.full(height * width, np.inf)
     edge_img = np.full(height * width, np.inf)
 
-    if items:
-        positions = np.concatenate(eye_pos)  # (V, 3) eye space
-        normals = np.concatenate(eye_nrm)  # (V, 3) eye space, not yet unit
-        triangles = np.concatenate(tris)  # (T, 3) into the concatenated vertices
-        triangle_item = np.concatenate(tri_item)
-        clip = np.column_stack([positions, np.ones(len(positions))]) @ proj.T
-        frags = raster.rasterize(clip, triangles, (width, height))
-
+    if drawn.items:
+        frags = drawn.fragments
         corners = triangles[frags.triangle]  # (F, 3) vertex indices
         w = frags.weights[:, :, None]
         point = np.sum(w * positions[corners], axis=1)  # (F, 3) eye space
-        frag_item = triangle_item[frags.triangle]
-        for index, item in enumerate(items):
+        frag_item = drawn.triangle_item[frags.triangle]
+        for index, item in enumerate(drawn.items):
             sel = frag_item == index
             if not sel.any():
                 continue
             front_material = item.node.material
             back_material = item.node.back_material or front_material
-            mirrored = np.linalg.det((view @ item.model_matrix)[:3, :3]) < 0
+            mirrored = drawn.mirrored(index)
 
             def lit(points, normals_, front, _f=front_material, _b=back_material):
                 """The colour at `points` of each side: the front's where `front`, else
@@ -342,14 +516,9 @@ def render_frame(
                     out = np.where(np.asarray(front)[:, None], out, back)
                 return out
 
-            # A triangle is front-facing when counter-clockwise on screen (for a mirrored
-            # node clockwise: the renderer flips glFrontFace): under a perspective camera the
-            # sign of its eye-space normal towards the eye.
             frag_tri = frags.triangle[sel]
             if lighting.two_sided:
-                a, b, c = (positions[triangles[frag_tri, i]] for i in range(3))  # eye space
-                ccw = np.einsum("ij,ij->i", np.cross(b - a, c - a), -a) > 0
-                front = ccw != mirrored
+                front = drawn.faces(frag_tri, mirrored)[1]
             else:
                 front = np.ones(len(frag_tri), dtype=bool)
             if lighting.shading == "gouraud":
@@ -370,18 +539,12 @@ def render_frame(
                 rgb = lit(point[sel], normal, front)
             else:
                 # One colour per triangle: lit once, at the centroid with the face normal.
-                drawn, which = np.unique(frag_tri, return_inverse=True)
-                a, b, c = (positions[triangles[drawn, i]] for i in range(3))  # eye space
-                # The face normal of the counter-clockwise winding in object space: a
-                # mirroring model-view (negative scale) reverses the winding in eye space.
-                face = np.cross(b - a, c - a)
-                if mirrored:
-                    face = -face
-                ccw = np.einsum("ij,ij->i", np.cross(b - a, c - a), -a) > 0
-                rgb = lit((a + b + c) / 3, face, ccw != mirrored)[which]
+                faces, which = np.unique(frag_tri, return_inverse=True)
+                face, face_front = drawn.faces(faces, mirrored)
+                rgb = lit(drawn.centroids(faces), face, face_front)[which]
             color[frags.pixel[sel]] = rgb
         item_img[frags.pixel] = frag_item
-        tri_img[frags.pixel] = frags.triangle - np.asarray(tri_offsets)[frag_item]
+        tri_img[frags.pixel] = frags.triangle - drawn.triangle_offsets[frag_item]
         depth_img[frags.pixel] = -point[:, 2]
         edge_img[frags.pixel] = frags.edge_distance
 

@@ -20,6 +20,7 @@ COMMANDS = {
     "shader": ("eggscene.commands.shader", "print the GLSL program a scene gets"),
     "run": ("eggscene.commands.run", "open a window with the scene; the mouse moves the lights"),
     "export": ("eggscene.commands.export", "write the drawn meshes to .obj / .ply / .stl / .glb"),
+    "explain": ("eggscene.commands.explain", "why a pixel has its colour, term by term"),
     "schema": (
         "eggscene.commands.schema",
         "print the scene format as a JSON Schema, or (--markdown) its reference",

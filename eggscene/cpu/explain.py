@@ -1,0 +1,269 @@
+"""One pixel, term by term: the CPU reference's formula where the rasteriser put the pixel.
+
+Pure numpy, no GL. `explain` rasterises the scene as `reference.render_frame` does
+(`reference.draw`), finds the fragment a pixel shows and evaluates `reference.shade_terms`
+there: with the same pixel centre, barycentric weights, normal, side and material, so that its
+colour is exactly the reference's pixel (and within a level of the GPU's on interior pixels).
+The terms are computed in eye space, as the shader does, and given in world space.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from eggscene.cpu import reference
+from eggscene.scene import Light, Material, Scene
+
+
+@dataclass(frozen=True, eq=False)
+class LightPart:
+    """One light's terms at one point; vectors unit, world space; colours (3,) RGB.
+
+    `distance` is None for a directional light (att is then 1); `reflected` is R (model
+    phong) or H (blinn), `s` R.V or N.H, `specular_factor` max(S, 0)^n where N.L > 0.
+    """
+
+    light: Light
+    to_light: np.ndarray
+    distance: float | None
+    attenuation: float
+    spot: float
+    n_dot_l: float
+    reflected: np.ndarray
+    s: float
+    specular_factor: float
+    ambient: np.ndarray
+    diffuse: np.ndarray
+    specular: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Sample:
+    """The formula at one point: where it was evaluated, each light's terms, the sums.
+
+    Attributes
+    ----------
+    point : (3,) world space
+    normal : (3,) N as lit (unit; -N on a back face with two-sided lighting), world space
+    view : (3,) V, unit, towards the eye, world space
+    lights : one part per enabled light
+    emission, global_ambient : (3,) ke and ka*Ga
+    unclamped, clamped : (3,) the sum, before and after clamping to [0, 1]
+    weight : the barycentric weight of this vertex (gouraud), else 1
+    """
+
+    point: np.ndarray
+    normal: np.ndarray
+    view: np.ndarray
+    lights: tuple[LightPart, ...]
+    emission: np.ndarray
+    global_ambient: np.ndarray
+    unclamped: np.ndarray
+    clamped: np.ndarray
+    weight: float = 1.0
+
+
+@dataclass(frozen=True, eq=False)
+class PixelExplanation:
+    """Why a pixel has its colour.
+
+    Attributes
+    ----------
+    pixel : (x, y), image pixels, top-left origin
+    size : (width, height) of the image
+    object : the name of the node drawn there; None: the background
+    background : (3,) the clear colour
+    color : (3,) the pixel's colour in [0, 1] (the background where nothing is drawn)
+    rgb8 : (3,) int, round(255 * color), what an 8-bit framebuffer stores
+    front : a front face (False: a back face, lit with -N and the back material)
+    interior : away from silhouettes and depth jumps (where rasterisers agree)
+    edge_distance : pixels from the centre to its triangle's nearest edge
+    material : the material used
+    weights : (3,) the pixel's perspective-correct barycentric weights
+    sample : where the formula was evaluated: the interpolated point and normal (phong),
+        the centroid and the face normal (flat); with gouraud the vertices' terms
+        interpolated with `weights` (``sample.clamped`` is then the interpolation of the
+        clamped vertex colours, the pixel's colour)
+    vertices : gouraud only: the three vertices' own samples, with their weights
+    """
+
+    pixel: tuple[int, int]
+    size: tuple[int, int]
+    object: str | None
+    background: np.ndarray
+    color: np.ndarray
+    rgb8: np.ndarray
+    front: bool = True
+    interior: bool = False
+    edge_distance: float = 0.0
+    material: Material | None = None
+    weights: np.ndarray | None = None
+    sample: Sample | None = None
+    vertices: tuple[Sample, ...] = ()
+
+
+def explain(
+    scene: Scene, pixels: list[tuple[int, int]], size: tuple[int, int] | None = None,
+    time: float = 0.0,
+) -> list[PixelExplanation]:  # fmt: skip
+    """Explain each of `pixels` ((x, y), top-left origin, inside the image) of the scene
+    drawn at `size` (default the window's) and `time`. ValueError for a pixel outside."""
+    drawn = reference.draw(scene, size, time)
+    width, height = drawn.size
+    for x, y in pixels:
+        if not (0 <= x < width and 0 <= y < height):
+            raise ValueError(f"pixel {x},{y} is outside the {width}x{height} image")
+    interior, _ = _interior(scene, drawn)
+    return [_explain_one(scene, drawn, interior, x, y) for x, y in pixels]
+
+
+def _interior(scene: Scene, drawn: reference.Drawn) -> tuple[np.ndarray, np.ndarray]:
+    """(interior (H, W) bool, item (H, W) int), top row first, as `render_frame` says."""
+    width, height = drawn.size
+    frags = drawn.fragments
+    item = np.full(width * height, -1, dtype=np.int64)
+    depth = np.full(width * height, np.inf)
+    if drawn.items:
+        corners = drawn.triangles[frags.triangle]
+        point = np.sum(frags.weights[:, :, None] * drawn.positions[corners], axis=1)
+        item[frags.pixel] = drawn.triangle_item[frags.triangle]
+        depth[frags.pixel] = -point[:, 2]
+    item_2d = item.reshape(height, width)[::-1]
+    depth_2d = depth.reshape(height, width)[::-1]
+    footprint = 2 * np.tan(scene.camera.fov_y / 2) / height
+    return reference.interior_mask(item_2d, depth_2d, footprint), item_2d
+
+
+def _explain_one(
+    scene: Scene, drawn: reference.Drawn, interior: np.ndarray, x: int, y: int
+) -> PixelExplanation:
+    width, height = drawn.size
+    background = np.asarray(scene.window.background, dtype=np.float64)
+    frags = drawn.fragments
+    flat_index = (height - 1 - y) * width + x  # window rows count up from the bottom
+    k = int(np.searchsorted(frags.pixel, flat_index))
+    if k >= len(frags.pixel) or frags.pixel[k] != flat_index:
+        return PixelExplanation((x, y), (width, height), None, background, background,
+                                _rgb8(background))  # fmt: skip
+
+    lighting = scene.lighting
+    triangle = int(frags.triangle[k])
+    index = int(drawn.triangle_item[triangle])
+    node = drawn.items[index].node
+    mirrored = drawn.mirrored(index)
+    tri = np.array([triangle])
+    face, face_front = drawn.faces(tri, mirrored)
+    front = bool(face_front[0]) or not lighting.two_sided
+    material = node.material if front else (node.back_material or node.material)
+    sign = 1.0 if front else -1.0
+    corners = drawn.triangles[triangle]  # (3,) vertex indices
+    weights = frags.weights[k]
+    point = weights @ drawn.positions[corners]  # eye space
+    lights = [li for li in scene.lights if li.enabled]
+
+    def evaluate(points: np.ndarray, normals: np.ndarray) -> reference.Terms:
+        return reference.shade_terms(points, sign * normals, material, drawn.lights, lighting)
+
+    vertices: tuple[Sample, ...] = ()
+    if lighting.shading == "gouraud":
+        terms = evaluate(drawn.positions[corners], drawn.normals[corners])
+        vertices = tuple(
+            dataclasses.replace(_sample(terms, i, drawn.view, lights), weight=float(weights[i]))
+            for i in range(3)
+        )
+        sample = _mix(vertices, point, weights @ drawn.normals[corners] * sign, drawn.view)
+    elif lighting.shading == "phong":
+        sample = _sample(evaluate(point[None], (weights @ drawn.normals[corners])[None]), 0,
+                         drawn.view, lights)  # fmt: skip
+    else:
+        sample = _sample(evaluate(drawn.centroids(tri), face), 0, drawn.view, lights)
+    return PixelExplanation(
+        (x, y), (width, height), node.name, background, sample.clamped, _rgb8(sample.clamped),
+        front=front, interior=bool(interior[y, x]),
+        edge_distance=float(frags.edge_distance[k]), material=material, weights=weights,
+        sample=sample, vertices=vertices,
+    )  # fmt: skip
+
+
+def _rgb8(color: np.ndarray) -> np.ndarray:
+    return np.round(np.clip(color, 0.0, 1.0) * 255).astype(int)
+
+
+def _world(view: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rotation (3, 3), translation (3,)) of the eye -> world matrix."""
+    inverse = np.linalg.inv(view)
+    return inverse[:3, :3], inverse[:3, 3]
+
+
+def _sample(terms: reference.Terms, i: int, view: np.ndarray, lights: list[Light]) -> Sample:
+    """Point `i` of `terms`, moved into world space."""
+    rotation, translation = _world(view)
+    parts = tuple(
+        LightPart(
+            light=light,
+            to_light=rotation @ t.to_light[i],
+            distance=None if light.type == "directional" else float(t.distance[i]),
+            attenuation=float(t.attenuation[i]),
+            spot=float(t.spot[i]),
+            n_dot_l=float(t.n_dot_l[i]),
+            reflected=rotation @ t.reflected[i],
+            s=float(t.s[i]),
+            specular_factor=float(t.specular_factor[i]),
+            ambient=np.array(t.ambient[i]),
+            diffuse=np.array(t.diffuse[i]),
+            specular=np.array(t.specular[i]),
+        )
+        for light, t in zip(lights, terms.lights, strict=True)
+    )
+    return Sample(
+        point=rotation @ terms.points[i] + translation,
+        normal=rotation @ terms.normal[i],
+        view=rotation @ terms.view[i],
+        lights=parts,
+        emission=np.array(terms.emission),
+        global_ambient=np.array(terms.global_ambient),
+        unclamped=np.array(terms.unclamped[i]),
+        clamped=np.array(terms.clamped[i]),
+    )
+
+
+def _mix(vertices: tuple[Sample, ...], point_eye: np.ndarray, normal_eye: np.ndarray,
+         view: np.ndarray) -> Sample:  # fmt: skip
+    """Gouraud: the vertices' terms interpolated with their weights (what GL_SMOOTH does to
+    the clamped colours); the point and normal are the pixel's own, for reference."""
+    rotation, translation = _world(view)
+    w = [v.weight for v in vertices]
+
+    def blend(values: list) -> object:
+        if any(value is None for value in values):
+            return None
+        pairs = zip(w, values, strict=True)
+        return sum(wi * np.asarray(value, dtype=np.float64) for wi, value in pairs)
+
+    parts = []
+    for j, first in enumerate(vertices[0].lights):
+        per = [v.lights[j] for v in vertices]
+        fields = {
+            f.name: blend([getattr(p, f.name) for p in per])
+            for f in dataclasses.fields(LightPart)
+            if f.name != "light"
+        }
+        for name in ("distance", "attenuation", "spot", "n_dot_l", "s", "specular_factor"):
+            if fields[name] is not None:
+                fields[name] = float(fields[name])
+        parts.append(LightPart(light=first.light, **fields))
+    normal = rotation @ normal_eye
+    length = np.linalg.norm(normal)
+    return Sample(
+        point=rotation @ point_eye + translation,
+        normal=normal / length if length > 0 else normal,
+        view=blend([v.view for v in vertices]),
+        lights=tuple(parts),
+        emission=vertices[0].emission,
+        global_ambient=vertices[0].global_ambient,
+        unclamped=blend([v.unclamped for v in vertices]),
+        clamped=blend([v.clamped for v in vertices]),
+    )

@@ -17,6 +17,7 @@ import numpy as np
 
 from eggscene.app.orbit import OrbitController
 from eggscene.geometry import transform
+from eggscene.geometry.bounds import scene_sphere
 from eggscene.geometry.orbit import orbit_position, wrap
 from eggscene.scene import Camera, Light, Scene
 
@@ -55,10 +56,15 @@ class CameraOrbit:
     the camera's `up`, so an untouched camera shows exactly what the file says.
     """
 
-    def __init__(self, camera: Camera) -> None:
+    def __init__(
+        self, camera: Camera, sphere: tuple[np.ndarray, float] | None = None, aspect: float = 1.0
+    ) -> None:
         self.camera = camera
         self.basis = up_basis(camera.up)
-        offset = np.asarray(camera.eye, dtype=np.float64) - np.asarray(camera.target)
+        self.sphere = sphere  # (centre (3,), radius), world space: the zoom stops outside it
+        self.aspect = aspect  # the window's width / height, for the near plane's corners
+        self.target = np.asarray(camera.target, dtype=np.float64)  # world space; pan moves it
+        offset = np.asarray(camera.eye, dtype=np.float64) - self.target
         radius, azimuth, elevation = orbit_angles(self.basis.T @ offset)
         radians_per_pixel = math.radians(camera.control.degrees_per_pixel if camera.control else 0)
         self.orbit = OrbitController(radius, azimuth, elevation, radians_per_pixel)
@@ -73,22 +79,45 @@ class CameraOrbit:
         hi = max(MAX_CAMERA_ELEVATION, o.elevation)
         o.elevation = min(max(o.elevation - dy * o.radians_per_pixel, lo), hi)
 
+    def pan(self, dx: float, dy: float, height: float) -> None:
+        """Move the eye and the target across the view by (dx, dy) pixels (y up) of a view
+        `height` pixels high: what is at the target's depth follows the mouse."""
+        per_pixel = 2 * self.orbit.radius * math.tan(self.camera.fov_y / 2) / max(height, 1)
+        rows = self.view_matrix()[:3, :3]  # world -> eye rotation: rows are right, up, back
+        self.target = self.target - per_pixel * (dx * rows[0] + dy * rows[1])
+
+    def closest(self) -> float:
+        """The smallest distance from the target the zoom goes to: the near plane, and with a
+        `sphere`, the eye kept out of it by the near plane's reach (so that the near plane
+        never cuts into the objects and the view does not fill with their inside)."""
+        near = self.camera.near
+        if self.sphere is None:
+            return near
+        center, radius = self.sphere
+        half = math.tan(self.camera.fov_y / 2)
+        reach = near * math.sqrt(1 + half**2 * (1 + max(self.aspect, 1.0) ** 2))
+        return max(near, float(np.linalg.norm(self.target - center)) + radius + reach)
+
     def zoom(self, clicks: float) -> None:
-        """Scroll `clicks` (> 0 towards the target), keeping the target between near and far."""
-        self.orbit.zoom(ZOOM_PER_CLICK**clicks, lo=self.camera.near, hi=self.camera.far)
+        """Scroll `clicks` (> 0 towards the target), no nearer than `closest()` (a file's eye
+        already nearer stays, never jumps out) and no further than the far plane."""
+        lo = min(self.closest(), self.orbit.radius)
+        self.orbit.zoom(ZOOM_PER_CLICK**clicks, lo=lo, hi=max(self.camera.far, lo))
 
     def reset(self) -> None:
+        """Back to the file's view: eye and target."""
         self.orbit.reset()
+        self.target = np.asarray(self.camera.target, dtype=np.float64)
 
     def eye(self) -> np.ndarray:
         """(3,) float64, world space."""
         o = self.orbit
         local = orbit_position(o.radius, o.azimuth, o.elevation)
-        return np.asarray(self.camera.target, dtype=np.float64) + self.basis @ local
+        return self.target + self.basis @ local
 
     def view_matrix(self) -> np.ndarray:
         """(4, 4) world -> eye space."""
-        return transform.look_at(self.eye(), self.camera.target, self.camera.up)
+        return transform.look_at(self.eye(), self.target, self.camera.up)
 
     def projection_matrix(self, aspect: float) -> np.ndarray:
         """(4, 4) eye -> clip space; the lens is the file's, only the eye moves."""
@@ -139,7 +168,9 @@ class SceneControls:
         lights = {
             light.name: c for light in scene.lights if (c := light_controller(light)) is not None
         }
-        return cls(scene, lights, CameraOrbit(scene.camera))
+        width, height = scene.window.size
+        sphere = scene_sphere(scene) if scene.objects else None
+        return cls(scene, lights, CameraOrbit(scene.camera, sphere, width / max(height, 1)))
 
     def reloaded(self, scene: Scene) -> SceneControls:
         """The controls of the reloaded `scene`, keeping the current angles of each light that
@@ -162,6 +193,7 @@ class SceneControls:
             o = self.camera.orbit
             new.camera.orbit.azimuth, new.camera.orbit.elevation = o.azimuth, o.elevation
             new.camera.orbit.radius = o.radius
+            new.camera.target = self.camera.target
         return new
 
     def reset(self) -> None:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from eggscene.app.controllers import SceneControls
+from eggscene.app.orbit import OrbitController
 from eggscene.scene import BUTTONS
 
 
@@ -26,6 +27,7 @@ class Binding:
     button: str
     label: str
     controller: Draggable
+    light: str | None = None  # the light's name, for a light's binding
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,7 @@ KEYS = (
     Key("ESCAPE", "quit", "quit", "Esc"),
 )
 ACTIONS = {key.name: key.action for key in KEYS}
+NO_LIGHT_BINDING = "no light has a mouse binding: give an orbit light control: {button: left}"
 
 
 class InputMap:
@@ -64,8 +67,11 @@ class InputMap:
             if light.control is not None and light.name in controls.lights:
                 bindings.append(
                     Binding(
-                        light.control.button, f"{light.name} light", controls.lights[light.name]
-                    )
+                        light.control.button,
+                        f"{light.name} light",
+                        controls.lights[light.name],
+                        light.name,
+                    )  # fmt: skip
                 )
         if scene.camera.control is not None:
             bindings.append(Binding(scene.camera.control.button, "camera", controls.camera))
@@ -73,15 +79,42 @@ class InputMap:
             b.button: b for b in sorted(bindings, key=lambda b: BUTTONS.index(b.button))
         }
         self.camera = controls.camera if scene.camera.control is not None else None
+        self.camera_button = scene.camera.control.button if scene.camera.control else None
+        self.view = controls.camera  # the camera a light's drag is oriented by
+        self.light_bindings = {b.light: b for b in self.bindings.values() if b.light}
+        self._held: set[str] = set()
 
-    def drag(self, dx: float, dy: float, buttons: Iterable[str]) -> bool:
-        """Mouse motion of (dx, dy) pixels (y up) with `buttons` held; True if anything moved."""
+    def press(self, button: str) -> None:
+        """`button` went down: a light it drags is oriented for this drag (`orient`), so that
+        it follows the mouse on screen wherever it is on its sphere."""
+        binding = self.bindings.get(button)
+        if binding is not None and isinstance(binding.controller, OrbitController):
+            binding.controller.orient(self.view.view_matrix())
+        self._held.add(button)
+
+    def release(self, button: str) -> None:
+        self._held.discard(button)
+
+    def drag(
+        self, dx: float, dy: float, buttons: Iterable[str], pan: bool = False, height: float = 1
+    ) -> bool:
+        """Mouse motion of (dx, dy) pixels (y up) with `buttons` held; True if anything moved.
+
+        `pan` (Shift held): the camera's button pans the camera instead, in a view `height`
+        pixels high. A button that moves without a `press` (a test's synthetic event) is
+        pressed first."""
         moved = False
         for button in buttons:
             binding = self.bindings.get(button)
-            if binding is not None and (dx or dy):
+            if binding is None or not (dx or dy):
+                continue
+            if button not in self._held:
+                self.press(button)
+            if pan and binding.controller is self.camera:
+                self.camera.pan(dx, dy, height)
+            else:
                 binding.controller.drag(dx, dy)
-                moved = True
+            moved = True
         return moved
 
     def scroll(self, clicks: float) -> bool:
@@ -91,9 +124,17 @@ class InputMap:
         self.camera.zoom(clicks)
         return True
 
+    def dragging(self) -> list[str]:
+        """The names of the lights being dragged (buttons held), for the compact HUD."""
+        return [name for name, b in self.light_bindings.items() if b.button in self._held]
+
     def describe(self) -> list[str]:
-        """One line per binding, for the HUD: 'left drag: blue light'."""
+        """What the buttons do, for the HUD: 'left drag: blue light', ...; for a scene with no
+        light bound, that none is and how to bind one."""
         lines = [f"{b.button} drag: {b.label}" for b in self.bindings.values()]
         if self.camera is not None:
+            lines.append(f"Shift+{self.camera_button} drag: pan")
             lines.append("scroll: zoom")
+        if not self.light_bindings:
+            lines.append(NO_LIGHT_BINDING)
         return lines

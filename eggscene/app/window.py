@@ -165,8 +165,21 @@ class SceneWindow(pyglet.window.Window):
 
     # -- events -----------------------------------------------------------------------------
 
+    def on_mouse_press(self, x: int, y: int, button: int, modifiers: int) -> None:
+        for bit, name in MOUSE_BUTTONS:
+            if button & bit:
+                self.input.press(name)
+
+    def on_mouse_release(self, x: int, y: int, button: int, modifiers: int) -> None:
+        for bit, name in MOUSE_BUTTONS:
+            if button & bit:
+                self.input.release(name)
+
     def on_mouse_drag(self, x: int, y: int, dx: int, dy: int, buttons: int, modifiers: int) -> None:
-        self.input.drag(dx, dy, [name for bit, name in MOUSE_BUTTONS if buttons & bit])
+        self.input.drag(
+            dx, dy, [name for bit, name in MOUSE_BUTTONS if buttons & bit],
+            pan=bool(modifiers & key.MOD_SHIFT), height=self.height,
+        )  # fmt: skip
 
     def on_mouse_scroll(self, x: int, y: int, scroll_x: float, scroll_y: float) -> None:
         self.input.scroll(scroll_y)
@@ -243,6 +256,7 @@ class SceneWindow(pyglet.window.Window):
     def _draw_scene(self) -> None:
         width, height = self.get_framebuffer_size()
         camera = self.controls.camera
+        camera.aspect = width / max(height, 1)  # the zoom keeps the near plane's corners out
         view, projection = camera.view_matrix(), camera.projection_matrix(width / max(height, 1))
         positions = self.controls.light_positions()
         self.renderer.draw(

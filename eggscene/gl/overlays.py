@@ -14,21 +14,19 @@ shape is built or uploaded twice.
 
 from __future__ import annotations
 
-import dataclasses
-import functools
 import math
 from collections.abc import Mapping
 
 import numpy as np
 from pyglet import gl
 
-from eggscene import geometry
+from eggscene.geometry.bounds import scene_sphere
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl.buffers import GpuMesh
 from eggscene.gl.program import Program, inline_source
 from eggscene.gl.renderer import Renderer
 from eggscene.gl.state import SavedState
-from eggscene.scene import Light, Scene, Shape
+from eggscene.scene import Light, Scene
 
 MARKER_SIZE = 0.025  # marker radius as a fraction of the view's height at the light's depth
 # In units of that radius: a spot's cone and a directional light's arrow, along +z.
@@ -180,32 +178,6 @@ def frame(direction: np.ndarray) -> np.ndarray:
     x = np.cross(helper, z)
     x /= np.linalg.norm(x)
     return np.column_stack([x, np.cross(z, x), z])
-
-
-@functools.lru_cache(maxsize=64)
-def _coarse_box(shape: Shape) -> np.ndarray:
-    """(2, 3) object space: the box around a coarse build of `shape`, close enough to place a
-    marker outside it, and cheap (the renderer's mesh is not at hand here)."""
-    coarse = {"egg": {"resolution": 8}, "teapot": {"resolution": 3},
-              "parametric": {"grid": (16, 16)}}[shape.kind]  # fmt: skip
-    positions = geometry.build(dataclasses.replace(shape, normals="none", **coarse)).positions
-    return np.stack([positions.min(axis=0), positions.max(axis=0)]).astype(np.float64)
-
-
-def scene_sphere(scene: Scene) -> tuple[np.ndarray, float]:
-    """(centre (3,), radius), world space, around every object at time 0; with no objects,
-    the camera's target and a third of its distance from the eye."""
-    corners = []
-    for item in scene.draw_items():
-        box = _coarse_box(item.node.shape)
-        local = np.array(np.meshgrid(*box.T, indexing="ij")).reshape(3, -1).T  # (8, 3)
-        corners.append(local @ item.model_matrix[:3, :3].T + item.model_matrix[:3, 3])
-    if not corners:
-        target = np.asarray(scene.camera.target, dtype=np.float64)
-        return target, float(np.linalg.norm(np.asarray(scene.camera.eye) - target)) / 3
-    points = np.concatenate(corners)
-    center = (points.min(axis=0) + points.max(axis=0)) / 2
-    return center, max(float(np.linalg.norm(points - center, axis=1).max()), 1e-6)
 
 
 def marker_color(diffuse: tuple[float, float, float], enabled: bool) -> tuple[float, ...]:

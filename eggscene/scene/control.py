@@ -36,6 +36,12 @@ CONTROL = Table(
     ),
     doc="While the button is held, horizontal mouse motion changes the azimuth and vertical "
     "motion the elevation, in proportion; angles wrap, and elevation passes over the pole. "
+    "A light follows the mouse: the sign of each angle's change is chosen when the button is "
+    "pressed, from where the light is seen from the camera, so that dragging right moves it "
+    "right on screen and dragging up moves it up, whether it is in front of the object or "
+    "behind it (behind, dragging right increases the azimuth; in front, it decreases it). "
+    "The camera's drag turns the scene as if grabbing it; Shift + its button pans, and its "
+    "zoom stops before the near plane enters the sphere around the objects. "
     "One binding per button in a scene.",
     check=_check,
 )

@@ -268,12 +268,12 @@ BLUE, RED, GREEN = 2, 0, 1
 
 def test_left_drag_moves_the_blue_light_only(app: App):
     before = app.grab()
-    app.drag(1, 120, 0)  # 120 px at 0.5 deg/px: azimuth 45 -> 105 degrees
+    app.drag(1, 120, 0)  # 120 px at 0.5 deg/px: azimuth 45 -> -15 degrees
     after = app.wait_for(lambda image: not np.array_equal(image, before), "the drag")
     moved = _highlight(after[..., BLUE]) - _highlight(before[..., BLUE])
-    # Azimuth grows from +x towards +z (the camera): the light passes in front of the egg
-    # from its right to its left, and its highlight follows.
-    assert moved[1] < -15, f"blue highlight moved by {moved} px (row, column)"
+    # The light is in front of the egg and follows the mouse (issue 15): to the right, round
+    # the egg's right side, and its highlight follows.
+    assert moved[1] > 15, f"blue highlight moved by {moved} px (row, column)"
     assert np.array_equal(after[..., RED], before[..., RED]), "the yellow light moved"
 
     app.key("r")
@@ -310,6 +310,64 @@ def test_middle_drag_orbits_the_camera_and_scroll_zooms(app: App):
     app.xdotool("click", "--repeat", 3, "--delay", 30, 4)  # wheel up: towards the target
     nearer = app.wait_for(lambda image: (image.max(axis=2) > 20).sum() > 1.3 * egg, "a zoom")
     assert (nearer.max(axis=2) > 20).sum() < SIZE * SIZE
+
+
+def _marker_centre(image: np.ndarray, light: str) -> np.ndarray:
+    """(row, column) centroid of the flat marker colour of `light`: pure blue (0, 0, 255) or
+    pure yellow (255, 255, 0); the lit egg always has the other light's ambient 51 in them."""
+    r, g, b = (image[..., i] for i in range(3))
+    if light == "blue":
+        mask = (b > 200) & (r < 20) & (g < 20)
+    else:
+        mask = (r > 200) & (g > 200) & (b < 20)
+    rows, cols = np.nonzero(mask)
+    assert rows.size > 5, f"no {light} marker on screen"
+    return np.array([rows.mean(), cols.mean()])
+
+
+@pytest.mark.parametrize(
+    ("light", "button", "where"),
+    [("blue", 1, "lights.blue.orbit.azimuth=60"),  # in front of the egg, to its right
+     ("yellow", 3, "lights.yellow.orbit.azimuth=215"),  # behind it, to its left
+     ("yellow", 3, "lights.yellow.orbit.azimuth=330")],  # behind it, to its right
+    ids=["front", "behind-left", "behind-right"],
+)  # fmt: skip
+@pytest.mark.parametrize(("dx", "dy"), [(40, 0), (-40, 0), (0, -30)], ids=["right", "left", "up"])
+def test_a_marker_follows_the_drag_in_front_and_behind(
+    start_app: Callable[..., App], light: str, button: int, where: str, dx: int, dy: int
+):
+    app = start_app(where)
+    app.key("l")  # markers on, HUD off
+    before = app.wait_for(lambda image: _marker_pixels(image, light) > 5, "the marker")
+    start = _marker_centre(before, light)
+    app.drag(button, dx, dy, steps=4)
+    after = app.wait_for(lambda image: not np.array_equal(image, before), "the drag")
+    moved = _marker_centre(after, light) - start  # (rows down, columns right)
+    assert np.sign(moved[1]) == np.sign(dx) or dx == 0, f"{light} marker moved by {moved}"
+    assert abs(moved[1]) > 5 or dx == 0, f"{light} marker moved by {moved}"
+    if dy:  # X's y grows downward: the pointer up (dy < 0), the marker up
+        assert moved[0] < -5, f"{light} marker moved by {moved}"
+
+
+def _marker_pixels(image: np.ndarray, light: str) -> int:
+    r, g, b = (image[..., i] for i in range(3))
+    if light == "blue":
+        return int(((b > 200) & (r < 20) & (g < 20)).sum())
+    return int(((r > 200) & (g > 200) & (b < 20)).sum())
+
+
+def test_forty_wheel_clicks_stop_outside_the_egg(app: App):
+    """The zoom stops outside the scene's sphere plus the near plane: the egg is whole on a
+    background that still shows round it, not a grey inside."""
+    app.xdotool("click", "--repeat", 40, "--delay", 20, 4)  # wheel up: towards the target
+    time.sleep(1.0)
+    image = app.wait_for(lambda image: True, "a steady picture")
+    background = image.max(axis=2) == 0
+    assert background.sum() > 0.1 * SIZE * SIZE, f"{background.sum()} background pixels"
+    for corner in (image[0, 0], image[0, -1], image[-1, 0], image[-1, -1]):
+        assert corner.max() == 0, "a corner is not the background"
+    # The egg nearer than at the start: the wheel did zoom.
+    assert (image.max(axis=2) > 20).sum() > 2000
 
 
 def test_editing_the_colour_shows_within_a_second(app: App, scene_copy: Path):

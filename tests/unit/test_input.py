@@ -7,10 +7,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from eggscene.app.controllers import SceneControls
-from eggscene.app.input import ACTIONS, KEYS, InputMap
+from eggscene.app.input import ACTIONS, KEYS, NO_LIGHT_BINDING, InputMap
 from eggscene.config.loader import load_scene, load_scene_text
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
@@ -36,6 +37,7 @@ def test_two_lights_binds_left_blue_right_yellow_middle_camera(two_lights):
         "left drag: blue light",
         "middle drag: camera",
         "right drag: yellow light",
+        "Shift+middle drag: pan",
         "scroll: zoom",
     ]
 
@@ -45,9 +47,11 @@ def test_left_drag_moves_blue_in_proportion_and_not_yellow(two_lights):
     yellow = angles(controls, "yellow")
     camera = controls.camera.eye()
     assert inputs.drag(30, 0, ["left"])
-    assert angles(controls, "blue") == pytest.approx((math.radians(45 + 15), math.radians(20)))
+    # The blue light is in front of the egg (az 45: +z, the camera's side): a drag right
+    # moves it right on screen, towards +x, so its azimuth falls.
+    assert angles(controls, "blue") == pytest.approx((math.radians(45 - 15), math.radians(20)))
     assert inputs.drag(0, 8, ["left"])  # y up: the light goes up
-    assert angles(controls, "blue") == pytest.approx((math.radians(60), math.radians(24)))
+    assert angles(controls, "blue") == pytest.approx((math.radians(30), math.radians(24)))
     assert angles(controls, "yellow") == yellow
     assert controls.camera.eye() == pytest.approx(camera)
 
@@ -72,8 +76,8 @@ def test_a_drag_of_n_small_steps_is_one_big_step(two_lights):
 
 def test_angles_wrap_around(two_lights):
     controls, inputs = two_lights
-    inputs.drag(720 * 2 + 20, 0, ["left"])  # two turns and 10 degrees
-    assert angles(controls, "blue")[0] == pytest.approx(math.radians(55))
+    inputs.drag(720 * 2 + 20, 0, ["left"])  # two turns and 10 degrees (in front: az falls)
+    assert angles(controls, "blue")[0] == pytest.approx(math.radians(35))
     inputs.drag(0, 2 * 180, ["left"])  # 180 degrees up: over the pole
     assert angles(controls, "blue")[1] == pytest.approx(math.radians(200))
 
@@ -99,7 +103,11 @@ def test_scroll_zooms_within_near_and_far(two_lights):
     assert inputs.scroll(1)
     assert controls.camera.angles()[2] == pytest.approx(18)
     inputs.scroll(500)
-    assert controls.camera.angles()[2] == pytest.approx(1)  # near
+    # No nearer than the egg's sphere (centre (0, -5, 0)) plus the near plane's reach.
+    closest = controls.camera.closest()
+    center, radius = controls.camera.sphere
+    assert closest > float(np.linalg.norm(center)) + radius + 1  # near = 1
+    assert controls.camera.angles()[2] == pytest.approx(closest)
     inputs.scroll(-500)
     assert controls.camera.angles()[2] == pytest.approx(100)  # far
     assert not inputs.scroll(0)
@@ -114,7 +122,7 @@ def test_unbound_buttons_and_an_uncontrolled_camera_do_nothing():
     assert not inputs.drag(10, 10, ["left", "middle", "right"])
     assert not inputs.scroll(3)
     assert controls.camera.eye() == pytest.approx(eye)
-    assert inputs.describe() == []
+    assert inputs.describe() == [NO_LIGHT_BINDING]
 
 
 def test_a_control_on_middle_for_a_light():
@@ -144,3 +152,54 @@ def test_the_app_state_imports_no_pyglet():
         "assert not [m for m in sys.modules if m.split('.')[0] == 'pyglet'], 'pyglet imported'"
     )
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
+
+
+def _screen_x(controls: SceneControls, name: str) -> float:
+    """The light's x in normalised device coordinates (right is +)."""
+    view = controls.camera.view_matrix()
+    p = view[:3, :3] @ controls.lights[name].position() + view[:3, 3]
+    return p[0] / -p[2]
+
+
+def _screen_y(controls: SceneControls, name: str) -> float:
+    view = controls.camera.view_matrix()
+    p = view[:3, :3] @ controls.lights[name].position() + view[:3, 3]
+    return p[1] / -p[2]
+
+
+# Not near the rim seen from the eye (sin(az) cos(el) = r / distance = 0.5 here), where the
+# marker's screen motion turns round and any step of a degree may cross it.
+@pytest.mark.parametrize("azimuth", [0, 60, 90, 120, 181, 200, 270, 359])
+@pytest.mark.parametrize("elevation", [-45, -10, 0, 40, 100, 175])
+@pytest.mark.parametrize("dx", [2, -2])
+def test_a_light_follows_the_mouse_in_front_and_behind(azimuth: float, elevation: float, dx: int):
+    """Whichever side of the egg the light is on (and over the pole), a small drag right moves
+    its marker right on screen, a drag up moves it up, for the whole drag."""
+    scene = load_scene(
+        SCENES / "two_lights.yaml",
+        [f"lights.blue.orbit.azimuth={azimuth}", f"lights.blue.orbit.elevation={elevation}"],
+    )
+    controls = SceneControls.from_scene(scene)
+    inputs = InputMap(controls)
+    inputs.press("left")
+    x = _screen_x(controls, "blue")
+    inputs.drag(dx, 0, ["left"])
+    assert (_screen_x(controls, "blue") - x) * dx > 0
+    y = _screen_y(controls, "blue")
+    inputs.drag(0, dx, ["left"])
+    assert (_screen_y(controls, "blue") - y) * dx > 0
+    inputs.release("left")
+
+
+def test_the_sign_is_kept_for_the_whole_drag(two_lights):
+    """Dragged right from in front, the light goes on round to the back (its marker then moves
+    left, as the orbit turns): the sign is the press's, not re-decided at the rim."""
+    controls, inputs = two_lights
+    inputs.press("left")
+    for _ in range(40):
+        inputs.drag(10, 0, ["left"])  # 200 degrees in 5-degree steps: 45 -> 205
+    assert angles(controls, "blue")[0] == pytest.approx(math.radians(205))
+    inputs.release("left")
+    inputs.press("left")  # now behind: a drag right increases the azimuth
+    inputs.drag(10, 0, ["left"])
+    assert angles(controls, "blue")[0] == pytest.approx(math.radians(210))

@@ -1,0 +1,40 @@
+"""The sphere around a scene's objects: where the camera's zoom stops and where a light given
+by its direction only is drawn from. Numpy only, so the controllers use it without GL."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import numpy as np
+
+from eggscene import geometry
+from eggscene.scene import Scene, Shape
+
+# Coarse builds: their box is close enough to bound the object and costs a millisecond.
+_COARSE = {"egg": {"resolution": 8}, "teapot": {"resolution": 3}, "parametric": {"grid": (16, 16)}}
+
+
+@functools.lru_cache(maxsize=64)
+def coarse_box(shape: Shape) -> np.ndarray:
+    """(2, 3) object space: the box around a coarse build of `shape` (a mesh: its own)."""
+    coarse = _COARSE.get(shape.kind)
+    built = dataclasses.replace(shape, normals="none", **coarse) if coarse else shape
+    positions = geometry.build(built).positions
+    return np.stack([positions.min(axis=0), positions.max(axis=0)]).astype(np.float64)
+
+
+def scene_sphere(scene: Scene) -> tuple[np.ndarray, float]:
+    """(centre (3,), radius), world space, around every object at time 0; with no objects,
+    the camera's target and a third of its distance from the eye."""
+    corners = []
+    for item in scene.draw_items():
+        box = coarse_box(item.node.shape)
+        local = np.array(np.meshgrid(*box.T, indexing="ij")).reshape(3, -1).T  # (8, 3)
+        corners.append(local @ item.model_matrix[:3, :3].T + item.model_matrix[:3, 3])
+    if not corners:
+        target = np.asarray(scene.camera.target, dtype=np.float64)
+        return target, float(np.linalg.norm(np.asarray(scene.camera.eye) - target)) / 3
+    points = np.concatenate(corners)
+    center = (points.min(axis=0) + points.max(axis=0)) / 2
+    return center, max(float(np.linalg.norm(points - center, axis=1).max()), 1e-6)

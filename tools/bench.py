@@ -8,7 +8,8 @@ ratio to a baseline measured in the same run.
 Sections: headless frames (against an empty frame and, when installed, pyrender), mesh
 building (egg and teapot against per-vertex Python loops, the egg also against a cos/sin
 floor), interaction (1000 drag events through the app's own window, headless, with every
-buffer upload counted), start-up (cold processes) and live reload. Timings are wall clock;
+buffer upload counted), start-up (cold processes), live reload and explaining one pixel
+(against a GPU frame and the CPU reference's frame). Timings are wall clock;
 no figure here is a pass/fail test, the goals are printed beside them. The machine, the
 versions, the GL renderer and the commit are printed at the top.
 """
@@ -664,6 +665,57 @@ def bench_reload(quick: bool) -> list[Result]:
     ]
 
 
+# --- explaining a pixel -----------------------------------------------------------------------
+
+
+def bench_explain(quick: bool) -> list[Result]:
+    """`eggscene explain`'s work for one pixel (rasterise on the CPU, the terms at that
+    fragment), against a GPU frame of the same scene and size drawn and read back, and
+    against the CPU reference's whole frame."""
+    from eggscene import load_scene
+    from eggscene.cpu import reference
+    from eggscene.cpu.explain import explain
+    from eggscene.gl import headless
+
+    size = (800, 800)
+    runs = 3 if quick else 15
+    results = []
+    target = headless.Offscreen(size)
+    for name in ("two_lights", "teapot"):
+        scene = load_scene(SCENES / f"{name}.yaml")
+        renderer = headless.shared_renderer(scene)
+
+        def frame(renderer=renderer) -> None:
+            target.draw(renderer)
+            target.read()
+
+        def one_pixel(scene=scene) -> None:
+            explain(scene, [(size[0] // 2, size[1] // 2)], size)
+
+        ours = measure(one_pixel, runs, warmup=1)
+        results.append(
+            Result(
+                "explain",
+                f"{name} 800x800, one pixel: vs GPU frame",
+                ours,
+                "GPU frame drawn + read back",
+                measure(frame, runs, warmup=3),
+            )
+        )
+        cpu = measure(lambda scene=scene: reference.render_frame(scene, size), runs, warmup=1)
+        results.append(
+            Result(
+                "explain",
+                f"{name} 800x800, one pixel: vs CPU reference frame",
+                ours,
+                "reference.render_frame, the whole image",
+                cpu,
+            )
+        )
+    target.close()
+    return results
+
+
 # --- the command line -------------------------------------------------------------------------
 
 SECTIONS = {
@@ -672,8 +724,9 @@ SECTIONS = {
     "interaction": bench_interaction,
     "startup": bench_startup,
     "reload": bench_reload,
+    "explain": bench_explain,
 }
-GL_SECTIONS = {"frames", "interaction", "reload"}
+GL_SECTIONS = {"frames", "interaction", "reload", "explain"}
 
 
 def _ms(seconds: float) -> str:

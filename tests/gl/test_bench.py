@@ -42,6 +42,8 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         "eggscene check two_lights (cold process)",
         "eggscene render two_lights 800x800 (cold process)",
         "file written -> new scene drawn (0.25 s polling)",
+        "two_lights 800x800, one pixel: vs GPU frame",
+        "two_lights 800x800, one pixel: vs CPU reference frame",
     }
     assert expected <= names, expected - names
     for row in data["results"]:

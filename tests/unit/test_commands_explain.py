@@ -166,3 +166,16 @@ def test_a_scene_error_is_located(tmp_path, capsys, fake_gpu):
     assert main(["explain", str(bad), "--pixel", "1,1"]) == 1
     err = capsys.readouterr().err
     assert f"{bad}:3:5" in err and "colour" in err and fake_gpu == []
+
+
+def test_plot_draws_the_arrows_on_the_image(tmp_path, capsys, fake_gpu):
+    pytest.importorskip("matplotlib")
+    from PIL import Image
+
+    out = tmp_path / "fig2.png"
+    assert main(["explain", SCENE, "--size", "64x64", "--pixel", "34,24", "--plot", str(out),
+                 "--no-gpu"]) == 0  # fmt: skip
+    picture = np.asarray(Image.open(out).convert("RGB")).astype(int)
+    assert picture.shape[0] >= 64
+    white = np.all(picture > 240, axis=2)  # N is drawn in white; the scene has no white
+    assert white.sum() > 20

@@ -140,6 +140,7 @@ class Terms:
 
     Attributes
     ----------
+    points : (N, 3) where it was evaluated
     normal : (N, 3) N, unit (zero where the given normal was zero)
     view : (N, 3) V, unit, towards the eye
     emission : (3,) ke
@@ -148,6 +149,7 @@ class Terms:
     unclamped : (N, 3) the sum of every term, before clamping
     """
 
+    points: np.ndarray
     normal: np.ndarray
     view: np.ndarray
     emission: np.ndarray
@@ -254,7 +256,7 @@ def shade_terms(
             LightTerms(l_dir, d, att[:, 0], spot[:, 0], n_dot_l, reflected, s, spec[:, 0],
                        np.broadcast_to(ambient, p.shape), diffuse_term, specular_term)
         )  # fmt: skip
-    return Terms(n, v, ke, global_ambient, tuple(terms), color)
+    return Terms(p, n, v, ke, global_ambient, tuple(terms), color)
 
 
 def spot_factor(light: EyeLight, l_dir: np.ndarray) -> np.ndarray:

@@ -134,7 +134,9 @@ def light_controller(light: Light) -> OrbitController | None:
         return None
     o = light.orbit
     degrees = light.control.degrees_per_pixel if light.control else 0.0
-    return OrbitController(o.radius, o.azimuth, o.elevation, math.radians(degrees), o.center)
+    speeds = (o.speed.azimuth, o.speed.elevation) if o.speed is not None else (0.0, 0.0)
+    return OrbitController(o.radius, o.azimuth, o.elevation, math.radians(degrees), o.center,
+                           speeds=speeds)  # fmt: skip
 
 
 def _carry(old: OrbitController, new: OrbitController, old_file: tuple, new_file: tuple) -> None:
@@ -202,6 +204,7 @@ class SceneControls:
             controller.reset()
         self.camera.reset()
 
-    def light_positions(self) -> Mapping[str, np.ndarray]:
-        """Light name -> (3,) float64 world position, for every orbit light."""
-        return {name: c.position() for name, c in self.lights.items()}
+    def light_positions(self, time: float = 0.0) -> Mapping[str, np.ndarray]:
+        """Light name -> (3,) float64 world position at animation time `time`, for every
+        orbit light: its live (dragged) angles plus its `orbit.speed` times `time`."""
+        return {name: c.position(time) for name, c in self.lights.items()}

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from eggscene.geometry.orbit import orbit_position, wrap
+from eggscene.geometry.transform import angle_at
 
 
 @dataclass
@@ -26,6 +27,9 @@ class OrbitController:
     # +1 or -1 per axis: which way a pixel right (up) turns the azimuth (elevation); set by
     # `orient` when a drag starts, so that the point follows the mouse.
     signs: tuple[float, float] = (1.0, 1.0)
+    # radians per second of azimuth and elevation (a moving light's `orbit.speed`): at time t
+    # the point is at the live angles plus speed * t, so that a drag shifts the moving point
+    speeds: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
         self._initial = (self.azimuth, self.elevation, self.radius)
@@ -75,5 +79,10 @@ class OrbitController:
     def reset(self) -> None:
         self.azimuth, self.elevation, self.radius = self._initial
 
-    def position(self) -> np.ndarray:
-        return orbit_position(self.radius, self.azimuth, self.elevation, self.center)
+    def position(self, time: float = 0.0) -> np.ndarray:
+        """(3,) float64, world space: the point at animation time `time` seconds."""
+        azimuth, elevation = self.azimuth, self.elevation
+        if self.speeds != (0.0, 0.0):  # as `Orbit.angles_at`, so that render and window agree
+            azimuth += angle_at(self.speeds[0], time)
+            elevation += angle_at(self.speeds[1], time)
+        return orbit_position(self.radius, azimuth, elevation, self.center)

@@ -258,7 +258,7 @@ class SceneWindow(pyglet.window.Window):
         camera = self.controls.camera
         camera.aspect = width / max(height, 1)  # the zoom keeps the near plane's corners out
         view, projection = camera.view_matrix(), camera.projection_matrix(width / max(height, 1))
-        positions = self.controls.light_positions()
+        positions = self.controls.light_positions(self.time)
         self.renderer.draw(
             size=(width, height),
             time=self.time,

@@ -72,16 +72,19 @@ def eye_lights(
     lights: Sequence[Light],
     view: np.ndarray,
     light_positions: Mapping[str, object] | None = None,
+    time: float = 0.0,
 ) -> tuple[EyeLight, ...]:
-    """The enabled `lights` moved into eye space by the world -> eye matrix `view` (4, 4),
-    as the renderer moves them (`shading.lights.eye_geometry`); `light_positions` maps names
-    to (3,) world positions that replace the lights' own (dragged orbits)."""
+    """The enabled `lights` at animation time `time` (moving orbits) moved into eye space by
+    the world -> eye matrix `view` (4, 4), as the renderer moves them
+    (`shading.lights.eye_geometry`); `light_positions` maps names to (3,) world positions
+    that replace the lights' own (dragged orbits)."""
     out = []
     overrides = dict(light_positions or {})
     for light in lights:
         if not light.enabled:
             continue
-        position, axis = light_table.eye_geometry(light, view, overrides.get(light.name))
+        position, axis = light_table.eye_geometry(light, view, overrides.get(light.name),
+                                                  time)  # fmt: skip
         spot = light.spot if light.type == "spot" else None
         out.append(
             EyeLight(
@@ -445,7 +448,7 @@ def draw(
     return Drawn(
         size=(width, height),
         view=view,
-        lights=eye_lights(scene.lights, view),
+        lights=eye_lights(scene.lights, view, time=time),
         items=items,
         positions=positions,
         normals=normals,

@@ -187,17 +187,23 @@ class Renderer:
         self._lights = _LightUniforms.of(self._uploaded, key)
 
     def light_positions_eye(
-        self, view: np.ndarray, light_positions: Mapping[str, object] | None = None
+        self,
+        view: np.ndarray,
+        light_positions: Mapping[str, object] | None = None,
+        time: float = 0.0,
     ) -> np.ndarray:
         """(N, 4) float32 eye-space GL positions of the enabled lights (w = 0: directional,
         xyz the unit vector towards it); see `eye_light_geometry`."""
-        return self.eye_light_geometry(view, light_positions)[0]
+        return self.eye_light_geometry(view, light_positions, time)[0]
 
     def eye_light_geometry(
-        self, view: np.ndarray, light_positions: Mapping[str, object] | None = None
+        self,
+        view: np.ndarray,
+        light_positions: Mapping[str, object] | None = None,
+        time: float = 0.0,
     ) -> tuple[np.ndarray, np.ndarray]:
         """(positions (N, 4), spot axes (N, 3)), float32, eye space, of the enabled lights
-        (`shading.lights.eye_geometry`).
+        (`shading.lights.eye_geometry`) at animation time `time` (moving orbits).
 
         `light_positions` maps light names to (3,) world positions that replace the scene's
         (a dragged orbit): a spot keeps aiming at its target or orbit centre, a directional
@@ -208,7 +214,7 @@ class Renderer:
         if unknown:
             raise KeyError(f"no light named {', '.join(sorted(unknown))} in the scene")
         frames = [
-            lights.eye_geometry(light, view, overrides.get(light.name))
+            lights.eye_geometry(light, view, overrides.get(light.name), time)
             for light in self.scene.enabled_lights
         ]
         positions = np.array([f[0] for f in frames], dtype=np.float64).reshape(-1, 4)
@@ -230,7 +236,7 @@ class Renderer:
         Parameters
         ----------
         size : (width, height) of the viewport in pixels
-        time : animation clock in seconds (spins)
+        time : animation clock in seconds (spins, moving lights)
         light_positions : light name -> (3,) world position, replacing the scene's
         camera : (view (4, 4) world -> eye, projection (4, 4) eye -> clip) replacing the
             scene's camera
@@ -263,7 +269,8 @@ class Renderer:
             lit.matrix("u_projection", projection.astype(np.float32))
             lit.vec3("u_global_ambient", _rgb(scene.lighting.global_ambient))
             geometry_eye = dict(
-                zip(lights.PER_FRAME, self.eye_light_geometry(view, light_positions), strict=True)
+                zip(lights.PER_FRAME, self.eye_light_geometry(view, light_positions, time),
+                    strict=True)
             )  # eye space: (N, 4) positions, (N, 3) spot axes
             for member in self._lights.per_frame:
                 for i, value in enumerate(geometry_eye[member]):

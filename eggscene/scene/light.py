@@ -46,18 +46,39 @@ class Attenuation:
 
 
 @dataclass(frozen=True)
+class OrbitSpeed:
+    """How fast a light moves on its orbit: radians per second of azimuth and elevation."""
+
+    azimuth: float = 0.0
+    elevation: float = 0.0
+
+
+@dataclass(frozen=True)
 class Orbit:
-    """A point on a sphere: radius > 0, azimuth and elevation in radians, around `center`."""
+    """A point on a sphere: radius > 0, azimuth and elevation in radians, around `center`;
+    with a `speed` the angles at time t are `angle + speed * t`."""
 
     radius: float = 10.0
     azimuth: float = 0.0
     elevation: float = 0.0
     center: Vec3 = (0.0, 0.0, 0.0)
+    speed: OrbitSpeed | None = None
 
-    def position(self) -> np.ndarray:
+    def angles_at(self, time: float = 0.0) -> tuple[float, float]:
+        """(azimuth, elevation) in radians at animation time `time` seconds; the speed's
+        product reduced exactly before it can overflow (`transform.angle_at`)."""
+        if self.speed is None:
+            return self.azimuth, self.elevation
+        from eggscene.geometry.transform import angle_at
+
+        return (self.azimuth + angle_at(self.speed.azimuth, time),
+                self.elevation + angle_at(self.speed.elevation, time))  # fmt: skip
+
+    def position(self, time: float = 0.0) -> np.ndarray:
+        """(3,) float64, world space: the point at animation time `time` seconds."""
         from eggscene.geometry.orbit import orbit_position
 
-        return orbit_position(self.radius, self.azimuth, self.elevation, self.center)
+        return orbit_position(self.radius, *self.angles_at(time), self.center)
 
 
 @dataclass(frozen=True)
@@ -95,29 +116,33 @@ class Light:
     direction: Vec3 | None = None
     spot: Spot | None = None
 
-    def world_position(self) -> np.ndarray:
-        """(3,) float64, world space: the fixed position or the orbit's point (for a
-        directional light on an orbit, the point it shines from)."""
+    def world_position(self, time: float = 0.0) -> np.ndarray:
+        """(3,) float64, world space: the fixed position or the orbit's point at animation
+        time `time` seconds (for a directional light on an orbit, the point it shines
+        from)."""
         import numpy as np
 
         if self.orbit is not None:
-            return self.orbit.position()
+            return self.orbit.position(time)
         if self.position is None:
             raise ValueError(f"light {self.name!r}: a directional light given by its direction "
                              "has no position")
         return np.asarray(self.position, dtype=np.float64)
 
-    def travel_direction(self, position: np.ndarray | None = None) -> np.ndarray:
+    def travel_direction(
+        self, position: np.ndarray | None = None, time: float = 0.0
+    ) -> np.ndarray:
         """(3,) unit float64, world space: the way a directional light's light travels, or a
-        spot's axis. `position` replaces the light's own (an orbit being dragged: a spot keeps
-        aiming at its target or its orbit's centre, a directional light at its centre)."""
+        spot's axis, at animation time `time`. `position` replaces the light's own (an orbit
+        being dragged: a spot keeps aiming at its target or its orbit's centre, a directional
+        light at its centre)."""
         import numpy as np
 
         if self.type == "directional" and self.direction is not None:
             return _unit(np.asarray(self.direction, dtype=np.float64))
         if self.type not in ("directional", "spot"):
             raise ValueError(f"light {self.name!r}: a {self.type} light has no direction")
-        here = self.world_position() if position is None else np.asarray(position, np.float64)
+        here = self.world_position(time) if position is None else np.asarray(position, np.float64)
         spot = self.spot or Spot()
         if self.type == "spot" and spot.direction is not None:
             return _unit(np.asarray(spot.direction, dtype=np.float64))
@@ -161,6 +186,18 @@ ATTENUATION = Table(
     check=_check_attenuation,
 )
 
+ORBIT_SPEED = Table(
+    "speed",
+    OrbitSpeed,
+    (
+        Field("azimuth", Number(unit="degrees per second"), "how fast the azimuth turns"),
+        Field("elevation", Number(unit="degrees per second"), "how fast the elevation turns"),
+    ),
+    doc="An animation: at time t the light is where azimuth + speed.azimuth * t and "
+    "elevation + speed.elevation * t put it (the window's Space pauses it, "
+    "`eggscene render --time` picks t).",
+)
+
 ORBIT = Table(
     "orbit",
     Orbit,
@@ -169,6 +206,8 @@ ORBIT = Table(
         Field("azimuth", DEGREES, "the angle around the y axis, from +x towards +z"),
         Field("elevation", DEGREES, "the angle above the x-z plane, towards +y"),
         Field("center", VEC3, "the sphere's centre, world space"),
+        Field("speed", Section(lambda: ORBIT_SPEED), "moves the light along its orbit with "
+              "time"),
     ),
     doc="A point on a sphere: x = cx + R cos(azimuth) cos(elevation), "
     "y = cy + R sin(elevation), z = cz + R sin(azimuth) cos(elevation). Angles are degrees.",

@@ -148,7 +148,7 @@ def uploaded(light: Light, clip: Callable[[object], object]) -> Light:
 
 
 def eye_geometry(
-    light: Light, view: np.ndarray, position: object | None = None
+    light: Light, view: np.ndarray, position: object | None = None, time: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray]:
     """The members set each frame: (position (4,), spot axis (3,)), float64, eye space.
 
@@ -159,6 +159,7 @@ def eye_geometry(
     position : (3,) world position replacing the light's own (an orbit being dragged); a
         spot then keeps aiming at its target or its orbit's centre and a directional orbit
         light shines from it towards its centre (`Light.travel_direction`)
+    time : animation time in seconds (an orbit with a speed moves)
 
     Returns
     -------
@@ -171,11 +172,11 @@ def eye_geometry(
     here = None if position is None else np.asarray(position, dtype=np.float64)
     axis = np.zeros(3)
     if light.type == "directional":
-        towards = _unit(rotation @ -light.travel_direction(here))
+        towards = _unit(rotation @ -light.travel_direction(here, time))
         return np.append(towards, 0.0), axis
-    world = light.world_position() if here is None else here
+    world = light.world_position(time) if here is None else here
     if light.type == "spot":
-        axis = _unit(rotation @ light.travel_direction(here))
+        axis = _unit(rotation @ light.travel_direction(here, time))
     return np.append(world @ rotation.T + view[:3, 3], 1.0), axis
 
 

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from eggscene.app.controllers import SceneControls
 from eggscene.app.input import KEYS
+from eggscene.app.live import resolutions
 
 
 @dataclass(frozen=True)
@@ -20,9 +21,23 @@ class View:
     """What the window shows besides the scene: the toggles and the polygon mode."""
 
     paused: bool = False
+    hud: str = "full"  # one of HUD_MODES
     markers: bool = True
     normals: bool = False
     polygon_mode: str = "fill"
+
+
+HUD_MODES = ("full", "compact", "off")  # the order `H` cycles them in
+SMALL = 600  # px: a window narrower or lower than this opens with the compact HUD
+
+
+def default_hud(width: int, height: int) -> str:
+    """'compact' on a small window (the full HUD would cover most of it), else 'full'."""
+    return "compact" if min(width, height) < SMALL else "full"
+
+
+def next_hud(mode: str) -> str:
+    return HUD_MODES[(HUD_MODES.index(mode) + 1) % len(HUD_MODES)]
 
 
 def degrees(angle: float) -> float:
@@ -77,13 +92,20 @@ def hud_lines(
     view: View,
     bindings: Sequence[str] = (),
     columns: int = 80,
+    dragging: Sequence[str] = (),
 ) -> list[str]:
-    """The HUD, one string per line: title, lights, camera, frame time, then the mouse
-    bindings and the keys packed into lines of at most `columns` characters."""
+    """The HUD, one string per line. Full: title, lights, camera, frame time and the drawing
+    state (polygon mode, shading, model, resolutions), then the mouse bindings and the keys
+    packed into lines of at most `columns` characters. Compact: the title, the frame time and
+    the lights being `dragged`. Off: none."""
+    if view.hud == "off":
+        return []
     scene = controls.scene
     lines = [scene.title]
     width = max([len("camera")] + [len(light.name) for light in scene.lights])
     for light in scene.lights:
+        if view.hud == "compact" and light.name not in dragging:
+            continue
         name = light.name.ljust(width)
         off = f"  {light.type}" + ("" if light.enabled else "  (off)")
         c = controls.lights.get(light.name)
@@ -95,11 +117,17 @@ def hud_lines(
         else:
             x, y, z = light.world_position()
             lines.append(f"{name}  fixed at ({x:g}, {y:g}, {z:g}){off}")
+    if view.hud == "compact":
+        lines.insert(1, frame_text(frame_seconds))
+        return lines
     lines.append(f"{'camera'.ljust(width)}  {orbit_text(*controls.camera.angles())}")
     state = [view.polygon_mode]
     if view.paused:
         state.append("paused")
     lines.append(f"{frame_text(frame_seconds)}  {', '.join(state)}")
+    lighting = scene.lighting
+    drawn = [f"shading {lighting.shading}", f"model {lighting.model}", *resolutions(scene)]
+    lines.extend(pack(drawn, columns))
     lines.append("")
     lines.extend(pack(bindings, columns))
     lines.extend(pack([f"{key.shown} {key.help}" for key in KEYS], columns))

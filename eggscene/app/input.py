@@ -32,28 +32,38 @@ class Binding:
 
 @dataclass(frozen=True)
 class Key:
-    """A key (pyglet's `key` constant name), the app's action name, and what it does."""
+    """A key (pyglet's `key` constant name), the app's action name, and what it does;
+    `ctrl`: with Ctrl held; `also`: other keys (pyglet names) that do the same."""
 
     name: str
     action: str
     help: str
     shown: str
+    ctrl: bool = False
+    also: tuple[str, ...] = ()
 
 
 # The issue's keys, in the order the HUD lists them.
 KEYS = (
     Key("R", "reset", "reset", "R"),
+    Key("HOME", "home", "camera to file's view", "Home"),
     Key("SPACE", "pause", "pause spin", "Space"),
-    Key("H", "hud", "HUD", "H"),
+    Key("H", "hud", "HUD full/compact/off", "H"),
     Key("L", "markers", "markers", "L"),
     Key("N", "normals", "normals", "N"),
     Key("W", "line", "wireframe", "W"),
     Key("P", "point", "points", "P"),
     Key("F", "fill", "filled", "F"),
+    Key("G", "shading", "shading", "G"),
+    Key("M", "model", "phong/blinn", "M"),
+    Key("PLUS", "finer", "resolution x2", "+", also=("EQUAL", "NUM_ADD")),
+    Key("MINUS", "coarser", "resolution /2", "-", also=("NUM_SUBTRACT",)),
     Key("S", "screenshot", "screenshot", "S"),
+    Key("S", "save", "save orbits to file", "Ctrl+S", ctrl=True),
     Key("ESCAPE", "quit", "quit", "Esc"),
 )
-ACTIONS = {key.name: key.action for key in KEYS}
+ACTIONS = {name: k.action for k in KEYS if not k.ctrl for name in (k.name, *k.also)}
+CTRL_ACTIONS = {name: k.action for k in KEYS if k.ctrl for name in (k.name, *k.also)}
 NO_LIGHT_BINDING = "no light has a mouse binding: give an orbit light control: {button: left}"
 
 

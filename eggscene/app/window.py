@@ -28,7 +28,8 @@ from pyglet.window import key, mouse
 
 from eggscene.app import hud
 from eggscene.app.controllers import SceneControls
-from eggscene.app.input import ACTIONS, InputMap
+from eggscene.app.input import ACTIONS, CTRL_ACTIONS, InputMap
+from eggscene.app.live import Live
 from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader
 from eggscene.gl import screen
 from eggscene.gl.overlays import Overlays
@@ -37,11 +38,14 @@ from eggscene.scene import Scene
 
 MOUSE_BUTTONS = ((mouse.LEFT, "left"), (mouse.MIDDLE, "middle"), (mouse.RIGHT, "right"))
 KEY_ACTIONS = {getattr(key, name): action for name, action in ACTIONS.items()}
+CTRL_KEY_ACTIONS = {getattr(key, name): action for name, action in CTRL_ACTIONS.items()}
 FONT = ["DejaVu Sans Mono", "Menlo", "Consolas", "Liberation Mono", "monospace"]
 FONT_SIZE = 10
 MARGIN = 8
 HUD_REFRESH = 0.25  # seconds between frame-time updates on the HUD: readable, cheap
 ERROR_COLOR = (255, 110, 110, 255)
+MESSAGE_COLOR = (255, 255, 255, 255)
+MESSAGE_SECONDS = 4.0  # how long a message (the screenshot's path, a save) stays
 
 
 def screenshot_path(scene_path: Path, now: datetime | None = None) -> Path:
@@ -73,13 +77,13 @@ class SceneWindow(pyglet.window.Window):
             width, height, caption=scene.title, resizable=True, vsync=True, config=config
         )
         self.path, self.out, self.err = path, out, err
+        self.live = Live()  # the keys' changes to the file's scene (shading, model, resolution)
         self.renderer = Renderer(scene)
         self.overlays = Overlays()
         # Watched and loaded in a thread: checking a huge file must not stop the frames.
         self.reloader = SceneReloader(path, scene, overrides, watcher=watcher, background=True)
         self._set_controls(SceneControls.from_scene(scene))
-        self.state = hud.View()
-        self.show_hud = True
+        self.state = hud.View(hud=hud.default_hud(width, height))
         self.time = 0.0  # animation clock, seconds; stands still while paused
         self.frame_seconds: float | None = None
         self._last_draw: float | None = None
@@ -105,6 +109,12 @@ class SceneWindow(pyglet.window.Window):
         )  # fmt: skip
         self._errors_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
         self._error_text = ""
+        self._message = pyglet.text.Label(
+            "", x=MARGIN, y=MARGIN, font_name=FONT, font_size=FONT_SIZE, multiline=True,
+            width=max(width - 2 * MARGIN, 16), anchor_y="bottom", color=MESSAGE_COLOR,
+        )  # fmt: skip
+        self._message_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
+        self._message_until = 0.0
         self.frame_interval = refresh_interval(self)
         # At the frame rate, not `schedule`'s every loop turn, which would spin a core.
         pyglet.clock.schedule_interval(self.update, self.frame_interval)
@@ -114,6 +124,14 @@ class SceneWindow(pyglet.window.Window):
     @property
     def scene(self) -> Scene:
         return self.controls.scene
+
+    @property
+    def show_hud(self) -> bool:
+        return self.state.hud != "off"
+
+    @show_hud.setter
+    def show_hud(self, shown: bool) -> None:
+        self._set_view(hud="full" if shown else "off")
 
     def _set_controls(self, controls: SceneControls) -> None:
         self.controls = controls
@@ -129,8 +147,9 @@ class SceneWindow(pyglet.window.Window):
         elif isinstance(result, Failed):
             self._failed(result, "did not load")
 
-    def _reloaded(self, scene: Scene) -> None:
+    def _reloaded(self, file_scene: Scene) -> None:
         old = self.scene
+        scene = self.live.apply(file_scene)
         try:
             self.renderer.set_scene(scene)
         except Exception as error:  # a shader or a mesh that fails must not end the app
@@ -150,6 +169,27 @@ class SceneWindow(pyglet.window.Window):
         print(f"{self.path} {what}; still showing the last good scene:\n{failure}",
               file=self.err, flush=True)  # fmt: skip
         self._set_errors(f"The scene {what}; showing the last good one:\n{failure}")
+
+    def _set_live(self, live: Live) -> None:
+        """Draw the file's scene with the keys' changes `live` from now on; a change that does
+        not draw (a mesh too big for the GPU, say) is refused with a message."""
+        if live == self.live:
+            return
+        scene = live.apply(self.reloader.scene)
+        try:
+            self.renderer.set_scene(scene)
+        except Exception as error:
+            self.renderer.set_scene(self.scene)
+            self.say(f"cannot draw that: {type(error).__name__}: {error}")
+            return
+        self.live = live
+        self._set_controls(self.controls.reloaded(scene))
+
+    def say(self, text: str) -> None:
+        """Show `text` at the bottom of the window for a few seconds (and on stdout)."""
+        print(text, file=self.out, flush=True)
+        self._message.text = hud.wrap(text, int((self.width - 2 * MARGIN) // self._char_width))
+        self._message_until = time.perf_counter() + MESSAGE_SECONDS
 
     def _set_errors(self, text: str) -> None:
         self._error_text = text
@@ -185,15 +225,29 @@ class SceneWindow(pyglet.window.Window):
         self.input.scroll(scroll_y)
 
     def on_key_press(self, symbol: int, modifiers: int) -> bool:
-        action = KEY_ACTIONS.get(symbol)
+        if modifiers & key.MOD_CTRL:
+            action = CTRL_KEY_ACTIONS.get(symbol)
+        else:
+            action = KEY_ACTIONS.get(symbol)
+        file_scene = self.reloader.scene
         if action == "quit":
             self.close()
         elif action == "reset":
             self.controls.reset()
         elif action == "pause":
             self._set_view(paused=not self.state.paused)
+        elif action == "home":
+            self.controls.camera.reset()
         elif action == "hud":
-            self.show_hud = not self.show_hud
+            self._set_view(hud=hud.next_hud(self.state.hud))
+        elif action == "shading":
+            self._set_live(self.live.next_shading(file_scene))
+        elif action == "model":
+            self._set_live(self.live.other_model(file_scene))
+        elif action in ("finer", "coarser"):
+            self._set_live(self.live.resolution(file_scene, 2 if action == "finer" else -2))
+        elif action == "save":
+            self._save_file()
         elif action == "markers":
             self._set_view(markers=not self.state.markers)
         elif action == "normals":
@@ -246,9 +300,20 @@ class SceneWindow(pyglet.window.Window):
         self._fresh = False
         if self.show_hud:
             self._draw_hud(now)
+        if self.state.markers:  # over the HUD's box: a marker is dimmed only when its light is off
+            camera = self.controls.camera
+            view = camera.view_matrix()
+            width, height = self.get_framebuffer_size()
+            projection = camera.projection_matrix(width / max(height, 1))
+            positions = self.controls.light_positions(self.time)
+            self.overlays.draw_markers(self.scene, positions, view, projection)
         if self._errors.text:
             self._errors_back.draw()
             self._errors.draw()
+        if self._message.text and now < self._message_until:
+            self._draw_message()
+        elif self._message.text:
+            self._message.text = ""
         if self._screenshot:
             self._screenshot = False
             self._save_screenshot()
@@ -266,8 +331,6 @@ class SceneWindow(pyglet.window.Window):
             camera=(view, projection),
             polygon_mode=self.state.polygon_mode,
         )
-        if self.state.markers:
-            self.overlays.draw_markers(self.scene, positions, view, projection)
         if self.state.normals:
             self.overlays.draw_normals(self.renderer, self.time, view, projection)
 
@@ -278,7 +341,8 @@ class SceneWindow(pyglet.window.Window):
         else:
             self._hud_updated, self._hud_frame = now, shown
         columns = int((self.width - 2 * MARGIN) // self._char_width)
-        lines = hud.hud_lines(self.controls, shown, self.state, self.input.describe(), columns)
+        lines = hud.hud_lines(self.controls, shown, self.state, self.input.describe(), columns,
+                              self.input.dragging())  # fmt: skip
         self._set_hud_lines(lines)
         width = max((label.content_width for label in self._hud_labels), default=0)
         height = len(lines) * self._line_height
@@ -311,6 +375,25 @@ class SceneWindow(pyglet.window.Window):
             if label.y != y:
                 label.y = y
 
+    def _draw_message(self) -> None:
+        """The message above the error box (if any), on a dark backing."""
+        bottom = self._errors_back.height if self._errors.text else 0
+        self._message.width = max(self.width - 2 * MARGIN, 16)
+        self._message.y = bottom + MARGIN
+        height = self._message.content_height + 2 * MARGIN
+        if (self._message_back.y, self._message_back.width, self._message_back.height) != (
+            bottom,
+            self.width,
+            height,
+        ):
+            self._message_back.position = (0, bottom)
+            self._message_back.width, self._message_back.height = self.width, height
+        self._message_back.draw()
+        self._message.draw()
+
+    def _save_file(self) -> None:
+        self.say("Ctrl+S: not available yet")
+
     def _save_screenshot(self) -> None:
         width, height = self.get_framebuffer_size()
         path = screenshot_path(self.path)
@@ -319,7 +402,7 @@ class SceneWindow(pyglet.window.Window):
         except OSError as error:
             print(f"screenshot not saved: {error}", file=self.err, flush=True)
             return
-        print(f"screenshot saved: {path}", file=self.out, flush=True)
+        self.say(f"screenshot saved: {path}")
 
 
 def refresh_interval(window: pyglet.window.Window) -> float:

@@ -1,7 +1,8 @@
 """What the app draws over the lit scene: light markers and normals as line segments (GL).
 
-Both are unlit, drawn with the same view and projection as the scene and with depth test, so
-a light behind the egg is hidden by it as it would be. A marker's shape says the light's type:
+Both are unlit, drawn with the same view and projection as the scene and with depth test; the
+part of a marker hidden by an object is drawn as its edges only (an outline), so a light behind
+the egg reads as behind it, neither gone nor dimmed. A marker's shape says the light's type:
 an octahedron for a point light, an octahedron and a cone opening along the axis for a spot,
 an arrow along the light's travel direction for a directional one (from its orbit point, or
 for one given by its direction only, from outside the scene's bounding sphere towards it).
@@ -58,8 +59,9 @@ uniform vec3 u_eye;       // world space
 uniform float u_shading;  // 0: flat (a point light's octahedron), 1: shaded
 out vec4 color;
 void main() {
-    vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));  // world space
-    float facing = abs(dot(n, normalize(u_eye - v_world)));
+    // Drawn as lines (the hidden part's outline) the derivatives span no face: no shading.
+    vec3 n = cross(dFdx(v_world), dFdy(v_world));  // world space
+    float facing = dot(n, n) > 0.0 ? abs(dot(normalize(n), normalize(u_eye - v_world))) : 1.0;
     color = vec4(u_color * mix(1.0, SHADE_FLOOR + (1.0 - SHADE_FLOOR) * facing, u_shading), 1.0);
 }
 """
@@ -237,20 +239,37 @@ class Overlays:
         eye = np.linalg.inv(view)[:3, 3]  # world space
         scale = MARKER_SIZE * 2 * math.tan(scene.camera.fov_y / 2)  # per unit of depth
         program = self._markers
+        placed = [
+            (light, self._placement(scene, light, light_positions.get(light.name), eye, scale))
+            for light in scene.lights
+        ]
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
             program.vec3("u_eye", _f32(eye))
-            for light in scene.lights:
-                center, rotation, size = self._placement(
-                    scene, light, light_positions.get(light.name), eye, scale
-                )
-                program.vec3("u_center", _f32(center))
-                program.matrix("u_frame", _f32(rotation))
-                program.float("u_size", float(size))
-                program.vec3("u_color", _f32(marker_color(light.diffuse, light.enabled)))
-                program.float("u_shading", 0.0 if light.type == "point" else 1.0)
-                self._shapes[light.type].draw()
+            # First what is hidden behind the objects, as the marker's edges only and without
+            # writing depth: a light behind the egg reads as behind it, not as gone or dimmed.
+            # Then the visible part, filled, over it.
+            gl.glDepthMask(gl.GL_FALSE)
+            gl.glDepthFunc(gl.GL_GREATER)
+            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_LINE)
+            self._draw_placed(placed)
+            gl.glDepthMask(gl.GL_TRUE)
+            gl.glDepthFunc(gl.GL_LEQUAL)
+            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_FILL)
+            self._draw_placed(placed)
+
+    def _draw_placed(
+        self, placed: list[tuple[Light, tuple[np.ndarray, np.ndarray, float]]]
+    ) -> None:
+        program = self._markers
+        for light, (center, rotation, size) in placed:
+            program.vec3("u_center", _f32(center))
+            program.matrix("u_frame", _f32(rotation))
+            program.float("u_size", float(size))
+            program.vec3("u_color", _f32(marker_color(light.diffuse, light.enabled)))
+            program.float("u_shading", 0.0 if light.type == "point" else 1.0)
+            self._shapes[light.type].draw()
 
     def _placement(
         self,

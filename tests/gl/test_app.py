@@ -80,7 +80,8 @@ def test_dragging_a_light_relays_only_its_own_hud_line(window: object):
     assert window._hud_labels == labels, "the same labels, not new ones"
     changed = [i for i, (a, b) in enumerate(zip(before, after, strict=True)) if a != b]
     assert [after[i].split()[0] for i in changed if not after[i].startswith("frame")] == ["blue"]
-    assert "55.0°" in next(text for text in after if text.startswith("blue"))
+    # In front of the egg, dragged right: the azimuth falls (issue 15), 45 - 10.
+    assert "35.0°" in next(text for text in after if text.startswith("blue"))
 
 
 def test_the_frame_interval_follows_the_screens_refresh_rate():

@@ -498,6 +498,107 @@ def test_s_saves_the_window_as_a_png_beside_the_scene(app: App, scene_copy: Path
     assert np.abs(image - before).max() <= 1, "the PNG is what the screen shows"
 
 
+def test_s_says_where_the_screenshot_went(app: App, scene_copy: Path):
+    before = app.grab()
+    app.key("s")
+    bottom = slice(SIZE - 60, SIZE)
+
+    def white_text(image: np.ndarray) -> int:
+        part = image[bottom]
+        return int((part.min(axis=2) > 200).sum())
+
+    app.wait_for(lambda image: white_text(image) > 100 > white_text(before), "the message",
+                 settled=False)  # fmt: skip
+    (saved,) = scene_copy.parent.glob("two_lights-*.png")
+    assert f"screenshot saved: {saved}" in app.stdout()
+
+
+def test_a_small_window_opens_with_the_compact_hud_and_h_cycles(
+    xdisplay: str, scene_copy: Path, tmp_path: Path
+):
+    """At 400 x 400: the compact HUD (title and frame time: two lines), H: off, H: full (many
+    lines), H: compact again."""
+    app = App(xdisplay, scene_copy, tmp_path)
+    try:
+
+        def rows(image: np.ndarray) -> int:  # rows with HUD text in the left half
+            left = image[:, : SIZE // 2]
+            return int(((left.min(axis=2) > 150) & (np.ptp(left, axis=2) < 40)).any(axis=1).sum())
+
+        compact = app.wait_for(lambda image: rows(image) > 0, "the compact HUD")
+        app.key("h")
+        app.wait_for(lambda image: rows(image) == 0, "the HUD off")
+        app.key("h")
+        full = app.wait_for(lambda image: rows(image) > 2 * rows(compact), "the full HUD",
+                            settled=False)  # fmt: skip
+        # The full HUD lists the keys; the compact one is about two lines of text.
+        assert rows(compact) < 40 < rows(full), (rows(compact), rows(full))
+        app.key("h")
+        app.wait_for(lambda image: 0 < rows(image) < 40, "the compact HUD again", settled=False)
+    finally:
+        app.close()
+
+
+def _marker_box(image: np.ndarray, point: tuple[int, int], light: str, half: int = 14) -> int:
+    """The marker-coloured pixels of `light` within `half` px of `point`."""
+    (row, col) = point
+    return _marker_pixels(image[row - half : row + half, col - half : col + half], light)
+
+
+def test_a_marker_under_the_hud_is_not_dimmed(start_app: Callable[..., App], scene_copy: Path):
+    # The blue light up and to the left: under the full HUD's box at 400 x 400.
+    app = start_app("lights.blue.orbit.azimuth=120", "lights.blue.orbit.elevation=40")
+    scene = load_scene(scene_copy, ["lights.blue.orbit.azimuth=120",
+                                    "lights.blue.orbit.elevation=40"])  # fmt: skip
+    (light,) = (x for x in scene.lights if x.name == "blue")
+    clip = scene.camera.projection_matrix(1.0) @ scene.camera.view_matrix() @ [
+        *light.world_position(), 1]  # fmt: skip
+    x, y = clip[:2] / clip[3]
+    point = int((1 - y) / 2 * SIZE), int((x + 1) / 2 * SIZE)
+    app.key("l")
+    bare = app.wait_for(lambda image: _marker_box(image, point, "blue") > 20, "the marker")
+    app.key("h")  # off -> full
+    under = app.wait_for(lambda image: _text_pixels(image) > 200, "the full HUD")
+    box = (slice(point[0] - 14, point[0] + 14), slice(point[1] - 14, point[1] + 14))
+    marker = _marker_mask(bare[box], "blue")
+    assert np.array_equal(under[box][marker], bare[box][marker]), "the marker was dimmed"
+    # ...and it is under the HUD's box: the egg or background beside it is darker there.
+    assert (under[box][~marker].sum() < bare[box][~marker].sum()) or (
+        under[box][~marker] != bare[box][~marker]
+    ).any(), "the marker is not under the HUD's box"
+
+
+def _marker_mask(image: np.ndarray, light: str) -> np.ndarray:
+    r, g, b = (image[..., i] for i in range(3))
+    if light == "blue":
+        return (b > 200) & (r < 20) & (g < 20)
+    return (r > 200) & (g > 200) & (b < 20)
+
+
+def test_a_marker_behind_the_egg_is_an_outline(start_app: Callable[..., App], scene_copy: Path):
+    """The yellow light straight behind the egg's middle: its marker is drawn, as edges only
+    (fewer pixels than the same marker seen whole with the egg moved out of the way)."""
+    behind = ["lights.yellow.orbit.azimuth=270", "lights.yellow.orbit.elevation=-25"]
+    scene = load_scene(scene_copy, behind)
+    (light,) = (x for x in scene.lights if x.name == "yellow")
+    clip = scene.camera.projection_matrix(1.0) @ scene.camera.view_matrix() @ [
+        *light.world_position(), 1]  # fmt: skip
+    x, y = clip[:2] / clip[3]
+    point = int((1 - y) / 2 * SIZE), int((x + 1) / 2 * SIZE)
+    hidden = start_app(*behind)
+    hidden.key("l")
+    outline = hidden.wait_for(lambda image: _marker_box(image, point, "yellow") > 3, "the outline")
+    hidden.close()
+    clear = start_app(*behind, "objects.egg.position=[9, -5, 0]")
+    clear.key("l")
+    whole = clear.wait_for(lambda image: _marker_box(image, point, "yellow") > 20, "the marker")
+    seen, full = _marker_box(outline, point, "yellow"), _marker_box(whole, point, "yellow")
+    assert 3 < seen < 0.7 * full, (seen, full)
+    # Its middle is the egg, not the marker: an outline, not a filled (or dimmed) shape.
+    egg = outline[point[0] - 2 : point[0] + 3, point[1] - 2 : point[1] + 3]
+    assert (egg.max(axis=2) > 40).mean() > 0.5
+
+
 def test_hud_and_markers_come_back(app: App, scene_copy: Path):
     app.key("h")
     app.key("l")
@@ -532,6 +633,46 @@ def test_wireframe_points_filled_and_normals(start_app: Callable[..., App]):
     app.wait_for(lambda image: sticking_out(image) > 20, "the normals")
     app.key("n")
     app.wait_for(lambda image: np.array_equal(image, filled), "the normals gone")
+
+
+def test_g_three_times_is_the_same_picture_and_m_toggles_the_model(app: App):
+    phong = app.grab()
+    shadings = [phong]
+    for _ in range(3):
+        app.key("g")
+        shadings.append(
+            app.wait_for(lambda image: not np.array_equal(image, shadings[-1]), "a new shading")
+        )
+    gouraud, flat, again = shadings[1:]
+    assert not np.array_equal(gouraud, flat)
+    assert np.array_equal(again, phong), "phong -> gouraud -> flat -> phong"
+    app.key("m")
+    blinn = app.wait_for(lambda image: not np.array_equal(image, phong), "blinn's highlight")
+    # Blinn's (N.H)^n with the same n is a wider highlight: more of the egg near the peak.
+    assert (blinn[..., BLUE] > 200).sum() > (phong[..., BLUE] > 200).sum()
+    app.key("m")
+    app.wait_for(lambda image: np.array_equal(image, phong), "phong again")
+
+
+def test_plus_and_minus_change_the_resolution_live(start_app: Callable[..., App]):
+    app = start_app("objects.egg.resolution=8")
+    app.key("w")
+
+    def lit(image: np.ndarray) -> int:
+        return int((image.max(axis=2) > 20).sum())
+
+    coarse = app.wait_for(lambda image: lit(image) < 30000, "the wireframe")
+    app.key("plus")
+    finer = app.wait_for(lambda image: lit(image) > 1.5 * lit(coarse), "a finer wireframe")
+    app.key("minus")
+    app.wait_for(lambda image: np.array_equal(image, coarse), "the coarse wireframe again")
+    app.key("minus")  # 8 -> 4, the egg's lowest
+    app.key("minus")  # and no further
+    lowest = app.wait_for(lambda image: lit(image) < lit(coarse), "the coarsest")
+    # The keypad's + (after Shift-plus, xdotool's next "plus" reached pyglet as a bare Shift)
+    app.key("KP_Add")
+    app.wait_for(lambda image: np.array_equal(image, coarse), "one press back up")
+    assert lit(finer) > lit(coarse) > lit(lowest)
 
 
 def test_space_pauses_and_resumes_the_spin(xdisplay: str, scene_copy: Path, tmp_path: Path):

@@ -8,7 +8,16 @@ from pathlib import Path
 import pytest
 
 from eggscene.app.controllers import SceneControls
-from eggscene.app.hud import View, degrees, hud_lines, pack, signed_degrees, wrap
+from eggscene.app.hud import (
+    View,
+    default_hud,
+    degrees,
+    hud_lines,
+    next_hud,
+    pack,
+    signed_degrees,
+    wrap,
+)
 from eggscene.app.input import InputMap
 from eggscene.config.loader import load_scene, load_scene_text
 
@@ -34,10 +43,11 @@ def test_title_lights_and_camera_in_degrees(controls: SceneControls):
 
 
 def test_the_hud_follows_a_drag(controls: SceneControls):
-    InputMap(controls).drag(-100, 0, ["left"])  # 45 - 50: wraps to 355
+    # The blue light is in front: dragged left it goes left on screen, its azimuth 45 + 50.
+    InputMap(controls).drag(-100, 0, ["left"])
     controls.lights["yellow"].zoom(0.5)
     lines = lines_of(controls)
-    assert lines[1].startswith("blue    az  355.0°  el   20.0°")
+    assert lines[1].startswith("blue    az   95.0°  el   20.0°")
     assert lines[2].endswith("r 6.00  point")
 
 
@@ -109,3 +119,30 @@ def test_each_light_says_its_type():
     assert lines_of(SceneControls.from_scene(fixed))[1] == (
         "sun     towards (0.00, -1.00, 0.00)  directional"
     )
+
+
+def test_the_drawing_state_is_shown(controls: SceneControls):
+    assert "shading phong  model phong  egg 128 (4-2048)" in lines_of(controls)
+
+
+def test_compact_is_title_frame_and_the_dragged_light(controls: SceneControls):
+    compact = View(hud="compact")
+    assert lines_of(controls, view=compact) == [
+        "Egg lit by two coloured lights",
+        "frame 20.0 ms (50 fps)",
+    ]
+    dragged = lines_of(controls, view=compact, dragging=["yellow"])
+    assert dragged[2].startswith("yellow  az  200.0°")
+    assert len(dragged) == 3
+    assert lines_of(controls, view=View(hud="off")) == []
+
+
+def test_small_windows_open_compact_and_h_cycles():
+    assert default_hud(400, 300) == "compact" and default_hud(800, 800) == "full"
+    assert [next_hud(m) for m in ("full", "compact", "off")] == ["compact", "off", "full"]
+
+
+def test_a_scene_without_a_light_binding_says_how_to_add_one():
+    controls = SceneControls.from_scene(load_scene(SCENES / "teapot.yaml"))
+    text = "\n".join(lines_of(controls))
+    assert "no light has a mouse binding: give an orbit light control: {button: left}" in text

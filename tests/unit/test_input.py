@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from eggscene.app.controllers import SceneControls
-from eggscene.app.input import ACTIONS, KEYS, NO_LIGHT_BINDING, InputMap
+from eggscene.app.input import ACTIONS, CTRL_ACTIONS, KEYS, NO_LIGHT_BINDING, InputMap
 from eggscene.config.loader import load_scene, load_scene_text
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
@@ -139,8 +139,12 @@ lights: [{name: key, orbit: {radius: 3}, control: {button: middle, degrees_per_p
 
 
 def test_the_issues_keys_are_all_bound():
-    assert [k.shown for k in KEYS] == ["R", "Space", "H", "L", "N", "W", "P", "F", "S", "Esc"]
-    assert len(set(ACTIONS.values())) == len(KEYS)
+    assert [k.shown for k in KEYS] == [
+        "R", "Home", "Space", "H", "L", "N", "W", "P", "F", "G", "M", "+", "-", "S", "Ctrl+S",
+        "Esc",
+    ]  # fmt: skip
+    assert len(set(ACTIONS.values())) + len(set(CTRL_ACTIONS.values())) == len(KEYS)
+    assert ACTIONS["EQUAL"] == ACTIONS["PLUS"] == "finer" and CTRL_ACTIONS == {"S": "save"}
     assert {ACTIONS[k] for k in ("W", "P", "F")} == {"line", "point", "fill"}  # renderer's modes
 
 

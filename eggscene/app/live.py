@@ -1,0 +1,107 @@
+"""What the keys change in the scene itself, live, on top of the file: the shading (`G`), the
+specular model (`M`) and the egg's and teapot's resolution (`+` / `-`). No GL: the window hands
+`apply(file_scene)` to the renderer, whose program cache makes a shading or model switch a
+lookup and whose mesh cache builds a new resolution once.
+
+The file's scene stays the reloader's; a reloaded file gets the same live choices.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from eggscene.scene import Node, Scene, Shape
+from eggscene.scene.options import MODELS, SHADINGS
+from eggscene.scene.shape import EGG, TEAPOT
+
+RESIZED = {"egg": EGG, "teapot": TEAPOT}  # the shapes whose resolution +/- doubles / halves
+
+
+def resolution_limits(kind: str) -> tuple[int, int]:
+    """(lowest, highest) resolution of a shape `kind`, from its field table."""
+    (field,) = (f for f in RESIZED[kind].fields if f.name == "resolution")
+    return int(field.kind.low), int(field.kind.high)
+
+
+def _shapes(nodes: tuple[Node, ...]) -> list[Shape]:
+    found: list[Shape] = []
+    for node in nodes:
+        if node.shape is not None and node.shape.kind in RESIZED:
+            found.append(node.shape)
+        found += _shapes(node.children)
+    return found
+
+
+def _resized(shape: Shape, steps: int) -> Shape:
+    """`shape` at its resolution times 2 ** steps, within its kind's limits."""
+    low, high = resolution_limits(shape.kind)
+    resolution = round(shape.resolution * 2.0**steps)
+    if shape.kind == "egg":  # even, so that the apex stays a grid line
+        resolution = 2 * round(resolution / 2)
+    return dataclasses.replace(shape, resolution=int(min(max(resolution, low), high)))
+
+
+def _map_nodes(nodes: tuple[Node, ...], steps: int) -> tuple[Node, ...]:
+    out = []
+    for node in nodes:
+        shape = node.shape
+        if shape is not None and shape.kind in RESIZED:
+            shape = _resized(shape, steps)
+        out.append(
+            dataclasses.replace(node, shape=shape, children=_map_nodes(node.children, steps))
+        )
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class Live:
+    """The keys' changes: `shading` and `model` (None: the file's) and `steps`, how many times
+    the resolutions were doubled (< 0: halved)."""
+
+    shading: str | None = None
+    model: str | None = None
+    steps: int = 0
+
+    def apply(self, scene: Scene) -> Scene:
+        """`scene` (the file's) with these changes."""
+        lighting = scene.lighting
+        if self.shading is not None or self.model is not None:
+            lighting = dataclasses.replace(
+                lighting,
+                shading=self.shading or lighting.shading,
+                model=self.model or lighting.model,
+            )
+        objects = _map_nodes(scene.objects, self.steps) if self.steps else scene.objects
+        return dataclasses.replace(scene, lighting=lighting, objects=objects)
+
+    def next_shading(self, scene: Scene) -> Live:
+        """phong -> gouraud -> flat -> phong, from what `scene` (the file's) is drawn with."""
+        current = self.shading or scene.lighting.shading
+        return dataclasses.replace(self, shading=SHADINGS[(SHADINGS.index(current) + 1) % 3])
+
+    def other_model(self, scene: Scene) -> Live:
+        """phong <-> blinn."""
+        current = self.model or scene.lighting.model
+        return dataclasses.replace(self, model=MODELS[1 - MODELS.index(current)])
+
+    def resolution(self, scene: Scene, factor: int) -> Live:
+        """Resolutions doubled (`factor` 2) or halved (-2), if any egg or teapot of `scene`
+        (the file's) can still change: a step past every limit is not counted, so that the
+        other key answers at once."""
+        steps = self.steps + (1 if factor > 0 else -1)
+        shapes = _shapes(scene.objects)
+        if any(_resized(s, steps) != _resized(s, self.steps) for s in shapes):
+            return dataclasses.replace(self, steps=steps)
+        return self
+
+
+def resolutions(scene: Scene) -> list[str]:
+    """'egg 128 (4-2048)' for each distinct egg or teapot resolution of `scene`, for the HUD."""
+    seen = []
+    for shape in _shapes(scene.objects):
+        low, high = resolution_limits(shape.kind)
+        text = f"{shape.kind} {shape.resolution} ({low}-{high})"
+        if text not in seen:
+            seen.append(text)
+    return seen

@@ -1,73 +1,161 @@
 """`eggscene render SCENE -o OUT.png`: draw a scene headless (EGL) and write an image, in the
-format of its extension (png, jpg / jpeg, webp, bmp, tif / tiff)."""
+format of its extension (png, jpg / jpeg, webp, bmp, tif / tiff).
+
+With `--frames N` (or `--duration S`) it writes an animation of N frames at `--fps`, frame k
+at time `--time + k / fps`: `.gif`, `.apng` (or `.png`), `.webp`, `.mp4` / `.webm` (through
+ffmpeg) or one image per frame by a pattern such as `frames/%04d.png`
+(`eggscene.commands.animation`)."""
 
 from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 
+from eggscene.commands import animation
 from eggscene.commands.common import (
     accept_negative_numbers,
-    add_scene_argument,
+    add_set_argument,
     finite_float,
+    image_format,
     is_shader_exception,
     load_or_report,
     one_line,
-    output_image,
     parse_size,
     same_file,
     save_image,
     shown,
 )
 
+PROG = "eggscene render"
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, not {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    value = finite_float(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, not {text!r}")
+    return value
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_scene_argument(parser)
+    parser.add_argument("scene", help="a scene file (YAML, see docs/scene-format.md)")
+    add_set_argument(parser)
     accept_negative_numbers(parser)  # --time -1e308
     parser.add_argument(
         "-o",
         "--output",
         required=True,
-        type=output_image,
         metavar="OUT.png",
         help="image to write, in the format of its extension: png, jpg / jpeg, webp, bmp, "
-        "tif / tiff",
+        "tif / tiff; with --frames: gif, apng (or png), webp, mp4 / webm (ffmpeg), or a "
+        "pattern such as frames/%%04d.png",
     )
     parser.add_argument(
         "--size", type=parse_size, metavar="WxH", help="image size (default: the window size)"
     )
     parser.add_argument(
-        "--time", type=finite_float, default=0.0, metavar="T", help="animation time in seconds"
-    )
+        "--time", type=finite_float, default=0.0, metavar="T",
+        help="animation time in seconds (with --frames: the first frame's)",
+    )  # fmt: skip
+    frames = parser.add_mutually_exclusive_group()
+    frames.add_argument("--frames", type=positive_int, metavar="N",
+                        help="write an animation of N frames")  # fmt: skip
+    frames.add_argument("--duration", type=positive_float, metavar="S",
+                        help="write an animation S seconds long (round(S * fps) frames)")
+    parser.add_argument("--fps", type=positive_float, default=24.0, metavar="F",
+                        help="frames per second of an animation (default 24)")  # fmt: skip
+    parser.set_defaults(usage_error=parser.error)
+
+
+def frame_count(args: argparse.Namespace) -> int | None:
+    """How many frames --frames or --duration asks for; None for a still."""
+    if args.frames is not None:
+        return args.frames
+    if args.duration is not None:
+        return max(1, round(args.duration * args.fps))
+    return None
+
+
+def check_output(path: str, frames: int | None) -> str | None:
+    """Why `path` cannot be written (a still's image format, an animation's), or None."""
+    try:
+        if frames is None:
+            image_format(path)
+        else:
+            animation.check_output(path)
+    except ValueError as error:
+        return str(error)
+    return None
 
 
 def run(args: argparse.Namespace) -> int:
+    frames = frame_count(args)
+    problem = check_output(args.output, frames)
+    if problem is not None:
+        args.usage_error(f"argument -o/--output: {problem}")  # exits with status 2
     if same_file(args.output, args.scene):  # the picture would overwrite the scene file
-        print(f"eggscene render: the output {shown(args.output)} is the scene file "
+        print(f"{PROG}: the output {shown(args.output)} is the scene file "
               f"{shown(args.scene)}; write the image elsewhere", file=sys.stderr)  # fmt: skip
         return 2
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
+    return render_scene(scene, args.output, args.size, args.time, frames, args.fps)
+
+
+def render_scene(
+    scene: object,
+    output: str,
+    size: tuple[int, int] | None,
+    start: float,
+    frames: int | None,
+    fps: float,
+    progress: bool = True,
+) -> int:
+    """Draw `scene` into `output`: a still at `start`, or `frames` frames at `fps`; the exit
+    status (GL failures and write failures said on stderr)."""
     # Imported here: loading pyglet is only worth it once the scene is known to be good.
-    from eggscene.gl.headless import HeadlessUnavailable, render
+    from eggscene.gl import headless
+
+    if frames is None:
+        status, image = _guarded(lambda: headless.render(scene, size=size, time=start))
+        return status if image is None else save_image(image, output, PROG)
+    times = animation.frame_times(start, frames, fps)
+    meter = animation.Progress(frames, f"{PROG} {shown(output)}") if progress else None
+
+    def write() -> tuple[int, int]:
+        drawn = headless.render_frames(scene, times, size=size)
+        return animation.write_animation(drawn, frames, output, fps, meter)
+
+    status, written = _guarded(lambda: animation.render_status(write, output, frames, PROG))
+    return status if written is None else written
+
+
+def _guarded(draw: Callable[[], object]) -> tuple[int, object]:
+    """(0, draw()), or (1, None) after saying on stderr why the GL could not draw."""
+    from eggscene.gl.headless import HeadlessUnavailable
     from eggscene.shading.program import ShaderError
 
     try:
-        image = render(scene, size=args.size, time=args.time)
+        return 0, draw()
     except HeadlessUnavailable as error:
-        print(f"eggscene render: no offscreen OpenGL: {error}", file=sys.stderr)
-        return 1
+        print(f"{PROG}: no offscreen OpenGL: {error}", file=sys.stderr)
     except ShaderError as error:
-        print(f"eggscene render: {error}", file=sys.stderr)
-        return 1
+        print(f"{PROG}: {error}", file=sys.stderr)
     except Exception as error:  # any other GL failure (no context, out of memory...)
-        print(f"eggscene render: OpenGL failed: {one_line(error)}", file=sys.stderr)
-        return 1
+        print(f"{PROG}: OpenGL failed: {one_line(error)}", file=sys.stderr)
     except BaseException as error:
         if not is_shader_exception(error):
             raise
-        print(f"eggscene render: the driver refused a shader: {one_line(error)}",
-              file=sys.stderr)  # fmt: skip
-        return 1
-    return save_image(image, args.output, "eggscene render")
+        print(f"{PROG}: the driver refused a shader: {one_line(error)}", file=sys.stderr)
+    return 1, None

@@ -20,6 +20,7 @@ import importlib
 import math
 import sys
 import warnings
+from collections.abc import Iterable, Iterator
 from numbers import Integral, Real
 from typing import TYPE_CHECKING
 
@@ -282,3 +283,13 @@ def render_float(
     target = _offscreen(scene.window.size if size is None else size, float_target=True)
     target.draw(shared_renderer(scene, clamp_output=clamp), time)
     return target.read()
+
+
+def render_frames(
+    scene: Scene, times: Iterable[float], size: tuple[int, int] | None = None
+) -> Iterator[np.ndarray]:
+    """`render(scene, size, t)` for each time in `times`, drawn one at a time as the
+    iterator is consumed: (H, W, 3) uint8 frames, top row first, each exactly the picture
+    `render` gives at its time (one framebuffer, reused)."""
+    for time in times:
+        yield render(scene, size=size, time=time)

@@ -1,0 +1,202 @@
+"""Writing a sequence of frames: an animated GIF, APNG or WebP (Pillow), a video through
+`ffmpeg`, or one image per frame by a pattern such as `frames/%04d.png`; with progress on
+stderr. Every file is written to a temporary name and renamed when whole, so that Ctrl+C
+leaves no half-written file."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from collections.abc import Callable, Iterable, Iterator
+from typing import TYPE_CHECKING, TextIO
+
+from eggscene.commands.common import IMAGE_FORMATS, image_format, shown, write_atomically
+
+if TYPE_CHECKING:
+    import numpy as np
+
+# Extension -> Pillow format and save options for an animation (all loop forever).
+PILLOW_ANIMATIONS: dict[str, tuple[str, dict[str, object]]] = {
+    ".gif": ("GIF", {"loop": 0}),  # a palette per frame (Pillow's adaptive quantisation)
+    ".apng": ("PNG", {"loop": 0}),  # lossless
+    ".png": ("PNG", {"loop": 0}),  # an APNG when there is more than one frame
+    ".webp": ("WEBP", {"loop": 0, "lossless": True}),
+}
+# Extension -> ffmpeg's output options (yuv420p: what players expect; it needs even sides).
+VIDEOS: dict[str, tuple[str, ...]] = {
+    ".mp4": ("-f", "mp4", "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18"),
+    ".webm": ("-f", "webm", "-c:v", "libvpx-vp9", "-pix_fmt", "yuv420p", "-b:v", "0",
+              "-crf", "30"),
+}  # fmt: skip
+EVEN_SIDES = "pad=ceil(iw/2)*2:ceil(ih/2)*2"
+ANIMATION_EXTENSIONS = (*PILLOW_ANIMATIONS, *VIDEOS)
+
+
+class AnimationError(ValueError):
+    """An output that cannot be written (no ffmpeg, an unknown extension)."""
+
+
+def frame_times(start: float, frames: int, fps: float) -> list[float]:
+    """Frame k at `start + k / fps` seconds, k = 0 .. frames - 1."""
+    return [start + k / fps for k in range(frames)]
+
+
+def is_pattern(path: str) -> bool:
+    """Whether `path` names one file per frame (`frames/%04d.png`)."""
+    try:
+        return "%" in os.path.basename(path) and path % 0 != path % 1
+    except (TypeError, ValueError):
+        return False
+
+
+def check_output(path: str) -> None:
+    """AnimationError unless `path` is an animation we can write here: its extension is one
+    of ANIMATION_EXTENSIONS (a video needs ffmpeg on PATH), or it is a frame pattern whose
+    extension is an image format."""
+    suffix = os.path.splitext(path)[1].lower()
+    if is_pattern(path):
+        try:
+            image_format(path)
+        except ValueError as error:
+            raise AnimationError(f"the frame pattern {shown(path)}: {error}") from None
+        return
+    if suffix in VIDEOS:
+        if shutil.which("ffmpeg") is None:
+            raise AnimationError(f"writing {suffix} video needs ffmpeg on PATH, and there is "
+                                 "none; install ffmpeg, or write a .gif (-o out.gif)")  # fmt: skip
+        return
+    if suffix not in PILLOW_ANIMATIONS:
+        images = ", ".join(IMAGE_FORMATS)
+        raise AnimationError(
+            f"cannot write {suffix!r} animations; the extension must be "
+            f"one of {', '.join(ANIMATION_EXTENSIONS)}, or a pattern such as frames/%04d.png "
+            f"with one of {images}"
+        )
+
+
+class Progress:
+    """Frames done so far, on `stream` (stderr): a bar redrawn in place on a terminal, else a
+    line every `every` frames (and at the end)."""
+
+    def __init__(self, total: int, label: str, stream: TextIO | None = None,
+                 every: int | None = None) -> None:  # fmt: skip
+        self.total, self.label = total, label
+        self.stream = stream or sys.stderr
+        self.bar = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.every = every or max(1, total // 10)
+        self.done = 0
+
+    def step(self) -> None:
+        self.done += 1
+        if self.bar:
+            filled = 30 * self.done // self.total
+            end = "\n" if self.done == self.total else ""
+            bar = f"[{'#' * filled}{'.' * (30 - filled)}]"
+            text = f"\r{self.label} {bar} {self.done}/{self.total} frames"
+            print(text, end=end, file=self.stream, flush=True)
+        elif self.done % self.every == 0 or self.done == self.total:
+            print(f"{self.label}: {self.done}/{self.total} frames", file=self.stream, flush=True)
+
+    def counted(self, frames: Iterable[np.ndarray]) -> Iterator[np.ndarray]:
+        for frame in frames:
+            yield frame
+            self.step()
+
+
+def write_animation(frames: Iterable[np.ndarray], count: int, path: str, fps: float,
+                    progress: Progress | None = None) -> tuple[int, int]:  # fmt: skip
+    """Write `count` frames ((H, W, 3) uint8 each, drawn as they are consumed) to `path` at
+    `fps` frames per second, in the format `check_output` accepts; (width, height)."""
+    if progress is not None:
+        frames = progress.counted(frames)
+    if is_pattern(path):
+        return _write_pattern(frames, path)
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix in VIDEOS:
+        return _write_video(frames, path, fps, VIDEOS[suffix])
+    from PIL import Image
+
+    # Pillow's writers go over the frames more than once: they are held as images.
+    images = [Image.fromarray(frame) for frame in frames]
+    format_, options = PILLOW_ANIMATIONS[suffix]
+    if len(images) > 1:
+        options = {**options, "save_all": True, "append_images": images[1:],
+                   "duration": 1000.0 / fps}  # fmt: skip
+    if format_ == "PNG" and len(images) > 1:
+        options["default_image"] = False  # every frame is a frame (and the still one)
+    write_atomically(path, lambda f: images[0].save(f, format=format_, **options))
+    return images[0].size
+
+
+def _write_pattern(frames: Iterable[np.ndarray], pattern: str) -> tuple[int, int]:
+    from PIL import Image
+
+    format_, options = IMAGE_FORMATS[os.path.splitext(pattern)[1].lower()]
+    size = (0, 0)
+    for k, frame in enumerate(frames):
+        path = pattern % k
+        os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+        image = Image.fromarray(frame)
+        write_atomically(path, lambda f, im=image: im.save(f, format=format_, **options))
+        size = image.size
+    return size
+
+
+def _write_video(frames: Iterable[np.ndarray], path: str, fps: float,
+                 options: tuple[str, ...]) -> tuple[int, int]:  # fmt: skip
+    """Pipe the raw RGB frames to ffmpeg, which writes a temporary file renamed when whole."""
+    iterator = iter(frames)
+    first = next(iterator)
+    height, width = first.shape[:2]
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, temporary = tempfile.mkstemp(dir=directory, prefix=f".{os.path.basename(path)}.",
+                                     suffix=".tmp")  # fmt: skip
+    os.close(fd)
+    command = ["ffmpeg", "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24",
+               "-s", f"{width}x{height}", "-r", f"{fps:g}", "-i", "-", "-vf", EVEN_SIDES,
+               *options, temporary]  # fmt: skip
+    process = subprocess.Popen(command, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        assert process.stdin is not None
+        for frame in _chain(first, iterator):
+            process.stdin.write(frame.tobytes())
+        _, error = process.communicate()
+        if process.returncode != 0:
+            raise OSError(f"ffmpeg failed (status {process.returncode}): "
+                          f"{error.decode(errors='replace').strip()[-500:]}")  # fmt: skip
+        os.chmod(temporary, 0o666 & ~_umask())
+        os.replace(temporary, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            process.kill()
+        process.wait()
+        with contextlib.suppress(OSError):
+            os.unlink(temporary)
+        raise
+    return width, height
+
+
+def _chain(first: np.ndarray, rest: Iterator[np.ndarray]) -> Iterator[np.ndarray]:
+    yield first
+    yield from rest
+
+
+def _umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
+def render_status(write: Callable[[], tuple[int, int]], path: str, frames: int, prog: str) -> int:
+    """Run `write`; say what was written on stdout (0), or why not on stderr (1)."""
+    try:
+        width, height = write()
+    except (OSError, KeyError) as error:  # KeyError: a Pillow built without the format
+        print(f"{prog}: cannot write {shown(path)}: {error}", file=sys.stderr)
+        return 1
+    print(f"{shown(path)}: {width}x{height}, {frames} frames")
+    return 0

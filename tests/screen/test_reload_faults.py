@@ -98,10 +98,11 @@ def test_faults_keep_the_last_good_scene_and_the_dragged_light(
     app = start_app()
     good = scene_copy.read_bytes()
     start = app.grab()
-    app.drag(1, 120, 0)  # the blue light from azimuth 45 to 105 degrees
+    app.drag(1, 120, 0)  # the blue light 60 degrees round its orbit, following the mouse
     dragged = app.wait_for(lambda image: not np.array_equal(image, start), "the drag")
     highlight = _highlight(dragged[..., BLUE])
-    assert (highlight - _highlight(start[..., BLUE]))[1] < -15, "the drag moved the blue light"
+    # dragged right, the light (in front of the egg) and its highlight move right on screen
+    assert (highlight - _highlight(start[..., BLUE]))[1] > 15, "the drag moved the blue light"
     egg = dragged.max(axis=2) > AMBIENT - 5
 
     previous = dragged

@@ -26,7 +26,7 @@ import pyglet.text
 from PIL import Image
 from pyglet.window import key, mouse
 
-from eggscene.app import hud
+from eggscene.app import hud, save
 from eggscene.app.controllers import SceneControls
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, InputMap
 from eggscene.app.live import Live
@@ -79,6 +79,7 @@ class SceneWindow(pyglet.window.Window):
         self.path, self.out, self.err = path, out, err
         self.live = Live()  # the keys' changes to the file's scene (shading, model, resolution)
         self.renderer = Renderer(scene)
+        self._loaded_text = _read_text(path)  # what Ctrl+S checks the file against
         self.overlays = Overlays()
         # Watched and loaded in a thread: checking a huge file must not stop the frames.
         self.reloader = SceneReloader(path, scene, overrides, watcher=watcher, background=True)
@@ -163,6 +164,7 @@ class SceneWindow(pyglet.window.Window):
         if scene.window.size != old.window.size:
             self.set_size(*scene.window.size)
         self._set_errors("")
+        self._loaded_text = _read_text(self.path)
         print(f"{self.path}: reloaded", file=self.out, flush=True)
 
     def _failed(self, failure: Failed, what: str) -> None:
@@ -392,7 +394,12 @@ class SceneWindow(pyglet.window.Window):
         self._message.draw()
 
     def _save_file(self) -> None:
-        self.say("Ctrl+S: not available yet")
+        saved = save.save(self.path, self._loaded_text, self.controls)
+        if saved.written:
+            self._loaded_text = saved.text
+        elif saved.set_line:
+            print(saved.set_line, file=self.out, flush=True)
+        self.say(saved.message)
 
     def _save_screenshot(self) -> None:
         width, height = self.get_framebuffer_size()
@@ -403,6 +410,14 @@ class SceneWindow(pyglet.window.Window):
             print(f"screenshot not saved: {error}", file=self.err, flush=True)
             return
         self.say(f"screenshot saved: {path}")
+
+
+def _read_text(path: Path) -> str:
+    """The scene file's text as it is now ('' if it cannot be read: Ctrl+S then refuses)."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return ""
 
 
 def refresh_interval(window: pyglet.window.Window) -> float:

@@ -675,6 +675,45 @@ def test_plus_and_minus_change_the_resolution_live(start_app: Callable[..., App]
     assert lit(finer) > lit(coarse) > lit(lowest)
 
 
+def test_ctrl_s_writes_the_dragged_azimuth_and_keeps_the_comments(app: App, scene_copy: Path):
+    text = scene_copy.read_text()
+    start = app.grab()
+    app.drag(1, 60, 0)  # in front: azimuth 45 -> 15
+    dragged = app.wait_for(lambda image: not np.array_equal(image, start), "the drag")
+    app.key("ctrl+s")
+    deadline = time.monotonic() + 5
+    while "reloaded" not in app.stdout():
+        assert time.monotonic() < deadline, f"no reload; stdout:\n{app.stdout()}{app.stderr()}"
+        time.sleep(0.05)
+    after = scene_copy.read_text()
+    assert "orbit: {radius: 10, azimuth: 15, elevation: 20}" in after
+    comments = [line for line in text.splitlines() if line.lstrip().startswith("#")]
+    assert comments == [line for line in after.splitlines() if line.lstrip().startswith("#")]
+    assert len(after.splitlines()) == len(text.splitlines())
+    # Once the save's message (4 s) has gone, the picture is the dragged one pixel for pixel.
+    app.wait_for(lambda image: np.array_equal(image, dragged), "the dragged picture", timeout=8)
+    check = subprocess.run([sys.executable, "-m", "eggscene", "check", str(scene_copy)],
+                           cwd=ROOT, capture_output=True, text=True)  # fmt: skip
+    assert check.returncode == 0, check.stdout + check.stderr
+
+
+def test_ctrl_s_does_not_overwrite_a_file_changed_on_disk(app: App, scene_copy: Path):
+    app.drag(1, 60, 0)
+    time.sleep(0.3)
+    # Changed behind the app's back without its reload seeing it yet is hard to time; a
+    # change it has not loaded: a broken file (the app keeps the last good scene).
+    broken = scene_copy.read_text().replace("    color: [1, 1, 0]", "    colr: [1, 1, 0]")
+    scene_copy.write_text(broken)
+    app.wait_for(lambda image: _error_pixels(image) > 50, "the error", timeout=3)
+    app.key("ctrl+s")
+    deadline = time.monotonic() + 5
+    while "changed on disk" not in app.stdout():
+        assert time.monotonic() < deadline, f"stdout:\n{app.stdout()}"
+        time.sleep(0.05)
+    assert scene_copy.read_text() == broken
+    assert "--set lights.blue.orbit.azimuth=15" in app.stdout()
+
+
 def test_space_pauses_and_resumes_the_spin(xdisplay: str, scene_copy: Path, tmp_path: Path):
     spinning = App(xdisplay, scene_copy, tmp_path, "objects.egg.spin={axis: [0, 0, 1], speed: 90}")
     try:

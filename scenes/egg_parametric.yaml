@@ -14,7 +14,7 @@ materials:
 
 objects:
   - name: spinner
-    spin: {axis: [0, 1, 0], speed: 30}
+    spin: {axis: [1, 1, 1], speed: 30}  # tilted: about y alone the round egg looks still
     children:
       - name: egg
         shape: parametric

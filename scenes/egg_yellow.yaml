@@ -1,6 +1,7 @@
 # yaml-language-server: $schema=../docs/eggscene.schema.json
 # Fig. 4 (task 1): the spinning egg with per-vertex normals from the surface's partial
-# derivatives, a white shiny material and one yellow light.
+# derivatives, a white shiny material and one yellow light. It turns about a tilted axis, so
+# about x, y and z at once, as the lab's egg does.
 title: "Fig. 4: the spinning egg lit by a yellow light"
 window: {size: [800, 800], background: [0, 0, 0]}
 
@@ -14,7 +15,7 @@ materials:
 
 objects:
   - name: spinner
-    spin: {axis: [0, 1, 0], speed: 30}
+    spin: {axis: [1, 1, 1], speed: 30}  # tilted: about y alone the round egg looks still
     children:
       - name: egg
         shape: egg

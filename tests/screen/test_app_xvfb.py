@@ -714,6 +714,23 @@ def test_ctrl_s_does_not_overwrite_a_file_changed_on_disk(app: App, scene_copy: 
     assert "--set lights.blue.orbit.azimuth=15" in app.stdout()
 
 
+def test_shift_middle_pans_and_home_goes_back(app: App):
+    start = app.grab()
+
+    def egg_columns(image: np.ndarray) -> float:
+        cols = np.nonzero((image.max(axis=2) > AMBIENT - 5).any(axis=0))[0]
+        return (cols.min() + cols.max()) / 2
+
+    app.xdotool("keydown", "shift")
+    app.drag(2, 60, 0, steps=6)
+    app.xdotool("keyup", "shift")
+    panned = app.wait_for(lambda image: not np.array_equal(image, start), "the pan")
+    # The egg follows the mouse right by about the drag (it is near the target's depth).
+    assert 30 < egg_columns(panned) - egg_columns(start) < 90
+    app.key("Home")
+    app.wait_for(lambda image: np.array_equal(image, start), "the file's view")
+
+
 def test_space_pauses_and_resumes_the_spin(xdisplay: str, scene_copy: Path, tmp_path: Path):
     spinning = App(xdisplay, scene_copy, tmp_path, "objects.egg.spin={axis: [0, 0, 1], speed: 90}")
     try:

@@ -8,10 +8,10 @@ ratio to a baseline measured in the same run.
 Sections: headless frames (against an empty frame and, when installed, pyrender), mesh
 building (egg and teapot against per-vertex Python loops, the egg also against a cos/sin
 floor), interaction (1000 drag events through the app's own window, headless, with every
-buffer upload counted), start-up (cold processes), live reload and explaining one pixel
-(against a GPU frame and the CPU reference's frame). Timings are wall clock;
-no figure here is a pass/fail test, the goals are printed beside them. The machine, the
-versions, the GL renderer and the commit are printed at the top.
+buffer upload counted), start-up (cold processes), live reload, explaining one pixel
+(against a GPU frame and the CPU reference's frame) and a batch of scenes (2 jobs against
+1). Timings are wall clock; no figure here is a pass/fail test, the goals are printed beside
+them. The machine, the versions, the GL renderer and the commit are printed at the top.
 """
 
 from __future__ import annotations
@@ -468,6 +468,28 @@ def bench_startup(quick: bool) -> list[Result]:
     return results
 
 
+def bench_batch(quick: bool) -> list[Result]:
+    """`eggscene render A.yaml B.yaml ... -o DIR/` over every seed scene, a cold process with
+    `--jobs 2` against the same with `--jobs 1` (the speed-up is 1 / ratio)."""
+    runs = 1 if quick else 3
+    size = "200x200" if quick else "400x400"
+    scenes = sorted(str(p) for p in SCENES.glob("*.yaml"))
+    with tempfile.TemporaryDirectory() as tmp:
+
+        def batch(jobs: int) -> Callable[[], None]:
+            command = [*_eggscene_command(), "render", *scenes, "-o", f"{tmp}/", "--size", size,
+                       "--jobs", str(jobs)]  # fmt: skip
+            return lambda: subprocess.run(command, check=True, capture_output=True)
+
+        one = measure(batch(1), runs, 1)
+        two = measure(batch(2), runs, 1)
+    result = Result("batch", f"batch of {len(scenes)} scenes {size}: --jobs 2", two,
+                    "--jobs 1", one)  # fmt: skip
+    result.extra["speed_up"] = one.median / two.median
+    result.extra["cores"] = os.cpu_count()
+    return [result]
+
+
 # --- interaction and reload -------------------------------------------------------------------
 
 
@@ -725,6 +747,7 @@ SECTIONS = {
     "startup": bench_startup,
     "reload": bench_reload,
     "explain": bench_explain,
+    "batch": bench_batch,
 }
 GL_SECTIONS = {"frames", "interaction", "reload", "explain"}
 

@@ -9,6 +9,7 @@ ffmpeg) or one image per frame by a pattern such as `frames/%04d.png`
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Callable
 
@@ -48,7 +49,11 @@ def positive_float(text: str) -> float:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("scene", help="a scene file (YAML, see docs/scene-format.md)")
+    parser.add_argument(
+        "scenes", nargs="+", metavar="scene",
+        help="a scene file (YAML, see docs/scene-format.md); several, with -o DIR/, each "
+        "into DIR/<stem>.png (.gif with --frames)",
+    )  # fmt: skip
     add_set_argument(parser)
     accept_negative_numbers(parser)  # --time -1e308
     parser.add_argument(
@@ -74,6 +79,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write an animation S seconds long (round(S * fps) frames)")
     parser.add_argument("--fps", type=positive_float, default=24.0, metavar="F",
                         help="frames per second of an animation (default 24)")  # fmt: skip
+    parser.add_argument("--jobs", type=positive_int, default=os.cpu_count() or 1, metavar="N",
+                        help="processes drawing a batch of scenes (default: the CPU count)")
     parser.set_defaults(usage_error=parser.error)
 
 
@@ -98,8 +105,17 @@ def check_output(path: str, frames: int | None) -> str | None:
     return None
 
 
+def is_batch(args: argparse.Namespace) -> bool:
+    """Several scenes, or an output that is a directory (`DIR/`)."""
+    return (len(args.scenes) > 1 or args.output.endswith(("/", os.sep))
+            or os.path.isdir(args.output))  # fmt: skip
+
+
 def run(args: argparse.Namespace) -> int:
     frames = frame_count(args)
+    if is_batch(args):
+        return run_batch(args, frames)
+    args.scene = args.scenes[0]
     problem = check_output(args.output, frames)
     if problem is not None:
         args.usage_error(f"argument -o/--output: {problem}")  # exits with status 2
@@ -111,6 +127,22 @@ def run(args: argparse.Namespace) -> int:
     if scene is None:
         return 1
     return render_scene(scene, args.output, args.size, args.time, frames, args.fps)
+
+
+def run_batch(args: argparse.Namespace, frames: int | None) -> int:
+    from eggscene.commands import batch
+
+    outputs = [batch.output_path(args.output, scene, frames) for scene in args.scenes]
+    clashes = sorted({shown(o) for o in outputs if outputs.count(o) > 1})
+    if clashes:
+        args.usage_error(f"argument -o/--output: two scenes would write {', '.join(clashes)}")
+    if os.path.exists(args.output) and not os.path.isdir(args.output):
+        args.usage_error(f"argument -o/--output: {shown(args.output)} is not a directory")
+    os.makedirs(args.output, exist_ok=True)
+    pairs = zip(args.scenes, outputs, strict=True)
+    jobs = [batch.Job(scene, output, tuple(args.overrides), args.size, args.time, frames,
+                      args.fps) for scene, output in pairs]  # fmt: skip
+    return batch.run_batch(jobs, args.jobs)
 
 
 def render_scene(

@@ -44,6 +44,7 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         "file written -> new scene drawn (0.25 s polling)",
         "two_lights 800x800, one pixel: vs GPU frame",
         "two_lights 800x800, one pixel: vs CPU reference frame",
+        "batch of 8 scenes 200x200: --jobs 2",
     }
     assert expected <= names, expected - names
     for row in data["results"]:

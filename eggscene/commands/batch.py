@@ -1,0 +1,82 @@
+"""`eggscene render A.yaml B.yaml ... -o DIR/`: each scene into `DIR/<stem>.png` (or `.gif`
+with --frames), in `--jobs` processes started with the spawn method, so that each has an EGL
+context of its own (a forked child would share the parent's). A scene's problems, printed
+with their places, do not stop the others; each job's output is printed whole, in the
+scenes' order."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import multiprocessing
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Job:
+    """One scene of a batch and what `render_scene` needs to draw it."""
+
+    scene: str
+    output: str
+    overrides: tuple[str, ...]
+    size: tuple[int, int] | None
+    start: float
+    frames: int | None
+    fps: float
+
+
+@dataclass(frozen=True)
+class Done:
+    status: int
+    out: str  # what the job printed on stdout
+    err: str  # and on stderr
+
+
+def output_path(directory: str, scene: str, frames: int | None) -> str:
+    stem = os.path.splitext(os.path.basename(scene))[0]
+    return os.path.join(directory, f"{stem}{'.png' if frames is None else '.gif'}")
+
+
+def run_job(job: Job) -> Done:
+    """Load and draw one scene (in a worker process), its output captured."""
+    from eggscene.commands.common import load_or_report, one_line
+    from eggscene.commands.render import PROG, render_scene
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            scene = load_or_report(job.scene, list(job.overrides))
+            status = 1
+            if scene is not None:
+                status = render_scene(scene, job.output, job.size, job.start, job.frames,
+                                      job.fps, progress=False)  # fmt: skip
+        except Exception as error:  # a bug, not a scene error: say it, go on with the rest
+            print(f"{PROG}: {job.scene}: {one_line(error)}", file=sys.stderr)
+            status = 1
+    return Done(status, out.getvalue(), err.getvalue())
+
+
+def run_batch(jobs: list[Job], workers: int) -> int:
+    """Draw every job with `workers` processes (1: in this one); 0, or 1 if any failed."""
+    from eggscene.commands.render import PROG
+
+    if workers <= 1 or len(jobs) == 1:
+        results = map(run_job, jobs)
+        return _report(results, len(jobs), PROG)
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context) as pool:
+        return _report(pool.map(run_job, jobs), len(jobs), PROG)
+
+
+def _report(results: object, total: int, prog: str) -> int:
+    failed = 0
+    for done in results:
+        sys.stdout.write(done.out)
+        sys.stderr.write(done.err)
+        failed += done.status != 0
+    if failed:
+        print(f"{prog}: {failed} of {total} scenes failed", file=sys.stderr)
+    return 1 if failed else 0

@@ -1,0 +1,63 @@
+"""`eggscene render A.yaml B.yaml ... -o DIR/`: each scene into DIR/<stem>.png (.gif with
+--frames) in --jobs spawned processes; a broken scene is reported with its place and does
+not stop the others (exit status 1); each output is its single render."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from eggscene import cli
+
+SCENES = Path(__file__).parents[2] / "scenes"
+
+
+def _single(tmp_path: Path, name: str, *args: str) -> np.ndarray:
+    out = tmp_path / "single" / f"{name}.png"
+    out.parent.mkdir(exist_ok=True)
+    assert cli.main(["render", str(SCENES / f"{name}.yaml"), "-o", str(out), *args]) == 0
+    return np.asarray(Image.open(out))
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_each_output_is_its_single_render_and_a_broken_scene_stops_none(tmp_path, capsys,
+                                                                         jobs):  # fmt: skip
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("camera:\n  fov_y: 400\n")
+    scenes = [str(SCENES / "egg_yellow.yaml"), str(broken), str(SCENES / "two_lights.yaml")]
+    out = tmp_path / "out"
+    status = cli.main(["render", *scenes, "-o", f"{out}/", "--size", "48x40", "--jobs", jobs,
+                       "--time", "1"])  # fmt: skip
+    assert status == 1
+    captured = capsys.readouterr()
+    assert sorted(p.name for p in out.iterdir()) == ["egg_yellow.png", "two_lights.png"]
+    for name in ("egg_yellow", "two_lights"):
+        want = _single(tmp_path, name, "--size", "48x40", "--time", "1")
+        assert np.array_equal(np.asarray(Image.open(out / f"{name}.png")), want)
+        assert f"{out / name}.png: 48x40" in captured.out
+    assert f"{broken}:2:10: camera.fov_y: 400 is out of range" in captured.err
+    assert f"{broken}:1:1: no 'objects'" in captured.err  # every problem, each placed
+    assert "1 of 3 scenes failed" in captured.err
+
+
+def test_with_frames_each_scene_is_a_gif(tmp_path, capsys):
+    out = tmp_path / "out"
+    scenes = [str(SCENES / "egg_yellow.yaml"), str(SCENES / "torus.yaml")]
+    assert cli.main(["render", *scenes, "-o", str(out) + "/", "--size", "24x24", "--frames",
+                     "3", "--jobs", "2"]) == 0  # fmt: skip
+    assert sorted(p.name for p in out.iterdir()) == ["egg_yellow.gif", "torus.gif"]
+    assert Image.open(out / "egg_yellow.gif").n_frames == 3
+
+
+def test_two_scenes_with_one_stem_are_a_usage_error(tmp_path, capsys):
+    (tmp_path / "a").mkdir()
+    shutil.copy(SCENES / "torus.yaml", tmp_path / "a" / "torus.yaml")
+    with pytest.raises(SystemExit) as exit_:
+        cli.main(["render", str(SCENES / "torus.yaml"), str(tmp_path / "a" / "torus.yaml"),
+                  "-o", str(tmp_path / "out")])  # fmt: skip
+    assert exit_.value.code == 2 and "two scenes would write" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

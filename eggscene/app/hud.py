@@ -132,3 +132,9 @@ def hud_lines(
     lines.extend(pack(bindings, columns))
     lines.extend(pack([f"{key.shown} {key.help}" for key in KEYS], columns))
     return lines
+
+
+def text_scale(window_scale: float) -> float:
+    """How much the HUD's text and margins grow on a HiDPI display: pyglet's `Window.scale`
+    (the display's dpi / 96), never below 1 and at most 4."""
+    return min(max(float(window_scale), 1.0), 4.0)

@@ -77,6 +77,9 @@ class SceneWindow(pyglet.window.Window):
             width, height, caption=scene.title, resizable=True, vsync=True, config=config
         )
         self.path, self.out, self.err = path, out, err
+        # HiDPI: the HUD's text and margins follow the display's scale (pyglet's dpi / 96).
+        k = hud.text_scale(self.scale)
+        self.font_size, self.margin = FONT_SIZE * k, round(MARGIN * k)
         self.live = Live()  # the keys' changes to the file's scene (shading, model, resolution)
         self.renderer = Renderer(scene)
         self._loaded_text = _read_text(path)  # what Ctrl+S checks the file against
@@ -99,20 +102,22 @@ class SceneWindow(pyglet.window.Window):
         # for the whole HUD).
         self._hud_batch = screen.Batch()
         self._hud_labels: list[pyglet.text.Label] = []
-        probe = pyglet.text.Label("M" * 32, font_name=FONT, font_size=FONT_SIZE)
+        probe = pyglet.text.Label("M" * 32, font_name=FONT, font_size=self.font_size)
         self._char_width = max(probe.content_width / 32, 1.0)  # monospace: one advance
         self._line_height = probe.content_height
         self._hud_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 150))
         self._hud_back_box = (0, 0, 1, 1)
         self._errors = pyglet.text.Label(
-            "", x=MARGIN, y=MARGIN, font_name=FONT, font_size=FONT_SIZE, multiline=True,
-            width=max(width - 2 * MARGIN, 16), anchor_y="bottom", color=ERROR_COLOR,
+            "", x=self.margin, y=self.margin, font_name=FONT, font_size=self.font_size,
+            multiline=True, width=max(width - 2 * self.margin, 16), anchor_y="bottom",
+            color=ERROR_COLOR,
         )  # fmt: skip
         self._errors_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
         self._error_text = ""
         self._message = pyglet.text.Label(
-            "", x=MARGIN, y=MARGIN, font_name=FONT, font_size=FONT_SIZE, multiline=True,
-            width=max(width - 2 * MARGIN, 16), anchor_y="bottom", color=MESSAGE_COLOR,
+            "", x=self.margin, y=self.margin, font_name=FONT, font_size=self.font_size,
+            multiline=True, width=max(width - 2 * self.margin, 16), anchor_y="bottom",
+            color=MESSAGE_COLOR,
         )  # fmt: skip
         self._message_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
         self._message_until = 0.0
@@ -190,7 +195,7 @@ class SceneWindow(pyglet.window.Window):
     def say(self, text: str) -> None:
         """Show `text` at the bottom of the window for a few seconds (and on stdout)."""
         print(text, file=self.out, flush=True)
-        self._message.text = hud.wrap(text, int((self.width - 2 * MARGIN) // self._char_width))
+        self._message.text = hud.wrap(text, int((self.width - 2 * self.margin) // self._char_width))
         self._message_until = time.perf_counter() + MESSAGE_SECONDS
 
     def _set_errors(self, text: str) -> None:
@@ -198,12 +203,12 @@ class SceneWindow(pyglet.window.Window):
         self._layout_errors()
 
     def _layout_errors(self) -> None:
-        self._errors.width = max(self.width - 2 * MARGIN, 16)
-        columns = int((self.width - 2 * MARGIN) // self._char_width)
+        self._errors.width = max(self.width - 2 * self.margin, 16)
+        columns = int((self.width - 2 * self.margin) // self._char_width)
         self._errors.text = hud.wrap(self._error_text, columns) if self._error_text else ""
         height = self._errors.content_height if self._errors.text else 0
         self._errors_back.position = (0, 0)
-        self._errors_back.width, self._errors_back.height = self.width, height + 2 * MARGIN
+        self._errors_back.width, self._errors_back.height = self.width, height + 2 * self.margin
 
     # -- events -----------------------------------------------------------------------------
 
@@ -342,13 +347,14 @@ class SceneWindow(pyglet.window.Window):
             shown = self._hud_frame
         else:
             self._hud_updated, self._hud_frame = now, shown
-        columns = int((self.width - 2 * MARGIN) // self._char_width)
+        columns = int((self.width - 2 * self.margin) // self._char_width)
         lines = hud.hud_lines(self.controls, shown, self.state, self.input.describe(), columns,
                               self.input.dragging())  # fmt: skip
         self._set_hud_lines(lines)
         width = max((label.content_width for label in self._hud_labels), default=0)
         height = len(lines) * self._line_height
-        back = (0, self.height - height - 2 * MARGIN, width + 2 * MARGIN, height + 2 * MARGIN)
+        m = self.margin
+        back = (0, self.height - height - 2 * m, width + 2 * m, height + 2 * m)
         if back != self._hud_back_box:  # each assignment re-uploads the rectangle's vertices
             self._hud_back_box = back
             self._hud_back.position = back[:2]
@@ -362,11 +368,11 @@ class SceneWindow(pyglet.window.Window):
         while len(labels) > len(lines):
             labels.pop().delete()
         for i, line in enumerate(lines):
-            y = self.height - MARGIN - i * self._line_height
+            y = self.height - self.margin - i * self._line_height
             if i == len(labels):
                 labels.append(
                     pyglet.text.Label(
-                        line, x=MARGIN, y=y, font_name=FONT, font_size=FONT_SIZE,
+                        line, x=self.margin, y=y, font_name=FONT, font_size=self.font_size,
                         anchor_y="top", batch=self._hud_batch,
                     )
                 )  # fmt: skip
@@ -380,9 +386,9 @@ class SceneWindow(pyglet.window.Window):
     def _draw_message(self) -> None:
         """The message above the error box (if any), on a dark backing."""
         bottom = self._errors_back.height if self._errors.text else 0
-        self._message.width = max(self.width - 2 * MARGIN, 16)
-        self._message.y = bottom + MARGIN
-        height = self._message.content_height + 2 * MARGIN
+        self._message.width = max(self.width - 2 * self.margin, 16)
+        self._message.y = bottom + self.margin
+        height = self._message.content_height + 2 * self.margin
         if (self._message_back.y, self._message_back.width, self._message_back.height) != (
             bottom,
             self.width,

@@ -96,3 +96,29 @@ def test_the_frame_interval_follows_the_screens_refresh_rate():
     assert refresh_interval(with_rate(None)) == pytest.approx(1 / 60)
     broken = types.SimpleNamespace(screen=types.SimpleNamespace(get_mode=lambda: 1 / 0))
     assert refresh_interval(broken) == pytest.approx(1 / 60)
+
+
+def test_the_huds_text_follows_the_displays_scale(gl_context, tmp_path: Path, monkeypatch):
+    """HiDPI: at a display scale of 2 (192 dpi) the HUD's font, margins and character cells
+    are twice as large as at 1; the window's own pixels are not touched."""
+    import pyglet
+
+    from eggscene.app.window import FONT_SIZE, MARGIN, SceneWindow
+
+    path = tmp_path / "two_lights.yaml"
+    shutil.copy(ROOT / "scenes" / "two_lights.yaml", path)
+    shared = pyglet.gl.current_context
+    cells = {}
+    for scale in (1.0, 2.0):
+        monkeypatch.setattr(pyglet.window.Window, "scale", property(lambda self, s=scale: s))
+        win = SceneWindow(path, load_scene(path), out=io.StringIO(), err=io.StringIO(),
+                          watcher=FileWatcher(path, interval=0.0))  # fmt: skip
+        pyglet.clock.unschedule(win.update)
+        try:
+            assert (win.font_size, win.margin) == (FONT_SIZE * scale, MARGIN * scale)
+            cells[scale] = (win._char_width, win._line_height)
+        finally:
+            win.close()
+            shared.set_current()
+    assert cells[2.0][0] == pytest.approx(2 * cells[1.0][0], rel=0.15)
+    assert cells[2.0][1] == pytest.approx(2 * cells[1.0][1], rel=0.15)

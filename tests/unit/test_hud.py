@@ -146,3 +146,9 @@ def test_a_scene_without_a_light_binding_says_how_to_add_one():
     controls = SceneControls.from_scene(load_scene(SCENES / "teapot.yaml"))
     text = "\n".join(lines_of(controls))
     assert "no light has a mouse binding: give an orbit light control: {button: left}" in text
+
+
+def test_the_text_scale_follows_the_display_within_bounds():
+    from eggscene.app.hud import text_scale
+
+    assert [text_scale(s) for s in (0.5, 1.0, 1.5, 2.0, 10.0)] == [1.0, 1.0, 1.5, 2.0, 4.0]

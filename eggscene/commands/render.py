@@ -9,6 +9,7 @@ ffmpeg) or one image per frame by a pattern such as `frames/%04d.png`
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 from collections.abc import Callable
@@ -111,7 +112,23 @@ def is_batch(args: argparse.Namespace) -> bool:
             or os.path.isdir(args.output))  # fmt: skip
 
 
+# What `run` assumes for a Namespace made without the parser (older callers, tests).
+DEFAULTS = {"frames": None, "duration": None, "fps": 24.0, "jobs": 1}
+
+
+def _usage_error(message: str) -> None:
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+    raise SystemExit(2)
+
+
 def run(args: argparse.Namespace) -> int:
+    for name, value in DEFAULTS.items():
+        if not hasattr(args, name):
+            setattr(args, name, value)
+    if not hasattr(args, "scenes"):
+        args.scenes = [args.scene]
+    if not hasattr(args, "usage_error"):
+        args.usage_error = _usage_error
     frames = frame_count(args)
     if is_batch(args):
         return run_batch(args, frames)
@@ -157,7 +174,7 @@ def render_scene(
     """Draw `scene` into `output`: a still at `start`, or `frames` frames at `fps`; the exit
     status (GL failures and write failures said on stderr)."""
     # Imported here: loading pyglet is only worth it once the scene is known to be good.
-    from eggscene.gl import headless
+    headless = importlib.import_module("eggscene.gl.headless")  # the one in sys.modules
 
     if frames is None:
         status, image = _guarded(lambda: headless.render(scene, size=size, time=start))

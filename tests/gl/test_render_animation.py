@@ -141,8 +141,8 @@ def test_progress_is_a_line_per_n_frames_when_stderr_is_no_terminal(tmp_path, ca
      (["-o", "x.gif", "--frames", "2", "--duration", "1"], "not allowed with"),
      (["-o", "x.gif", "--frames", "2", "--fps", "0"], "expected a number > 0")],
 )  # fmt: skip
-def test_bad_animation_arguments_are_usage_errors(tmp_path, capsys, args, message):
-    os.chdir(tmp_path)
+def test_bad_animation_arguments_are_usage_errors(tmp_path, capsys, monkeypatch, args, message):
+    monkeypatch.chdir(tmp_path)
     with pytest.raises(SystemExit) as exit_:
         cli.main(["render", SCENE, *args])
     assert exit_.value.code == 2 and message in capsys.readouterr().err

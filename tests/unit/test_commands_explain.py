@@ -4,6 +4,7 @@ and the argument errors; no GL (the GPU image is injected, or --no-gpu)."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,8 +15,9 @@ from eggscene.config.loader import load_scene
 from eggscene.cpu import reference
 from eggscene.cpu.explain import explain
 
-SCENE = "scenes/two_lights.yaml"
-LIGHT_TYPES = "scenes/three_light_types.yaml"
+ROOT = Path(__file__).resolve().parents[2]
+SCENE = str(ROOT / "scenes" / "two_lights.yaml")
+LIGHT_TYPES = str(ROOT / "scenes" / "three_light_types.yaml")
 SIZE = (64, 64)
 KEYS = {"pixel", "object", "point", "normal", "view", "lights", "color", "rgb8", "gpu_rgb8"}
 LIGHT_KEYS = {"name", "L", "distance", "attenuation", "n_dot_l", "ambient", "diffuse",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,7 +12,8 @@ from eggscene import geometry
 from eggscene.cli import main
 from eggscene.config.loader import load_scene
 
-TORUS = "scenes/torus.yaml"
+ROOT = Path(__file__).resolve().parents[2]
+TORUS = str(ROOT / "scenes" / "torus.yaml")
 
 
 def parse_obj(text: str) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -74,9 +76,10 @@ def test_a_mirror_keeps_the_faces_outward(tmp_path):
 
 def test_object_filter_and_several_objects(tmp_path):
     out = tmp_path / "two.obj"
-    scene = load_scene("scenes/egg_parametric.yaml")
+    path = str(ROOT / "scenes" / "egg_parametric.yaml")
+    scene = load_scene(path)
     name = scene.draw_items()[0].node.name
-    assert main(["export", "scenes/egg_parametric.yaml", "-o", str(out), "--object", name,
+    assert main(["export", path, "-o", str(out), "--object", name,
                  "--set", "objects[0].children[0].resolution=8"]) == 0  # fmt: skip
     assert list(parse_obj(out.read_text())) == [name]
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,8 +14,9 @@ from tools import normals_scene
 
 pytest.importorskip("mpmath")
 
-GIVEN = "scenes/egg_given_normals.yaml"
-DERIVED = "scenes/egg_parametric.yaml"
+ROOT = Path(__file__).resolve().parents[2]
+GIVEN = str(ROOT / "scenes" / "egg_given_normals.yaml")
+DERIVED = str(ROOT / "scenes" / "egg_parametric.yaml")
 SMALL = ["--random", "20", "--quiet"]
 
 
@@ -54,7 +56,7 @@ def test_derived_egg_passes_within_a_few_ulps(capsys):
 def test_a_slightly_wrong_given_formula_is_over_tolerance(tmp_path, capsys):
     """A torus whose given normal is tilted by 1e-9: outward, finite, and still caught."""
     scene = tmp_path / "t.yaml"
-    text = open("scenes/torus.yaml").read()
+    text = open(str(ROOT / "scenes" / "torus.yaml")).read()
     scene.write_text(text)
     code, data = _run(capsys, str(scene), "--set", "objects[0].resolution=[16, 8]")
     assert code == 0, data

@@ -72,11 +72,16 @@ class SceneWindow(pyglet.window.Window):
         watcher: FileWatcher | None = None,
     ) -> None:
         width, height = scene.window.size
-        config = screen.window_config()
+        samples = scene.window.samples  # fixed for the window's life: a reload keeps it
+        config = screen.window_config(samples)
         super().__init__(
             width, height, caption=scene.title, resizable=True, vsync=True, config=config
         )
         self.path, self.out, self.err = path, out, err
+        if samples and (config is None or config.samples < samples):
+            print(f"window.samples {samples}: the screen has no multisampled config with "
+                  f"that many samples; drawing with {config.samples if config else 0}",
+                  file=err, flush=True)  # fmt: skip
         # HiDPI: the HUD's text and margins follow the display's scale (pyglet's dpi / 96).
         k = hud.text_scale(self.scale)
         self.font_size, self.margin = FONT_SIZE * k, round(MARGIN * k)

@@ -16,7 +16,7 @@ from typing import BinaryIO, TextIO
 
 from eggscene.config.loader import load_scene, shown
 from eggscene.errors import Problem, SceneError
-from eggscene.scene import WINDOW_SIZES, Scene
+from eggscene.scene import SAMPLES, WINDOW_SIZES, Scene
 
 
 def add_scene_argument(parser: argparse.ArgumentParser) -> None:
@@ -34,6 +34,29 @@ def add_set_argument(parser: argparse.ArgumentParser) -> None:
         help="override a value, e.g. lights.blue.orbit.azimuth=90 (value parsed as YAML; "
         "repeatable)",
     )
+
+
+def add_samples_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--samples", type=samples_count, metavar="N",
+        help=f"multisampling: {', '.join(map(str, SAMPLES))} samples a pixel (default: the "
+        "scene's window.samples, 0 unless it says)",
+    )  # fmt: skip
+
+
+def samples_count(text: str) -> int:
+    """One of `SAMPLES`, for --samples."""
+    if text.strip() not in {str(n) for n in SAMPLES}:
+        raise argparse.ArgumentTypeError(
+            f"expected one of {', '.join(map(str, SAMPLES))}, not {text!r}"
+        )
+    return int(text)
+
+
+def with_samples(overrides: list[str], samples: int | None) -> list[str]:
+    """`overrides` with --samples as the last `window.samples=N` (so that it wins over a
+    --set of the same key), unchanged when --samples is not given."""
+    return overrides if samples is None else [*overrides, f"window.samples={samples}"]
 
 
 def load_or_report(path: str, overrides: list[str]) -> Scene | None:

@@ -17,6 +17,7 @@ from collections.abc import Callable
 from eggscene.commands import animation
 from eggscene.commands.common import (
     accept_negative_numbers,
+    add_samples_argument,
     add_set_argument,
     finite_float,
     image_format,
@@ -27,6 +28,7 @@ from eggscene.commands.common import (
     same_file,
     save_image,
     shown,
+    with_samples,
 )
 
 PROG = "eggscene render"
@@ -69,6 +71,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--size", type=parse_size, metavar="WxH", help="image size (default: the window size)"
     )
+    add_samples_argument(parser)
     parser.add_argument(
         "--time", type=finite_float, default=0.0, metavar="T",
         help="animation time in seconds (with --frames: the first frame's)",
@@ -113,7 +116,7 @@ def is_batch(args: argparse.Namespace) -> bool:
 
 
 # What `run` assumes for a Namespace made without the parser (older callers, tests).
-DEFAULTS = {"frames": None, "duration": None, "fps": 24.0, "jobs": 1}
+DEFAULTS = {"frames": None, "duration": None, "fps": 24.0, "jobs": 1, "samples": None}
 
 
 def _usage_error(message: str) -> None:
@@ -129,6 +132,7 @@ def run(args: argparse.Namespace) -> int:
         args.scenes = [args.scene]
     if not hasattr(args, "usage_error"):
         args.usage_error = _usage_error
+    args.overrides = with_samples(args.overrides, args.samples)
     frames = frame_count(args)
     if is_batch(args):
         return run_batch(args, frames)

@@ -15,10 +15,12 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from eggscene.commands.common import (
+    add_samples_argument,
     add_scene_argument,
     is_shader_exception,
     load_or_report,
     one_line,
+    with_samples,
 )
 
 EXIT_NO_DISPLAY = 2
@@ -26,6 +28,7 @@ EXIT_NO_DISPLAY = 2
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scene_argument(parser)
+    add_samples_argument(parser)
 
 
 def no_display_message(detail: str = "") -> str:
@@ -61,6 +64,8 @@ def run(args: argparse.Namespace) -> int:
         print(no_display_message(reason), file=sys.stderr)
         return EXIT_NO_DISPLAY
     from eggscene.app.reload import FileWatcher
+
+    args.overrides = with_samples(args.overrides, getattr(args, "samples", None))
 
     watcher = FileWatcher(args.scene)  # before loading: an edit from now on is seen
     scene = load_or_report(args.scene, args.overrides)

@@ -232,6 +232,8 @@ def _type(f: Field) -> str:
 
 
 def _bounds(kind: Number) -> str:
+    if kind.only:
+        return "one of " + ", ".join(_num(x) for x in kind.only)
     parts = []
     if kind.low > -math.inf:
         parts.append(f"{'>' if kind.low_open else '>='} {_num(kind.low)}")

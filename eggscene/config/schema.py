@@ -92,6 +92,8 @@ def _property(table: Table, f: Field, defs: dict[str, Any]) -> dict[str, Any]:
 
 def _number(kind: Number) -> dict[str, Any]:
     out: dict[str, Any] = {"type": "integer" if kind.integer else "number"}
+    if kind.only:
+        return {**out, "enum": [_plain(x) for x in kind.only]}
     if kind.also:
         plain = Number(kind.low, kind.high, kind.low_open, kind.high_open, kind.integer)
         return {"anyOf": [_number(plain), *({"const": _plain(x)} for x in kind.also)]}

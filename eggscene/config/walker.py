@@ -19,7 +19,7 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from eggscene.config import formulas, yamltree
 from eggscene.config.budget import MeshBudget
-from eggscene.config.readers import Validator, describe, given_names
+from eggscene.config.readers import Validator, describe, fmt, given_names
 from eggscene.errors import listing
 from eggscene.scene import Scene
 from eggscene.scene.fields import (
@@ -226,6 +226,10 @@ class Walker:
 
     def number(self, kind: Number, f: Field, node: Node, path: str) -> float | None:
         raw = self.r.value(node)
+        if kind.only and type(raw) in (int, float) and raw not in kind.only:
+            self.r.error(node, path, f"{fmt(raw)} is not allowed",
+                         f.hint or f"one of: {', '.join(map(str, kind.only))}")  # fmt: skip
+            return None
         if kind.also and type(raw) in (int, float) and raw in kind.also:
             return math.radians(raw) if kind.degrees else float(raw)
         found = len(self.r.problems)

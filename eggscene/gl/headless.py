@@ -2,13 +2,15 @@
 
 pyglet's headless default framebuffer is RGB565, so every picture is drawn into a
 framebuffer object of our own, RGBA8 (or RGBA32F, to see NaN and values above 1) with a
-24-bit depth buffer, and read back with glReadPixels into a preallocated array.
+24-bit depth buffer, and read back with glReadPixels into a preallocated array. With
+`window.samples` N > 0 the frame is drawn into a second framebuffer of N samples a pixel and
+resolved (glBlitFramebuffer) into the RGBA8 one before it is read.
 
 `ensure_context()` switches pyglet to headless mode, which must happen before anything
 imports `pyglet.gl` or `pyglet.window`; if a context is already current (an app's window),
 that one is used instead. Without EGL it raises `HeadlessUnavailable` with the reason.
 
-`render` and `render_float` reuse a framebuffer per (size, format), keeping the
+`render` and `render_float` reuse a framebuffer per (size, format, samples), keeping the
 `MAX_OFFSCREENS` most recently used; a size outside the format's window sizes or a time that
 is not finite is a ValueError before anything is drawn.
 """
@@ -27,7 +29,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pyglet
 
-from eggscene.scene import WINDOW_SIZES, Scene
+from eggscene.scene import SAMPLES, WINDOW_SIZES, Scene
 
 if TYPE_CHECKING:
     from eggscene.gl.renderer import Renderer
@@ -37,7 +39,8 @@ _renderers: dict[bool, Renderer] = {}  # by clamp_output; shared by Offscreens g
 MAX_OFFSCREENS = 4
 """Framebuffers `render` and `render_float` keep for reuse, the most recently used first
 (two sizes in both formats); an older one is closed when another size is drawn."""
-_offscreens: dict[tuple[tuple[int, int], bool], Offscreen] = {}  # least recently used first
+# By (size, float_target, samples), the least recently used first.
+_offscreens: dict[tuple[tuple[int, int], bool, int], Offscreen] = {}
 
 
 class HeadlessUnavailable(RuntimeError):
@@ -143,6 +146,8 @@ class Offscreen:
     ----------
     size : (width, height) in pixels, each side 16..8192 (ValueError otherwise)
     float_target : RGBA32F colour (values as the shader wrote them) instead of RGBA8
+    samples : multisampling, one of 0, 2, 4, 8 (ValueError otherwise, or above the driver's
+        GL_MAX_SAMPLES); each frame is drawn with that many samples a pixel and resolved
 
     Examples
     --------
@@ -151,39 +156,69 @@ class Offscreen:
     ...     image = target.read()                    # (800, 800, 3) uint8, top row first
     """
 
-    def __init__(self, size: tuple[int, int], float_target: bool = False) -> None:
+    def __init__(
+        self, size: tuple[int, int], float_target: bool = False, samples: int = 0
+    ) -> None:
         width, height = checked_size(size)  # a bad size would read as "no EGL" below
+        samples = checked_samples(samples)
         ensure_context()
         from pyglet import gl
 
         self._gl = gl
         self.size = width, height
         self.float_target = float_target
-        fbo = gl.GLuint()
-        gl.glGenFramebuffers(1, ctypes.byref(fbo))
-        buffers = (gl.GLuint * 2)()
-        gl.glGenRenderbuffers(2, buffers)
-        self.fbo, self._color, self._depth = fbo.value, buffers[0], buffers[1]
+        self.samples = samples
+        limit = max_samples()
+        if samples > limit:
+            raise ValueError(
+                f"{samples} samples a pixel asked for; this OpenGL "
+                f"({gl.gl_info.get_renderer()}) allows at most {limit} (GL_MAX_SAMPLES)"
+            )
         color_format = gl.GL_RGBA32F if float_target else gl.GL_RGBA8
-        previous = self._bound()
-        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self.fbo)
-        for rbo, fmt, attachment in (
-            (self._color, color_format, gl.GL_COLOR_ATTACHMENT0),
-            (self._depth, gl.GL_DEPTH_COMPONENT24, gl.GL_DEPTH_ATTACHMENT),
-        ):
-            gl.glBindRenderbuffer(gl.GL_RENDERBUFFER, rbo)
-            gl.glRenderbufferStorage(gl.GL_RENDERBUFFER, fmt, width, height)
-            gl.glFramebufferRenderbuffer(gl.GL_FRAMEBUFFER, attachment, gl.GL_RENDERBUFFER, rbo)
-        status = gl.glCheckFramebufferStatus(gl.GL_FRAMEBUFFER)
-        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, previous)
-        if status != gl.GL_FRAMEBUFFER_COMPLETE:
-            self.close()
-            raise HeadlessUnavailable(f"framebuffer incomplete (status 0x{status:x})")
+        self.fbo = self._color = self._depth = 0
+        self._ms_fbo = self._ms_color = self._ms_depth = 0
+        self.fbo, self._color, self._depth = self._framebuffer(color_format, 0)
+        if samples:  # drawn into, then resolved into self.fbo
+            self._ms_fbo, self._ms_color, self._ms_depth = self._framebuffer(color_format, samples)
         dtype = np.float32 if float_target else np.uint8
         # RGB, rows packed tightly: the read then needs only a row flip, ~4x faster at
         # 800 x 800 than reading RGBA and dropping alpha with a strided copy.
         self._pixels = np.empty((height, width, 3), dtype=dtype)  # bottom row first, as GL
         self._pixel_type = gl.GL_FLOAT if float_target else gl.GL_UNSIGNED_BYTE
+
+    def _framebuffer(self, color_format: int, samples: int) -> tuple[int, int, int]:
+        """A new framebuffer with colour and 24-bit depth renderbuffers of `samples` samples
+        (0: single-sampled): (framebuffer, colour, depth)."""
+        gl = self._gl
+        width, height = self.size
+        fbo = gl.GLuint()
+        gl.glGenFramebuffers(1, ctypes.byref(fbo))
+        buffers = (gl.GLuint * 2)()
+        gl.glGenRenderbuffers(2, buffers)
+        names = fbo.value, buffers[0], buffers[1]
+        previous = self._bound()
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, fbo.value)
+        for rbo, fmt, attachment in (
+            (buffers[0], color_format, gl.GL_COLOR_ATTACHMENT0),
+            (buffers[1], gl.GL_DEPTH_COMPONENT24, gl.GL_DEPTH_ATTACHMENT),
+        ):
+            gl.glBindRenderbuffer(gl.GL_RENDERBUFFER, rbo)
+            if samples:
+                gl.glRenderbufferStorageMultisample(
+                    gl.GL_RENDERBUFFER, samples, fmt, width, height
+                )
+            else:
+                gl.glRenderbufferStorage(gl.GL_RENDERBUFFER, fmt, width, height)
+            gl.glFramebufferRenderbuffer(gl.GL_FRAMEBUFFER, attachment, gl.GL_RENDERBUFFER, rbo)
+        status = gl.glCheckFramebufferStatus(gl.GL_FRAMEBUFFER)
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, previous)
+        if status != gl.GL_FRAMEBUFFER_COMPLETE:
+            gl.glDeleteFramebuffers(1, (gl.GLuint * 1)(names[0]))
+            gl.glDeleteRenderbuffers(2, (gl.GLuint * 2)(names[1], names[2]))
+            self.close()
+            what = f"{samples}-sample framebuffer" if samples else "framebuffer"
+            raise HeadlessUnavailable(f"{what} incomplete (status 0x{status:x})")
+        return names
 
     def _bound(self) -> int:
         value = self._gl.GLint()
@@ -196,9 +231,15 @@ class Offscreen:
         gl = self._gl
         renderer = shared_renderer(what) if isinstance(what, Scene) else what
         previous = self._bound()
-        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self.fbo)
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, self._ms_fbo or self.fbo)
         try:
             renderer.draw(size=self.size, time=time, **options)
+            if self._ms_fbo:  # resolve: each pixel the mean of its samples
+                width, height = self.size
+                gl.glBindFramebuffer(gl.GL_READ_FRAMEBUFFER, self._ms_fbo)
+                gl.glBindFramebuffer(gl.GL_DRAW_FRAMEBUFFER, self.fbo)
+                gl.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                                     gl.GL_COLOR_BUFFER_BIT, gl.GL_NEAREST)  # fmt: skip
         finally:
             gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, previous)
 
@@ -220,12 +261,16 @@ class Offscreen:
         return self._pixels[::-1].copy()
 
     def close(self) -> None:
-        """Free the framebuffer and its renderbuffers."""
+        """Free the framebuffers and their renderbuffers."""
         gl = self._gl
-        if self.fbo:
-            gl.glDeleteFramebuffers(1, (gl.GLuint * 1)(self.fbo))
-            gl.glDeleteRenderbuffers(2, (gl.GLuint * 2)(self._color, self._depth))
-            self.fbo = 0
+        for fbo, color, depth in (
+            (self.fbo, self._color, self._depth),
+            (self._ms_fbo, self._ms_color, self._ms_depth),
+        ):
+            if fbo:
+                gl.glDeleteFramebuffers(1, (gl.GLuint * 1)(fbo))
+                gl.glDeleteRenderbuffers(2, (gl.GLuint * 2)(color, depth))
+        self.fbo = self._ms_fbo = 0
 
     def __enter__(self) -> Offscreen:
         return self
@@ -234,11 +279,28 @@ class Offscreen:
         self.close()
 
 
-def _offscreen(size: tuple[int, int], float_target: bool) -> Offscreen:
-    """The kept framebuffer for (size, format), made on first use; it becomes the most
-    recently used, and the least recently used beyond `MAX_OFFSCREENS` is closed."""
-    key = (checked_size(size), float_target)
-    target = _offscreens.pop(key, None) or Offscreen(key[0], float_target)
+def checked_samples(samples: object) -> int:
+    """`samples` as an int; ValueError unless it is one of `eggscene.scene.SAMPLES`."""
+    if isinstance(samples, bool) or not isinstance(samples, Integral) or samples not in SAMPLES:
+        allowed = ", ".join(map(str, SAMPLES))
+        raise ValueError(f"samples must be one of {allowed}, got {samples!r}")
+    return int(samples)
+
+
+def max_samples() -> int:
+    """The driver's GL_MAX_SAMPLES (4 on llvmpipe), in the current context."""
+    from pyglet import gl
+
+    value = gl.GLint()
+    gl.glGetIntegerv(gl.GL_MAX_SAMPLES, ctypes.byref(value))
+    return value.value
+
+
+def _offscreen(size: tuple[int, int], float_target: bool, samples: int = 0) -> Offscreen:
+    """The kept framebuffer for (size, format, samples), made on first use; it becomes the
+    most recently used, and the least recently used beyond `MAX_OFFSCREENS` is closed."""
+    key = (checked_size(size), float_target, checked_samples(samples))
+    target = _offscreens.pop(key, None) or Offscreen(*key)
     _offscreens[key] = target  # last: the most recently used
     while len(_offscreens) > MAX_OFFSCREENS:
         _offscreens.pop(next(iter(_offscreens))).close()
@@ -246,7 +308,8 @@ def _offscreen(size: tuple[int, int], float_target: bool) -> Offscreen:
 
 
 def render(scene: Scene, size: tuple[int, int] | None = None, time: float = 0.0) -> np.ndarray:
-    """Draw `scene` offscreen at animation time `time` seconds.
+    """Draw `scene` offscreen at animation time `time` seconds, with the scene's
+    `window.samples` multisampling.
 
     Parameters
     ----------
@@ -261,10 +324,12 @@ def render(scene: Scene, size: tuple[int, int] | None = None, time: float = 0.0)
     Raises
     ------
     ValueError
-        for a size outside 16..8192 a side (or not two ints) or a time that is not finite
+        for a size outside 16..8192 a side (or not two ints), a time that is not finite, or
+        `window.samples` above what the driver allows (GL_MAX_SAMPLES)
     """
     time = _checked_time(time)
-    target = _offscreen(scene.window.size if size is None else size, float_target=False)
+    size = scene.window.size if size is None else size
+    target = _offscreen(size, float_target=False, samples=scene.window.samples)
     target.draw(scene, time)
     return target.read()
 
@@ -278,6 +343,8 @@ def render_float(
     with gouraud shading, the per-vertex one), so that a NaN or infinity the lighting
     produced shows in the pixels: a clamp would hide it on drivers whose min / max drop
     NaN, as llvmpipe's do. `size` and `time` are as for `render` (ValueError otherwise).
+    It is not multisampled, whatever `window.samples` says: each pixel is its centre's value
+    as the shader computed it, which is what these checks look at.
     """
     time = _checked_time(time)
     target = _offscreen(scene.window.size if size is None else size, float_target=True)

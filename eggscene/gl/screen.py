@@ -12,16 +12,22 @@ from pyglet.graphics import Batch
 __all__ = ["Batch", "read_framebuffer", "window_config"]
 
 
-def window_config() -> gl.Config | None:
+def window_config(samples: int = 0) -> gl.Config | None:
     """A double-buffered config with a depth buffer: 24 bits if the screen has it, else 16;
-    None when the screen has neither."""
+    with `samples` > 0, multisampled with at least that many samples a pixel if the screen
+    has such a config (`Config.samples` says what was given: 0 when none had them). None when
+    the screen has no depth buffer at all."""
     display = pyglet.display.get_display()
     screen = display.get_default_screen()
-    for depth in (24, 16):
-        try:
-            return screen.get_best_config(gl.Config(double_buffer=True, depth_size=depth))
-        except pyglet.window.NoSuchConfigException:
-            continue
+    wanted = [samples, 0] if samples else [0]
+    for n in wanted:
+        for depth in (24, 16):
+            template = gl.Config(double_buffer=True, depth_size=depth,
+                                 sample_buffers=1 if n else 0, samples=n)  # fmt: skip
+            try:
+                return screen.get_best_config(template)
+            except pyglet.window.NoSuchConfigException:
+                continue
     return None
 
 

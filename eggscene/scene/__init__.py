@@ -16,6 +16,7 @@ from eggscene.scene.options import (
     MAX_LIGHTS,
     NORMAL_MODES,
     RGB,
+    SAMPLES,
     SHAPES,
     WINDOW_SIZES,
     Vec3,
@@ -24,7 +25,7 @@ from eggscene.scene.scene import DrawItem, Scene
 from eggscene.scene.window import Window
 
 __all__ = [
-    "BUTTONS", "MAX_LIGHTS", "NORMAL_MODES", "RGB", "SHAPES", "WINDOW_SIZES", "Vec3",
+    "BUTTONS", "MAX_LIGHTS", "NORMAL_MODES", "RGB", "SAMPLES", "SHAPES", "WINDOW_SIZES", "Vec3",
     "Attenuation", "Camera", "Control", "DrawItem", "Lighting", "Light", "Material", "Node",
     "Orbit", "Rotation", "Scene", "Shape", "Spin", "Window",
 ]

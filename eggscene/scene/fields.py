@@ -23,7 +23,8 @@ from typing import Any, Protocol
 
 @dataclass(frozen=True)
 class Number:
-    """A finite number in a range (`low` / `high`, each closed unless `*_open`)."""
+    """A finite number in a range (`low` / `high`, each closed unless `*_open`), or, with
+    `only`, one of those values."""
 
     low: float = -math.inf
     high: float = math.inf
@@ -33,6 +34,7 @@ class Number:
     nonzero: bool = False
     unit: str | None = None  # "degrees" or "degrees per second": radians in the dataclass
     also: tuple[float, ...] = ()  # values allowed outside the range (a spot's cutoff of 180)
+    only: tuple[int, ...] = ()  # the only values allowed, if any (window.samples: 0, 2, 4, 8)
 
     @property
     def degrees(self) -> bool:

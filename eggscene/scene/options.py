@@ -7,6 +7,7 @@ RGB = tuple[float, float, float]
 
 BUTTONS = ("left", "middle", "right")
 WINDOW_SIZES = (16, 8192)  # pixels, each side
+SAMPLES = (0, 2, 4, 8)  # multisample counts of window.samples and --samples
 MAX_LIGHTS = 8  # as OpenGL 1.x guarantees; the loader, the program and the reference obey it
 SHAPES = ("egg", "teapot", "parametric", "mesh")
 NORMAL_MODES = ("analytic", "none", "faceted")  # an object's `normals`

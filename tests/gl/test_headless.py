@@ -156,16 +156,16 @@ def test_render_keeps_only_the_most_recent_framebuffers(gl_context):
     kept = []
     for size in sizes:
         assert headless.render(scene, size).shape == (16, size[0], 3)
-        kept.append(headless._offscreens[(size, False)])
+        kept.append(headless._offscreens[(size, False, 0)])
     assert len(headless._offscreens) == headless.MAX_OFFSCREENS
     assert [target.fbo == 0 for target in kept] == [True, True] + [False] * (len(sizes) - 2)
     # Drawing a kept size again reuses its framebuffer and makes it the most recent; an
     # evicted size gets a new one.
     headless.render(scene, sizes[2])
-    assert headless._offscreens[(sizes[2], False)] is kept[2]
+    assert headless._offscreens[(sizes[2], False, 0)] is kept[2]
     headless.render(scene, sizes[0])
     keys = set(headless._offscreens)
-    assert (sizes[0], False) in keys and (sizes[3], False) not in keys
+    assert (sizes[0], False, 0) in keys and (sizes[3], False, 0) not in keys
     assert kept[3].fbo == 0 and kept[2].fbo != 0
 
 

@@ -30,11 +30,17 @@ test: $(VENV)/.installed-test
 	$(PYTHON) -m venv .venv-bench
 	.venv-bench/bin/python -m pip install -q pyrender
 
-bench: $(VENV)/.installed-test .venv-bench/bin/python
-	$(BIN)/python -m tools.bench --pyrender-python .venv-bench/bin/python $(BENCH_ARGS)
+# The practical limit, a minimal Phong renderer in moderngl (tools/peers), in a venv of its own too.
+.venv-moderngl/bin/python:
+	$(PYTHON) -m venv .venv-moderngl
+	.venv-moderngl/bin/python -m pip install -q moderngl numpy
+
+bench: $(VENV)/.installed-test .venv-bench/bin/python .venv-moderngl/bin/python
+	$(BIN)/python -m tools.bench --pyrender-python .venv-bench/bin/python \
+		--moderngl-python .venv-moderngl/bin/python $(BENCH_ARGS)
 
 lint: $(VENV)/.installed-test
 	$(BIN)/ruff check .
 
 clean:
-	rm -rf $(VENV) .venv-bench build *.egg-info
+	rm -rf $(VENV) .venv-bench .venv-moderngl build *.egg-info

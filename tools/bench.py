@@ -5,7 +5,8 @@ ratio to a baseline measured in the same run.
     python -m tools.bench --quick    # a short version (what the tests run)
     python -m tools.bench --json results.json
 
-Sections: headless frames (against an empty frame and, when installed, pyrender), mesh
+Sections: headless frames (against an empty frame, a lit pyrender and the practical limit, a
+minimal moderngl Phong renderer, at 1, 2, 4 and 8 lights: see tools/peers), mesh
 building (egg and teapot against per-vertex Python loops, the egg also against a cos/sin
 floor), interaction (1000 drag events through the app's own window, headless, with every
 buffer upload counted), start-up (cold processes), live reload, explaining one pixel
@@ -96,6 +97,8 @@ def machine() -> dict[str, str]:
         "numpy": np.__version__,
         "pyglet": pyglet.version,
         "commit": _commit(),
+        "load_average": " ".join(f"{x:.2f}" for x in os.getloadavg()),
+        "MESA_SHADER_CACHE_DISABLE": os.environ.get("MESA_SHADER_CACHE_DISABLE", "unset"),
     }
     try:
         from eggscene.gl import headless
@@ -265,99 +268,123 @@ def bench_meshes(quick: bool) -> list[Result]:
 
 # --- headless frames --------------------------------------------------------------------------
 
-PYRENDER_SCRIPT = r"""
-import json, os, sys, time, statistics
-os.environ["PYOPENGL_PLATFORM"] = "egl"
-import numpy as np, pyrender, trimesh
-data = np.load(sys.argv[1])
-w, h, runs, cull = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5] == "cull"
-# Cull back faces exactly where eggscene does (closed meshes), so neither draws more.
-flags = pyrender.RenderFlags.NONE if cull else pyrender.RenderFlags.SKIP_CULL_FACES
-mesh = trimesh.Trimesh(data["positions"], data["triangles"], vertex_normals=data["normals"],
-                       process=False)
-material = pyrender.MetallicRoughnessMaterial(baseColorFactor=[1, 1, 1, 1])
-scene = pyrender.Scene(ambient_light=[0.1, 0.1, 0.1], bg_color=[0, 0, 0, 1])
-scene.add(pyrender.Mesh.from_trimesh(mesh, material=material, smooth=True), pose=data["model"])
-scene.add(pyrender.PerspectiveCamera(yfov=float(data["fov_y"]), aspectRatio=w / h),
-          pose=data["camera"])
-for position, color in zip(data["light_positions"], data["light_colors"]):
-    pose = np.eye(4); pose[:3, 3] = position
-    scene.add(pyrender.PointLight(color=color, intensity=100.0), pose=pose)
-renderer = pyrender.OffscreenRenderer(w, h)
-for _ in range(3):
-    renderer.render(scene, flags=flags)
-samples = []
-for _ in range(runs):
-    t = time.perf_counter()
-    color, depth = renderer.render(scene, flags=flags)
-    samples.append(time.perf_counter() - t)
-q = statistics.quantiles(samples, n=4)
-print(json.dumps({"median": statistics.median(samples), "p25": q[0], "p75": q[2],
-                  "runs": runs, "mean_pixel": float(color.mean())}))
-"""
+FRAME_SIZE = (800, 800)
+LIGHT_COUNTS = (1, 2, 4, 8)
 
 
-def pyrender_frame(scene_path: Path, size: tuple[int, int], runs: int, python: str) -> Timing | str:
-    """pyrender's OffscreenRenderer drawing our scene's triangles and lights, in a child
-    process of `python` (its PyOpenGL EGL context must not meet pyglet's, and its pinned
-    PyOpenGL may live in another venv); a reason string when it is not there.
+def _ours(scene: object, target: object) -> Callable[[], np.ndarray]:
+    """One headless frame of `scene`: drawn into `target` and read back (the picture)."""
+    from eggscene.gl import headless
 
-    Culling matches ours. What pyrender always does and we do not: 4x multisampling, a
-    metallic-roughness shader instead of Phong, and reading back the depth buffer too; the
-    comparison is of the two tools as a user gets them.
-    """
-    probe = subprocess.run([python, "-c", "import pyrender"], capture_output=True, text=True)
-    if probe.returncode != 0:
-        return f"pyrender not importable by {python} (pip install pyrender, or --pyrender-python)"
-    from eggscene import geometry, load_scene
+    renderer = headless.shared_renderer(scene)
 
-    scene = load_scene(scene_path)
-    (item,) = scene.draw_items()[:1]
-    mesh = geometry.build(item.node.shape)
-    with tempfile.TemporaryDirectory() as tmp:
-        data = Path(tmp) / "scene.npz"
-        camera = np.linalg.inv(scene.camera.view_matrix())  # pyrender takes the camera's pose
-        np.savez(
-            data,
-            positions=mesh.positions,
-            normals=mesh.normals,
-            triangles=mesh.triangles,
-            model=item.model_matrix,
-            camera=camera,
-            fov_y=scene.camera.fov_y,
-            light_positions=[light.world_position() for light in scene.enabled_lights],
-            light_colors=[light.diffuse for light in scene.enabled_lights],
+    def frame() -> np.ndarray:
+        target.draw(renderer)
+        return target.read()
+
+    return frame
+
+
+def _samples(fn: Callable[[], object], runs: int, warmup: int = 3) -> list[float]:
+    for _ in range(warmup):
+        fn()
+    samples = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        fn()
+        samples.append(time.perf_counter() - start)
+    return samples
+
+
+def versus_peer(
+    peer: str,
+    python: str,
+    scene: object,
+    label: str,
+    target: object,
+    runs: int,
+    rounds: int,
+    images: Path | None,
+    goal: str,
+    within: float,
+) -> Result:
+    """`scene`'s frame against `peer`'s (tools.peers) at FRAME_SIZE: `rounds` alternating
+    rounds of `runs` frames each (ours in this process, the peer's in a child process), all
+    samples pooled. The peer counts only when its picture is lit; else the row says
+    "invalid" and has no ratio. Goal met when ours <= `within` x the peer's median."""
+    from tools import peers
+
+    name = f"{label} 800x800: vs {peer}"
+    frame = _ours(scene, target)
+    why = peers.available(peer, python)
+    if why is not None:
+        return Result("frames", name, _timing(_samples(frame, runs)), extra={"skipped": why})
+    mine: list[float] = []
+    theirs: list[float] = []
+    for _ in range(rounds):
+        mine += _samples(frame, runs)
+        got = peers.run(peer, python, scene, FRAME_SIZE, runs)
+        if isinstance(got, str):
+            return Result("frames", name, _timing(mine), extra={"skipped": got})
+        theirs += got.samples
+    picture = frame()
+    ok, peer_mean, our_mean = peers.lit(picture, got.image)
+    if images is not None:
+        _save_png(picture, images / f"{_slug(label)}-eggscene.png")
+        _save_png(got.image, images / f"{_slug(label)}-{peer}.png")
+    ours, baseline = _timing(mine), _timing(theirs)
+    extra = {
+        "fps": 1 / ours.median,
+        f"{peer}_fps": 1 / baseline.median,
+        "peer_mean_over_egg": peer_mean,
+        "our_mean_over_egg": our_mean,
+        "peer": f"{peer} {got.version}, {got.gl_renderer}",
+    }
+    description = {
+        "pyrender": "pyrender OffscreenRenderer (lit), same triangles, lights, culling",
+        "moderngl": "minimal moderngl Phong, same mesh, lights, culling, read-back",
+    }[peer]
+    if not ok:
+        extra["invalid"] = (
+            f"{peer}'s picture is unlit: mean {peer_mean:.1f} over the egg's pixels against "
+            f"our {our_mean:.1f} (needs {peers.LIT_FRACTION:.0%})"
         )
-        out = subprocess.run(
-            [
-                python,
-                "-c",
-                PYRENDER_SCRIPT,
-                str(data),
-                str(size[0]),
-                str(size[1]),
-                str(runs),
-                "cull" if mesh.closed else "no-cull",
-            ],
-            capture_output=True,
-            text=True,
-        )
-    if out.returncode != 0:
-        return f"pyrender failed: {out.stderr.strip().splitlines()[-1:]}"
-    d = json.loads(out.stdout.strip().splitlines()[-1])
-    return Timing(d["median"], d["p25"], d["p75"], d["runs"])
+        return Result("frames", name, ours, description, extra=extra)
+    return Result("frames", name, ours, description, baseline, goal,
+                  ours.median <= within * baseline.median, extra)  # fmt: skip
 
 
-def bench_frames(quick: bool, pyrender_python: str = sys.executable) -> list[Result]:
+def _slug(label: str) -> str:
+    return "-".join(label.replace(",", "").split())
+
+
+def _save_png(image: np.ndarray, path: Path) -> None:
+    from PIL import Image
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(image).save(path)
+
+
+def bench_frames(
+    quick: bool,
+    pyrender_python: str = sys.executable,
+    moderngl_python: str = sys.executable,
+    images: Path | None = None,
+) -> list[Result]:
+    """Headless frames at 800 x 800, drawn and read back: two_lights and teapot against an
+    empty frame and against pyrender (lit, verified), and two_lights with 1, 2, 4 and 8
+    lights against the practical limit, a minimal Phong renderer in moderngl."""
     from pyglet import gl
 
     from eggscene import load_scene
+    from eggscene.config.loader import load_scene_text
     from eggscene.gl import headless
+    from tools import peers
 
-    size = (800, 800)
     runs = 10 if quick else 60
+    rounds = 1 if quick else 3
     results = []
-    target = headless.Offscreen(size)
+    target = headless.Offscreen(FRAME_SIZE)
 
     def empty() -> None:
         gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, target.fbo)
@@ -368,45 +395,22 @@ def bench_frames(quick: bool, pyrender_python: str = sys.executable) -> list[Res
 
     empty_timing = measure(empty, runs)
     for name in ("two_lights", "teapot"):
-        path = SCENES / f"{name}.yaml"
-        scene = load_scene(path)
-        renderer = headless.shared_renderer(scene)
-
-        def frame(renderer=renderer) -> None:
-            target.draw(renderer)
-            target.read()
-
-        ours = measure(frame, runs, warmup=3)
-        results.append(
-            Result(
-                "frames",
-                f"{name} 800x800: vs empty frame",
-                ours,
-                "clear + read back an empty frame",
-                empty_timing,
-                "within 1.5x the empty frame",
-                ours.median <= 1.5 * empty_timing.median,
-                {"fps": 1 / ours.median},
-            )
-        )
-        peer = pyrender_frame(path, size, runs, pyrender_python)
-        if isinstance(peer, Timing):
-            results.append(
-                Result(
-                    "frames",
-                    f"{name} 800x800: vs pyrender",
-                    ours,
-                    "pyrender OffscreenRenderer, same triangles",
-                    peer,
-                    ">= 2x pyrender's rate",
-                    2 * ours.median <= peer.median,
-                    {"fps": 1 / ours.median, "pyrender_fps": 1 / peer.median},
-                )
-            )
-        else:
-            results.append(
-                Result("frames", f"{name} 800x800: vs pyrender", ours, extra={"skipped": peer})
-            )
+        scene = load_scene(SCENES / f"{name}.yaml")
+        ours = measure(_ours(scene, target), runs, warmup=3)
+        # No goal: a constant-colour shader on the same mesh is already 3.5-4x this on
+        # llvmpipe; the practical limit is the moderngl rows below.
+        results.append(Result("frames", f"{name} 800x800: vs empty frame", ours,
+                              "clear + read back an empty frame", empty_timing,
+                              extra={"fps": 1 / ours.median}))  # fmt: skip
+        results.append(versus_peer("pyrender", pyrender_python, scene, name, target, runs,
+                                   rounds, images, ">= 2x pyrender's rate", 0.5))  # fmt: skip
+    text = (SCENES / "two_lights.yaml").read_text()
+    for count in LIGHT_COUNTS:
+        scene = load_scene_text(peers.with_lights(text, count), name=f"two_lights, {count} lights")
+        label = f"two_lights, {count} light{'s' if count > 1 else ''}"
+        goal = "within 1.05x of the moderngl limit"
+        results.append(versus_peer("moderngl", moderngl_python, scene, label, target, runs,
+                                   rounds, images, goal, 1.05))  # fmt: skip
     target.close()
     return results
 
@@ -821,7 +825,23 @@ def main(argv: list[str] | None = None) -> int:
         help="the interpreter that has pyrender (its pins clash with the test "
         "extra, so it may live in a venv of its own); default: this one",
     )
+    parser.add_argument(
+        "--moderngl-python",
+        default=sys.executable,
+        metavar="PYTHON",
+        help="the interpreter that has moderngl, for the practical-limit peer (the Makefile's "
+        ".venv-moderngl); default: this one",
+    )
+    parser.add_argument(
+        "--images",
+        metavar="DIR",
+        type=Path,
+        help="save each peer's last frame beside ours in DIR (NAME-eggscene.png, NAME-PEER.png)",
+    )
     args = parser.parse_args(argv)
+    # Every program compiled afresh, in this process and the peers' (which inherit it): a
+    # warm shader cache would make the cold-process figures depend on earlier runs.
+    os.environ["MESA_SHADER_CACHE_DISABLE"] = "true"
     info = machine()
     gl_ok = not info["gl_renderer"].startswith("unavailable")
     results: list[Result] = []
@@ -834,7 +854,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"bench: {name} ...", file=sys.stderr, flush=True)
         started = time.perf_counter()
         if name == "frames":
-            section = bench_frames(args.quick, args.pyrender_python)
+            section = bench_frames(args.quick, args.pyrender_python, args.moderngl_python,
+                                   args.images)  # fmt: skip
         else:
             section = SECTIONS[name](args.quick)
         results += section
@@ -843,6 +864,7 @@ def main(argv: list[str] | None = None) -> int:
                 ratio = f", {r.ratio:.3g}x its baseline" if r.ratio is not None else ""
                 print(f"bench:   {r.name}: {_ms(r.timing.median).strip()}{ratio}", file=sys.stderr)
             print(f"bench: {name} done in {time.perf_counter() - started:.1f} s", file=sys.stderr)
+    info["load_average_at_end"] = " ".join(f"{x:.2f}" for x in os.getloadavg())
     document = json.dumps(to_json(info, results, skipped), indent=2)
     if args.json == "-":
         print(document)

@@ -29,6 +29,10 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
     expected = {
         "two_lights 800x800: vs empty frame",
         "two_lights 800x800: vs pyrender",
+        "two_lights, 1 light 800x800: vs moderngl",
+        "two_lights, 2 lights 800x800: vs moderngl",
+        "two_lights, 4 lights 800x800: vs moderngl",
+        "two_lights, 8 lights 800x800: vs moderngl",
         "teapot 800x800: vs empty frame",
         "teapot 800x800: vs pyrender",
         "egg 64: vs cos/sin floor",
@@ -52,9 +56,10 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         assert timing["median"] > 0 and timing["p25"] <= timing["median"] <= timing["p75"]
         if row["baseline_timing"] is not None:
             assert row["ratio"] == timing["median"] / row["baseline_timing"]["median"]
-        # every figure is a ratio to a baseline measured in the same run (pyrender's only
-        # when it is installed)
-        skipped = row["name"].endswith("vs pyrender") and "skipped" in row["extra"]
+        # every figure is a ratio to a baseline measured in the same run (a peer's only when
+        # it is installed; a peer whose picture is unlit is "invalid", which fails here)
+        peer = row["name"].endswith(("vs pyrender", "vs moderngl"))
+        skipped = peer and "skipped" in row["extra"]
         assert row["ratio"] is not None or skipped, row["name"]
     by_name = {row["name"]: row for row in data["results"]}
     drag = next(r for n, r in by_name.items() if n.startswith("drag: frame"))

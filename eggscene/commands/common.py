@@ -224,3 +224,25 @@ def same_file(a: str, b: str) -> bool:
         return os.path.samefile(a, b)
     except (OSError, ValueError):
         return False
+
+
+def guarded_gl(prog: str, draw: Callable[[], object], hint: str = "") -> tuple[int, object]:
+    """(0, draw()), or (1, None) after one line on stderr saying why the GL could not draw
+    (no EGL, a shader the driver refused, any other GL failure); `hint` ends the line where
+    there is something else to try. pyglet's ShaderException is a BaseException."""
+    from eggscene.gl.headless import HeadlessUnavailable
+    from eggscene.shading.program import ShaderError
+
+    try:
+        return 0, draw()
+    except HeadlessUnavailable as error:
+        print(f"{prog}: no offscreen OpenGL: {error}{hint}", file=sys.stderr)
+    except ShaderError as error:
+        print(f"{prog}: {error}", file=sys.stderr)
+    except Exception as error:  # any other GL failure (no context, out of memory...)
+        print(f"{prog}: OpenGL failed: {one_line(error)}{hint}", file=sys.stderr)
+    except BaseException as error:
+        if not is_shader_exception(error):
+            raise
+        print(f"{prog}: the driver refused a shader: {one_line(error)}", file=sys.stderr)
+    return 1, None

@@ -19,9 +19,8 @@ from eggscene.commands.common import (
     accept_negative_numbers,
     add_scene_argument,
     finite_float,
-    is_shader_exception,
+    guarded_gl,
     load_or_report,
-    one_line,
     output_image,
     parse_size,
 )
@@ -119,23 +118,8 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
 
 def _gpu(draw: GpuImage, scene, size: tuple[int, int], time: float) -> np.ndarray | None:
     """The GPU image, or None after saying on stderr why it could not be drawn."""
-    from eggscene.gl.headless import HeadlessUnavailable
-    from eggscene.shading.program import ShaderError
-
-    hint = " (--no-gpu explains without it)"
-    try:
-        return draw(scene, size, time)
-    except HeadlessUnavailable as error:
-        print(f"{PROG}: no offscreen OpenGL: {error}{hint}", file=sys.stderr)
-    except ShaderError as error:
-        print(f"{PROG}: {error}", file=sys.stderr)
-    except Exception as error:  # any other GL failure (no context, out of memory...)
-        print(f"{PROG}: OpenGL failed: {one_line(error)}{hint}", file=sys.stderr)
-    except BaseException as error:
-        if not is_shader_exception(error):
-            raise
-        print(f"{PROG}: the driver refused a shader: {one_line(error)}", file=sys.stderr)
-    return None
+    _, image = guarded_gl(PROG, lambda: draw(scene, size, time), " (--no-gpu explains without it)")
+    return image
 
 
 # --- the JSON form ----------------------------------------------------------------------------

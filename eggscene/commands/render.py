@@ -12,7 +12,6 @@ import argparse
 import importlib
 import os
 import sys
-from collections.abc import Callable
 
 from eggscene.commands import animation
 from eggscene.commands.common import (
@@ -20,10 +19,9 @@ from eggscene.commands.common import (
     add_samples_argument,
     add_set_argument,
     finite_float,
+    guarded_gl,
     image_format,
-    is_shader_exception,
     load_or_report,
-    one_line,
     parse_size,
     same_file,
     save_image,
@@ -181,7 +179,7 @@ def render_scene(
     headless = importlib.import_module("eggscene.gl.headless")  # the one in sys.modules
 
     if frames is None:
-        status, image = _guarded(lambda: headless.render(scene, size=size, time=start))
+        status, image = guarded_gl(PROG, lambda: headless.render(scene, size=size, time=start))
         return status if image is None else save_image(image, output, PROG)
     times = animation.frame_times(start, frames, fps)
     meter = animation.Progress(frames, f"{PROG} {shown(output)}") if progress else None
@@ -190,25 +188,5 @@ def render_scene(
         drawn = headless.render_frames(scene, times, size=size)
         return animation.write_animation(drawn, frames, output, fps, meter)
 
-    status, written = _guarded(lambda: animation.render_status(write, output, frames, PROG))
+    status, written = guarded_gl(PROG, lambda: animation.render_status(write, output, frames, PROG))
     return status if written is None else written
-
-
-def _guarded(draw: Callable[[], object]) -> tuple[int, object]:
-    """(0, draw()), or (1, None) after saying on stderr why the GL could not draw."""
-    from eggscene.gl.headless import HeadlessUnavailable
-    from eggscene.shading.program import ShaderError
-
-    try:
-        return 0, draw()
-    except HeadlessUnavailable as error:
-        print(f"{PROG}: no offscreen OpenGL: {error}", file=sys.stderr)
-    except ShaderError as error:
-        print(f"{PROG}: {error}", file=sys.stderr)
-    except Exception as error:  # any other GL failure (no context, out of memory...)
-        print(f"{PROG}: OpenGL failed: {one_line(error)}", file=sys.stderr)
-    except BaseException as error:
-        if not is_shader_exception(error):
-            raise
-        print(f"{PROG}: the driver refused a shader: {one_line(error)}", file=sys.stderr)
-    return 1, None

@@ -1,6 +1,6 @@
 """The CPU lighting reference: the scene format's formula in float64, on the renderer's meshes.
 
-Pure numpy, no GL. `shade` evaluates the formula of SCENE_FORMAT.md at given eye-space points
+Pure numpy, no GL. `shade` evaluates the formula of docs/scene-format.md at given eye-space points
 and is the single source of truth that tests and tools compare against; `render` rasterises a
 scene (`eggscene.cpu.raster`) with the same meshes, camera and shading mode as the GPU renderer,
 and `render_frame` also says which pixels are safe to compare (away from silhouettes).

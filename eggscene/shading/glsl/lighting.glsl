@@ -1,4 +1,4 @@
-// The exercise's lighting formula (SCENE_FORMAT.md), per channel, for one surface point,
+// The exercise's lighting formula (docs/scene-format.md), per channel, for one surface point,
 // extended to the whole of OpenGL 1.x's (format v2):
 //
 //   I = ke + ka*Ga + sum over lights [ ka*Ia*spot*(att if attenuate_ambient else 1)

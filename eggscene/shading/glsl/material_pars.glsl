@@ -1,4 +1,4 @@
-// The material of the object being drawn (SCENE_FORMAT.md, materials) and the global ambient.
+// The material of the object being drawn (docs/scene-format.md, materials) and the global ambient.
 // With TWO_SIDED each uniform has a u_back_ twin: the node's back_material, for back faces.
 
 uniform vec3 u_ka;              // ambient reflectance

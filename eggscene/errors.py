@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 
 @dataclass(frozen=True)
@@ -16,6 +16,11 @@ class Problem:
     path: str
     message: str
     hint: str | None = None
+
+    def as_warning(self) -> str:
+        """`FILE:LINE:COL: KEY.PATH: warning: message (hint)`: an error's form with `warning:`
+        before the message, so place and hint read the same."""
+        return str(replace(self, message=f"warning: {self.message}"))
 
     def __str__(self) -> str:
         place = self.file

@@ -176,6 +176,8 @@ class SceneWindow(pyglet.window.Window):
         self._set_errors("")
         self._loaded_text = _read_text(self.path)
         print(f"{self.path}: reloaded", file=self.out, flush=True)
+        for warning in scene.warnings:  # as check, render and run print them
+            print(warning.as_warning(), file=self.err, flush=True)
 
     def _failed(self, failure: Failed, what: str) -> None:
         print(f"{self.path} {what}; still showing the last good scene:\n{failure}",

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import dataclasses
 import math
 import os
 import re
@@ -85,9 +84,8 @@ def one_line(error: BaseException) -> str:
 
 
 def warning_line(problem: Problem) -> str:
-    """`FILE:LINE:COL: KEY.PATH: warning: message (hint)`: an error's form (Problem's own
-    str, so place and hint read the same) with `warning:` before the message."""
-    return str(dataclasses.replace(problem, message=f"warning: {problem.message}"))
+    """`FILE:LINE:COL: KEY.PATH: warning: message (hint)` (`Problem.as_warning`)."""
+    return problem.as_warning()
 
 
 def print_warnings(scene: Scene, file: TextIO | None = None) -> int:

@@ -69,6 +69,15 @@ def test_a_broken_file_shows_file_line_and_column_in_the_window(window: object):
     assert window.scene.lights[1].diffuse == (1.0, 0.0, 0.0)
 
 
+def test_a_reloaded_scenes_warnings_are_printed_as_check_prints_them(window: object):
+    path: Path = window.path
+    path.write_text(path.read_text().replace("azimuth: 45", "azimuth: 1.5708"))
+    _update_until(window, lambda: "reloaded" in window.out.getvalue())
+    (line,) = [w for w in window.err.getvalue().splitlines() if "warning:" in w]
+    assert line.startswith(f"{path}:") and "lights[0].orbit.azimuth: warning: 1.5708 looks like " \
+        "radians; angles are degrees (did you mean 90?)" in line
+
+
 def test_dragging_a_light_relays_only_its_own_hud_line(window: object):
     from pyglet.window import mouse
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -208,3 +208,23 @@ class SceneControls:
         """Light name -> (3,) float64 world position at animation time `time`, for every
         orbit light: its live (dragged) angles plus its `orbit.speed` times `time`."""
         return {name: c.position(time) for name, c in self.lights.items()}
+
+
+def live_scene(controls: SceneControls) -> Scene:
+    """`controls.scene` with each orbit light at its live (dragged) angles and radius and the
+    camera at its live eye and target: the scene the window draws, for the CPU reference
+    (`eggscene explain` on it gives the window's numbers). A moving light keeps its speed, so
+    at time t it is where `light_positions(t)` puts it."""
+    scene = controls.scene
+    lights = []
+    for light in scene.lights:
+        c = controls.lights.get(light.name)
+        if c is not None and light.orbit is not None:
+            orbit = replace(light.orbit, azimuth=c.azimuth, elevation=c.elevation,
+                            radius=c.radius)  # fmt: skip
+            light = replace(light, orbit=orbit)
+        lights.append(light)
+    eye = tuple(float(v) for v in controls.camera.eye())
+    target = tuple(float(v) for v in controls.camera.target)
+    return replace(scene, lights=tuple(lights), camera=replace(scene.camera, eye=eye,
+                                                               target=target))  # fmt: skip

@@ -24,6 +24,7 @@ class View:
     hud: str = "full"  # one of HUD_MODES
     markers: bool = True
     normals: bool = False
+    orbits: bool = False  # Fig. 5 for every orbit light, not only the one dragged
     polygon_mode: str = "fill"
 
 

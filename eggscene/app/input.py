@@ -60,7 +60,9 @@ KEYS = (
     Key("MINUS", "coarser", "resolution /2", "-", also=("NUM_SUBTRACT",)),
     Key("S", "screenshot", "screenshot", "S"),
     Key("S", "save", "save orbits to file", "Ctrl+S", ctrl=True),
-    Key("ESCAPE", "quit", "quit", "Esc"),
+    Key("E", "pick", "/Ctrl+click: explain", "E"),
+    Key("O", "orbits", "orbit angles", "O"),
+    Key("ESCAPE", "quit", "quit (unpicks first)", "Esc"),
 )
 ACTIONS = {name: k.action for k in KEYS if not k.ctrl for name in (k.name, *k.also)}
 CTRL_ACTIONS = {name: k.action for k in KEYS if k.ctrl for name in (k.name, *k.also)}

@@ -20,19 +20,22 @@ from datetime import datetime
 from pathlib import Path
 from typing import TextIO
 
+import numpy as np
 import pyglet
 import pyglet.shapes
 import pyglet.text
 from PIL import Image
 from pyglet.window import key, mouse
 
-from eggscene.app import hud, save
-from eggscene.app.controllers import SceneControls
+from eggscene.app import hud, panel, save
+from eggscene.app.controllers import SceneControls, live_scene
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, InputMap
 from eggscene.app.live import Live
 from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader
+from eggscene.cpu import explain
+from eggscene.gl import pick as gl_pick
 from eggscene.gl import screen
-from eggscene.gl.overlays import Overlays
+from eggscene.gl.overlays import Overlays, fig2_arrows, fig2_length
 from eggscene.gl.renderer import Renderer
 from eggscene.scene import Scene
 
@@ -46,6 +49,7 @@ HUD_REFRESH = 0.25  # seconds between frame-time updates on the HUD: readable, c
 ERROR_COLOR = (255, 110, 110, 255)
 MESSAGE_COLOR = (255, 255, 255, 255)
 MESSAGE_SECONDS = 4.0  # how long a message (the screenshot's path, a save) stays
+PANEL_BACK = (0, 0, 0, 170)
 
 
 def screenshot_path(scene_path: Path, now: datetime | None = None) -> Path:
@@ -126,6 +130,23 @@ class SceneWindow(pyglet.window.Window):
         )  # fmt: skip
         self._message_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
         self._message_until = 0.0
+        # The picked point (issue 11): Ctrl+click or E then a click asks for it; the next
+        # frame reads the depth there and the CPU reference explains it (`explain.pick`);
+        # then, when a light, the camera or the object moves, only that point is explained
+        # again (`explain.explain_kept`), not the whole frame.
+        self._pick_request: tuple[int, int] | None = None
+        self._pick_armed = False  # E was pressed: the next left click picks
+        self._picking = False  # the left button went down to pick: its drag moves nothing
+        self.kept: explain.Kept | None = None
+        self.explanation: explain.PixelExplanation | None = None
+        self.pick_updates = 0  # how many times the panel was recomputed (tests, bench)
+        self._pick_key: tuple | None = None
+        self._panel_batch = screen.Batch()
+        self._panel_labels: list[pyglet.text.Label] = []
+        self._panel_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=PANEL_BACK)
+        self._tip_batch = screen.Batch()
+        self._tip_labels: list[pyglet.text.Label] = []
+        self._arrows: list = []
         self.frame_interval = refresh_interval(self)
         # At the frame rate, not `schedule`'s every loop turn, which would spin a core.
         pyglet.clock.schedule_interval(self.update, self.frame_interval)
@@ -220,16 +241,25 @@ class SceneWindow(pyglet.window.Window):
     # -- events -----------------------------------------------------------------------------
 
     def on_mouse_press(self, x: int, y: int, button: int, modifiers: int) -> None:
+        if button == mouse.LEFT and (modifiers & key.MOD_CTRL or self._pick_armed):
+            self._pick_armed, self._picking = False, True
+            self._pick_request = (x, y)
+            return
         for bit, name in MOUSE_BUTTONS:
             if button & bit:
                 self.input.press(name)
 
     def on_mouse_release(self, x: int, y: int, button: int, modifiers: int) -> None:
+        if self._picking and button == mouse.LEFT:
+            self._picking = False
+            return
         for bit, name in MOUSE_BUTTONS:
             if button & bit:
                 self.input.release(name)
 
     def on_mouse_drag(self, x: int, y: int, dx: int, dy: int, buttons: int, modifiers: int) -> None:
+        if self._picking:
+            buttons &= ~mouse.LEFT
         self.input.drag(
             dx, dy, [name for bit, name in MOUSE_BUTTONS if buttons & bit],
             pan=bool(modifiers & key.MOD_SHIFT), height=self.height,
@@ -245,7 +275,15 @@ class SceneWindow(pyglet.window.Window):
             action = KEY_ACTIONS.get(symbol)
         file_scene = self.reloader.scene
         if action == "quit":
-            self.close()
+            if self.kept is not None:
+                self.clear_pick()
+            else:
+                self.close()
+        elif action == "pick":
+            self._pick_armed = True
+            self.say("click a point to explain it (Esc clears it)")
+        elif action == "orbits":
+            self._set_view(orbits=not self.state.orbits)
         elif action == "reset":
             self.controls.reset()
         elif action == "pause":
@@ -271,6 +309,109 @@ class SceneWindow(pyglet.window.Window):
         elif action == "screenshot":
             self._screenshot = True
         return pyglet.event.EVENT_HANDLED
+
+    # -- the picked point ----------------------------------------------------------------------
+
+    def clear_pick(self) -> None:
+        self.kept, self.explanation, self._pick_key, self._arrows = None, None, None, []
+        self._relabel(self._panel_labels, self._panel_batch, [], 0, 0)
+        self._relabel(self._tip_labels, self._tip_batch, [], 0, 0)
+
+    def _pick(self, x: int, y: int, view: np.ndarray, projection: np.ndarray) -> None:
+        """Pick what is drawn at window point (x, y) (bottom-left origin, pyglet's): the
+        depth buffer says whether anything is and where (unprojected, world space); the CPU
+        reference, on the scene as drawn, says what and why, as `eggscene explain` does."""
+        width, height = self.get_framebuffer_size()
+        fx = min(int(x * width / max(self.width, 1)), width - 1)  # HiDPI: framebuffer pixels
+        fy = min(int(y * height / max(self.height, 1)), height - 1)
+        depth = gl_pick.read_depth(fx, fy)
+        pixel = (fx, height - 1 - fy)  # top-left origin, as explain's --pixel
+        if depth >= gl_pick.BACKGROUND_DEPTH:
+            self.clear_pick()
+            self.say(f"pixel {pixel[0]},{pixel[1]}: the background; nothing picked")
+            return
+        world = gl_pick.unproject(fx, fy, depth, (width, height), view, projection)
+        e, kept = explain.pick(live_scene(self.controls), pixel, (width, height), self.time)
+        if kept is None or e.sample is None:  # a silhouette pixel the rasterisers split
+            self.clear_pick()
+            self.say(f"pixel {pixel[0]},{pixel[1]}: the background for the CPU reference")
+            return
+        self.kept, self._pick_key = kept, None
+        apart = float(np.linalg.norm(world - e.sample.point))
+        self.say(f"picked {e.object} at pixel {pixel[0]},{pixel[1]} of {width}x{height}: "
+                 f"P = {panel.vector(e.sample.point)}; the depth buffer's point is "
+                 f"{apart:.2g} from it")  # fmt: skip
+
+    def _update_pick(self, view: np.ndarray, positions: dict) -> None:
+        """Explain the kept point again if a light, the camera or the object moved."""
+        if self.kept is None:
+            return
+        items = self.scene.draw_items(self.time)
+        key = (id(self.scene), view.tobytes(),
+               tuple((n, p.tobytes()) for n, p in sorted(positions.items())),
+               items[self.kept.item].model_matrix.tobytes() if self.kept.item < len(items)
+               else None)  # fmt: skip
+        if key == self._pick_key:
+            return
+        self._pick_key = key
+        scene = live_scene(self.controls)
+        if self.kept.item >= len(items):  # a reload took the object away
+            self.clear_pick()
+            return
+        self.explanation = explain.explain_kept(scene, self.kept, self.time)
+        self.pick_updates += 1
+        sample = self.explanation.sample
+        self._arrows = fig2_arrows(sample, scene.lighting.model) if sample is not None else []
+        lines = panel.panel_lines(self.explanation, scene)
+        columns = max((len(line) for line in lines), default=0)
+        # Bottom right, growing upwards: under the egg, clear of the HUD at the top left.
+        m = self.margin
+        x = max(self.width - m - columns * self._char_width, m)
+        h = len(lines) * self._line_height
+        self._relabel(self._panel_labels, self._panel_batch, lines, x, h + 3 * m)
+        self._panel_back.position = (x - m, 2 * m)
+        self._panel_back.width = columns * self._char_width + 2 * m
+        self._panel_back.height = h + 2 * m
+
+    def _draw_fig2(self, view: np.ndarray, projection: np.ndarray) -> None:
+        """Fig. 2's arrows at the picked point and their names beside their tips."""
+        sample = self.explanation.sample if self.explanation is not None else None
+        if sample is None or not self._arrows:
+            return
+        fov = self.scene.camera.fov_y
+        self.overlays.draw_fig2(sample.point, self._arrows, fov, view, projection)
+        eye = np.linalg.inv(view)[:3, 3]
+        length = fig2_length(sample.point, eye, fov)
+        size = (self.width, self.height)
+        tips = [panel.window_point(sample.point + 1.08 * length * d, view, projection, size)
+                for _, d, _ in self._arrows]  # fmt: skip
+        shown = [(label, tip) for (label, _, _), tip in zip(self._arrows, tips, strict=True)
+                 if tip is not None]  # fmt: skip
+        self._relabel(self._tip_labels, self._tip_batch, [label for label, _ in shown], 0, 0)
+        for label, (_, (tx, ty)) in zip(self._tip_labels, shown, strict=True):
+            if (label.x, label.y) != (round(tx), round(ty)):
+                label.position = (round(tx), round(ty), 0)
+        self._tip_batch.draw()
+
+    def _relabel(self, labels: list, batch: object, lines: list[str], x: float,
+                 top: float) -> None:  # fmt: skip
+        """Make `labels` (in `batch`) show `lines` from `top` down at `x`, touching only the
+        labels that change (laying out a label is what costs)."""
+        while len(labels) > len(lines):
+            labels.pop().delete()
+        for i, line in enumerate(lines):
+            y = top - i * self._line_height
+            if i == len(labels):
+                labels.append(pyglet.text.Label(
+                    line, x=x, y=y, font_name=FONT, font_size=self.font_size,
+                    anchor_y="top", batch=batch,
+                ))  # fmt: skip
+                continue
+            label = labels[i]
+            if label.text != line:
+                label.text = line
+            if (label.x, label.y) != (x, y):
+                label.position = (x, y, 0)
 
     def _set_view(self, **changes: object) -> None:
         self.state = dataclasses.replace(self.state, **changes)
@@ -312,8 +453,16 @@ class SceneWindow(pyglet.window.Window):
             self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")
             self._draw_scene()
         self._fresh = False
+        if self._pick_request is not None:  # the scene's depth is in the buffer now
+            (px, py), self._pick_request = self._pick_request, None
+            self._pick(px, py, *self._camera)
+        self._update_pick(self._camera[0], self._positions)
+        self._draw_fig2(*self._camera)
         if self.show_hud:
             self._draw_hud(now)
+        if self._panel_labels:
+            self._panel_back.draw()
+            self._panel_batch.draw()
         if self.state.markers:  # over the HUD's box: a marker is dimmed only when its light is off
             camera = self.controls.camera
             view = camera.view_matrix()
@@ -338,6 +487,7 @@ class SceneWindow(pyglet.window.Window):
         camera.aspect = width / max(height, 1)  # the zoom keeps the near plane's corners out
         view, projection = camera.view_matrix(), camera.projection_matrix(width / max(height, 1))
         positions = self.controls.light_positions(self.time)
+        self._camera, self._positions = (view, projection), positions
         self.renderer.draw(
             size=(width, height),
             time=self.time,

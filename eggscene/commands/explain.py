@@ -201,6 +201,10 @@ def _v(a) -> str:
     return "(" + ", ".join(_n(float(v)) for v in np.asarray(a)) + ")"
 
 
+# The window's panel (app.panel) prints its numbers with these, so that the two agree.
+number, vector = _n, _v
+
+
 def _light_text(part, material, lighting) -> list[str]:
     light = part.light
     model = lighting.model

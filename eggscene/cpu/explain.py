@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eggscene.cpu import reference
+from eggscene.cpu import raster, reference
+from eggscene.geometry import transform
 from eggscene.scene import Light, Material, Scene
 
 
@@ -267,3 +268,93 @@ def _mix(vertices: tuple[Sample, ...], point_eye: np.ndarray, normal_eye: np.nda
         unclamped=blend([v.unclamped for v in vertices]),
         clamped=blend([v.clamped for v in vertices]),
     )
+
+
+@dataclass(frozen=True, eq=False)
+class Kept:
+    """A picked surface point, kept so that it is explained again, alone, when a light or the
+    camera moves (`explain_kept`): the object, its triangle and the pixel's weights.
+
+    Attributes
+    ----------
+    item : index into ``scene.draw_items(time)``
+    positions, normals : (3, 3) float64, the triangle's corners and vertex normals, object
+        space (the float32 mesh's values, as the renderer uploads them)
+    weights : (3,) the pick's perspective-correct barycentric weights
+    pixel, size : where it was picked, (x, y) top-left origin, in an image of (width, height)
+    interior, edge_distance : the pick's, for the text
+    """
+
+    item: int
+    positions: np.ndarray
+    normals: np.ndarray
+    weights: np.ndarray
+    pixel: tuple[int, int]
+    size: tuple[int, int]
+    interior: bool = False
+    edge_distance: float = 0.0
+
+
+def pick(
+    scene: Scene, pixel: tuple[int, int], size: tuple[int, int] | None = None, time: float = 0.0
+) -> tuple[PixelExplanation, Kept | None]:
+    """`explain(scene, [pixel], size, time)` and what `explain_kept` needs to explain the same
+    surface point again (None on the background)."""
+    from eggscene import geometry
+
+    shapes = {item.node.shape for item in scene.draw_items(time)}
+    meshes = {shape: geometry.build(shape, np.float32) for shape in shapes}
+    drawn = reference.draw(scene, size, time, meshes=meshes)
+    width, height = drawn.size
+    x, y = pixel
+    if not (0 <= x < width and 0 <= y < height):
+        raise ValueError(f"pixel {x},{y} is outside the {width}x{height} image")
+    interior, _ = _interior(scene, drawn)
+    explanation = _explain_one(scene, drawn, interior, x, y)
+    if explanation.object is None:
+        return explanation, None
+    frags = drawn.fragments
+    k = int(np.searchsorted(frags.pixel, (height - 1 - y) * width + x))
+    triangle = int(frags.triangle[k])
+    index = int(drawn.triangle_item[triangle])
+    mesh = meshes[drawn.items[index].node.shape]
+    corners = mesh.triangles[triangle - int(drawn.triangle_offsets[index])].astype(np.int64)
+    kept = Kept(index, mesh.positions[corners].astype(np.float64),
+                mesh.normals[corners].astype(np.float64), np.array(frags.weights[k]),
+                (x, y), (width, height), bool(interior[y, x]),
+                float(frags.edge_distance[k]))  # fmt: skip
+    return explanation, kept
+
+
+def explain_kept(scene: Scene, kept: Kept, time: float = 0.0) -> PixelExplanation:
+    """The kept point explained again in `scene` (its lights and camera moved, say): the
+    same code as `explain` on a one-triangle, one-fragment draw, so the same formula; the
+    cost of one point, not of rasterising the frame."""
+    view = scene.camera.view_matrix()
+    items = tuple(scene.draw_items(time))
+    model_view = view @ items[kept.item].model_matrix
+    positions = kept.positions @ model_view[:3, :3].T + model_view[:3, 3]  # eye space
+    normals = kept.normals @ transform.normal_matrix(model_view).T  # eye space
+    width, height = kept.size
+    x, y = kept.pixel
+    fragments = raster.Fragments(
+        kept.size, np.array([(height - 1 - y) * width + x]), np.array([0]),
+        kept.weights[None], np.zeros(1), np.array([kept.edge_distance]),
+    )  # fmt: skip
+    drawn = reference.Drawn(
+        size=kept.size, view=view, lights=reference.eye_lights(scene.lights, view, time=time),
+        items=items, positions=positions, normals=normals,
+        triangles=np.array([[0, 1, 2]]), triangle_item=np.array([kept.item]),
+        offsets=np.array([0, 3]), triangle_offsets=np.array([0, 1]), fragments=fragments,
+    )  # fmt: skip
+    return _explain_one(scene, drawn, _Constant(kept.interior), x, y)
+
+
+class _Constant:
+    """An (H, W) mask that is `value` everywhere, without the array."""
+
+    def __init__(self, value: bool) -> None:
+        self.value = value
+
+    def __getitem__(self, index: object) -> bool:
+        return self.value

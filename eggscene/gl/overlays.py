@@ -35,6 +35,8 @@ CONE_LENGTH, CONE_RADIUS = 4.0, 1.6
 ARROW_LENGTH, ARROW_SHAFT, ARROW_HEAD, ARROW_HEAD_LENGTH = 5.0, 0.35, 1.1, 1.8
 SHADE_FLOOR = 0.4  # a cone's or an arrow's face seen edge-on, as a fraction of the colour
 OUTSIDE = 1.15  # a direction-only light's arrow ends this many scene radii from its centre
+FIG2_N, FIG2_V = (1.0, 1.0, 1.0), (0.62, 0.62, 0.62)  # N white, V grey; L, R the light's
+FIG2_LENGTH = 0.12  # Fig. 2's arrows: length as a fraction of the view's height at their depth
 NORMAL_LENGTH = 0.04  # normal segment length as a fraction of the object's diagonal
 MAX_NORMALS = 20_000  # more would be a solid brush; dense meshes show every k-th vertex
 
@@ -173,6 +175,32 @@ def _arrow() -> Mesh:
                    (ARROW_LENGTH, 0.0)], segments=12)  # fmt: skip
 
 
+def _thin_arrow() -> Mesh:
+    """Fig. 2's arrow: a thin shaft from the origin along +z, its tip at z = `ARROW_LENGTH`."""
+    neck = ARROW_LENGTH - 1.0
+    return _solid([(0.0, 0.0), (0.0, 0.12), (neck, 0.12), (neck, 0.4), (ARROW_LENGTH, 0.0)],
+                  segments=10)  # fmt: skip
+
+
+def fig2_arrows(sample: object, model: str) -> list[tuple[str, np.ndarray, tuple[float, ...]]]:
+    """The exercise's Fig. 2 at an explained point (`cpu.explain.Sample`): (label, unit
+    direction (3,) world space, colour) for N, V and per light L and R (H for blinn)."""
+    arrows = [("N", np.asarray(sample.normal), FIG2_N), ("V", np.asarray(sample.view), FIG2_V)]
+    second = "R" if model == "phong" else "H"
+    for part in sample.lights:
+        color = marker_color(part.light.diffuse, True)
+        arrows.append((f"L {part.light.name}", np.asarray(part.to_light), color))
+        pale = tuple(0.5 + 0.5 * c for c in color)  # R beside its L: the same hue, paler
+        arrows.append((f"{second} {part.light.name}", np.asarray(part.reflected), pale))
+    return [(label, d, c) for label, d, c in arrows if np.linalg.norm(d) > 0]
+
+
+def fig2_length(point: np.ndarray, eye: np.ndarray, fov_y: float) -> float:
+    """World length of Fig. 2's arrows at `point` (world space), seen from `eye`:
+    `FIG2_LENGTH` of the view's height there, so that they read the same at any zoom."""
+    return FIG2_LENGTH * 2 * math.tan(fov_y / 2) * max(float(np.linalg.norm(point - eye)), 1e-6)
+
+
 def frame(direction: np.ndarray) -> np.ndarray:
     """(3, 3) rotation, marker -> world space, whose third column is the unit `direction`."""
     z = np.asarray(direction, dtype=np.float64)
@@ -225,6 +253,7 @@ class Overlays:
             "spot": GpuMesh(_spot_marker()),
             "directional": GpuMesh(_arrow()),
         }
+        self._fig2 = GpuMesh(_thin_arrow())
         self._spheres: dict[int, tuple[Scene, tuple[np.ndarray, float]]] = {}
 
     def draw_markers(
@@ -295,6 +324,42 @@ class Overlays:
         size = scale * max(float(np.linalg.norm(center - eye)), 1e-6)
         return center, frame(direction), size
 
+    def draw_fig2(
+        self, point: np.ndarray, arrows: list, fov_y: float, view: np.ndarray,
+        projection: np.ndarray,
+    ) -> None:  # fmt: skip
+        """Fig. 2's `arrows` (`fig2_arrows`) from `point` (world space): uniforms only, the
+        arrow uploaded once. Depth-tested as the markers are (what the scene hides is
+        outlined), the filled pass pulled towards the eye by a polygon offset so that the
+        surface they stand on never covers their feet."""
+        eye = np.linalg.inv(view)[:3, 3]  # world space
+        size = fig2_length(point, eye, fov_y) / ARROW_LENGTH
+        program = self._markers
+        with _depth_tested():
+            program.use()
+            program.matrix("u_view_projection", _f32(projection @ view))
+            program.vec3("u_eye", _f32(eye))
+            program.vec3("u_center", _f32(point))
+            program.float("u_size", float(size))
+            program.float("u_shading", 1.0)
+            gl.glDepthMask(gl.GL_FALSE)
+            gl.glDepthFunc(gl.GL_GREATER)
+            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_LINE)
+            self._draw_arrows(arrows)
+            gl.glDepthMask(gl.GL_TRUE)
+            gl.glDepthFunc(gl.GL_LEQUAL)
+            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_FILL)
+            gl.glEnable(gl.GL_POLYGON_OFFSET_FILL)
+            gl.glPolygonOffset(-2.0, -64.0)
+            self._draw_arrows(arrows)
+            gl.glDisable(gl.GL_POLYGON_OFFSET_FILL)
+
+    def _draw_arrows(self, arrows: list) -> None:
+        for _, direction, color in arrows:
+            self._markers.matrix("u_frame", _f32(frame(direction)))
+            self._markers.vec3("u_color", _f32(color))
+            self._fig2.draw()
+
     def _sphere(self, scene: Scene) -> tuple[np.ndarray, float]:
         """`scene_sphere(scene)`, computed once per scene object (a reload makes a new one)."""
         cached = self._spheres.get(id(scene))
@@ -331,6 +396,7 @@ class Overlays:
         self._normals.delete()
         for mesh in self._shapes.values():
             mesh.delete()
+        self._fig2.delete()
 
 
 def _f32(values: object) -> np.ndarray:

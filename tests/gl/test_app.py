@@ -11,6 +11,7 @@ import types
 from collections.abc import Iterator
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from eggscene.app.reload import FileWatcher
@@ -131,3 +132,93 @@ def test_the_huds_text_follows_the_displays_scale(gl_context, tmp_path: Path, mo
             shared.set_current()
     assert cells[2.0][0] == pytest.approx(2 * cells[1.0][0], rel=0.15)
     assert cells[2.0][1] == pytest.approx(2 * cells[1.0][1], rel=0.15)
+
+
+def _ctrl_click(win: object, x: int, y: int) -> None:
+    """A Ctrl+left click at window point (x, y) (bottom-left origin), then the frame that
+    reads the depth there."""
+    from pyglet.window import key, mouse
+
+    win.on_mouse_press(x, y, mouse.LEFT, key.MOD_CTRL)
+    win.on_mouse_release(x, y, mouse.LEFT, key.MOD_CTRL)
+    win.on_draw()
+
+
+def test_a_ctrl_click_on_the_egg_picks_it_and_shows_explains_numbers(window: object):
+    from eggscene.app.controllers import live_scene
+    from eggscene.app.panel import panel_lines
+    from eggscene.cpu.explain import explain
+
+    _ctrl_click(window, 400, 500)  # 300 px from the top, on the egg
+    assert window.kept is not None and window.explanation.object == "egg"
+    (fresh,) = explain(live_scene(window.controls), [(400, 299)], (800, 800), window.time)
+    lines = [label.text for label in window._panel_labels]
+    assert lines == panel_lines(fresh, window.scene) and lines[0].startswith("egg at pixel 400,299")
+    assert "picked egg at pixel 400,299" in window.out.getvalue()
+
+    _ctrl_click(window, 5, 5)  # the background clears it
+    assert window.kept is None and window._panel_labels == []
+
+
+def test_escape_clears_the_pick_before_it_quits(window: object):
+    from pyglet.window import key
+
+    _ctrl_click(window, 400, 500)
+    window.on_key_press(key.ESCAPE, 0)
+    assert window.kept is None and not window.has_exit, "the first Esc clears"
+
+
+def test_e_then_a_plain_click_picks_and_its_drag_moves_no_light(window: object):
+    from pyglet.window import key, mouse
+
+    blue = window.controls.lights["blue"].azimuth
+    window.on_key_press(key.E, 0)
+    window.on_mouse_press(400, 500, mouse.LEFT, 0)
+    window.on_mouse_drag(420, 500, 20, 0, mouse.LEFT, 0)
+    window.on_mouse_release(420, 500, mouse.LEFT, 0)
+    window.on_draw()
+    assert window.explanation.object == "egg"
+    assert window.controls.lights["blue"].azimuth == blue, "the picking click drags nothing"
+
+
+def test_dragging_a_light_updates_the_panel_once_per_change(window: object):
+    from pyglet.window import mouse
+
+    from eggscene.app.controllers import live_scene
+    from eggscene.cpu.explain import explain
+
+    _ctrl_click(window, 400, 500)
+    before = window.pick_updates
+    window.on_draw()
+    assert window.pick_updates == before, "nothing moved: not recomputed"
+    window.on_mouse_drag(400, 400, 20, 0, mouse.LEFT, 0)  # the blue light
+    window.on_draw()
+    assert window.pick_updates == before + 1
+    (fresh,) = explain(live_scene(window.controls), [(400, 299)], (800, 800), window.time)
+    got = window.explanation.sample.lights[0]
+    assert got.light.name == "blue"
+    np.testing.assert_allclose(got.diffuse, fresh.sample.lights[0].diffuse, rtol=1e-12)
+
+
+def test_fig2s_normal_arrow_is_drawn_where_n_projects(window: object):
+    from eggscene.app.panel import window_point
+    from eggscene.gl import screen
+    from eggscene.gl.overlays import fig2_length
+
+    window.show_hud = False
+    window.on_draw()
+    plain = screen.read_framebuffer(800, 800).astype(int)
+    _ctrl_click(window, 400, 500)
+    shot = screen.read_framebuffer(800, 800).astype(int)
+    sample = window.explanation.sample
+    view, projection = window._camera
+    eye = np.linalg.inv(view)[:3, 3]
+    # Half way up N: the arrow's shaft, white, over the blue egg.
+    mid = sample.point + 0.5 * fig2_length(sample.point, eye, window.scene.camera.fov_y) * (
+        sample.normal
+    )
+    x, y = window_point(mid, view, projection, (800, 800))
+    patch = shot[799 - round(y) - 1 : 799 - round(y) + 2, round(x) - 1 : round(x) + 2]
+    before = plain[799 - round(y) - 1 : 799 - round(y) + 2, round(x) - 1 : round(x) + 2]
+    assert patch.min(axis=2).max() > 200, "a white pixel of N's shaft near its projection"
+    assert before.min(axis=2).max() < 120, "not there without the pick"

@@ -141,7 +141,7 @@ lights: [{name: key, orbit: {radius: 3}, control: {button: middle, degrees_per_p
 def test_the_issues_keys_are_all_bound():
     assert [k.shown for k in KEYS] == [
         "R", "Home", "Space", "H", "L", "N", "W", "P", "F", "G", "M", "+", "-", "S", "Ctrl+S",
-        "Esc",
+        "E", "O", "Esc",
     ]  # fmt: skip
     assert len(set(ACTIONS.values())) + len(set(CTRL_ACTIONS.values())) == len(KEYS)
     assert ACTIONS["EQUAL"] == ACTIONS["PLUS"] == "finer" and CTRL_ACTIONS == {"S": "save"}

@@ -8,6 +8,10 @@ import numpy as np
 from pyglet import gl
 
 from eggscene.geometry.mesh import Mesh
+from eggscene.gl.raw import raw
+
+_BIND_VERTEX_ARRAY = raw(gl.glBindVertexArray)
+_DRAW_ELEMENTS = raw(gl.glDrawElements)
 
 POSITION, NORMAL = 0, 1
 """The attribute locations of every program that draws a `GpuMesh` (`lit_vertex.glsl`,
@@ -61,8 +65,8 @@ class GpuMesh:
 
     def draw(self) -> None:
         """Draw its triangles (with the program in use)."""
-        gl.glBindVertexArray(self.vao)
-        gl.glDrawElements(gl.GL_TRIANGLES, self.index_count, gl.GL_UNSIGNED_INT, 0)
+        _BIND_VERTEX_ARRAY(self.vao)  # each frame: unchecked (Renderer.draw checks once)
+        _DRAW_ELEMENTS(gl.GL_TRIANGLES, self.index_count, gl.GL_UNSIGNED_INT, 0)
 
     def draw_points(self) -> None:
         """Draw each vertex once, as a point (with the program in use; the normals overlay

@@ -19,16 +19,24 @@ import numpy as np
 from pyglet import gl
 from pyglet.graphics.shader import Shader, ShaderException, ShaderProgram
 
+from eggscene.gl.raw import raw
 from eggscene.shading.assemble import ShaderSource, program_sources
 from eggscene.shading.diagnostics import format_compile_error
 from eggscene.shading.program import ProgramKey, ShaderError
 
 _FLOAT_P = ctypes.POINTER(gl.GLfloat)
+# Uniforms are set each frame: without pyglet's per-call glGetError (see `eggscene.gl.raw`;
+# `Renderer.draw` checks once per frame).
 _SETTERS = {  # (setter, floats each)
-    "vec4": (gl.glUniform4fv, 4),
-    "vec3": (gl.glUniform3fv, 3),
-    "float": (gl.glUniform1fv, 1),
+    "vec4": (raw(gl.glUniform4fv), 4),
+    "vec3": (raw(gl.glUniform3fv), 3),
+    "float": (raw(gl.glUniform1fv), 1),
 }
+_USE_PROGRAM = raw(gl.glUseProgram)
+_UNIFORM_1F = raw(gl.glUniform1f)
+_UNIFORM_1I = raw(gl.glUniform1i)
+_MATRIX_4 = raw(gl.glUniformMatrix4fv)
+_MATRIX_3 = raw(gl.glUniformMatrix3fv)
 
 
 def _driver_log(error: ShaderException) -> str:
@@ -101,6 +109,9 @@ class Program:
         self.locations = {
             name: gl.glGetUniformLocation(self.program.id, name.encode()) for name in names
         }
+        # location -> the value last set through this object: a program keeps its uniforms,
+        # so setting the same value again is skipped (set them through these setters only)
+        self._set: dict[int, object] = {}
         missing = [name for name in names if self.locations[name] < 0]
         if missing:
             self.program.delete()
@@ -111,7 +122,14 @@ class Program:
             )
 
     def use(self) -> None:
-        gl.glUseProgram(self.program.id)
+        _USE_PROGRAM(self.program.id)
+
+    def _unchanged(self, location: int, value: object) -> bool:
+        """Whether `value` is what `location` was last set to; else remember it."""
+        if self._set.get(location) == value:
+            return True
+        self._set[location] = value
+        return False
 
     def set(self, name: str, glsl_type: str, values: np.ndarray) -> None:
         """Set a uniform of `glsl_type` ('vec4', 'vec3' or 'float'), or an array of them, from
@@ -121,6 +139,8 @@ class Program:
         in a program without specular)."""
         location = self.locations.get(name)
         if location is not None and values.size:
+            if self._unchanged(location, (glsl_type, values.tobytes())):
+                return
             setter, size = _SETTERS[glsl_type]
             setter(location, values.size // size, values.ctypes.data_as(_FLOAT_P))
 
@@ -131,22 +151,22 @@ class Program:
     def float(self, name: str, value: float) -> None:
         """Set a float uniform (skipped as `set`)."""
         location = self.locations.get(name)
-        if location is not None:
-            gl.glUniform1f(location, value)
+        if location is not None and not self._unchanged(location, ("f", value)):
+            _UNIFORM_1F(location, value)
 
     def integer(self, name: str, value: int) -> None:
         """Set an int uniform (skipped as `set`)."""
         location = self.locations.get(name)
-        if location is not None:
-            gl.glUniform1i(location, value)
+        if location is not None and not self._unchanged(location, ("i", value)):
+            _UNIFORM_1I(location, value)
 
     def matrix(self, name: str, m: np.ndarray) -> None:
         """Set a mat3 or mat4 uniform from a row-major (3, 3) or (4, 4) float32 array
         (skipped as `set`)."""
         location = self.locations.get(name)
-        if location is None:
+        if location is None or self._unchanged(location, (m.shape, m.tobytes())):
             return
-        setter = gl.glUniformMatrix4fv if m.shape == (4, 4) else gl.glUniformMatrix3fv
+        setter = _MATRIX_4 if m.shape == (4, 4) else _MATRIX_3
         setter(location, 1, gl.GL_TRUE, m.ctypes.data_as(_FLOAT_P))
 
     def delete(self) -> None:

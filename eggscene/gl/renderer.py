@@ -38,12 +38,53 @@ from eggscene.geometry import transform
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl.buffers import GpuMesh
 from eggscene.gl.program import LitProgram
+from eggscene.gl.raw import check, raw
 from eggscene.gl.state import SavedState
-from eggscene.scene import Material, Scene, Shape
+from eggscene.scene import Material, Node, Scene, Shape
 from eggscene.shading import lights, uploads
 from eggscene.shading.program import ProgramKey
 
 POLYGON_MODES = {"fill": gl.GL_FILL, "line": gl.GL_LINE, "point": gl.GL_POINT}
+
+# called every frame: without pyglet's per-call glGetError; `draw` checks once at its end
+_VIEWPORT = raw(gl.glViewport)
+_CLEAR_COLOR = raw(gl.glClearColor)
+_CLEAR = raw(gl.glClear)
+_ENABLE = raw(gl.glEnable)
+_DISABLE = raw(gl.glDisable)
+_DEPTH_FUNC = raw(gl.glDepthFunc)
+_POLYGON_MODE = raw(gl.glPolygonMode)
+_CULL_FACE = raw(gl.glCullFace)
+_FRONT_FACE = raw(gl.glFrontFace)
+
+
+@dataclass(frozen=True, eq=False)
+class _Frame:
+    """A frame's camera: view (4, 4) float64, projection (4, 4) float32, the eye (3,) world
+    space and how far the near plane reaches (see `_near_plane_reach`)."""
+
+    view: np.ndarray
+    projection: np.ndarray
+    eye: np.ndarray
+    reach: float
+
+
+@dataclass(frozen=True, eq=False)
+class _Object:
+    """One object as drawn: its mesh, winding, culling and float32 uniforms."""
+
+    mesh: GpuMesh
+    front_face: int
+    cull: bool
+    model_view: np.ndarray
+    normal_matrix: np.ndarray
+    material: tuple[tuple[str, str, np.ndarray], ...]
+    shininess: tuple[tuple[str, float], ...]
+
+
+def _spins(node: Node) -> bool:
+    """Whether `node` or a node below it spins (its matrices change with time)."""
+    return node.spin is not None or any(_spins(child) for child in node.children)
 
 
 def _rgb(values: object) -> np.ndarray:
@@ -185,6 +226,17 @@ class Renderer:
         self.scene, self.key = scene, key
         self._uploaded = uploads.as_uploaded(scene)  # what the float32 uniforms can hold
         self._lights = _LightUniforms.of(self._uploaded, key)
+        # what `draw` keeps from one frame to the next while nothing it depends on changed
+        self._frame_cache: tuple[object, _Frame] | None = None
+        self._lights_cache: tuple[object, list] | None = None
+        self._objects_cache: tuple[object, list[_Object]] | None = None
+        self._background = tuple(self._uploaded.window.background)
+        self._global_ambient = _rgb(self._uploaded.lighting.global_ambient)
+        self._lights_move = any(
+            light.orbit is not None and light.orbit.speed is not None
+            for light in self._uploaded.enabled_lights
+        )
+        self._spins = any(_spins(node) for node in self._uploaded.objects)
 
     def light_positions_eye(
         self,
@@ -250,72 +302,131 @@ class Renderer:
         culling, polygon mode, program, vertex array) is restored before it returns.
         """
         width, height = size
-        scene = self._uploaded
-        if camera is None:
-            view = scene.camera.view_matrix()
-            projection = scene.camera.projection_matrix(width / height)
-        else:
-            view, projection = (np.asarray(m, dtype=np.float64) for m in camera)
+        frame = self._frame(size, camera)
         lit = self.program
         with SavedState():
-            gl.glViewport(0, 0, width, height)
+            _VIEWPORT(0, 0, width, height)
             if clear:
-                gl.glClearColor(*scene.window.background, 1.0)
-                gl.glClear(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
-            gl.glEnable(gl.GL_DEPTH_TEST)
-            gl.glDepthFunc(gl.GL_LESS)
-            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, POLYGON_MODES[polygon_mode])
+                _CLEAR_COLOR(*self._background, 1.0)
+                _CLEAR(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)
+            _ENABLE(gl.GL_DEPTH_TEST)
+            _DEPTH_FUNC(gl.GL_LESS)
+            _POLYGON_MODE(gl.GL_FRONT_AND_BACK, POLYGON_MODES[polygon_mode])
             lit.use()
-            lit.matrix("u_projection", projection.astype(np.float32))
-            lit.vec3("u_global_ambient", _rgb(scene.lighting.global_ambient))
-            geometry_eye = dict(
-                zip(lights.PER_FRAME, self.eye_light_geometry(view, light_positions, time),
-                    strict=True)
-            )  # eye space: (N, 4) positions, (N, 3) spot axes
-            for member in self._lights.per_frame:
-                for i, value in enumerate(geometry_eye[member]):
-                    lit.set(lights.uniform_name(i, member), member.glsl_type, value)
+            lit.matrix("u_projection", frame.projection)
+            lit.vec3("u_global_ambient", self._global_ambient)
+            for name, glsl_type, value in self._per_frame_lights(frame, light_positions, time):
+                lit.set(name, glsl_type, value)
             if self._holds.get(self.key) is not self._lights:  # a program keeps its uniforms
                 for name, glsl_type, value in self._lights.values:
                     lit.set(name, glsl_type, value)
                 self._holds[self.key] = self._lights
-            gl.glCullFace(gl.GL_BACK)
-            eye = np.linalg.inv(view)[:3, 3]  # world space
-            reach = _near_plane_reach(projection)
+            _CULL_FACE(gl.GL_BACK)
             self.culled_draws = 0
-            for item in scene.draw_items(time):
-                model_view = view @ item.model_matrix  # object -> eye space
-                mesh = self._meshes[item.node.shape]
-                # A mirroring transform (negative scale) turns the triangles' counter-clockwise
-                # winding clockwise on screen: the front faces (for culling) are then the
-                # clockwise ones. Flat shading's face normal checks the same sign itself.
-                mirrored = np.linalg.det(model_view[:3, :3]) < 0
-                gl.glFrontFace(gl.GL_CW if mirrored else gl.GL_CCW)
-                # Culling a closed mesh seen from outside changes no pixel and halves
-                # llvmpipe's frame (the back faces are never shaded); wireframe and points
-                # show every edge, as in the earlier labs.
-                cull = (
-                    mesh.closed
-                    and polygon_mode == "fill"
-                    and _eye_outside(mesh.bounds, item.model_matrix, eye, reach)
-                )
-                (gl.glEnable if cull else gl.glDisable)(gl.GL_CULL_FACE)
-                self.culled_draws += cull
-                lit.matrix("u_model_view", model_view.astype(np.float32))
-                lit.matrix("u_normal_matrix", _normal_matrix(model_view))
-                self._set_material(lit, item.node.material)
-                if self.key.two_sided:
-                    self._set_material(lit, item.node.back_material or item.node.material,
-                                       "u_back_")
-                mesh.draw()
+            for obj in self._objects(frame, time, polygon_mode):
+                _FRONT_FACE(obj.front_face)
+                (_ENABLE if obj.cull else _DISABLE)(gl.GL_CULL_FACE)
+                self.culled_draws += obj.cull
+                lit.matrix("u_model_view", obj.model_view)
+                lit.matrix("u_normal_matrix", obj.normal_matrix)
+                for name, glsl_type, value in obj.material:
+                    lit.set(name, glsl_type, value)
+                for name, value in obj.shininess:
+                    lit.float(name, value)
+                obj.mesh.draw()
+        check("Renderer.draw")
 
-    def _set_material(self, lit: LitProgram, material: Material, prefix: str = "u_") -> None:
-        lit.vec3(f"{prefix}ka", _rgb(material.ambient))
-        lit.vec3(f"{prefix}kd", _rgb(material.diffuse))
-        lit.vec3(f"{prefix}ks", _rgb(material.specular))
-        lit.vec3(f"{prefix}ke", _rgb(material.emission))
+    def _frame(self, size: tuple[int, int], camera: object) -> _Frame:
+        """The view and projection of this frame, and what follows from them, cached while
+        the camera (the scene's, or the given matrices) and the size stay the same."""
+        if camera is None:
+            key: tuple = size
+        else:
+            view, projection = (np.asarray(m, dtype=np.float64) for m in camera)
+            key = (size, view.tobytes(), projection.tobytes())
+        if self._frame_cache is not None and self._frame_cache[0] == key:
+            return self._frame_cache[1]
+        if camera is None:
+            width, height = size
+            view = self._uploaded.camera.view_matrix()
+            projection = self._uploaded.camera.projection_matrix(width / height)
+        frame = _Frame(
+            view,
+            projection.astype(np.float32),
+            np.linalg.inv(view)[:3, 3],  # the eye, world space
+            _near_plane_reach(projection),
+        )
+        self._frame_cache = (key, frame)
+        return frame
+
+    def _per_frame_lights(
+        self, frame: _Frame, light_positions: Mapping[str, object] | None, time: float
+    ) -> list[tuple[str, str, np.ndarray]]:
+        """(uniform, GLSL type, float32 value) of the lights' eye-space members, cached while
+        the view is the same (and the time, when a light moves; no dragged positions)."""
+        key = None
+        if not light_positions:
+            key = (frame, time if self._lights_move else None)
+            if self._lights_cache is not None and self._lights_cache[0] == key:
+                return self._lights_cache[1]
+        geometry_eye = dict(
+            zip(lights.PER_FRAME, self.eye_light_geometry(frame.view, light_positions, time),
+                strict=True)
+        )  # eye space: (N, 4) positions, (N, 3) spot axes
+        values = [
+            (lights.uniform_name(i, member), member.glsl_type, value)
+            for member in self._lights.per_frame
+            for i, value in enumerate(geometry_eye[member])
+        ]
+        if key is not None:
+            self._lights_cache = (key, values)
+        return values
+
+    def _objects(self, frame: _Frame, time: float, polygon_mode: str) -> list[_Object]:
+        """What each object is drawn with, cached while the view, the polygon mode and (when
+        a node spins) the time are the same."""
+        key = (frame, polygon_mode, time if self._spins else None)
+        if self._objects_cache is not None and self._objects_cache[0] == key:
+            return self._objects_cache[1]
+        view, eye, reach = frame.view, frame.eye, frame.reach
+        objects = []
+        for item in self._uploaded.draw_items(time):
+            model_view = view @ item.model_matrix  # object -> eye space
+            mesh = self._meshes[item.node.shape]
+            # A mirroring transform (negative scale) turns the triangles' counter-clockwise
+            # winding clockwise on screen: the front faces (for culling) are then the
+            # clockwise ones. Flat shading's face normal checks the same sign itself.
+            mirrored = np.linalg.det(model_view[:3, :3]) < 0
+            # Culling a closed mesh seen from outside changes no pixel and halves
+            # llvmpipe's frame (the back faces are never shaded); wireframe and points
+            # show every edge, as in the earlier labs.
+            cull = bool(
+                mesh.closed
+                and polygon_mode == "fill"
+                and _eye_outside(mesh.bounds, item.model_matrix, eye, reach)
+            )
+            material, shininess = self._material(item.node.material)
+            if self.key.two_sided:
+                back = self._material(item.node.back_material or item.node.material, "u_back_")
+                material, shininess = material + back[0], shininess + back[1]
+            objects.append(_Object(
+                mesh, gl.GL_CW if mirrored else gl.GL_CCW, cull,
+                model_view.astype(np.float32), _normal_matrix(model_view), material, shininess,
+            ))  # fmt: skip
+        self._objects_cache = (key, objects)
+        return objects
+
+    def _material(
+        self, material: Material, prefix: str = "u_"
+    ) -> tuple[tuple[tuple[str, str, np.ndarray], ...], tuple[tuple[str, float], ...]]:
+        """A material's vec3 uniforms and its shininess, as uploaded."""
+        vec3s = tuple(
+            (f"{prefix}{name}", "vec3", _rgb(getattr(material, field)))
+            for name, field in (("ka", "ambient"), ("kd", "diffuse"), ("ks", "specular"),
+                                ("ke", "emission"))
+        )  # fmt: skip
         # as_uploaded's material: n <= float32's largest (inf would make pow(1, n) NaN)
-        lit.float(f"{prefix}shininess", self._uploaded.lighting.shininess(material))
+        return vec3s, ((f"{prefix}shininess", self._uploaded.lighting.shininess(material)),)
 
     def delete(self) -> None:
         """Free the programs and buffers (in this renderer's context)."""

@@ -33,9 +33,10 @@ from eggscene.app.input import ACTIONS, CTRL_ACTIONS, InputMap
 from eggscene.app.live import Live
 from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader
 from eggscene.cpu import explain
+from eggscene.geometry.transform import angle_at
 from eggscene.gl import pick as gl_pick
 from eggscene.gl import screen
-from eggscene.gl.overlays import Overlays, fig2_arrows, fig2_length
+from eggscene.gl.overlays import Overlays, fig2_arrows, fig2_length, fig5_labels, marker_color
 from eggscene.gl.renderer import Renderer
 from eggscene.scene import Scene
 
@@ -147,6 +148,8 @@ class SceneWindow(pyglet.window.Window):
         self._tip_batch = screen.Batch()
         self._tip_labels: list[pyglet.text.Label] = []
         self._arrows: list = []
+        self._fig5_batch = screen.Batch()
+        self._fig5_labels: list[pyglet.text.Label] = []
         self.frame_interval = refresh_interval(self)
         # At the frame rate, not `schedule`'s every loop turn, which would spin a core.
         pyglet.clock.schedule_interval(self.update, self.frame_interval)
@@ -393,6 +396,33 @@ class SceneWindow(pyglet.window.Window):
                 label.position = (round(tx), round(ty), 0)
         self._tip_batch.draw()
 
+    def _draw_fig5(self, view: np.ndarray, projection: np.ndarray) -> None:
+        """Fig. 5 for the lights being dragged (every orbit light with `O`)."""
+        dragged = set(self.input.dragging())
+        orbits, texts = [], []
+        for light in self.scene.lights:
+            c = self.controls.lights.get(light.name)
+            if c is None or not (self.state.orbits or light.name in dragged):
+                continue
+            # The live angles, plus the speed times the time for a moving light (as `position`).
+            azimuth = c.azimuth + angle_at(c.speeds[0], self.time)
+            elevation = c.elevation + angle_at(c.speeds[1], self.time)
+            color = marker_color(light.diffuse, light.enabled)
+            orbits.append((c.center, c.radius, azimuth, elevation, color))
+            if self.show_hud:  # text, as the HUD's: none with the HUD off (H), arcs only
+                texts += fig5_labels(c.center, c.radius, azimuth, elevation)
+        if not orbits and not self._fig5_labels:
+            return
+        self.overlays.draw_fig5(orbits, view, projection)
+        size = (self.width, self.height)
+        placed = [(t, panel.window_point(p, view, projection, size)) for t, p in texts]
+        placed = [(t, p) for t, p in placed if p is not None]
+        self._relabel(self._fig5_labels, self._fig5_batch, [t for t, _ in placed], 0, 0)
+        for label, (_, (px, py)) in zip(self._fig5_labels, placed, strict=True):
+            if (label.x, label.y) != (round(px), round(py)):
+                label.position = (round(px), round(py), 0)
+        self._fig5_batch.draw()
+
     def _relabel(self, labels: list, batch: object, lines: list[str], x: float,
                  top: float) -> None:  # fmt: skip
         """Make `labels` (in `batch`) show `lines` from `top` down at `x`, touching only the
@@ -458,6 +488,7 @@ class SceneWindow(pyglet.window.Window):
             self._pick(px, py, *self._camera)
         self._update_pick(self._camera[0], self._positions)
         self._draw_fig2(*self._camera)
+        self._draw_fig5(*self._camera)
         if self.show_hud:
             self._draw_hud(now)
         if self._panel_labels:

@@ -71,6 +71,37 @@ _MARKER_UNIFORMS = (
     "u_view_projection", "u_center", "u_frame", "u_size", "u_color", "u_eye", "u_shading"
 )  # fmt: skip
 
+_ARC_VERTEX = """#version 330 core
+// Fig. 5: one static strip of parameters t in [0, 1] drawn as a circle's arc or a segment.
+layout(location = 0) in vec3 a_position;  // x: t
+uniform mat4 u_view_projection;  // world -> clip space
+uniform vec3 u_center;  // world space
+uniform vec3 u_x;       // world space, unit: angle 0 (or the segment's direction)
+uniform vec3 u_y;       // world space, unit: angle pi/2
+uniform float u_radius; // world units
+uniform float u_start;  // radians
+uniform float u_sweep;  // radians; 0: the segment from the centre along u_x
+void main() {
+    float t = a_position.x;
+    float a = u_start + t * u_sweep;
+    vec3 p = u_sweep == 0.0 ? u_center + t * u_radius * u_x
+                            : u_center + u_radius * (cos(a) * u_x + sin(a) * u_y);
+    gl_Position = u_view_projection * vec4(p, 1.0);
+}
+"""
+_ARC_FRAGMENT = """#version 330 core
+uniform vec3 u_color;
+out vec4 color;
+void main() { color = vec4(u_color, 1.0); }
+"""
+_ARC_UNIFORMS = (
+    "u_view_projection", "u_center", "u_x", "u_y", "u_radius", "u_start", "u_sweep", "u_color"
+)  # fmt: skip
+ARC_STEPS = 96  # segments of a full circle's strip
+SPHERE_LATITUDES, SPHERE_MERIDIANS = 5, 8  # Fig. 5's wireframe sphere
+ANGLE_ARC = 0.35  # the angle arcs' radius, as a fraction of the orbit's
+SPHERE_DIM = 0.35  # the sphere's lines, as a fraction of the light's colour
+
 _NORMAL_VERTEX = """#version 330 core
 layout(location = 0) in vec3 a_position;  // object space, the renderer's mesh
 layout(location = 1) in vec3 a_normal;    // object space
@@ -195,6 +226,23 @@ def fig2_arrows(sample: object, model: str) -> list[tuple[str, np.ndarray, tuple
     return [(label, d, c) for label, d, c in arrows if np.linalg.norm(d) > 0]
 
 
+def fig5_labels(center: object, radius: float, azimuth: float,
+                elevation: float) -> list[tuple[str, np.ndarray]]:  # fmt: skip
+    """Where Fig. 5's angles are written: (text, world point beside its arc's middle); the
+    angles in degrees, as the HUD gives them (azimuth in [0, 360), elevation signed)."""
+    c = np.asarray(center, dtype=np.float64)
+    r = ANGLE_ARC * radius * 1.5
+    mid = azimuth / 2
+    at_az = c + r * np.array([math.cos(mid), 0.0, math.sin(mid)])
+    e = elevation / 2
+    at_el = c + 1.15 * r * np.array([math.cos(azimuth) * math.cos(e), math.sin(e),
+                                     math.sin(azimuth) * math.cos(e)])  # fmt: skip
+    az_deg = math.degrees(azimuth) % 360.0
+    el_deg = math.degrees(elevation) % 360.0
+    el_deg = el_deg - 360.0 if el_deg > 180.0 else el_deg
+    return [(f"az {az_deg:.1f}\N{DEGREE SIGN}", at_az), (f"el {el_deg:.1f}\N{DEGREE SIGN}", at_el)]
+
+
 def fig2_length(point: np.ndarray, eye: np.ndarray, fov_y: float) -> float:
     """World length of Fig. 2's arrows at `point` (world space), seen from `eye`:
     `FIG2_LENGTH` of the view's height there, so that they read the same at any zoom."""
@@ -254,6 +302,16 @@ class Overlays:
             "directional": GpuMesh(_arrow()),
         }
         self._fig2 = GpuMesh(_thin_arrow())
+        self._arcs = Program(
+            (
+                inline_source("arc_vertex", "vertex", _ARC_VERTEX),
+                inline_source("arc_fragment", "fragment", _ARC_FRAGMENT),
+            ),
+            _ARC_UNIFORMS,
+        )
+        t = np.linspace(0.0, 1.0, ARC_STEPS + 1, dtype=np.float32)
+        strip = np.column_stack([t, np.zeros_like(t), np.zeros_like(t)])
+        self._strip = GpuMesh(Mesh(strip, strip.copy(), np.array([[0, 1, 2]], np.uint32)))
         self._spheres: dict[int, tuple[Scene, tuple[np.ndarray, float]]] = {}
 
     def draw_markers(
@@ -360,6 +418,51 @@ class Overlays:
             self._markers.vec3("u_color", _f32(color))
             self._fig2.draw()
 
+    def draw_fig5(
+        self, orbits: list, view: np.ndarray, projection: np.ndarray
+    ) -> None:
+        """The exercise's Fig. 5 for each of `orbits`, (centre (3,) world space, radius,
+        azimuth, elevation (radians), colour): the orbit's sphere as a thin wireframe, the
+        radius to the light and its foot in the horizontal plane, the azimuth arc (from +x
+        towards +z, in that plane) and the elevation arc. Uniforms only."""
+        program = self._arcs
+        x_axis, y_axis, z_axis = np.eye(3)
+        with _depth_tested():
+            program.use()
+            program.matrix("u_view_projection", _f32(projection @ view))
+            for center, radius, azimuth, elevation, color in orbits:
+                center = np.asarray(center, dtype=np.float64)
+                dim = tuple(SPHERE_DIM * c for c in color)
+                for i in range(1, SPHERE_LATITUDES + 1):
+                    lat = math.pi * (i / (SPHERE_LATITUDES + 1) - 0.5)
+                    self._arc(center + radius * math.sin(lat) * y_axis, radius * math.cos(lat),
+                              x_axis, z_axis, 0.0, 2 * math.pi, dim)  # fmt: skip
+                for i in range(SPHERE_MERIDIANS):
+                    a = math.pi * i / SPHERE_MERIDIANS
+                    meridian = math.cos(a) * x_axis + math.sin(a) * z_axis
+                    self._arc(center, radius, meridian, y_axis, 0.0, 2 * math.pi, dim)
+                foot = math.cos(azimuth) * x_axis + math.sin(azimuth) * z_axis  # unit
+                self._arc(center, radius, x_axis, z_axis, 0.0, 0.0, color)  # az = 0
+                self._arc(center, radius * math.cos(elevation), foot, z_axis, 0.0, 0.0, color)
+                ray = math.cos(elevation) * foot + math.sin(elevation) * y_axis
+                self._arc(center, radius, ray, z_axis, 0.0, 0.0, color)
+                r = ANGLE_ARC * radius
+                self._arc(center, r, x_axis, z_axis, 0.0, azimuth, color)
+                self._arc(center, r * 1.15, foot, y_axis, 0.0, elevation, color)
+
+    def _arc(self, center: np.ndarray, radius: float, x: np.ndarray, y: np.ndarray,
+             start: float, sweep: float, color: tuple) -> None:  # fmt: skip
+        program = self._arcs
+        program.vec3("u_center", _f32(center))
+        program.vec3("u_x", _f32(x))
+        program.vec3("u_y", _f32(y))
+        program.float("u_radius", float(radius))
+        program.float("u_start", float(start))
+        program.float("u_sweep", float(sweep))
+        program.vec3("u_color", _f32(color))
+        gl.glBindVertexArray(self._strip.vao)
+        gl.glDrawArrays(gl.GL_LINE_STRIP, 0, ARC_STEPS + 1)
+
     def _sphere(self, scene: Scene) -> tuple[np.ndarray, float]:
         """`scene_sphere(scene)`, computed once per scene object (a reload makes a new one)."""
         cached = self._spheres.get(id(scene))
@@ -397,6 +500,8 @@ class Overlays:
         for mesh in self._shapes.values():
             mesh.delete()
         self._fig2.delete()
+        self._arcs.delete()
+        self._strip.delete()
 
 
 def _f32(values: object) -> np.ndarray:

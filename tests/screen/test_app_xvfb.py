@@ -790,3 +790,28 @@ def test_a_driver_too_old_is_one_line_and_a_failure(xdisplay: str, override: dic
     assert "Traceback" not in result.stderr, result.stderr
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("eggscene run: "), result.stderr
+
+
+def test_a_ctrl_click_on_the_egg_shows_the_panel_with_explains_numbers(app: App):
+    """Issue 11: a real Ctrl+click picks the egg; the window says the point that `explain`
+    gives for that pixel, and the panel's text appears at the bottom right."""
+    from eggscene.commands.explain import vector
+    from eggscene.cpu.explain import explain
+
+    scene = load_scene(app.scene, [f"window.size=[{SIZE},{SIZE}]"])
+    (e,) = explain(scene, [(SIZE // 2, SIZE * 3 // 8)], (SIZE, SIZE))
+    before = app.grab()
+    app.xdotool("mousemove", "--window", app.window, SIZE // 2, SIZE * 3 // 8,
+                "keydown", "ctrl", "click", 1, "keyup", "ctrl")  # fmt: skip
+    deadline = time.monotonic() + 10
+    while "picked egg" not in app.stdout():
+        assert time.monotonic() < deadline, f"no pick; stderr:\n{app.stderr()}"
+        time.sleep(0.05)
+    assert f"picked egg at pixel {SIZE // 2},{SIZE * 3 // 8}" in app.stdout()
+    assert f"P = {vector(e.sample.point)}" in app.stdout()
+
+    def panel_text(image: np.ndarray) -> int:
+        corner = image[SIZE // 2 :, SIZE // 4 :]
+        return int((corner.min(axis=2) > 180).sum())
+
+    app.wait_for(lambda image: panel_text(image) > panel_text(before) + 200, "the panel")

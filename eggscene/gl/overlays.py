@@ -99,7 +99,9 @@ _ARC_UNIFORMS = (
 )  # fmt: skip
 ARC_STEPS = 96  # segments of a full circle's strip
 SPHERE_LATITUDES, SPHERE_MERIDIANS = 5, 8  # Fig. 5's wireframe sphere
-ANGLE_ARC = 0.35  # the angle arcs' radius, as a fraction of the orbit's
+ANGLE_ARC = 1.0  # the angle arcs' radius, as a fraction of the orbit's: on its sphere
+ANGLE_LABEL = 1.1  # where the angles are written, as a fraction of the orbit's radius
+HIDDEN_DIM = 0.45  # Fig. 5's radii and arcs where the scene hides them, of the light's colour
 SPHERE_DIM = 0.35  # the sphere's lines, as a fraction of the light's colour
 
 _NORMAL_VERTEX = """#version 330 core
@@ -231,11 +233,11 @@ def fig5_labels(center: object, radius: float, azimuth: float,
     """Where Fig. 5's angles are written: (text, world point beside its arc's middle); the
     angles in degrees, as the HUD gives them (azimuth in [0, 360), elevation signed)."""
     c = np.asarray(center, dtype=np.float64)
-    r = ANGLE_ARC * radius * 1.5
+    r = ANGLE_LABEL * radius
     mid = azimuth / 2
     at_az = c + r * np.array([math.cos(mid), 0.0, math.sin(mid)])
     e = elevation / 2
-    at_el = c + 1.15 * r * np.array([math.cos(azimuth) * math.cos(e), math.sin(e),
+    at_el = c + r * np.array([math.cos(azimuth) * math.cos(e), math.sin(e),
                                      math.sin(azimuth) * math.cos(e)])  # fmt: skip
     az_deg = math.degrees(azimuth) % 360.0
     el_deg = math.degrees(elevation) % 360.0
@@ -424,7 +426,11 @@ class Overlays:
         """The exercise's Fig. 5 for each of `orbits`, (centre (3,) world space, radius,
         azimuth, elevation (radians), colour): the orbit's sphere as a thin wireframe, the
         radius to the light and its foot in the horizontal plane, the azimuth arc (from +x
-        towards +z, in that plane) and the elevation arc. Uniforms only."""
+        towards +z, on the sphere's equator) and the elevation arc (up the meridian from the
+        foot to the light), both on the sphere through the light so that the object at the
+        centre does not swallow them. Depth-tested as the markers are: what the scene hides
+        of the radii and the arcs is drawn first, dimmed (`HIDDEN_DIM`), the visible part over
+        it in the light's colour; the sphere's wireframe only where it is seen. Uniforms only."""
         program = self._arcs
         x_axis, y_axis, z_axis = np.eye(3)
         with _depth_tested():
@@ -441,14 +447,32 @@ class Overlays:
                     a = math.pi * i / SPHERE_MERIDIANS
                     meridian = math.cos(a) * x_axis + math.sin(a) * z_axis
                     self._arc(center, radius, meridian, y_axis, 0.0, 2 * math.pi, dim)
-                foot = math.cos(azimuth) * x_axis + math.sin(azimuth) * z_axis  # unit
-                self._arc(center, radius, x_axis, z_axis, 0.0, 0.0, color)  # az = 0
-                self._arc(center, radius * math.cos(elevation), foot, z_axis, 0.0, 0.0, color)
-                ray = math.cos(elevation) * foot + math.sin(elevation) * y_axis
-                self._arc(center, radius, ray, z_axis, 0.0, 0.0, color)
-                r = ANGLE_ARC * radius
-                self._arc(center, r, x_axis, z_axis, 0.0, azimuth, color)
-                self._arc(center, r * 1.15, foot, y_axis, 0.0, elevation, color)
+            # The radii and the angles: hidden parts dimmed, without writing depth, then the
+            # visible parts over them.
+            gl.glDepthMask(gl.GL_FALSE)
+            gl.glDepthFunc(gl.GL_GREATER)
+            for center, radius, azimuth, elevation, color in orbits:
+                hidden = tuple(HIDDEN_DIM * c for c in color)
+                self._angles(np.asarray(center, dtype=np.float64), radius, azimuth, elevation,
+                             hidden)  # fmt: skip
+            gl.glDepthMask(gl.GL_TRUE)
+            gl.glDepthFunc(gl.GL_LEQUAL)
+            for center, radius, azimuth, elevation, color in orbits:
+                self._angles(np.asarray(center, dtype=np.float64), radius, azimuth, elevation,
+                             color)  # fmt: skip
+
+    def _angles(self, center: np.ndarray, radius: float, azimuth: float, elevation: float,
+                color: tuple) -> None:  # fmt: skip
+        """Fig. 5's radii (azimuth 0, the foot, the light) and its two angle arcs."""
+        x_axis, y_axis, z_axis = np.eye(3)
+        foot = math.cos(azimuth) * x_axis + math.sin(azimuth) * z_axis  # unit
+        self._arc(center, radius, x_axis, z_axis, 0.0, 0.0, color)  # az = 0
+        self._arc(center, radius * math.cos(elevation), foot, z_axis, 0.0, 0.0, color)
+        ray = math.cos(elevation) * foot + math.sin(elevation) * y_axis
+        self._arc(center, radius, ray, z_axis, 0.0, 0.0, color)
+        r = ANGLE_ARC * radius
+        self._arc(center, r, x_axis, z_axis, 0.0, azimuth, color)
+        self._arc(center, r, foot, y_axis, 0.0, elevation, color)
 
     def _arc(self, center: np.ndarray, radius: float, x: np.ndarray, y: np.ndarray,
              start: float, sweep: float, color: tuple) -> None:  # fmt: skip

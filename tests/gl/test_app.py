@@ -222,3 +222,63 @@ def test_fig2s_normal_arrow_is_drawn_where_n_projects(window: object):
     before = plain[799 - round(y) - 1 : 799 - round(y) + 2, round(x) - 1 : round(x) + 2]
     assert patch.min(axis=2).max() > 200, "a white pixel of N's shaft near its projection"
     assert before.min(axis=2).max() < 120, "not there without the pick"
+
+
+def _fig5_arc_points(win: object, name: str) -> list[np.ndarray]:
+    """World points along `name`'s Fig. 5 azimuth and elevation arcs, on its orbit sphere."""
+    c = win.controls.lights[name]
+    center, r, az, el = np.asarray(c.center, dtype=np.float64), c.radius, c.azimuth, c.elevation
+    points = []
+    for t in np.linspace(0.15, 0.85, 8):
+        a = t * az
+        points.append(center + r * np.array([np.cos(a), 0.0, np.sin(a)]))
+        e = t * el
+        points.append(center + r * np.array([np.cos(az) * np.cos(e), np.sin(e),
+                                             np.sin(az) * np.cos(e)]))  # fmt: skip
+    return points
+
+
+@pytest.mark.parametrize("how", ["dragged", "O"])
+def test_fig5s_angle_arcs_are_drawn_where_they_project_and_not_without_fig5(window: object,
+                                                                           how: str):  # fmt: skip
+    """The azimuth and elevation arcs lie on the orbit's sphere (not inside the egg at its
+    centre): their pixels appear where they project, seen or (dimmed) hidden; none with Fig. 5
+    off."""
+    from pyglet.window import key, mouse
+
+    from eggscene.app.panel import window_point
+    from eggscene.gl import screen
+
+    window.show_hud = False
+    window.on_draw()
+    plain = screen.read_framebuffer(800, 800).astype(int)
+    window.on_draw()
+    again = screen.read_framebuffer(800, 800).astype(int)
+    assert np.array_equal(plain, again), "Fig. 5 off: nothing drawn"
+    if how == "O":
+        window.on_key_press(key.O, 0)
+    else:
+        window.on_mouse_press(400, 400, mouse.LEFT, 0)
+        window.on_mouse_drag(400, 400, 0, 0, mouse.LEFT, 0)  # dragging, the light unmoved
+        assert "blue" in window.input.dragging()
+    window.on_draw()
+    shot = screen.read_framebuffer(800, 800).astype(int)
+    view, projection = window._camera
+    hits = 0
+    points = _fig5_arc_points(window, "blue")
+    for p in points:
+        x, y = window_point(p, view, projection, (800, 800))
+        row, col = 799 - round(y), round(x)
+        patch = (slice(row - 2, row + 3), slice(col - 2, col + 3))
+        changed = np.abs(shot[patch] - plain[patch]).max(axis=2)
+        # Blue's own colour; with O, yellow's arcs may lie over it (the eye is level with
+        # the horizontal plane, where both azimuth arcs project onto one line).
+        colour = shot[patch][..., 2].max() >= 100 or how == "O"
+        hits += bool((changed > 40).any() and colour)
+    assert hits >= len(points) - 2, f"{hits} of {len(points)} arc points drawn"
+    if how == "O":
+        window.on_key_press(key.O, 0)
+    else:
+        window.on_mouse_release(400, 400, mouse.LEFT, 0)
+    window.on_draw()
+    assert np.array_equal(screen.read_framebuffer(800, 800).astype(int), plain), "Fig. 5 gone"

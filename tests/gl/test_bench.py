@@ -102,3 +102,21 @@ def test_the_upload_counter_sees_the_renderers_uploads_and_unpatches(gl_context)
     assert counter.count == renderer.upload_count == 2
     assert gl.glBufferData is original
     renderer.delete()
+
+
+def test_scaling_quick_prints_the_tables(gl_context):
+    # only with --scaling; the mesh section keeps the rest of the run short
+    result = subprocess.run(
+        [sys.executable, "-m", "tools.bench", "--quick", "--scaling", "--only", "mesh",
+         "--quiet"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert result.returncode == 0, result.stderr
+    for axis in ("egg resolution", "lights", "image size"):
+        assert f"frame time against {axis}" in result.stdout, axis
+    assert "| egg resolution | eggscene" in result.stdout
+    assert "finding: 4x the triangles costs" in result.stdout
+    assert "-limited" in result.stdout

@@ -13,6 +13,7 @@ one first.
 from __future__ import annotations
 
 import dataclasses
+import math
 import sys
 import time
 from collections.abc import Sequence
@@ -142,6 +143,7 @@ class SceneWindow(pyglet.window.Window):
         self.explanation: explain.PixelExplanation | None = None
         self.pick_updates = 0  # how many times the panel was recomputed (tests, bench)
         self._pick_key: tuple | None = None
+        self._print_panel = False  # print the panel once it is up to date (a pick, a drag's end)
         self._panel_batch = screen.Batch()
         self._panel_labels: list[pyglet.text.Label] = []
         self._panel_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=PANEL_BACK)
@@ -256,6 +258,8 @@ class SceneWindow(pyglet.window.Window):
         if self._picking and button == mouse.LEFT:
             self._picking = False
             return
+        if self.kept is not None and self.input.dragging():
+            self._print_panel = True  # a drag ends with a pick active: its final numbers
         for bit, name in MOUSE_BUTTONS:
             if button & bit:
                 self.input.release(name)
@@ -339,7 +343,7 @@ class SceneWindow(pyglet.window.Window):
             self.clear_pick()
             self.say(f"pixel {pixel[0]},{pixel[1]}: the background for the CPU reference")
             return
-        self.kept, self._pick_key = kept, None
+        self.kept, self._pick_key, self._print_panel = kept, None, True
         apart = float(np.linalg.norm(world - e.sample.point))
         self.say(f"picked {e.object} at pixel {pixel[0]},{pixel[1]} of {width}x{height}: "
                  f"P = {panel.vector(e.sample.point)}; the depth buffer's point is "
@@ -375,6 +379,19 @@ class SceneWindow(pyglet.window.Window):
         self._panel_back.position = (x - m, 2 * m)
         self._panel_back.width = columns * self._char_width + 2 * m
         self._panel_back.height = h + 2 * m
+
+    def _print_panel_text(self) -> None:
+        """The panel's text on stdout, one block (for a script or a screen test): a header
+        with each orbit light's live angles in degrees (as `--set lights[i].orbit.azimuth=`
+        takes them), the panel's lines, an end line."""
+        lines = [label.text for label in self._panel_labels]
+        if self.kept is None or not lines:
+            return
+        orbits = ", ".join(
+            f"{name} azimuth {math.degrees(c.azimuth):.9g} elevation "
+            f"{math.degrees(c.elevation):.9g}" for name, c in self.controls.lights.items()
+        )  # fmt: skip
+        print("\n".join([f"panel: {orbits}", *lines, "end of panel"]), file=self.out, flush=True)
 
     def _draw_fig2(self, view: np.ndarray, projection: np.ndarray) -> None:
         """Fig. 2's arrows at the picked point and their names beside their tips."""
@@ -487,6 +504,9 @@ class SceneWindow(pyglet.window.Window):
             (px, py), self._pick_request = self._pick_request, None
             self._pick(px, py, *self._camera)
         self._update_pick(self._camera[0], self._positions)
+        if self._print_panel:
+            self._print_panel = False
+            self._print_panel_text()
         self._draw_fig2(*self._camera)
         self._draw_fig5(*self._camera)
         if self.show_hud:

@@ -282,3 +282,31 @@ def test_fig5s_angle_arcs_are_drawn_where_they_project_and_not_without_fig5(wind
         window.on_mouse_release(400, 400, mouse.LEFT, 0)
     window.on_draw()
     assert np.array_equal(screen.read_framebuffer(800, 800).astype(int), plain), "Fig. 5 gone"
+
+
+def _printed_panels(out: str) -> list[tuple[str, list[str]]]:
+    """The panel blocks the window printed: (header, lines) each."""
+    blocks, lines = [], out.splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("panel: "):
+            end = lines.index("end of panel", i)
+            blocks.append((line, lines[i + 1 : end]))
+    return blocks
+
+
+def test_the_panel_is_printed_on_a_pick_and_at_a_drags_end(window: object):
+    from pyglet.window import mouse
+
+    _ctrl_click(window, 400, 500)
+    ((header, lines),) = _printed_panels(window.out.getvalue())
+    assert lines == [label.text for label in window._panel_labels]
+    assert "blue azimuth 45 elevation 20" in header
+    window.on_mouse_press(400, 400, mouse.LEFT, 0)
+    window.on_mouse_drag(420, 400, 20, 0, mouse.LEFT, 0)  # the blue light: 45 - 10 degrees
+    window.on_draw()
+    assert len(_printed_panels(window.out.getvalue())) == 1, "not while it drags"
+    window.on_mouse_release(420, 400, mouse.LEFT, 0)
+    window.on_draw()
+    (_, (header, lines)) = _printed_panels(window.out.getvalue())
+    assert "blue azimuth 35 elevation 20" in header
+    assert lines == [label.text for label in window._panel_labels]

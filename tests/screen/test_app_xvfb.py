@@ -815,3 +815,62 @@ def test_a_ctrl_click_on_the_egg_shows_the_panel_with_explains_numbers(app: App)
         return int((corner.min(axis=2) > 180).sum())
 
     app.wait_for(lambda image: panel_text(image) > panel_text(before) + 200, "the panel")
+
+
+def _wait_for_panels(app: App, count: int, timeout: float = 10) -> list[tuple[str, list[str]]]:
+    """The first `count` panel blocks the window printed (header, lines), waiting for them."""
+    deadline = time.monotonic() + timeout
+    while True:
+        lines = app.stdout().splitlines()
+        starts = [i for i, line in enumerate(lines) if line.startswith("panel: ")]
+        blocks = [(lines[i], lines[i + 1 : lines.index("end of panel", i)])
+                  for i in starts if "end of panel" in lines[i:]]  # fmt: skip
+        if len(blocks) >= count:
+            return blocks
+        assert time.monotonic() < deadline, (
+            f"{len(blocks)} of {count} panels printed; stderr:\n{app.stderr()}"
+        )
+        app.alive()
+        time.sleep(0.05)
+
+
+def _numbers(text: str) -> np.ndarray:
+    return np.array([float(v) for v in re.findall(r"-?\d+(?:\.\d+)?(?:e[-+]?\d+)?", text)])
+
+
+def test_dragging_a_light_changes_the_panels_diffuse_term_as_the_formula_says(app: App):
+    """Issue 11: Ctrl+click on the egg, then drag the blue light (the left button): the panel
+    printed at the drag's end gives the blue light's diffuse term that the CPU reference
+    (`eggscene explain`'s) gives for that pixel with the orbit angles the window printed."""
+    from eggscene.commands.explain import vector
+    from eggscene.cpu.explain import explain
+
+    pixel = (SIZE // 2, SIZE * 3 // 8)
+    app.xdotool("mousemove", "--window", app.window, *pixel,
+                "keydown", "ctrl", "click", 1, "keyup", "ctrl")  # fmt: skip
+    _wait_for_panels(app, 1)
+    app.drag(1, 48, 0)
+    (first, after) = _wait_for_panels(app, 2)[:2]
+
+    def diffuse(block: tuple[str, list[str]], light: str) -> str:
+        lines = block[1]
+        start = next(i for i, line in enumerate(lines) if line.startswith(f"{light} ("))
+        line = lines[start + 2]
+        assert "diffuse = " in line, lines
+        return line.split("diffuse = ")[1]
+
+    def formula(header: str) -> str:
+        az, el = re.search(r"blue azimuth (\S+) elevation (\S+),", header).groups()
+        scene = load_scene(app.scene, [f"window.size=[{SIZE},{SIZE}]",
+                                       f"lights[0].orbit.azimuth={az}",
+                                       f"lights[0].orbit.elevation={el}"])  # fmt: skip
+        (e,) = explain(scene, [pixel], (SIZE, SIZE))
+        (blue,) = [part for part in e.sample.lights if part.light.name == "blue"]
+        return vector(blue.diffuse)
+
+    assert first[0] != after[0], "the drag moved the blue light"
+    assert diffuse(first, "blue") != diffuse(after, "blue"), "its diffuse term changed"
+    assert diffuse(first, "yellow") == diffuse(after, "yellow"), "the yellow one's did not"
+    for block in (first, after):
+        np.testing.assert_allclose(_numbers(diffuse(block, "blue")),
+                                   _numbers(formula(block[0])), rtol=2e-3, atol=1e-4)  # fmt: skip

@@ -6,6 +6,11 @@ server (what the screen shows, HUD and markers included, not what the app says i
 
 A spinning scene is shot as it is about a second after its first frame; --pause stops the spin
 first (the app's Space key), and the shot is then one steady frame, its HUD saying paused.
+--pick X,Y Ctrl+clicks window point (X, Y) (top-left origin) once the first frame shows and
+shoots once the app has printed the pick's panel (issue 11: Fig. 2's arrows and the panel):
+
+    python -m tools.window_shot scenes/two_lights.yaml -o docs/app_explain.png --size 800x800 \
+        --pick 430,330
 
 Needs Xvfb and xdotool (Debian: apt install xvfb xdotool). This is how the README's window
 picture is made.
@@ -47,6 +52,7 @@ def shoot(
     settle: float = 1.0,
     pause: bool = False,
     timeout: float = 30,
+    pick: tuple[int, int] | None = None,
 ) -> np.ndarray:
     """Run the app on `path` (its window titled `title`) under Xvfb; its window as the X server
     shows it, (H, W, 3) uint8.
@@ -55,17 +61,21 @@ def shoot(
     stops the spin. `settle` s later (the HUD's frame time is an average over frames) the shot
     is the first of two equal grabs in a row, a still scene's whole frame; if the scene is still
     moving after STEADY s (it spins), the last grab, the scene at that moment. A paused scene
-    that does not hold still within PAUSED_STEADY s is an XScreenError, as every failure is."""
+    that does not hold still within PAUSED_STEADY s is an XScreenError, as every failure is.
+    `pick` (x, y), window point, top-left origin: a Ctrl+click there after the first frame,
+    and the shot once the app has printed the panel (a pick of the background is an
+    XScreenError, with what the app said)."""
     xscreen.require_tools()
     deadline = time.monotonic() + timeout
     with contextlib.ExitStack() as cleanup:  # undone in reverse: the app, its log, Xvfb
         server, display = xscreen.start_xvfb()
         cleanup.callback(xscreen.stop, server)
         log = cleanup.enter_context(tempfile.TemporaryFile())  # the app's stderr: no draining
+        out = cleanup.enter_context(tempfile.TemporaryFile()) if pick else subprocess.DEVNULL
         app = subprocess.Popen(
             [sys.executable, "-m", "eggscene", "run", str(path),
              *(f"--set={o}" for o in overrides)],
-            env=xscreen.display_env(display), stdout=subprocess.DEVNULL, stderr=log,
+            env=xscreen.display_env(display), stdout=out, stderr=log,
         )  # fmt: skip
         cleanup.callback(xscreen.stop, app)
 
@@ -101,6 +111,8 @@ def shoot(
         if pause:
             xscreen.xdotool(display, "windowfocus", "--sync", window)
             xscreen.xdotool(display, "key", "--clearmodifiers", "space")
+        if pick is not None:
+            _pick(display, window, pick, out, log, deadline, alive)
         time.sleep(settle)
         steady = PAUSED_STEADY if pause else STEADY
         image = xscreen.wait_for_grab(take, shows_a_frame, steady, settled=True, alive=alive)
@@ -114,6 +126,41 @@ def shoot(
             if not shows_a_frame(image):
                 raise XScreenError(f"the window went blank{xscreen.tail(log)}")
         return image.astype(np.uint8)
+
+
+def _pick(display: str, window: str, point: tuple[int, int], out: object, log: object,
+          deadline: float, alive: object) -> None:  # fmt: skip
+    """Ctrl+click `point` in `window` and wait until the app has printed the panel (its
+    stdout in the file `out`); the pointer moved off the window again."""
+    xscreen.xdotool(display, "windowfocus", "--sync", window, timeout=xscreen.remaining(deadline))
+    xscreen.xdotool(
+        display, "mousemove", "--window", window, *point, "keydown", "ctrl", "click", "1",
+        "keyup", "ctrl", "mousemove", "--screen", "0", "1900", "1190",
+        timeout=xscreen.remaining(deadline),
+    )  # fmt: skip
+    while True:
+        out.seek(0)
+        said = out.read().decode(errors="replace")
+        if "end of panel" in said:
+            return
+        if "nothing picked" in said or "background for the CPU reference" in said:
+            line = next(t for t in said.splitlines() if "background" in t)
+            raise XScreenError(f"--pick {point[0]},{point[1]}: {line}")
+        alive()
+        if time.monotonic() > deadline:
+            raise XScreenError(f"no panel after the pick at {point[0]},{point[1]}"
+                               f"{xscreen.tail(log)}")  # fmt: skip
+        time.sleep(0.05)
+
+
+def _parse_point(text: str) -> tuple[int, int]:
+    try:
+        x, y = (int(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X,Y, e.g. 430,330, not {text!r}") from None
+    if x < 0 or y < 0:
+        raise argparse.ArgumentTypeError(f"{text}: X and Y count from 0")
+    return x, y
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -136,6 +183,11 @@ def main(argv: list[str] | None = None) -> int:
         help="press Space (pause the spin) once the first frame shows, and shoot the still frame"
         " (its HUD says paused); without it a spinning scene is shot as it is a second later",
     )
+    parser.add_argument(
+        "--pick", type=_parse_point, metavar="X,Y",
+        help="Ctrl+click window point X,Y (top-left origin) once the first frame shows and "
+        "shoot once the pick's panel is up (Fig. 2's arrows, the terms)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     overrides = list(args.set)
     if args.size:
@@ -144,7 +196,10 @@ def main(argv: list[str] | None = None) -> int:
     if scene is None:
         return 1
     try:
-        image = shoot(args.scene, scene.title, overrides, pause=args.pause)
+        if args.pick and not all(p < s for p, s in zip(args.pick, scene.window.size, strict=True)):
+            parser.error(f"argument --pick: {args.pick[0]},{args.pick[1]} is outside the "
+                         f"{scene.window.size[0]}x{scene.window.size[1]} window")  # fmt: skip
+        image = shoot(args.scene, scene.title, overrides, pause=args.pause, pick=args.pick)
     except XScreenError as error:
         print(f"window_shot: {error}", file=sys.stderr)
         return 1

@@ -225,10 +225,12 @@ class SceneWindow(pyglet.window.Window):
         self.live = live
         self._set_controls(self.controls.reloaded(scene))
 
-    def say(self, text: str) -> None:
-        """Show `text` at the bottom of the window for a few seconds (and on stdout)."""
+    def say(self, text: str, shown: str | None = None) -> None:
+        """Show `text` (or its short form `shown`) at the bottom of the window for a few
+        seconds, and print `text` on stdout."""
         print(text, file=self.out, flush=True)
-        self._message.text = hud.wrap(text, int((self.width - 2 * self.margin) // self._char_width))
+        shown = text if shown is None else shown
+        self._message.text = hud.wrap(shown, int((self.width - 2 * self.margin) // self._char_width))
         self._message_until = time.perf_counter() + MESSAGE_SECONDS
 
     def _set_errors(self, text: str) -> None:
@@ -345,9 +347,9 @@ class SceneWindow(pyglet.window.Window):
             return
         self.kept, self._pick_key, self._print_panel = kept, None, True
         apart = float(np.linalg.norm(world - e.sample.point))
-        self.say(f"picked {e.object} at pixel {pixel[0]},{pixel[1]} of {width}x{height}: "
-                 f"P = {panel.vector(e.sample.point)}; the depth buffer's point is "
-                 f"{apart:.2g} from it")  # fmt: skip
+        picked = f"picked {e.object} at pixel {pixel[0]},{pixel[1]}"
+        self.say(f"{picked} of {width}x{height}: P = {panel.vector(e.sample.point)}; the depth "
+                 f"buffer's point is {apart:.2g} from it", picked)  # the panel says the rest
 
     def _update_pick(self, view: np.ndarray, positions: dict) -> None:
         """Explain the kept point again if a light, the camera or the object moved."""
@@ -592,8 +594,11 @@ class SceneWindow(pyglet.window.Window):
                 label.y = y
 
     def _draw_message(self) -> None:
-        """The message above the error box (if any), on a dark backing."""
+        """The message above the error box (if any) and the pick's panel (if up: the
+        message never covers its lines), on a dark backing."""
         bottom = self._errors_back.height if self._errors.text else 0
+        if self._panel_labels:
+            bottom = max(bottom, self._panel_back.y + self._panel_back.height)
         self._message.width = max(self.width - 2 * self.margin, 16)
         self._message.y = bottom + self.margin
         height = self._message.content_height + 2 * self.margin

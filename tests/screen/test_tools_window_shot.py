@@ -231,3 +231,33 @@ def test_a_flat_window_is_not_a_frame_yet():
     assert not window_shot.shows_a_frame(black + (21, 31, 42))
     black[5, 7] = (200, 200, 200)  # a pixel of HUD text
     assert window_shot.shows_a_frame(black)
+
+
+@NEEDS_XVFB
+def test_pick_ctrl_clicks_and_shoots_the_panel(tmp_path: Path, capsys: pytest.CaptureFixture):
+    """--pick X,Y: the shot shows the pick's panel at the bottom (the HUD is at the top); the
+    plain shot has none."""
+    scene = str(ROOT / "scenes" / "two_lights.yaml")
+    common = ["--size", "400x400"]
+    shots = {}
+    for name, extra in (("plain", []), ("picked", ["--pick", "200,150"])):
+        out = tmp_path / f"{name}.png"
+        assert window_shot.main([scene, "-o", str(out), *common, *extra]) == 0
+        shots[name] = np.asarray(Image.open(out).convert("RGB")).astype(int)
+    capsys.readouterr()
+
+    def text(image: np.ndarray) -> int:  # grey-white pixels at the bottom
+        part = image[300:]
+        return int(((part.min(axis=2) > 180) & (np.ptp(part, axis=2) < 40)).sum())
+
+    assert text(shots["picked"]) > text(shots["plain"]) + 200, "the panel's text"
+
+
+@NEEDS_XVFB
+def test_a_pick_of_the_background_is_one_line_and_status_1(tmp_path: Path,
+                                                           capsys: pytest.CaptureFixture):  # fmt: skip
+    line = _one_line_error([str(ROOT / "scenes" / "two_lights.yaml"), "-o",
+                            str(tmp_path / "x.png"), "--size", "320x240", "--pick", "3,3"],
+                           capsys)  # fmt: skip
+    assert line == "window_shot: --pick 3,3: pixel 3,3: the background; nothing picked"
+    assert not (tmp_path / "x.png").exists()

@@ -668,6 +668,18 @@ def bench_interaction(quick: bool) -> list[Result]:
     event_s, python_s, frame_s, uploads, mesh_uploads = drawn(still=False)
     window.show_hud = False  # the HUD's text is the only thing that changes besides uniforms
     *_, bare_uploads, _ = drawn(still=False)
+    # Issue 11: the same drag with a picked point, its panel (and Fig. 2) explained again for
+    # that one point at each event, against the same drag without, measured back to back.
+    window.show_hud = True
+    *_, unpicked_s, _, _ = drawn(still=False)
+    window.on_mouse_press(400, 500, mouse.LEFT, pyglet.window.key.MOD_CTRL)  # on the egg
+    window.on_mouse_release(400, 500, mouse.LEFT, pyglet.window.key.MOD_CTRL)
+    window.on_draw()
+    assert window.kept is not None, "the pick missed the egg"
+    updates = window.pick_updates
+    *_, picked_s, _, _ = drawn(still=False)
+    panel_updates = window.pick_updates - updates
+    window.clear_pick()
     window.close()
     shared.set_current()  # back to the headless context for the later sections
 
@@ -718,6 +730,16 @@ def bench_interaction(quick: bool) -> list[Result]:
                 "all_buffer_uploads_per_frame": uploads / events,  # the HUD's text
                 "all_buffer_uploads_per_still_frame": still_uploads / events,
             },
+        ),
+        Result(
+            "interaction",
+            "drag: frame with a pick's live panel, 800x800 (on_draw + glFinish)",
+            _timing(picked_s),
+            "the same drag, nothing picked",
+            _timing(unpicked_s),
+            goal="within 10 % of the drag's frame without the panel",
+            met=statistics.median(picked_s) <= 1.10 * statistics.median(unpicked_s),
+            extra={"panel_updates_per_event": panel_updates / events},
         ),
     ]
 

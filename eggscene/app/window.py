@@ -230,7 +230,8 @@ class SceneWindow(pyglet.window.Window):
         seconds, and print `text` on stdout."""
         print(text, file=self.out, flush=True)
         shown = text if shown is None else shown
-        self._message.text = hud.wrap(shown, int((self.width - 2 * self.margin) // self._char_width))
+        columns = int((self.width - 2 * self.margin) // self._char_width)
+        self._message.text = hud.wrap(shown, columns)
         self._message_until = time.perf_counter() + MESSAGE_SECONDS
 
     def _set_errors(self, text: str) -> None:

@@ -436,7 +436,7 @@ class Overlays:
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
-            for center, radius, azimuth, elevation, color in orbits:
+            for center, radius, _azimuth, _elevation, color in orbits:
                 center = np.asarray(center, dtype=np.float64)
                 dim = tuple(SPHERE_DIM * c for c in color)
                 for i in range(1, SPHERE_LATITUDES + 1):

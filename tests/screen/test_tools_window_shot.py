@@ -254,8 +254,9 @@ def test_pick_ctrl_clicks_and_shoots_the_panel(tmp_path: Path, capsys: pytest.Ca
 
 
 @NEEDS_XVFB
-def test_a_pick_of_the_background_is_one_line_and_status_1(tmp_path: Path,
-                                                           capsys: pytest.CaptureFixture):  # fmt: skip
+def test_a_pick_of_the_background_is_one_line_and_status_1(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+):
     line = _one_line_error([str(ROOT / "scenes" / "two_lights.yaml"), "-o",
                             str(tmp_path / "x.png"), "--size", "320x240", "--pick", "3,3"],
                            capsys)  # fmt: skip

@@ -48,6 +48,10 @@ FONT = ["DejaVu Sans Mono", "Menlo", "Consolas", "Liberation Mono", "monospace"]
 FONT_SIZE = 10
 MARGIN = 8
 HUD_REFRESH = 0.25  # seconds between frame-time updates on the HUD: readable, cheap
+# Seconds between re-layouts of the pick panel's text during a drag: laying out its labels
+# was most of a drag frame's extra cost (16.4 against 12.0 ms); the numbers and Fig. 2 stay
+# live every frame, and the text catches up at the latest when the drag ends.
+PANEL_REFRESH = 0.1
 ERROR_COLOR = (255, 110, 110, 255)
 MESSAGE_COLOR = (255, 255, 255, 255)
 MESSAGE_SECONDS = 4.0  # how long a message (the screenshot's path, a save) stays
@@ -143,6 +147,8 @@ class SceneWindow(pyglet.window.Window):
         self.explanation: explain.PixelExplanation | None = None
         self.pick_updates = 0  # how many times the panel was recomputed (tests, bench)
         self._pick_key: tuple | None = None
+        self._panel_stale = False  # the explanation changed since the panel's text was laid out
+        self._panel_laid = 0.0  # perf_counter of the last layout
         self._print_panel = False  # print the panel once it is up to date (a pick, a drag's end)
         self._panel_batch = screen.Batch()
         self._panel_labels: list[pyglet.text.Label] = []
@@ -372,6 +378,19 @@ class SceneWindow(pyglet.window.Window):
         self.pick_updates += 1
         sample = self.explanation.sample
         self._arrows = fig2_arrows(sample, scene.lighting.model) if sample is not None else []
+        self._panel_scene, self._panel_stale = scene, True
+        self._layout_panel()
+
+    def _layout_panel(self, force: bool = False) -> None:
+        """Lay out the panel's text from the latest explanation: during a drag at most every
+        PANEL_REFRESH seconds (unless `force`), else at once."""
+        now = time.perf_counter()
+        if not self._panel_stale or self.explanation is None:
+            return
+        if not force and self.input.dragging() and now - self._panel_laid < PANEL_REFRESH:
+            return
+        self._panel_stale, self._panel_laid = False, now
+        scene = self._panel_scene
         lines = panel.panel_lines(self.explanation, scene)
         columns = max((len(line) for line in lines), default=0)
         # Bottom right, growing upwards: under the egg, clear of the HUD at the top left.
@@ -507,8 +526,10 @@ class SceneWindow(pyglet.window.Window):
             (px, py), self._pick_request = self._pick_request, None
             self._pick(px, py, *self._camera)
         self._update_pick(self._camera[0], self._positions)
+        self._layout_panel(force=not self.input.dragging())  # catch up once the drag stops
         if self._print_panel:
             self._print_panel = False
+            self._layout_panel(force=True)
             self._print_panel_text()
         self._draw_fig2(*self._camera)
         self._draw_fig5(*self._camera)

@@ -621,8 +621,13 @@ class SceneWindow(pyglet.window.Window):
         bottom = self._errors_back.height if self._errors.text else 0
         if self._panel_labels:
             bottom = max(bottom, self._panel_back.y + self._panel_back.height)
-        self._message.width = max(self.width - 2 * self.margin, 16)
-        self._message.y = bottom + self.margin
+        # Only what changed: assigning a label's width or y lays its text out again, even
+        # to the same value (about 0.9 ms a frame while a message is up).
+        width, y = max(self.width - 2 * self.margin, 16), bottom + self.margin
+        if self._message.width != width:
+            self._message.width = width
+        if self._message.y != y:
+            self._message.y = y
         height = self._message.content_height + 2 * self.margin
         if (self._message_back.y, self._message_back.width, self._message_back.height) != (
             bottom,

@@ -16,7 +16,8 @@ shape is built or uploaded twice.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 
 import numpy as np
 from pyglet import gl
@@ -275,6 +276,23 @@ def normal_step(vertex_count: int) -> int:
     return max(1, math.ceil(vertex_count / MAX_NORMALS))
 
 
+
+@contextmanager
+def _hidden_parts(outline: bool = False) -> Iterator[None]:
+    """Draw only where the scene is already nearer (the hidden parts), writing no depth, as
+    edges when `outline`; after it, depth-tested filled drawing as usual (the visible parts)."""
+    gl.glDepthMask(gl.GL_FALSE)
+    gl.glDepthFunc(gl.GL_GREATER)
+    if outline:
+        gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_LINE)
+    try:
+        yield
+    finally:
+        gl.glDepthMask(gl.GL_TRUE)
+        gl.glDepthFunc(gl.GL_LEQUAL)
+        if outline:
+            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_FILL)
+
 class Overlays:
     """Light markers and normals for the scenes of one GL context."""
 
@@ -339,13 +357,8 @@ class Overlays:
             # First what is hidden behind the objects, as the marker's edges only and without
             # writing depth: a light behind the egg reads as behind it, not as gone or dimmed.
             # Then the visible part, filled, over it.
-            gl.glDepthMask(gl.GL_FALSE)
-            gl.glDepthFunc(gl.GL_GREATER)
-            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_LINE)
-            self._draw_placed(placed)
-            gl.glDepthMask(gl.GL_TRUE)
-            gl.glDepthFunc(gl.GL_LEQUAL)
-            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_FILL)
+            with _hidden_parts(outline=True):
+                self._draw_placed(placed)
             self._draw_placed(placed)
 
     def _draw_placed(
@@ -402,13 +415,8 @@ class Overlays:
             program.vec3("u_center", _f32(point))
             program.float("u_size", float(size))
             program.float("u_shading", 1.0)
-            gl.glDepthMask(gl.GL_FALSE)
-            gl.glDepthFunc(gl.GL_GREATER)
-            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_LINE)
-            self._draw_arrows(arrows)
-            gl.glDepthMask(gl.GL_TRUE)
-            gl.glDepthFunc(gl.GL_LEQUAL)
-            gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_FILL)
+            with _hidden_parts(outline=True):
+                self._draw_arrows(arrows)
             gl.glEnable(gl.GL_POLYGON_OFFSET_FILL)
             gl.glPolygonOffset(-2.0, -64.0)
             self._draw_arrows(arrows)
@@ -449,14 +457,11 @@ class Overlays:
                     self._arc(center, radius, meridian, y_axis, 0.0, 2 * math.pi, dim)
             # The radii and the angles: hidden parts dimmed, without writing depth, then the
             # visible parts over them.
-            gl.glDepthMask(gl.GL_FALSE)
-            gl.glDepthFunc(gl.GL_GREATER)
-            for center, radius, azimuth, elevation, color in orbits:
-                hidden = tuple(HIDDEN_DIM * c for c in color)
-                self._angles(np.asarray(center, dtype=np.float64), radius, azimuth, elevation,
-                             hidden)  # fmt: skip
-            gl.glDepthMask(gl.GL_TRUE)
-            gl.glDepthFunc(gl.GL_LEQUAL)
+            with _hidden_parts():
+                for center, radius, azimuth, elevation, color in orbits:
+                    hidden = tuple(HIDDEN_DIM * c for c in color)
+                    self._angles(np.asarray(center, dtype=np.float64), radius, azimuth,
+                                 elevation, hidden)  # fmt: skip
             for center, radius, azimuth, elevation, color in orbits:
                 self._angles(np.asarray(center, dtype=np.float64), radius, azimuth, elevation,
                              color)  # fmt: skip

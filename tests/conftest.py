@@ -4,12 +4,15 @@ about analytically (a sphere of radius 5 at the origin, seen from (0, 0, 20)).""
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import pytest
 
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl import headless
+from eggscene.scene.shape import Shape
 
 # Before any test module imports pyglet.gl (eggscene.gl.renderer does): GL tests run headless.
 headless.select_headless()
@@ -54,6 +57,16 @@ def gl_context() -> None:
         headless.ensure_context()
     except headless.HeadlessUnavailable as error:
         pytest.skip(f"no headless OpenGL context (EGL): {error}")
+
+
+@dataclass(frozen=True)
+class StandIn(Shape):
+    """A shape that a test draws with a mesh it gives the renderer (`Renderer(meshes=...)`),
+    never built: only a key, `name` and `resolution` telling stand-ins apart."""
+
+    kind: ClassVar[str] = "stand-in"
+    name: str = ""
+    resolution: int = 0
 
 
 def uv_sphere(radius: float = 5.0, stacks: int = 64, slices: int = 128) -> Mesh:

@@ -13,41 +13,24 @@ from dataclasses import dataclass
 
 from eggscene.scene import Node, Scene, Shape
 from eggscene.scene.options import MODELS, SHADINGS
-from eggscene.scene.shape import EGG, TEAPOT
-
-RESIZED = {"egg": EGG, "teapot": TEAPOT}  # the shapes whose resolution +/- doubles / halves
-
-
-def resolution_limits(kind: str) -> tuple[int, int]:
-    """(lowest, highest) resolution of a shape `kind`, from its field table."""
-    (field,) = (f for f in RESIZED[kind].fields if f.name == "resolution")
-    return int(field.kind.low), int(field.kind.high)
 
 
 def _shapes(nodes: tuple[Node, ...]) -> list[Shape]:
+    """The shapes whose resolution `+` / `-` double and halve (`Shape.resizable`)."""
     found: list[Shape] = []
     for node in nodes:
-        if node.shape is not None and node.shape.kind in RESIZED:
+        if node.shape is not None and node.shape.resizable:
             found.append(node.shape)
         found += _shapes(node.children)
     return found
-
-
-def _resized(shape: Shape, steps: int) -> Shape:
-    """`shape` at its resolution times 2 ** steps, within its kind's limits."""
-    low, high = resolution_limits(shape.kind)
-    resolution = round(shape.resolution * 2.0**steps)
-    if shape.kind == "egg":  # even, so that the apex stays a grid line
-        resolution = 2 * round(resolution / 2)
-    return dataclasses.replace(shape, resolution=int(min(max(resolution, low), high)))
 
 
 def _map_nodes(nodes: tuple[Node, ...], steps: int) -> tuple[Node, ...]:
     out = []
     for node in nodes:
         shape = node.shape
-        if shape is not None and shape.kind in RESIZED:
-            shape = _resized(shape, steps)
+        if shape is not None and shape.resizable:
+            shape = shape.resized(steps)
         out.append(
             dataclasses.replace(node, shape=shape, children=_map_nodes(node.children, steps))
         )
@@ -91,7 +74,7 @@ class Live:
         other key answers at once."""
         steps = self.steps + (1 if factor > 0 else -1)
         shapes = _shapes(scene.objects)
-        if any(_resized(s, steps) != _resized(s, self.steps) for s in shapes):
+        if any(s.resized(steps) != s.resized(self.steps) for s in shapes):
             return dataclasses.replace(self, steps=steps)
         return self
 
@@ -100,7 +83,7 @@ def resolutions(scene: Scene) -> list[str]:
     """'egg 128 (4-2048)' for each distinct egg or teapot resolution of `scene`, for the HUD."""
     seen = []
     for shape in _shapes(scene.objects):
-        low, high = resolution_limits(shape.kind)
+        low, high = shape.resolution_limits()
         text = f"{shape.kind} {shape.resolution} ({low}-{high})"
         if text not in seen:
             seen.append(text)

@@ -88,9 +88,9 @@ class FileWatcher:
 
 
 def mesh_files(scene: Scene) -> list[str]:
-    """The files the scene's `shape: mesh` objects read."""
+    """The files the scene's shapes are built from (`Shape.files`: a `shape: mesh`'s file)."""
     shapes = {item.node.shape for item in scene.draw_items()}
-    return sorted({s.file for s in shapes if s.kind == "mesh" and s.file})
+    return sorted({file for s in shapes for file in s.files()})
 
 
 @dataclass(frozen=True)

@@ -16,9 +16,9 @@ from typing import BinaryIO
 
 from eggscene.config import overrides as grafts
 from eggscene.config import yamltree
-from eggscene.config.files import Unreadable, read_regular
 from eggscene.config.walker import Walker
 from eggscene.errors import Problem, SceneError
+from eggscene.files import Unreadable, read_regular
 from eggscene.scene import Scene
 
 

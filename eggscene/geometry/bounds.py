@@ -3,16 +3,13 @@ by its direction only is drawn from. Numpy only, so the controllers use it witho
 
 from __future__ import annotations
 
-import dataclasses
 import functools
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from eggscene import geometry
-from eggscene.scene import Scene, Shape
-
-# Coarse builds: their box is close enough to bound the object and costs a millisecond.
-_COARSE = {"egg": {"resolution": 8}, "teapot": {"resolution": 3}, "parametric": {"grid": (16, 16)}}
+if TYPE_CHECKING:
+    from eggscene.scene import Scene, Shape
 
 
 def box_corners(box: np.ndarray) -> np.ndarray:
@@ -22,10 +19,9 @@ def box_corners(box: np.ndarray) -> np.ndarray:
 
 @functools.lru_cache(maxsize=64)
 def coarse_box(shape: Shape) -> np.ndarray:
-    """(2, 3) object space: the box around a coarse build of `shape` (a mesh: its own)."""
-    coarse = _COARSE.get(shape.kind)
-    built = dataclasses.replace(shape, normals="none", **coarse) if coarse else shape
-    positions = geometry.build(built).positions
+    """(2, 3) object space: the box around a coarse build of `shape` (`Shape.coarse`: close
+    enough to bound the object, and a millisecond to build)."""
+    positions = shape.coarse().build(np.float32).positions
     return np.stack([positions.min(axis=0), positions.max(axis=0)]).astype(np.float64)
 
 

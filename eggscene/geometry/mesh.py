@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eggscene.scene import NORMAL_MODES
+from eggscene.options import NORMAL_MODES
 
 __all__ = ["NORMAL_MODES", "Mesh", "with_normal_mode"]
 

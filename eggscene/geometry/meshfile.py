@@ -1,6 +1,6 @@
 """Meshes from files (`shape: mesh`): OBJ, PLY, STL, glTF / GLB read through trimesh.
 
-The file is read once at load (`eggscene.scene.shape`'s check: bounded, regular files only,
+The file is read once at load (`eggscene.scene.shapes.mesh`'s check: bounded, regular files only,
 hashed), parsed from those bytes with no resolver, so that nothing a file names (an OBJ's
 `mtllib`, a glTF's external buffers) is ever opened, and the mesh is built then; the shape's
 key is the resolved path and the content's SHA-256, and `mesh(shape)` takes the built mesh
@@ -29,13 +29,17 @@ import io
 from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import DTypeLike
 
+from eggscene.files import Unreadable, read_regular
 from eggscene.geometry.mesh import Mesh, with_normal_mode
-from eggscene.scene import Shape
-from eggscene.scene.options import MESH_FORMATS
+from eggscene.options import MESH_FORMATS
+
+if TYPE_CHECKING:
+    from eggscene.scene.shapes.mesh import MeshFile
 
 TRIMESH_HINT = "pip install 'eggscene[mesh]' (or: pip install trimesh)"
 
@@ -242,17 +246,15 @@ def load(path: str | Path, raw: bytes, normals: str, fit: float | None) -> tuple
     return mesh, parsed.normals is not None
 
 
-def mesh(shape: Shape, dtype: DTypeLike = np.float32) -> Mesh:
-    """The mesh of a `shape: mesh`, as loading built it; read again only when it is no longer
-    cached (MeshFileError if the file changed since: reload the scene)."""
+def mesh(shape: MeshFile, max_bytes: int, dtype: DTypeLike = np.float32) -> Mesh:
+    """The mesh of a `shape: mesh`, as loading built it; read again (at most `max_bytes`)
+    only when it is no longer cached (MeshFileError if the file changed since: reload the
+    scene)."""
     key = (shape.file, shape.digest, shape.normals, shape.fit)
     built = _BUILT.get(key)
     if built is None:
-        from eggscene.config.files import Unreadable, read_regular
-        from eggscene.scene.shape import MESH_FILE_BYTES
-
         try:
-            raw = read_regular(shape.file, MESH_FILE_BYTES, "mesh", "")
+            raw = read_regular(shape.file, max_bytes, "mesh", "")
         except Unreadable as error:
             raise MeshFileError(f"{shape.file}: {error.message}", error.hint) from None
         if shape.digest and digest(raw) != shape.digest:
@@ -262,7 +264,3 @@ def mesh(shape: Shape, dtype: DTypeLike = np.float32) -> Mesh:
     return Mesh(built.positions.astype(dtype), built.normals.astype(dtype), built.triangles,
                 built.closed)
 
-
-def vertex_count(shape: Shape) -> int:
-    """The vertices `mesh(shape)` gives, counted when the scene was loaded."""
-    return shape.vertices

@@ -18,13 +18,16 @@ from __future__ import annotations
 import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import DTypeLike
 
-from eggscene.config import expression as ex
+from eggscene import expression as ex
 from eggscene.geometry.mesh import Mesh, with_normal_mode
-from eggscene.scene import Shape
+
+if TYPE_CHECKING:
+    from eggscene.scene.shapes.parametric import Parametric
 
 WELD_TOLERANCE = 1e-9  # relative to the surface's extent: samples this close are one point
 
@@ -50,14 +53,22 @@ def surface(x: str, y: str, z: str, normal: tuple[str, ...] = ()) -> Surface:
     return Surface(r, r_u, r_v, r_uv, tuple(ex.parse(s) for s in normal))  # type: ignore[arg-type]
 
 
-def of(shape: Shape) -> Surface:
+def of(shape: Parametric) -> Surface:
     return surface(shape.x, shape.y, shape.z, shape.normal)
 
 
-def parameters(shape: Shape) -> tuple[np.ndarray, np.ndarray]:
+def parameters(shape: Parametric) -> tuple[np.ndarray, np.ndarray]:
     """The grid's u (nu + 1) and v (nv + 1) samples, float64, ends exact."""
+    return samples(shape.u_range, shape.v_range, shape.grid)
+
+
+def samples(
+    u_range: tuple[float, float], v_range: tuple[float, float], grid: tuple[int, int]
+) -> tuple[np.ndarray, np.ndarray]:
+    """u (nu + 1) and v (nv + 1) samples of the ranges on a grid of (nu, nv) steps, float64,
+    ends exact."""
     out = []
-    for (low, high), n in zip((shape.u_range, shape.v_range), shape.grid, strict=True):
+    for (low, high), n in zip((u_range, v_range), grid, strict=True):
         t = np.arange(n + 1) / n
         out.append(low + (high - low) * t)
         out[-1][-1] = high
@@ -74,18 +85,18 @@ def vector(nodes: Sequence[ex.Node], u, v, backend: ex.Backend | None = None):  
     return np.stack([np.broadcast_to(p, shape) for p in parts], axis=-1)
 
 
-def position(shape: Shape, u, v) -> np.ndarray:  # noqa: ANN001
+def position(shape: Parametric, u, v) -> np.ndarray:  # noqa: ANN001
     """(..., 3) float64 (or complex, for complex u, v), object space."""
     return vector(of(shape).r, u, v)
 
 
-def cross(shape: Shape, u, v) -> np.ndarray:  # noqa: ANN001
+def cross(shape: Parametric, u, v) -> np.ndarray:  # noqa: ANN001
     """r_u x r_v at (u, v), (..., 3) float64, not normalised, orientation as parametrised."""
     s = of(shape)
     return np.cross(vector(s.r_u, u, v), vector(s.r_v, u, v))
 
 
-def given_normal(shape: Shape, u, v) -> np.ndarray:  # noqa: ANN001
+def given_normal(shape: Parametric, u, v) -> np.ndarray:  # noqa: ANN001
     """The user's normal formulas at (u, v), normalised, zero left zero: (..., 3) float64."""
     n = vector(of(shape).normal, u, v)
     return _unit(n)
@@ -120,7 +131,7 @@ class Grid:
     closed: bool
 
 
-def grid(shape: Shape) -> Grid:
+def grid(shape: Parametric) -> Grid:
     """Weld and orient `shape`'s grid (see the module docstring)."""
     u, v = parameters(shape)
     nu, nv = shape.grid
@@ -258,7 +269,7 @@ def _signed_volume(p: np.ndarray, tri: np.ndarray) -> float:
     return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6)
 
 
-def derived_normals(shape: Shape, g: Grid) -> np.ndarray:
+def derived_normals(shape: Parametric, g: Grid) -> np.ndarray:
     """(V, 3) float64 unit normals of `g`'s vertices: r_u x r_v oriented, limits at poles."""
     s = of(shape)
     nv1 = len(g.v)
@@ -275,7 +286,7 @@ def derived_normals(shape: Shape, g: Grid) -> np.ndarray:
     return n
 
 
-def _pole_normal(shape: Shape, g: Grid, k: int) -> np.ndarray:
+def _pole_normal(shape: Parametric, g: Grid, k: int) -> np.ndarray:
     """The limit normal at pole vertex k: r_u x r_uv (or r_uv x r_v) along its row (column)."""
     s = of(shape)
     rows, cols = np.nonzero(g.vertex == k)
@@ -316,7 +327,7 @@ def _face_sum(p: np.ndarray, tri: np.ndarray, only: int | None = None) -> np.nda
     return out
 
 
-def mesh(shape: Shape, dtype: DTypeLike = np.float32) -> Mesh:
+def mesh(shape: Parametric, dtype: DTypeLike = np.float32) -> Mesh:
     """`shape` as a welded mesh, positions and normals computed in float64, stored in `dtype`."""
     g = grid(shape)
     if shape.normals == "given":
@@ -334,8 +345,7 @@ def nonfinite(values: Mapping[str, object], keys: Sequence[str]) -> list[tuple[s
     """(key, message) for each formula among `keys` of a parametric table's `values` that is
     not finite somewhere on its grid: the innermost part that stops being finite, and the
     first (u, v) where it does."""
-    u, v = parameters(Shape("parametric", u_range=values["u_range"], v_range=values["v_range"],
-                            grid=values["grid"]))  # type: ignore[arg-type]
+    u, v = samples(values["u_range"], values["v_range"], values["grid"])  # type: ignore[arg-type]
     uu, vv = u[:, None], v[None, :]
     out = []
     for key in keys:

@@ -6,9 +6,9 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from eggscene.options import Vec3
 from eggscene.scene.control import CONTROL, Control
 from eggscene.scene.fields import VEC3, Checks, Field, Number, Section, Table
-from eggscene.scene.options import Vec3
 
 if TYPE_CHECKING:
     import numpy as np

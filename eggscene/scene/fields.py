@@ -4,7 +4,7 @@ A `Table` lists a concept's `Field`s: the YAML key, the kind of value (with its 
 options), the default (taken from the dataclass unless the field gives one), a one-line doc
 and the hint for its errors; and the concept's cross-field `check` (`position` vs `orbit`,
 `far` > `near`). `eggscene.config.walker` reads YAML by these tables, and
-`eggscene.config.schema` and `eggscene.config.reference` generate the JSON Schema and
+`eggscene.config.schema` and `eggscene.config.markdown` generate the JSON Schema and
 `docs/scene-format.md` from them: a new key is one `Field` here, and everything else follows.
 
 Values in the dataclasses are in the code's units (radians); a field whose `Number.unit` is
@@ -64,7 +64,7 @@ class Text:
 
 @dataclass(frozen=True)
 class Expression:
-    """A formula in u and v as a string (`eggscene.config.expression`), or a list of
+    """A formula in u and v as a string (`eggscene.expression`), or a list of
     `count` of them; checked while reading, each problem at its character."""
 
     count: int = 1

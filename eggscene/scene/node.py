@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+from eggscene.options import Vec3
 from eggscene.scene.fields import (
     AXIS,
     DEGREES,
@@ -21,8 +22,8 @@ from eggscene.scene.fields import (
     Vector,
 )
 from eggscene.scene.material import MATERIAL, Material
-from eggscene.scene.options import Vec3
-from eggscene.scene.shape import EXTENT_LIMIT, SHAPE_TABLES, Shape
+from eggscene.scene.shape import EXTENT_LIMIT, Shape
+from eggscene.scene.shapes import SHAPE_TABLES
 
 if TYPE_CHECKING:
     import numpy as np

@@ -1,21 +1,26 @@
-"""Names and limits of the scene format that more than one layer uses, each written once."""
+"""The scene format's names and limits, where the scene's concepts import them from; their
+home is `eggscene.options`, below the geometry that shares them."""
 
-from __future__ import annotations
+from eggscene.options import (
+    BUTTONS,
+    LIGHT_TYPES,
+    MAX_LIGHTS,
+    MESH_FORMATS,
+    MESH_NORMALS,
+    MODELS,
+    NORMAL_MODES,
+    PARAMETRIC_NORMALS,
+    PRESETS,
+    RGB,
+    SAMPLES,
+    SHADINGS,
+    VIEWERS,
+    WINDOW_SIZES,
+    Vec3,
+)
 
-Vec3 = tuple[float, float, float]
-RGB = tuple[float, float, float]
-
-BUTTONS = ("left", "middle", "right")
-WINDOW_SIZES = (16, 8192)  # pixels, each side
-SAMPLES = (0, 2, 4, 8)  # multisample counts of window.samples and --samples
-MAX_LIGHTS = 8  # as OpenGL 1.x guarantees; the loader, the program and the reference obey it
-SHAPES = ("egg", "teapot", "parametric", "mesh")
-NORMAL_MODES = ("analytic", "none", "faceted")  # an object's `normals`
-PARAMETRIC_NORMALS = ("derived", "given", "faceted", "none")  # a parametric shape's `normals`
-MESH_NORMALS = ("file", "angle_weighted", "area_weighted", "faceted")  # a mesh's `normals`
-MESH_FORMATS = ("obj", "ply", "stl", "glb", "gltf")  # a mesh file's name ends in one of them
-MODELS = ("phong", "blinn")  # lighting.model: the specular term
-SHADINGS = ("phong", "gouraud", "flat")  # lighting.shading: where the formula is evaluated
-VIEWERS = ("local", "infinite")  # lighting.viewer
-PRESETS = ("fixed-function",)  # lighting.preset
-LIGHT_TYPES = ("point", "directional", "spot")  # lights[].type
+__all__ = [
+    "BUTTONS", "LIGHT_TYPES", "MAX_LIGHTS", "MESH_FORMATS", "MESH_NORMALS", "MODELS",
+    "NORMAL_MODES", "PARAMETRIC_NORMALS", "PRESETS", "RGB", "SAMPLES", "SHADINGS", "VIEWERS",
+    "WINDOW_SIZES", "Vec3",
+]

@@ -7,13 +7,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from eggscene.errors import Problem
+from eggscene.options import MAX_LIGHTS
 from eggscene.scene.camera import CAMERA, Camera
 from eggscene.scene.fields import Checks, Field, Items, NamedMap, Section, Table, Text
 from eggscene.scene.light import LIGHT, Light
 from eggscene.scene.lighting import LIGHTING, Lighting
 from eggscene.scene.material import MATERIAL, Material
 from eggscene.scene.node import NODE, Node
-from eggscene.scene.options import MAX_LIGHTS
 from eggscene.scene.shape import Shape
 from eggscene.scene.window import WINDOW, Window
 

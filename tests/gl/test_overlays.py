@@ -9,10 +9,10 @@ import math
 
 import numpy as np
 import pytest
-from conftest import uv_sphere
+from conftest import StandIn, uv_sphere
 
 from eggscene.gl.headless import Offscreen
-from eggscene.scene import Camera, Light, Lighting, Material, Node, Scene, Shape, Window
+from eggscene.scene import Camera, Egg, Light, Lighting, Material, Node, Scene, Window
 from eggscene.scene.light import Orbit, Spot
 
 overlays = pytest.importorskip(
@@ -21,7 +21,7 @@ overlays = pytest.importorskip(
 from eggscene.gl.renderer import Renderer  # noqa: E402 - after the skip: it imports pyglet.gl
 
 SIZE = (96, 96)
-SPHERE = Shape("sphere", 16)  # drawn with a conftest mesh, never built
+SPHERE = StandIn("sphere", 16)  # drawn with a conftest mesh, never built
 RED = Light("red", diffuse=(1.0, 0.0, 0.0), specular=(0.0, 0.0, 0.0), position=(0.0, 6.5, 6.0))
 
 
@@ -129,7 +129,7 @@ def test_the_gl_state_is_left_as_it_was(drawn):
 # ones.
 BIG = (128, 128)
 GREEN = (0.0, 1.0, 0.0)
-EGG = Node("egg", shape=Shape("egg", 8), material=Material(), position=(0.0, -5.0, 0.0))
+EGG = Node("egg", shape=Egg( 8), material=Material(), position=(0.0, -5.0, 0.0))
 
 
 def lights_scene(*lights: Light, objects: tuple[Node, ...] = ()) -> Scene:

@@ -15,7 +15,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from conftest import uv_sphere
+from conftest import StandIn, uv_sphere
 
 from eggscene.geometry.mesh import Mesh
 from eggscene.geometry.transform import rotate
@@ -23,13 +23,13 @@ from eggscene.gl.headless import Offscreen
 from eggscene.scene import (
     Attenuation,
     Camera,
+    Egg,
     Light,
     Lighting,
     Material,
     Node,
     Rotation,
     Scene,
-    Shape,
     Spin,
     Window,
 )
@@ -41,7 +41,7 @@ Renderer = pytest.importorskip(
 ).Renderer
 
 SIZE = (65, 65)
-SPHERE = Shape("sphere", 64)  # drawn with the conftest mesh, never built
+SPHERE = StandIn("sphere", 64)  # drawn with the conftest mesh, never built
 MATERIAL = Material(
     ambient=(0.2, 0.3, 0.4), diffuse=(0.6, 0.5, 0.4), specular=(0.5, 0.5, 0.5), shininess=20.0
 )
@@ -380,7 +380,7 @@ def test_lights_stay_put_when_the_object_spins(renderer, target, sphere):
 
 
 def test_spin_at_time_t_rotates_the_object(gl_context, target):
-    egg = Shape("egg", 16)
+    egg = Egg( 16)
     spin = Spin(axis=(0.0, 0.0, 1.0), speed=math.radians(90))  # 90 degrees per second
     lights = (replace(LIGHT, position=(0.0, 0.0, 20.0)),)
 
@@ -476,7 +476,7 @@ def test_meshes_uploaded_once_per_shape(gl_context, sphere):
         ))  # fmt: skip
         renderer.set_scene(make_scene(node=twice))
         assert renderer.upload_count == 2  # the same shape twice: the same buffers
-        renderer.set_scene(make_scene(node=Node("egg", shape=Shape("egg", 8), material=MATERIAL)))
+        renderer.set_scene(make_scene(node=Node("egg", shape=Egg( 8), material=MATERIAL)))
         assert renderer.upload_count == 4
     finally:
         renderer.delete()
@@ -632,7 +632,7 @@ def test_negative_scale_draws_as_the_mirrored_mesh(gl_context, target, shading):
     mirrored = Mesh(
         base.positions * flip, base.normals * flip, base.triangles[:, ::-1].copy(), closed=True
     )
-    mirror_shape = Shape("mirrored sphere", 64)
+    mirror_shape = StandIn("mirrored sphere", 64)
     through_node = make_scene(
         node=Node("ball", shape=SPHERE, material=MATERIAL, scale=(-1.0, 1.0, 1.0)),
         shading=shading,

@@ -13,7 +13,7 @@ from eggscene import geometry
 from eggscene.config.loader import load_scene
 from eggscene.errors import SceneError
 from eggscene.geometry import meshfile
-from eggscene.scene import shape as shape_module
+from eggscene.scene.shapes import mesh as mesh_shape
 
 pytest.importorskip("trimesh", reason="shape: mesh reads files through trimesh (the mesh extra)")
 
@@ -184,7 +184,7 @@ def test_non_regular_over_limit_corrupt_and_unknown_files(tmp_path, monkeypatch)
         os.mkfifo(tmp_path / "fifo.obj")
         assert "FIFO" in problems(scene(tmp_path, "fifo.obj"))[0].message  # and never blocks
     (tmp_path / "big.obj").write_text(CUBE)
-    monkeypatch.setattr(shape_module, "MESH_FILE_BYTES", 100)
+    monkeypatch.setattr(mesh_shape, "MESH_FILE_BYTES", 100)
     assert "over the 100-byte limit" in problems(scene(tmp_path, "big.obj"))[0].message
     monkeypatch.undo()
     (tmp_path / "words.obj").write_text("not an obj at all\n")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from eggscene.geometry import build, teapot, teapot_data
-from eggscene.scene import Shape
+from eggscene.scene import Teapot
 from tools import numerics
 
 QUARTER = np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0]], dtype=np.float64)  # freeglut's 90 deg
@@ -408,7 +408,7 @@ def test_bad_size(size):
 
 
 def test_build_dispatches_to_teapot():
-    m = build(Shape("teapot", resolution=5, size=2.0), dtype=np.float64)
+    m = build(Teapot( resolution=5, size=2.0), dtype=np.float64)
     assert m.vertex_count == vertex_count(5)
     assert m.positions[:, 1].max() == pytest.approx(2 * 0.7875)
 

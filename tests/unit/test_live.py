@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from eggscene.app.live import Live, resolution_limits, resolutions
+from eggscene.app.live import Live, resolutions
 from eggscene.config.loader import load_scene
+from eggscene.scene import Egg, Teapot
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
 
@@ -28,7 +29,7 @@ def test_g_cycles_the_shading_and_m_toggles_the_model():
 
 def test_plus_and_minus_double_and_halve_within_the_limits():
     scene = load_scene(SCENES / "two_lights.yaml")  # egg 128
-    assert resolution_limits("egg") == (4, 2048) and resolution_limits("teapot") == (2, 256)
+    assert Egg().resolution_limits() == (4, 2048) and Teapot().resolution_limits() == (2, 256)
     live = Live()
     for expected in (256, 512, 1024, 2048, 2048):
         live = live.resolution(scene, 2)

@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from eggscene.scene import Light, Material, Node, Scene, Shape
+from eggscene.scene import Egg, Light, Material, Node, Scene
 from eggscene.scene.light import Spot
 from eggscene.scene.lighting import Lighting
 from eggscene.shading.assemble import program_sources
@@ -21,7 +21,7 @@ RED = Material(diffuse=(1, 0, 0))
 
 
 def scene(*lights: Light, two_sided: bool = False, back: Material | None = None) -> Scene:
-    node = Node("egg", Shape("egg", 16), Material(specular=(0, 0, 0)), back_material=back)
+    node = Node("egg", Egg( 16), Material(specular=(0, 0, 0)), back_material=back)
     return Scene("t", lighting=Lighting(two_sided=two_sided), objects=(node,), lights=lights)
 
 

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from eggscene.scene import Attenuation, Light, Node, Orbit, Rotation, Scene, Shape, Spin
+from eggscene.scene import Attenuation, Egg, Light, Node, Orbit, Rotation, Scene, Spin
 
-EGG = Shape("egg", 16)
+EGG = Egg( 16)
 
 
 def test_node_transform_is_translate_rotate_spin_scale():

@@ -34,10 +34,20 @@ def test_defaults_come_from_the_dataclass():
 
 
 def test_a_table_default_written_in_the_field_wins_over_the_dataclass():
-    from eggscene.scene.shape import EGG, TEAPOT
+    @dataclasses.dataclass(frozen=True)
+    class Thing:
+        size: float = 1.0
 
-    assert EGG.default(EGG.field("resolution")) == 64
-    assert TEAPOT.default(TEAPOT.field("resolution")) == 8
+    table = Table("thing", Thing, (Field("size", Number(), "its size", default=2.0),))
+    assert table.default(table.field("size")) == 2.0 and Thing().size == 1.0
+
+
+def test_each_shapes_defaults_are_its_dataclasss():
+    from eggscene.scene.shapes.egg import EGG, Egg
+    from eggscene.scene.shapes.teapot import TEAPOT, Teapot
+
+    assert EGG.default(EGG.field("resolution")) == Egg().resolution == 64
+    assert TEAPOT.default(TEAPOT.field("resolution")) == Teapot().resolution == 8
 
 
 def test_every_table_names_only_attributes_of_its_dataclass_and_documents_each_key():

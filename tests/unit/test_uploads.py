@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from eggscene.scene import Attenuation, Light, Lighting, Material, Node, Scene, Shape
+from eggscene.scene import Attenuation, Egg, Light, Lighting, Material, Node, Scene
 from eggscene.shading import uploads
 from eggscene.shading.assemble import assemble
 from eggscene.shading.program import ProgramKey
@@ -18,8 +18,8 @@ CLIPPED = (uploads.FLOAT32_MAX, 1.0, 0.5)
 
 
 def scene_with(material: Material, light: Light, global_ambient=(0.0, 0.0, 0.0)) -> Scene:
-    child = Node("child", shape=Shape("egg", 8), material=material)
-    parent = Node("parent", shape=Shape("egg", 8), material=material, children=(child,))
+    child = Node("child", shape=Egg( 8), material=material)
+    parent = Node("parent", shape=Egg( 8), material=material, children=(child,))
     return Scene("t", lighting=Lighting(global_ambient=global_ambient), materials=(material,),
                  objects=(parent,), lights=(light,))  # fmt: skip
 

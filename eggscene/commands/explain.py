@@ -71,9 +71,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def gpu_image(scene, size: tuple[int, int], time: float) -> np.ndarray:
     """The GPU's picture, (H, W, 3) uint8, top row first (`eggscene.render`)."""
-    import eggscene
+    from eggscene.gl.headless import render
 
-    return eggscene.render(scene, size, time)
+    return render(scene, size=size, time=time)
 
 
 def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:

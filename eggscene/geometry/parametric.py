@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import DTypeLike
 
-from eggscene import expression as ex
+import eggscene.expression as ex
 from eggscene.geometry.mesh import Mesh, with_normal_mode
 
 if TYPE_CHECKING:

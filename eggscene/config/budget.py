@@ -1,10 +1,11 @@
 """The mesh budget: how many vertices the shapes of one scene may build, counted at load.
 
-A 47 KB file of 1,000 eggs of distinct resolutions asked for billions of vertices and ended
-in an out-of-memory error from the driver. Each distinct shape is one mesh (equal shapes
-share it, the renderer's cache key), so the cost of a scene is the sum of the distinct
-shapes' vertex counts, computed from their resolutions without building anything; a scene
-over the budget is refused at the object that crosses it, saying what it would cost.
+A small file can ask for billions of vertices (1,000 eggs of distinct resolutions fit in
+47 KB), which the driver would answer with an out-of-memory error. Each distinct shape is
+one mesh (equal shapes share it, the renderer's cache key), so the cost of a scene is the sum
+of the distinct shapes' vertex counts (`Shape.vertex_count`), computed from their fields
+without building anything; a scene over the budget is refused at the object that crosses
+it, saying what it would cost.
 """
 
 from __future__ import annotations

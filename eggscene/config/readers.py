@@ -40,7 +40,7 @@ def close_match(word: str, choices: Sequence[str]) -> str | None:
 
 
 # Names compared by difflib in one load: each comparison costs microseconds, and thousands of
-# near-miss names against thousands of defined ones took minutes. Past the budget, hints list
+# near-miss names against thousands of defined ones would take minutes. Past the budget, hints list
 # names instead (only the first problems are shown anyway).
 SUGGESTION_BUDGET = 100_000
 

@@ -99,8 +99,8 @@ class Walker:
         self.depth: dict[str, int] = {}  # table name -> Items of it open now
         self.top: dict[str, Any] = {}  # the outermost mapping's values, as they are read
         # (scope, prefix) -> the number after the last automatic name: every number below it
-        # is taken, and stays taken, so the search for a free one starts there (not at 0 each
-        # time, which made tens of thousands of unnamed objects quadratic)
+        # is taken, and stays taken, so the search for a free one starts there (from 0 each
+        # time, tens of thousands of unnamed objects would be quadratic)
         self.next_number: dict[tuple[str, str], int] = {}
         self.budget = MeshBudget()  # the vertices the scene's distinct shapes build
 

@@ -174,7 +174,7 @@ def _corners(out: np.ndarray, *corners: np.ndarray) -> None:
 def _cells(out: np.ndarray, c00: np.ndarray, b: np.ndarray, c11: np.ndarray, d: np.ndarray) -> None:
     """Write each cell's two triangles (c00, b, c11) and (c00, c11, d) into `out` (2 R C, 3)."""
     # Corner by corner: six strided passes with long inner loops. Adding a six-offset
-    # pattern to c00 in one broadcast was measured twice as slow (numpy's inner loop would
+    # pattern to c00 in one broadcast is twice as slow (numpy's inner loop would
     # be six long).
     pairs = out.reshape(*c00.shape, 2, 3)
     _corners(pairs[:, :, 0], c00, b, c11)

@@ -37,8 +37,8 @@ PROPERTY_SIZE = (64, 64)
 PROPERTY_COUNT = 200
 LIMIT = 1.0  # levels of 255 on interior pixels, max; today's is 0
 
-EGG = Egg( 48)
-TEAPOT = Teapot( 8, size=3.0)
+EGG = Egg(48)
+TEAPOT = Teapot(8, size=3.0)
 WHITE = Material(ambient=(0.3, 0.3, 0.3), diffuse=(0.8, 0.8, 0.8), specular=(0.6, 0.6, 0.6),
                  shininess=30)  # fmt: skip
 RED = Material(ambient=(0.3, 0.05, 0.05), diffuse=(0.9, 0.15, 0.1), specular=(0.5, 0.5, 0.5),
@@ -225,7 +225,7 @@ def test_random_gl_states_match_fixed_function(fixed_function_gl, gpu):
     from eggscene.geometry import teapot  # noqa: F401 - the teapot's mesh
 
     rng = np.random.default_rng(12)
-    shapes = [Egg( 24), Teapot( 6, size=3.0)]
+    shapes = [Egg(24), Teapot(6, size=3.0)]
     scenes = []
     while len(scenes) < PROPERTY_COUNT:
         candidate = random_scene(rng, shapes)

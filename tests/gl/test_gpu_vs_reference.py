@@ -48,7 +48,7 @@ GREYISH = Material(
     ambient=(0.3, 0.3, 0.3), diffuse=(0.6, 0.5, 0.4), specular=(0.8, 0.8, 0.8), shininess=30
 )
 KEY_LIGHT = Light("key", ambient=(0.1, 0.1, 0.1), position=(6.0, 8.0, 12.0))
-EGG = Egg( 64)
+EGG = Egg(64)
 
 
 def egg_scene(
@@ -349,7 +349,7 @@ def test_comparison_can_fail(gpu):
 
 # ---- flat shading: one colour per triangle, lit at its centroid ----------------------------
 
-COARSE_EGG = Egg( 8)  # triangles several pixels across at 96 x 96
+COARSE_EGG = Egg(8)  # triangles several pixels across at 96 x 96
 MIRROR = {
     "rotation": Rotation(axis=(0.0, 1.0, 0.0), angle=math.radians(40)),
     "scale": (-1.0, 1.0, 1.0),

@@ -105,7 +105,7 @@ def covered(image: np.ndarray) -> np.ndarray:
 def test_render_returns_rgb_uint8_top_row_first(gl_context):
     # The egg stands on y = 0 with its top at y = 10; seen from (0, 0, 20) it fills the
     # upper half of the picture, so row 0 (the top) must be nearer to it than the last row.
-    egg = Egg( 16)
+    egg = Egg(16)
     light = Light("l", position=(0.0, 0.0, 20.0))
     image = headless.render(scene_of((light,), shape=egg), size=(40, 30))
     assert image.shape == (30, 40, 3) and image.dtype == np.uint8
@@ -114,7 +114,7 @@ def test_render_returns_rgb_uint8_top_row_first(gl_context):
 
 
 def test_render_default_size_is_the_window_size(gl_context):
-    scene = replace(scene_of((), shape=Egg( 8)), window=Window((24, 20), (1.0, 0.0, 0.0)))
+    scene = replace(scene_of((), shape=Egg(8)), window=Window((24, 20), (1.0, 0.0, 0.0)))
     image = headless.render(scene)
     assert image.shape == (20, 24, 3)
     assert np.array_equal(image[0, 0], [255, 0, 0])
@@ -129,7 +129,7 @@ BAD_SIZES = [(0, 0), (-5, 10), (20000, 16), (15, 16), (16, 8193), (16.0, 16), (T
 def test_a_size_outside_the_format_is_a_value_error(render, size):
     # Before any GL: (0, 0) used to read as "framebuffer incomplete" (as if EGL were missing),
     # (-5, 10) and (20000, 16) as a raw GLException.
-    scene = scene_of((), shape=Egg( 8))
+    scene = scene_of((), shape=Egg(8))
     with pytest.raises(ValueError, match=r"^size must be .* each side 16\.\.8192, got "):
         render(scene, size)
     with pytest.raises(ValueError, match="each side 16..8192"):
@@ -137,7 +137,7 @@ def test_a_size_outside_the_format_is_a_value_error(render, size):
 
 
 def test_the_size_limits_and_numpy_ints_are_accepted(gl_context):
-    scene = scene_of((), shape=Egg( 8))
+    scene = scene_of((), shape=Egg(8))
     assert headless.render(scene, (np.int64(16), 17)).shape == (17, 16, 3)
     assert headless.render_float(scene, (16, np.int32(16))).shape == (16, 16, 3)
     assert headless.render(scene, (8192, 16)).shape == (16, 8192, 3)  # the upper limit
@@ -146,13 +146,13 @@ def test_the_size_limits_and_numpy_ints_are_accepted(gl_context):
 @pytest.mark.parametrize("render", [headless.render, headless.render_float])
 @pytest.mark.parametrize("time", [float("nan"), float("inf"), -float("inf"), float("1e400"), "1"])
 def test_a_time_that_is_not_a_finite_number_is_a_value_error(render, time):
-    scene = scene_of((), shape=Egg( 8))
+    scene = scene_of((), shape=Egg(8))
     with pytest.raises(ValueError, match="^time must be a finite number of seconds, got "):
         render(scene, (16, 16), time)
 
 
 def test_render_keeps_only_the_most_recent_framebuffers(gl_context):
-    scene = scene_of((), shape=Egg( 8))
+    scene = scene_of((), shape=Egg(8))
     sizes = [(16 + i, 16) for i in range(headless.MAX_OFFSCREENS + 2)]
     kept = []
     for size in sizes:
@@ -171,7 +171,7 @@ def test_render_keeps_only_the_most_recent_framebuffers(gl_context):
 
 
 def test_offscreen_reused_for_many_frames(gl_context):
-    scene = scene_of((Light("l", position=(0.0, 0.0, 20.0)),), shape=Egg( 8))
+    scene = scene_of((Light("l", position=(0.0, 0.0, 20.0)),), shape=Egg(8))
     with headless.Offscreen((32, 32)) as target:
         frames = []
         for x in (-20.0, 0.0, 20.0):
@@ -184,7 +184,7 @@ def test_offscreen_reused_for_many_frames(gl_context):
 
 def test_float_target_keeps_values_above_one(gl_context):
     glowing = replace(SHINY, emission=(2.0, 0.5, 0.0))
-    scene = scene_of((), shape=Egg( 8), material=glowing)
+    scene = scene_of((), shape=Egg(8), material=glowing)
     image = headless.render_float(scene, SIZE)
     assert image.dtype == np.float32
     lit = image[covered(image)]
@@ -230,7 +230,7 @@ def test_light_inside_the_egg_lights_only_its_ambient(gl_context, shading, model
     # outer surface faces away from it (N.L < 0) and only ka * Ia is left, a uniform colour.
     light = Light("l", ambient=(0.25, 0.25, 0.25), attenuation=ATTENUATION, position=(0, 0, 0))
     scene = scene_of(
-        (light,), shape=Egg( 32), position=(0.0, -5.0, 0.0), shading=shading, model=model
+        (light,), shape=Egg(32), position=(0.0, -5.0, 0.0), shading=shading, model=model
     )
     image = headless.render_float(scene, SIZE)
     assert np.isfinite(image).all()
@@ -255,7 +255,7 @@ def egg_lit_by(colour: float, **lighting: object) -> Scene:
     """The egg (centred on the origin) lit by a white light of `colour` in each channel."""
     light = Light("l", diffuse=(colour,) * 3, specular=(colour,) * 3, ambient=(0.1, 0.1, 0.1),
                   position=(6.0, 8.0, 12.0))  # fmt: skip
-    return scene_of((light,), shape=Egg( 32), position=(0.0, -5.0, 0.0), **lighting)
+    return scene_of((light,), shape=Egg(32), position=(0.0, -5.0, 0.0), **lighting)
 
 
 @pytest.mark.parametrize(("shading", "model"), SHADINGS)

@@ -129,7 +129,7 @@ def test_the_gl_state_is_left_as_it_was(drawn):
 # ones.
 BIG = (128, 128)
 GREEN = (0.0, 1.0, 0.0)
-EGG = Node("egg", shape=Egg( 8), material=Material(), position=(0.0, -5.0, 0.0))
+EGG = Node("egg", shape=Egg(8), material=Material(), position=(0.0, -5.0, 0.0))
 
 
 def lights_scene(*lights: Light, objects: tuple[Node, ...] = ()) -> Scene:

@@ -380,7 +380,7 @@ def test_lights_stay_put_when_the_object_spins(renderer, target, sphere):
 
 
 def test_spin_at_time_t_rotates_the_object(gl_context, target):
-    egg = Egg( 16)
+    egg = Egg(16)
     spin = Spin(axis=(0.0, 0.0, 1.0), speed=math.radians(90))  # 90 degrees per second
     lights = (replace(LIGHT, position=(0.0, 0.0, 20.0)),)
 
@@ -476,7 +476,7 @@ def test_meshes_uploaded_once_per_shape(gl_context, sphere):
         ))  # fmt: skip
         renderer.set_scene(make_scene(node=twice))
         assert renderer.upload_count == 2  # the same shape twice: the same buffers
-        renderer.set_scene(make_scene(node=Node("egg", shape=Egg( 8), material=MATERIAL)))
+        renderer.set_scene(make_scene(node=Node("egg", shape=Egg(8), material=MATERIAL)))
         assert renderer.upload_count == 4
     finally:
         renderer.delete()

@@ -37,7 +37,7 @@ Renderer = pytest.importorskip(
 
 ROOT = Path(__file__).resolve().parents[2]
 SIZE = (96, 96)
-EGG = Egg( 32)
+EGG = Egg(32)
 
 
 @pytest.fixture(scope="module")
@@ -160,7 +160,7 @@ def test_vertices_far_outside_the_view_make_the_frame_wide(float_target, shading
     # scaled 1e20 puts them 1e20 from the light, beyond what the plain program's squared
     # distance holds, though every fragment is near. The renderer sees it from the objects'
     # boxes (a review found the plain program's white 255 where the floor is black).
-    floor = Parametric( x="2*u-1", y="0", z="2*v-1", grid=(1, 1), normal=("0", "1", "0"))
+    floor = Parametric(x="2*u-1", y="0", z="2*v-1", grid=(1, 1), normal=("0", "1", "0"))
     light = Light("l", position=(0.0, 20.0, 0.0), ambient=(1.0, 1.0, 1.0),
                   attenuation=Attenuation(1.0, 0.1, 0.0))  # fmt: skip
     scene = Scene(

@@ -9,9 +9,9 @@ from eggscene.geometry import build, egg, parametric
 from eggscene.scene import Parametric
 
 F = "(-90*u**5 + 225*u**4 - 270*u**3 + 180*u**2 - 45*u)"
-EGG = Parametric( x=F + "*cos(pi*v)", y="160*u**4 - 320*u**3 + 160*u**2",
+EGG = Parametric(x=F + "*cos(pi*v)", y="160*u**4 - 320*u**3 + 160*u**2",
             z=F + "*sin(pi*v)", grid=(64, 64))
-TORUS = Parametric( x="(3 + cos(2*pi*v)) * cos(2*pi*u)", y="sin(2*pi*v)",
+TORUS = Parametric(x="(3 + cos(2*pi*v)) * cos(2*pi*u)", y="sin(2*pi*v)",
               z="(3 + cos(2*pi*v)) * sin(2*pi*u)", grid=(48, 24))
 
 
@@ -51,7 +51,7 @@ def test_the_torus_cross_product_points_in_and_is_flipped():
 
 
 def test_given_normals_are_drawn_as_given_zero_included():
-    shape = Parametric( x=EGG.x, y=EGG.y, z=EGG.z, grid=(8, 8), normals="given",
+    shape = Parametric(x=EGG.x, y=EGG.y, z=EGG.z, grid=(8, 8), normals="given",
                   normal=("u - 0.5", "0", "0"))
     m = build(shape, np.float64)
     lengths = np.linalg.norm(m.normals, axis=1)
@@ -60,6 +60,6 @@ def test_given_normals_are_drawn_as_given_zero_included():
 
 
 def test_an_open_sheet_keeps_its_parametrisation_and_is_not_closed():
-    m = build(Parametric( x="u", y="0", z="v", grid=(3, 2)), np.float64)
+    m = build(Parametric(x="u", y="0", z="v", grid=(3, 2)), np.float64)
     assert not m.closed and m.vertex_count == 12 and m.triangle_count == 12
     assert np.allclose(m.normals, [0, -1, 0])  # r_u x r_v = x x z = -y

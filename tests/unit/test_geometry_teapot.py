@@ -408,7 +408,7 @@ def test_bad_size(size):
 
 
 def test_build_dispatches_to_teapot():
-    m = build(Teapot( resolution=5, size=2.0), dtype=np.float64)
+    m = build(Teapot(resolution=5, size=2.0), dtype=np.float64)
     assert m.vertex_count == vertex_count(5)
     assert m.positions[:, 1].max() == pytest.approx(2 * 0.7875)
 

@@ -28,7 +28,7 @@ SHINY = Material(specular=(1.0, 1.0, 1.0), shininess=20.0)
 def scene_with(
     lights: tuple[Light, ...] = (Light("a"),), material: Material = SHINY, **lighting: object
 ) -> Scene:
-    egg = Node("egg", shape=Egg( 8), material=material)
+    egg = Node("egg", shape=Egg(8), material=material)
     return Scene("t", lighting=Lighting(**lighting), objects=(egg,), lights=lights)
 
 

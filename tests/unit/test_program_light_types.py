@@ -21,7 +21,7 @@ RED = Material(diffuse=(1, 0, 0))
 
 
 def scene(*lights: Light, two_sided: bool = False, back: Material | None = None) -> Scene:
-    node = Node("egg", Egg( 16), Material(specular=(0, 0, 0)), back_material=back)
+    node = Node("egg", Egg(16), Material(specular=(0, 0, 0)), back_material=back)
     return Scene("t", lighting=Lighting(two_sided=two_sided), objects=(node,), lights=lights)
 
 

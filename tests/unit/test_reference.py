@@ -29,7 +29,7 @@ WHITE = (1.0, 1.0, 1.0)
 NO_ATT = Attenuation()
 BLACK = (0.0, 0.0, 0.0)
 # A stand-in shape key: tests hand `render` their own meshes for it.
-SHAPE = Egg( 4)
+SHAPE = Egg(4)
 
 
 def uv_sphere(segments: int, rings: int, radius: float = 1.0) -> Mesh:

@@ -9,7 +9,7 @@ import pytest
 
 from eggscene.scene import Attenuation, Egg, Light, Node, Orbit, Rotation, Scene, Spin
 
-EGG = Egg( 16)
+EGG = Egg(16)
 
 
 def test_node_transform_is_translate_rotate_spin_scale():

@@ -18,8 +18,8 @@ CLIPPED = (uploads.FLOAT32_MAX, 1.0, 0.5)
 
 
 def scene_with(material: Material, light: Light, global_ambient=(0.0, 0.0, 0.0)) -> Scene:
-    child = Node("child", shape=Egg( 8), material=material)
-    parent = Node("parent", shape=Egg( 8), material=material, children=(child,))
+    child = Node("child", shape=Egg(8), material=material)
+    parent = Node("parent", shape=Egg(8), material=material, children=(child,))
     return Scene("t", lighting=Lighting(global_ambient=global_ambient), materials=(material,),
                  objects=(parent,), lights=(light,))  # fmt: skip
 

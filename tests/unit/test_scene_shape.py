@@ -47,14 +47,22 @@ def test_a_parametric_count_bounds_what_it_builds(normals: str):
 
 
 def test_the_registry_names_each_kind_once_and_the_objects_take_them_all():
-    assert SHAPES == ("egg", "teapot", "parametric", "mesh")
-    assert [t.cls.kind for t in TABLES] == list(SHAPES)
+    assert [t.cls.kind for t in TABLES] == list(SHAPES) and len(set(SHAPES)) == len(SHAPES)
     assert all(issubclass(t.cls, Shape) for t in TABLES)
     assert NODE.field("shape").kind.options == SHAPES
+    built_in = ("egg", "teapot", "parametric", "mesh")  # the reference's order
+    assert [k for k in SHAPES if k in built_in] == list(built_in)
 
 
 def test_plus_and_minus_resize_the_resizable_kinds_within_their_limits():
-    assert [t.cls.resizable for t in TABLES] == [True, True, False, False]
+    resizable = [t for t in TABLES if t.cls.resizable]
+    assert {t.name for t in resizable} >= {"egg", "teapot"}
+    assert not {"parametric", "mesh"} & {t.name for t in resizable}
+    for table in resizable:  # `+` / `-` change a `resolution` that the table bounds
+        low, high = table.cls().resolution_limits()
+        assert table.field("resolution").kind.low == low < high
+        assert table.cls().resized(100).resolution == high
+        assert table.cls().resized(-100).resolution == low
     assert Egg(128).resized(1) == Egg(256) and Egg(2048).resized(1) == Egg(2048)
     assert Egg(12).resized(-2) == Egg(4) and Egg(6, "faceted").resized(-1) == Egg(4, "faceted")
     assert Teapot(8, size=2.0).resized(-1) == Teapot(4, size=2.0)

@@ -7,7 +7,7 @@ server (what the screen shows, HUD and markers included, not what the app says i
 A spinning scene is shot as it is about a second after its first frame; --pause stops the spin
 first (the app's Space key), and the shot is then one steady frame, its HUD saying paused.
 --pick X,Y Ctrl+clicks window point (X, Y) (top-left origin) once the first frame shows and
-shoots once the app has printed the pick's panel (issue 11: Fig. 2's arrows and the panel):
+shoots once the app has printed the pick's panel (Fig. 2's arrows and the panel):
 
     python -m tools.window_shot scenes/two_lights.yaml -o docs/app_explain.png --size 800x800 \
         --pick 430,330

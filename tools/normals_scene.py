@@ -18,7 +18,7 @@ Failures: NaN, zero-length, and inward (more than 90 degrees from the reference)
 
 Tolerances (radians), from the method:
 
-- egg, teapot: `tools.normals.TOLERANCE_ULPS` (4 and 32 ulps of float64);
+- egg, teapot: `tools.normals_study.TOLERANCE_ULPS` (4 and 32 ulps of float64);
 - parametric: `PARAMETRIC_TOLERANCE_ULPS` ulps of float64. The float64 normal is a cross
   product of derivatives each evaluated with a few roundings per operation; measured on the
   seed scenes (the torus, the exercise's egg as expanded polynomials), the worst is 21 ulps
@@ -41,6 +41,7 @@ from eggscene.config import expression as ex
 from eggscene.geometry import egg, parametric, teapot
 from eggscene.geometry.mesh import Mesh
 from tools import _report, numerics
+from tools.normals_study import TOLERANCE_ULPS
 
 PARAMETRIC_TOLERANCE_ULPS = 64
 EPS = float(np.finfo(np.float64).eps)
@@ -157,8 +158,6 @@ def check_teapot(name: str, resolution: int, size: float, random: int, seed: int
     at = [f"patch {pi} u={ui:.4g} v={vi:.4g}" for pi, ui, vi in zip(p, u, v, strict=True)]
     points, normals = teapot.evaluate(p, u, v, size=size)
     reference = numerics.exact_teapot(teapot.CONTROL_NETS[p], u, v)
-    from tools.normals import TOLERANCE_ULPS
-
     tol = np.full(u.size, TOLERANCE_ULPS["teapot"] * EPS)
     return Check(name, "teapot", "analytic", u, v, at, normals, reference, tol, gp.shape,
                  points[: gp.size].reshape(*gp.shape, 3))  # fmt: skip

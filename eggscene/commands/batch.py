@@ -14,6 +14,9 @@ import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
+from eggscene.commands.common import load_or_report, one_line
+from eggscene.commands.draw import PROG, render_scene
+
 
 @dataclass(frozen=True)
 class Job:
@@ -42,9 +45,6 @@ def output_path(directory: str, scene: str, frames: int | None) -> str:
 
 def run_job(job: Job) -> Done:
     """Load and draw one scene (in a worker process), its output captured."""
-    from eggscene.commands.common import load_or_report, one_line
-    from eggscene.commands.render import PROG, render_scene
-
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         try:
@@ -61,8 +61,6 @@ def run_job(job: Job) -> Done:
 
 def run_batch(jobs: list[Job], workers: int) -> int:
     """Draw every job with `workers` processes (1: in this one); 0, or 1 if any failed."""
-    from eggscene.commands.render import PROG
-
     if workers <= 1 or len(jobs) == 1:
         results = map(run_job, jobs)
         return _report(results, len(jobs), PROG)

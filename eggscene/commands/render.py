@@ -9,7 +9,6 @@ ffmpeg) or one image per frame by a pattern such as `frames/%04d.png`
 from __future__ import annotations
 
 import argparse
-import importlib
 import os
 import sys
 
@@ -19,17 +18,14 @@ from eggscene.commands.common import (
     add_samples_argument,
     add_set_argument,
     finite_float,
-    guarded_gl,
     image_format,
     load_or_report,
     parse_size,
     same_file,
-    save_image,
     shown,
     with_samples,
 )
-
-PROG = "eggscene render"
+from eggscene.commands.draw import PROG, render_scene
 
 
 def positive_int(text: str) -> int:
@@ -149,6 +145,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def run_batch(args: argparse.Namespace, frames: int | None) -> int:
+    # Imported here: a still need not load multiprocessing and the process pool.
     from eggscene.commands import batch
 
     outputs = [batch.output_path(args.output, scene, frames) for scene in args.scenes]
@@ -162,31 +159,3 @@ def run_batch(args: argparse.Namespace, frames: int | None) -> int:
     jobs = [batch.Job(scene, output, tuple(args.overrides), args.size, args.time, frames,
                       args.fps) for scene, output in pairs]  # fmt: skip
     return batch.run_batch(jobs, args.jobs)
-
-
-def render_scene(
-    scene: object,
-    output: str,
-    size: tuple[int, int] | None,
-    start: float,
-    frames: int | None,
-    fps: float,
-    progress: bool = True,
-) -> int:
-    """Draw `scene` into `output`: a still at `start`, or `frames` frames at `fps`; the exit
-    status (GL failures and write failures said on stderr)."""
-    # Imported here: loading pyglet is only worth it once the scene is known to be good.
-    headless = importlib.import_module("eggscene.gl.headless")  # the one in sys.modules
-
-    if frames is None:
-        status, image = guarded_gl(PROG, lambda: headless.render(scene, size=size, time=start))
-        return status if image is None else save_image(image, output, PROG)
-    times = animation.frame_times(start, frames, fps)
-    meter = animation.Progress(frames, f"{PROG} {shown(output)}") if progress else None
-
-    def write() -> tuple[int, int]:
-        drawn = headless.render_frames(scene, times, size=size)
-        return animation.write_animation(drawn, frames, output, fps, meter)
-
-    status, written = guarded_gl(PROG, lambda: animation.render_status(write, output, frames, PROG))
-    return status if written is None else written

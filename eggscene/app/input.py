@@ -43,7 +43,7 @@ class Key:
     also: tuple[str, ...] = ()
 
 
-# The keys, in the order the HUD lists them.
+# The window's keys, in the order the HUD lists them.
 KEYS = (
     Key("R", "reset", "reset", "R"),
     Key("HOME", "home", "camera to file's view", "Home"),

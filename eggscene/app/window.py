@@ -37,7 +37,8 @@ from eggscene.cpu import explain
 from eggscene.geometry.transform import angle_at
 from eggscene.gl import pick as gl_pick
 from eggscene.gl import screen
-from eggscene.gl.overlays import Overlays, fig2_arrows, fig2_length, fig5_labels, marker_color
+from eggscene.gl.overlay_shapes import fig2_arrows, fig2_length, fig5_labels, marker_color
+from eggscene.gl.overlays import Overlays
 from eggscene.gl.renderer import Renderer
 from eggscene.scene import Scene
 

@@ -11,11 +11,13 @@ Each shape is uploaded once; a frame sets uniforms only. They use small programs
 checked when it links, `GpuMesh` buffers and `SavedState`. The normals are drawn from the
 renderer's own mesh of each shape (a geometry stage turns each vertex into a segment), so no
 shape is built or uploaded twice.
+
+The shapes, where each marker stands and the figures' arrows and arcs are computed without GL
+in `eggscene.gl.overlay_shapes`; this module uploads and draws them.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 
@@ -25,21 +27,30 @@ from pyglet import gl
 from eggscene.geometry.bounds import scene_sphere
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl.buffers import GpuMesh
+from eggscene.gl.overlay_shapes import (
+    ARROW_LENGTH,
+    NORMAL_LENGTH,
+    SPHERE_DIM,
+    Orbit,
+    arrow,
+    fig2_length,
+    fig5_angles,
+    fig5_wireframe,
+    frame,
+    marker_color,
+    marker_scale,
+    normal_step,
+    octahedron,
+    placement,
+    spot_marker,
+    thin_arrow,
+)
 from eggscene.gl.program import Program, inline_source
 from eggscene.gl.renderer import Renderer
 from eggscene.gl.state import SavedState
 from eggscene.scene import Light, Scene
 
-MARKER_SIZE = 0.025  # marker radius as a fraction of the view's height at the light's depth
-# In units of that radius: a spot's cone and a directional light's arrow, along +z.
-CONE_LENGTH, CONE_RADIUS = 4.0, 1.6
-ARROW_LENGTH, ARROW_SHAFT, ARROW_HEAD, ARROW_HEAD_LENGTH = 5.0, 0.35, 1.1, 1.8
 SHADE_FLOOR = 0.4  # a cone's or an arrow's face seen edge-on, as a fraction of the colour
-OUTSIDE = 1.15  # a direction-only light's arrow ends this many scene radii from its centre
-FIG2_N, FIG2_V = (1.0, 1.0, 1.0), (0.62, 0.62, 0.62)  # N white, V grey; L, R the light's
-FIG2_LENGTH = 0.12  # Fig. 2's arrows: length as a fraction of the view's height at their depth
-NORMAL_LENGTH = 0.04  # normal segment length as a fraction of the object's diagonal
-MAX_NORMALS = 20_000  # more would be a solid brush; dense meshes show every k-th vertex
 
 _MARKER_VERTEX = """#version 330 core
 layout(location = 0) in vec3 a_position;  // marker space, in marker radii: +z the light's way
@@ -105,11 +116,7 @@ MAX_ARCS = 48
 the 256 that every OpenGL 3.3 vertex stage has."""
 _ARC_UNIFORMS = ("u_view_projection", "u_arc_center", "u_arc_x", "u_arc_y", "u_arc_color")
 ARC_STEPS = 96  # segments of a full circle's strip
-SPHERE_LATITUDES, SPHERE_MERIDIANS = 5, 8  # Fig. 5's wireframe sphere
-ANGLE_ARC = 1.0  # the angle arcs' radius, as a fraction of the orbit's: on its sphere
-ANGLE_LABEL = 1.1  # where the angles are written, as a fraction of the orbit's radius
 HIDDEN_DIM = 0.45  # Fig. 5's radii and arcs where the scene hides them, of the light's colour
-SPHERE_DIM = 0.35  # the sphere's lines, as a fraction of the light's colour
 
 _NORMAL_VERTEX = """#version 330 core
 layout(location = 0) in vec3 a_position;  // object space, the renderer's mesh
@@ -156,139 +163,6 @@ _NORMAL_UNIFORMS = (
 )  # fmt: skip
 
 
-def _octahedron() -> Mesh:
-    """An octahedron of radius 1: small, cheap, reads as a point from any side. (No face
-    culling, so the winding does not matter.)"""
-    corners = np.array(
-        [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)], dtype=np.float32
-    )
-    triangles = np.array(
-        [(x, y, z) for x in (0, 1) for y in (2, 3) for z in (4, 5)], dtype=np.uint32
-    )
-    return Mesh(corners, corners.copy(), triangles, closed=True)
-
-
-def _solid(rings: list[tuple[float, float]], segments: int = 16) -> Mesh:
-    """A solid of revolution around +z through `rings` of (z, radius), in order; a ring of
-    radius 0 is a single point (an apex, or the centre that closes an end). No face culling,
-    so the winding does not matter."""
-    angles = np.linspace(0.0, 2 * math.pi, segments, endpoint=False)
-    points: list[tuple[float, float, float]] = []
-    indices: list[np.ndarray] = []  # per ring, (segments,) the vertex of each angle
-    for z, radius in rings:
-        if radius == 0:
-            indices.append(np.full(segments, len(points)))
-            points.append((0.0, 0.0, z))
-        else:
-            indices.append(len(points) + np.arange(segments))
-            points += [(radius * math.cos(t), radius * math.sin(t), z) for t in angles]
-    triangles = []
-    for low, high in zip(indices, indices[1:], strict=False):
-        nxt = np.roll(np.arange(segments), -1)
-        quads = np.stack([low, low[nxt], high[nxt], high], axis=1)  # (S, 4)
-        for t in np.concatenate([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]]):
-            if len(set(t.tolist())) == 3:  # an apex makes half the quads' triangles empty
-                triangles.append(t)
-    positions = np.array(points, dtype=np.float32)
-    return Mesh(positions, positions.copy(), np.array(triangles, dtype=np.uint32), closed=True)
-
-
-def _merged(*meshes: Mesh) -> Mesh:
-    offsets = np.cumsum([0] + [m.vertex_count for m in meshes[:-1]])
-    return Mesh(
-        np.concatenate([m.positions for m in meshes]),
-        np.concatenate([m.normals for m in meshes]),
-        np.concatenate([m.triangles + np.uint32(o) for m, o in zip(meshes, offsets, strict=True)]),
-    )
-
-
-def _spot_marker() -> Mesh:
-    """The octahedron where the spot is, and a cone from it opening along +z, its base closed."""
-    cone = _solid([(0.0, 0.0), (CONE_LENGTH, CONE_RADIUS), (CONE_LENGTH, 0.0)])
-    return _merged(_octahedron(), cone)
-
-
-def _arrow() -> Mesh:
-    """A shaft from the origin along +z and a head whose tip is at z = `ARROW_LENGTH`."""
-    neck = ARROW_LENGTH - ARROW_HEAD_LENGTH
-    return _solid([(0.0, 0.0), (0.0, ARROW_SHAFT), (neck, ARROW_SHAFT), (neck, ARROW_HEAD),
-                   (ARROW_LENGTH, 0.0)], segments=12)  # fmt: skip
-
-
-def _thin_arrow() -> Mesh:
-    """Fig. 2's arrow: a thin shaft from the origin along +z, its tip at z = `ARROW_LENGTH`."""
-    neck = ARROW_LENGTH - 1.0
-    return _solid([(0.0, 0.0), (0.0, 0.12), (neck, 0.12), (neck, 0.4), (ARROW_LENGTH, 0.0)],
-                  segments=10)  # fmt: skip
-
-
-def fig2_arrows(sample: object, model: str) -> list[tuple[str, np.ndarray, tuple[float, ...]]]:
-    """The exercise's Fig. 2 at an explained point (`cpu.explain.Sample`): (label, unit
-    direction (3,) world space, colour) for N, V and per light L and R (H for blinn)."""
-    arrows = [("N", np.asarray(sample.normal), FIG2_N), ("V", np.asarray(sample.view), FIG2_V)]
-    second = "R" if model == "phong" else "H"
-    for part in sample.lights:
-        color = marker_color(part.light.diffuse, True)
-        arrows.append((f"L {part.light.name}", np.asarray(part.to_light), color))
-        pale = tuple(0.5 + 0.5 * c for c in color)  # R beside its L: the same hue, paler
-        arrows.append((f"{second} {part.light.name}", np.asarray(part.reflected), pale))
-    return [(label, d, c) for label, d, c in arrows if np.linalg.norm(d) > 0]
-
-
-def fig5_labels(center: object, radius: float, azimuth: float,
-                elevation: float) -> list[tuple[str, np.ndarray]]:  # fmt: skip
-    """Where Fig. 5's angles are written: (text, world point beside its arc's middle); the
-    angles in degrees, as the HUD gives them (azimuth in [0, 360), elevation signed)."""
-    c = np.asarray(center, dtype=np.float64)
-    r = ANGLE_LABEL * radius
-    mid = azimuth / 2
-    at_az = c + r * np.array([math.cos(mid), 0.0, math.sin(mid)])
-    e = elevation / 2
-    at_el = c + r * np.array([math.cos(azimuth) * math.cos(e), math.sin(e),
-                                     math.sin(azimuth) * math.cos(e)])  # fmt: skip
-    az_deg = math.degrees(azimuth) % 360.0
-    el_deg = math.degrees(elevation) % 360.0
-    el_deg = el_deg - 360.0 if el_deg > 180.0 else el_deg
-    return [(f"az {az_deg:.1f}\N{DEGREE SIGN}", at_az), (f"el {el_deg:.1f}\N{DEGREE SIGN}", at_el)]
-
-
-def fig2_length(point: np.ndarray, eye: np.ndarray, fov_y: float) -> float:
-    """World length of Fig. 2's arrows at `point` (world space), seen from `eye`:
-    `FIG2_LENGTH` of the view's height there, so that they read the same at any zoom."""
-    return FIG2_LENGTH * 2 * math.tan(fov_y / 2) * max(float(np.linalg.norm(point - eye)), 1e-6)
-
-
-def frame(direction: np.ndarray) -> np.ndarray:
-    """(3, 3) rotation, marker -> world space, whose third column is the unit `direction`."""
-    # Plain floats: a dozen of these a frame while Fig. 2 shows, and the same with np.cross
-    # took 37 microseconds a call (2.3 now).
-    zx, zy, zz = (float(c) for c in direction)
-    if abs(zy) < 0.9:  # x = (0, 1, 0) x z
-        xx, xy, xz = zz, 0.0, -zx
-    else:  # x = (1, 0, 0) x z
-        xx, xy, xz = 0.0, -zz, zy
-    length = math.sqrt(xx * xx + xy * xy + xz * xz)
-    xx, xy, xz = xx / length, xy / length, xz / length
-    yx, yy, yz = zy * xz - zz * xy, zz * xx - zx * xz, zx * xy - zy * xx  # z x x
-    return np.array([[xx, yx, zx], [xy, yy, zy], [xz, yz, zz]])
-
-
-def marker_color(diffuse: tuple[float, float, float], enabled: bool) -> tuple[float, ...]:
-    """The light's own colour, so that the marker says which light it is; a light with no
-    diffuse colour gets grey, a disabled one a third of its colour."""
-    color = np.asarray(diffuse, dtype=np.float64)
-    if color.max() <= 0:
-        color = np.full(3, 0.5)
-    color = np.clip(color / color.max(), 0, 1)
-    return tuple(float(c) for c in (color if enabled else color / 3))
-
-
-def normal_step(vertex_count: int) -> int:
-    """Every how many vertices a normal is drawn: at most `MAX_NORMALS` per mesh."""
-    return max(1, math.ceil(vertex_count / MAX_NORMALS))
-
-
-
 @contextmanager
 def _hidden_parts(outline: bool = False) -> Iterator[None]:
     """Draw only where the scene is already nearer (the hidden parts), writing no depth, as
@@ -304,6 +178,7 @@ def _hidden_parts(outline: bool = False) -> Iterator[None]:
         gl.glDepthFunc(gl.GL_LEQUAL)
         if outline:
             gl.glPolygonMode(gl.GL_FRONT_AND_BACK, gl.GL_FILL)
+
 
 class Overlays:
     """Light markers and normals for the scenes of one GL context."""
@@ -329,11 +204,11 @@ class Overlays:
             _NORMAL_UNIFORMS,
         )
         self._shapes = {
-            "point": GpuMesh(_octahedron()),
-            "spot": GpuMesh(_spot_marker()),
-            "directional": GpuMesh(_arrow()),
+            "point": GpuMesh(octahedron()),
+            "spot": GpuMesh(spot_marker()),
+            "directional": GpuMesh(arrow()),
         }
-        self._fig2 = GpuMesh(_thin_arrow())
+        self._fig2 = GpuMesh(thin_arrow())
         self._arcs = Program(
             (
                 inline_source("arc_vertex", "vertex", _ARC_VERTEX % MAX_ARCS),
@@ -356,12 +231,13 @@ class Overlays:
         """Each light's marker in its colour (see the module): at its position (world space),
         the dragged one from `light_positions` if there is one, turned along its direction."""
         eye = np.linalg.inv(view)[:3, 3]  # world space
-        scale = MARKER_SIZE * 2 * math.tan(scene.camera.fov_y / 2)  # per unit of depth
+        scale = marker_scale(scene.camera.fov_y)  # per unit of depth
         program = self._markers
         placed = [
-            (light, self._placement(scene, light, light_positions.get(light.name), eye, scale))
+            (light, placement(light, light_positions.get(light.name), eye, scale,
+                              lambda: self._sphere(scene)))
             for light in scene.lights
-        ]
+        ]  # fmt: skip
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
@@ -384,30 +260,6 @@ class Overlays:
             program.vec3("u_color", _f32(marker_color(light.diffuse, light.enabled)))
             program.float("u_shading", 0.0 if light.type == "point" else 1.0)
             self._shapes[light.type].draw()
-
-    def _placement(
-        self,
-        scene: Scene,
-        light: Light,
-        dragged: np.ndarray | None,
-        eye: np.ndarray,
-        scale: float,
-    ) -> tuple[np.ndarray, np.ndarray, float]:
-        """(centre (3,) world space, frame (3, 3), size in world units) of `light`'s marker."""
-        if light.type == "point":
-            center = light.world_position() if dragged is None else np.asarray(dragged)
-            return center, np.eye(3), scale * max(float(np.linalg.norm(center - eye)), 1e-6)
-        direction = light.travel_direction(dragged)  # world space, unit
-        if light.type == "directional" and light.orbit is None and dragged is None:
-            # At infinity: the arrow ends just outside the scene, on the side the light comes
-            # from, and points in.
-            middle, radius = self._sphere(scene)
-            tip = middle - direction * radius * OUTSIDE
-            size = scale * max(float(np.linalg.norm(tip - eye)), 1e-6)
-            return tip - direction * ARROW_LENGTH * size, frame(direction), size
-        center = light.world_position() if dragged is None else np.asarray(dragged)
-        size = scale * max(float(np.linalg.norm(center - eye)), 1e-6)
-        return center, frame(direction), size
 
     def draw_fig2(
         self, point: np.ndarray, arrows: list, fov_y: float, view: np.ndarray,
@@ -443,9 +295,7 @@ class Overlays:
             self._markers.vec3("u_color", color)
             self._fig2.draw()
 
-    def draw_fig5(
-        self, orbits: list, view: np.ndarray, projection: np.ndarray
-    ) -> None:
+    def draw_fig5(self, orbits: list[Orbit], view: np.ndarray, projection: np.ndarray) -> None:
         """The exercise's Fig. 5 for each of `orbits`, (centre (3,) world space, radius,
         azimuth, elevation (radians), colour): the orbit's sphere as a thin wireframe, the
         radius to the light and its foot in the horizontal plane, the azimuth arc (from +x
@@ -454,30 +304,17 @@ class Overlays:
         centre does not swallow them. Depth-tested as the markers are: what the scene hides
         of the radii and the arcs is drawn first, dimmed (`HIDDEN_DIM`), the visible part over
         it in the light's colour; the sphere's wireframe only where it is seen. Uniforms only,
-        and one instanced draw per pass (`_draw_arcs`)."""
+        and one instanced draw per pass (`_draw_arcs`); the arcs are `overlay_shapes`'."""
         program = self._arcs
-        x_axis, y_axis, z_axis = np.eye(3)
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
-            wireframe = []
-            for center, radius, _azimuth, _elevation, color in orbits:
-                center = np.asarray(center, dtype=np.float64)
-                dim = tuple(SPHERE_DIM * c for c in color)
-                for i in range(1, SPHERE_LATITUDES + 1):
-                    lat = math.pi * (i / (SPHERE_LATITUDES + 1) - 0.5)
-                    wireframe.append((center + radius * math.sin(lat) * y_axis,
-                                      radius * math.cos(lat), x_axis, z_axis, 0.0, 2 * math.pi,
-                                      dim))  # fmt: skip
-                for i in range(SPHERE_MERIDIANS):
-                    a = math.pi * i / SPHERE_MERIDIANS
-                    meridian = math.cos(a) * x_axis + math.sin(a) * z_axis
-                    wireframe.append((center, radius, meridian, y_axis, 0.0, 2 * math.pi, dim))
-            self._draw_arcs(wireframe)
+            self._draw_arcs([(*arc, tuple(SPHERE_DIM * c for c in color))
+                             for center, radius, _azimuth, _elevation, color in orbits
+                             for arc in fig5_wireframe(center, radius)])  # fmt: skip
             # The radii and the angles: hidden parts dimmed, without writing depth, then the
             # visible parts over them.
-            angles = [self._angles(np.asarray(center, dtype=np.float64), radius, azimuth,
-                                   elevation)
+            angles = [fig5_angles(center, radius, azimuth, elevation)
                       for center, radius, azimuth, elevation, _color in orbits]  # fmt: skip
             with _hidden_parts():
                 self._draw_arcs([(*arc, tuple(HIDDEN_DIM * c for c in orbit[4]))
@@ -486,25 +323,9 @@ class Overlays:
             self._draw_arcs([(*arc, orbit[4]) for orbit, arcs in zip(orbits, angles, strict=True)
                              for arc in arcs])  # fmt: skip
 
-    @staticmethod
-    def _angles(center: np.ndarray, radius: float, azimuth: float, elevation: float) -> list:
-        """Fig. 5's radii (azimuth 0, the foot, the light) and its two angle arcs, each as
-        (centre, radius, x, y, start, sweep) for `_draw_arcs`."""
-        x_axis, y_axis, z_axis = np.eye(3)
-        foot = math.cos(azimuth) * x_axis + math.sin(azimuth) * z_axis  # unit
-        ray = math.cos(elevation) * foot + math.sin(elevation) * y_axis
-        r = ANGLE_ARC * radius
-        return [
-            (center, radius, x_axis, z_axis, 0.0, 0.0),  # az = 0
-            (center, radius * math.cos(elevation), foot, z_axis, 0.0, 0.0),
-            (center, radius, ray, z_axis, 0.0, 0.0),
-            (center, r, x_axis, z_axis, 0.0, azimuth),
-            (center, r, foot, y_axis, 0.0, elevation),
-        ]
-
-    def _draw_arcs(self, arcs: list) -> None:
-        """Draw `arcs`, each (centre (3,), radius, x (3,), y (3,), start, sweep, colour (3,)),
-        world space and radians, MAX_ARCS to an instanced draw of the one static strip."""
+    def _draw_arcs(self, arcs: list[tuple]) -> None:
+        """Draw `arcs`, each an `overlay_shapes.Arc` and its colour (3,), MAX_ARCS to an
+        instanced draw of the one static strip."""
         program = self._arcs
         gl.glBindVertexArray(self._strip.vao)
         for first in range(0, len(arcs), MAX_ARCS):

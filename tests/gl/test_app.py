@@ -203,7 +203,7 @@ def test_dragging_a_light_updates_the_panel_once_per_change(window: object):
 def test_fig2s_normal_arrow_is_drawn_where_n_projects(window: object):
     from eggscene.app.panel import window_point
     from eggscene.gl import screen
-    from eggscene.gl.overlays import fig2_length
+    from eggscene.gl.overlay_shapes import fig2_length
 
     window.show_hud = False
     window.on_draw()

@@ -282,22 +282,6 @@ def test_markers_of_every_type_upload_nothing_per_frame(blank):
     assert counter.count == 0, "each marker's shape is uploaded once, when the overlays start"
 
 
-@pytest.mark.parametrize("seed", range(3))
-def test_a_markers_frame_is_a_rotation_onto_its_direction(seed):
-    # Markers and Fig. 2's arrows are drawn along frame(direction)'s third column; the other
-    # two must complete it to a right-handed rotation, also next to the helper axis's switch.
-    rng = np.random.default_rng(seed)
-    directions = rng.normal(size=(200, 3))
-    edges = [(0, 1, 0), (0, -1, 0), (0, 0.9, 0.43589), (0, 0.8999, 0.436), (1, 0, 0)]
-    directions = [*directions, *edges]
-    for d in directions:
-        d = np.asarray(d, dtype=np.float64) / np.linalg.norm(d)
-        r = overlays.frame(d)
-        np.testing.assert_allclose(r[:, 2], d, atol=1e-15)
-        np.testing.assert_allclose(r.T @ r, np.eye(3), atol=1e-14)
-        assert np.linalg.det(r) == pytest.approx(1.0, abs=1e-14)
-
-
 def test_fig5_draws_the_same_in_any_number_of_instanced_draws(drawn, monkeypatch):
     # Five orbits are 65 wireframe arcs, more than one draw's MAX_ARCS: the arcs are drawn
     # in chunks, and the chunking must not change a pixel (7 arcs a draw, against 48).

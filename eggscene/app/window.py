@@ -1,8 +1,9 @@
 """The interactive window: pyglet events in, controller calls out, the renderer draws.
 
 Everything the user changes lives in plain objects (`controllers.SceneControls`, bound to
-buttons by `input.InputMap`); this module only translates pyglet's events into their calls,
-draws, and reloads the scene file when it changes (`reload.SceneReloader`). A file that does
+buttons by `input.InputMap`; the picked point, `pick_session.PickSession`); this module only
+translates pyglet's events into their calls, draws (its text through `gl.labels`), and
+reloads the scene file when it changes (`reload.SceneReloader`). A file that does
 not load, or loads but cannot be drawn, leaves the last good scene on screen and shows its
 problems, in the window and on stderr, until the file is fixed.
 
@@ -23,7 +24,6 @@ from typing import TextIO
 
 import numpy as np
 import pyglet
-import pyglet.shapes
 import pyglet.text
 from PIL import Image
 from pyglet.window import key, mouse
@@ -32,12 +32,13 @@ from eggscene.app import hud, panel, save
 from eggscene.app.controllers import SceneControls, live_scene
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, InputMap
 from eggscene.app.live import Live
+from eggscene.app.pick_session import PickSession
 from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader
-from eggscene.cpu import explain
 from eggscene.geometry.transform import angle_at
 from eggscene.gl import pick as gl_pick
 from eggscene.gl import screen
-from eggscene.gl.overlay_shapes import fig2_arrows, fig2_length, fig5_labels, marker_color
+from eggscene.gl.labels import Backing, LabelLines, TextBox
+from eggscene.gl.overlay_shapes import fig2_length, fig5_labels, marker_color
 from eggscene.gl.overlays import Overlays
 from eggscene.gl.renderer import Renderer
 from eggscene.scene import Scene
@@ -49,14 +50,10 @@ FONT = ["DejaVu Sans Mono", "Menlo", "Consolas", "Liberation Mono", "monospace"]
 FONT_SIZE = 10
 MARGIN = 8
 HUD_REFRESH = 0.25  # seconds between frame-time updates on the HUD: readable, cheap
-# Seconds between re-layouts of the pick panel's text during a drag: laying out its labels
-# was most of a drag frame's extra cost (16.4 against 12.0 ms); the numbers and Fig. 2 stay
-# live every frame, and the text catches up at the latest when the drag ends.
-PANEL_REFRESH = 0.1
 ERROR_COLOR = (255, 110, 110, 255)
 MESSAGE_COLOR = (255, 255, 255, 255)
 MESSAGE_SECONDS = 4.0  # how long a message (the screenshot's path, a save) stays
-PANEL_BACK = (0, 0, 0, 170)
+HUD_BACK, PANEL_BACK, BOX_BACK = (0, 0, 0, 150), (0, 0, 0, 170), (0, 0, 0, 190)
 
 
 def screenshot_path(scene_path: Path, now: datetime | None = None) -> Path:
@@ -112,53 +109,26 @@ class SceneWindow(pyglet.window.Window):
         self._fresh = False  # the scene was just reloaded and has not been drawn yet
         self._previous: SceneControls | None = None  # the controls before a reload
         self._hud_frame: float | None = None
-        # One single-line label per HUD line, drawn as one batch: while a light is dragged
-        # only its own line changes, and laying out one line costs a fraction of relaying
-        # the whole multi-line text (measured side by side: 0.2 ms for one line, 1.9 to 2.7 ms
-        # for the whole HUD).
-        self._hud_batch = screen.Batch()
-        self._hud_labels: list[pyglet.text.Label] = []
         probe = pyglet.text.Label("M" * 32, font_name=FONT, font_size=self.font_size)
         self._char_width = max(probe.content_width / 32, 1.0)  # monospace: one advance
         self._line_height = probe.content_height
-        self._hud_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 150))
-        self._hud_back_box = (0, 0, 1, 1)
-        self._errors = pyglet.text.Label(
-            "", x=self.margin, y=self.margin, font_name=FONT, font_size=self.font_size,
-            multiline=True, width=max(width - 2 * self.margin, 16), anchor_y="bottom",
-            color=ERROR_COLOR,
-        )  # fmt: skip
-        self._errors_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
-        self._error_text = ""
-        self._message = pyglet.text.Label(
-            "", x=self.margin, y=self.margin, font_name=FONT, font_size=self.font_size,
-            multiline=True, width=max(width - 2 * self.margin, 16), anchor_y="bottom",
-            color=MESSAGE_COLOR,
-        )  # fmt: skip
-        self._message_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(0, 0, 0, 190))
-        self._message_until = 0.0
-        # The picked point (issue 11): Ctrl+click or E then a click asks for it; the next
-        # frame reads the depth there and the CPU reference explains it (`explain.pick`);
-        # then, when a light, the camera or the object moves, only that point is explained
-        # again (`explain.explain_kept`), not the whole frame.
-        self._pick_request: tuple[int, int] | None = None
-        self._pick_armed = False  # E was pressed: the next left click picks
-        self._picking = False  # the left button went down to pick: its drag moves nothing
-        self.kept: explain.Kept | None = None
-        self.explanation: explain.PixelExplanation | None = None
-        self.pick_updates = 0  # how many times the panel was recomputed (tests, bench)
-        self._pick_key: tuple | None = None
-        self._panel_stale = False  # the explanation changed since the panel's text was laid out
-        self._panel_laid = 0.0  # perf_counter of the last layout
-        self._print_panel = False  # print the panel once it is up to date (a pick, a drag's end)
-        self._panel_batch = screen.Batch()
-        self._panel_labels: list[pyglet.text.Label] = []
-        self._panel_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=PANEL_BACK)
-        self._tip_batch = screen.Batch()
-        self._tip_labels: list[pyglet.text.Label] = []
-        self._arrows: list = []
-        self._fig5_batch = screen.Batch()
-        self._fig5_labels: list[pyglet.text.Label] = []
+
+        def lines() -> LabelLines:
+            return LabelLines(FONT, self.font_size, self._line_height)
+
+        def box(color: tuple[int, int, int, int]) -> TextBox:
+            return TextBox(FONT, self.font_size, self.margin, color, BOX_BACK, width)
+
+        # One single-line label per HUD line: while a light is dragged only its own line
+        # changes, and laying out one line costs a fraction of relaying the whole multi-line
+        # text (measured side by side: 0.2 ms for one line, 1.9 to 2.7 ms for the whole HUD).
+        self.hud_lines, self._hud_back = lines(), Backing(HUD_BACK)
+        self.errors, self._error_text = box(ERROR_COLOR), ""
+        self.message, self._message_until = box(MESSAGE_COLOR), 0.0
+        self.picked = PickSession()
+        self.panel_text, self._panel_back = lines(), Backing(PANEL_BACK)
+        self.tips = lines()  # the names at Fig. 2's tips
+        self.angles = lines()  # Fig. 5's angles
         self.frame_interval = refresh_interval(self)
         # At the frame rate, not `schedule`'s every loop turn, which would spin a core.
         pyglet.clock.schedule_interval(self.update, self.frame_interval)
@@ -237,8 +207,7 @@ class SceneWindow(pyglet.window.Window):
         seconds, and print `text` on stdout."""
         print(text, file=self.out, flush=True)
         shown = text if shown is None else shown
-        columns = int((self.width - 2 * self.margin) // self._char_width)
-        self._message.text = hud.wrap(shown, columns)
+        self.message.set_text(hud.wrap(shown, self._columns()))
         self._message_until = time.perf_counter() + MESSAGE_SECONDS
 
     def _set_errors(self, text: str) -> None:
@@ -246,36 +215,34 @@ class SceneWindow(pyglet.window.Window):
         self._layout_errors()
 
     def _layout_errors(self) -> None:
-        self._errors.width = max(self.width - 2 * self.margin, 16)
-        columns = int((self.width - 2 * self.margin) // self._char_width)
-        self._errors.text = hud.wrap(self._error_text, columns) if self._error_text else ""
-        height = self._errors.content_height if self._errors.text else 0
-        self._errors_back.position = (0, 0)
-        self._errors_back.width, self._errors_back.height = self.width, height + 2 * self.margin
+        text = self._error_text
+        self.errors.set_text(hud.wrap(text, self._columns()) if text else "")
+        self.errors.layout(0, self.width)
+
+    def _columns(self) -> int:
+        """Characters across the window inside its margins."""
+        return int((self.width - 2 * self.margin) // self._char_width)
 
     # -- events -----------------------------------------------------------------------------
 
     def on_mouse_press(self, x: int, y: int, button: int, modifiers: int) -> None:
-        if button == mouse.LEFT and (modifiers & key.MOD_CTRL or self._pick_armed):
-            self._pick_armed, self._picking = False, True
-            self._pick_request = (x, y)
+        if button == mouse.LEFT and self.picked.press(x, y, bool(modifiers & key.MOD_CTRL)):
             return
         for bit, name in MOUSE_BUTTONS:
             if button & bit:
                 self.input.press(name)
 
     def on_mouse_release(self, x: int, y: int, button: int, modifiers: int) -> None:
-        if self._picking and button == mouse.LEFT:
-            self._picking = False
+        if button == mouse.LEFT and self.picked.release():
             return
-        if self.kept is not None and self.input.dragging():
-            self._print_panel = True  # a drag ends with a pick active: its final numbers
+        if self.input.dragging():
+            self.picked.drag_ended()
         for bit, name in MOUSE_BUTTONS:
             if button & bit:
                 self.input.release(name)
 
     def on_mouse_drag(self, x: int, y: int, dx: int, dy: int, buttons: int, modifiers: int) -> None:
-        if self._picking:
+        if self.picked.picking:
             buttons &= ~mouse.LEFT
         self.input.drag(
             dx, dy, [name for bit, name in MOUSE_BUTTONS if buttons & bit],
@@ -292,12 +259,12 @@ class SceneWindow(pyglet.window.Window):
             action = KEY_ACTIONS.get(symbol)
         file_scene = self.reloader.scene
         if action == "quit":
-            if self.kept is not None:
+            if self.picked.kept is not None:
                 self.clear_pick()
             else:
                 self.close()
         elif action == "pick":
-            self._pick_armed = True
+            self.picked.arm()
             self.say("click a point to explain it (Esc clears it)")
         elif action == "orbits":
             self._set_view(orbits=not self.state.orbits)
@@ -330,9 +297,9 @@ class SceneWindow(pyglet.window.Window):
     # -- the picked point ----------------------------------------------------------------------
 
     def clear_pick(self) -> None:
-        self.kept, self.explanation, self._pick_key, self._arrows = None, None, None, []
-        self._relabel(self._panel_labels, self._panel_batch, [], 0, 0)
-        self._relabel(self._tip_labels, self._tip_batch, [], 0, 0)
+        self.picked.clear()
+        self.panel_text.clear()
+        self.tips.clear()
 
     def _pick(self, x: int, y: int, view: np.ndarray, projection: np.ndarray) -> None:
         """Pick what is drawn at window point (x, y) (bottom-left origin, pyglet's): the
@@ -348,12 +315,11 @@ class SceneWindow(pyglet.window.Window):
             self.say(f"pixel {pixel[0]},{pixel[1]}: the background; nothing picked")
             return
         world = gl_pick.unproject(fx, fy, depth, (width, height), view, projection)
-        e, kept = explain.pick(live_scene(self.controls), pixel, (width, height), self.time)
-        if kept is None or e.sample is None:  # a silhouette pixel the rasterisers split
+        e = self.picked.explain_at(live_scene(self.controls), pixel, (width, height), self.time)
+        if e is None:
             self.clear_pick()
             self.say(f"pixel {pixel[0]},{pixel[1]}: the background for the CPU reference")
             return
-        self.kept, self._pick_key, self._print_panel = kept, None, True
         apart = float(np.linalg.norm(world - e.sample.point))
         picked = f"picked {e.object} at pixel {pixel[0]},{pixel[1]}"
         self.say(f"{picked} of {width}x{height}: P = {panel.vector(e.sample.point)}; the depth "
@@ -361,54 +327,35 @@ class SceneWindow(pyglet.window.Window):
 
     def _update_pick(self, view: np.ndarray, positions: dict) -> None:
         """Explain the kept point again if a light, the camera or the object moved."""
-        if self.kept is None:
+        if self.picked.kept is None:
             return
-        items = self.scene.draw_items(self.time)
-        key = (id(self.scene), view.tobytes(),
-               tuple((n, p.tobytes()) for n, p in sorted(positions.items())),
-               items[self.kept.item].model_matrix.tobytes() if self.kept.item < len(items)
-               else None)  # fmt: skip
-        if key == self._pick_key:
-            return
-        self._pick_key = key
-        scene = live_scene(self.controls)
-        if self.kept.item >= len(items):  # a reload took the object away
+        moved = self.picked.follow(self.scene, lambda: live_scene(self.controls), view,
+                                   positions, self.time)  # fmt: skip
+        if self.picked.kept is None:  # a reload took the object away
             self.clear_pick()
-            return
-        self.explanation = explain.explain_kept(scene, self.kept, self.time)
-        self.pick_updates += 1
-        sample = self.explanation.sample
-        self._arrows = fig2_arrows(sample, scene.lighting.model) if sample is not None else []
-        self._panel_scene, self._panel_stale = scene, True
-        self._layout_panel()
+        elif moved:
+            self._layout_panel()
 
     def _layout_panel(self, force: bool = False) -> None:
         """Lay out the panel's text from the latest explanation: during a drag at most every
         PANEL_REFRESH seconds (unless `force`), else at once."""
-        now = time.perf_counter()
-        if not self._panel_stale or self.explanation is None:
+        if not self.picked.layout_due(self.input.dragging(), time.perf_counter(), force):
             return
-        if not force and self.input.dragging() and now - self._panel_laid < PANEL_REFRESH:
-            return
-        self._panel_stale, self._panel_laid = False, now
-        scene = self._panel_scene
-        lines = panel.panel_lines(self.explanation, scene)
+        lines = panel.panel_lines(self.picked.explanation, self.picked.scene)
         columns = max((len(line) for line in lines), default=0)
         # Bottom right, growing upwards: under the egg, clear of the HUD at the top left.
         m = self.margin
         x = max(self.width - m - columns * self._char_width, m)
         h = len(lines) * self._line_height
-        self._relabel(self._panel_labels, self._panel_batch, lines, x, h + 3 * m)
-        self._panel_back.position = (x - m, 2 * m)
-        self._panel_back.width = columns * self._char_width + 2 * m
-        self._panel_back.height = h + 2 * m
+        self.panel_text.show(lines, x, h + 3 * m)
+        self._panel_back.place((x - m, 2 * m, columns * self._char_width + 2 * m, h + 2 * m))
 
     def _print_panel_text(self) -> None:
         """The panel's text on stdout, one block (for a script or a screen test): a header
         with each orbit light's live angles in degrees (as `--set lights[i].orbit.azimuth=`
         takes them), the panel's lines, an end line."""
-        lines = [label.text for label in self._panel_labels]
-        if self.kept is None or not lines:
+        lines = self.panel_text.texts
+        if self.picked.kept is None or not lines:
             return
         orbits = ", ".join(
             f"{name} azimuth {math.degrees(c.azimuth):.9g} elevation "
@@ -418,23 +365,20 @@ class SceneWindow(pyglet.window.Window):
 
     def _draw_fig2(self, view: np.ndarray, projection: np.ndarray) -> None:
         """Fig. 2's arrows at the picked point and their names beside their tips."""
-        sample = self.explanation.sample if self.explanation is not None else None
-        if sample is None or not self._arrows:
+        explanation, arrows = self.picked.explanation, self.picked.arrows
+        sample = explanation.sample if explanation is not None else None
+        if sample is None or not arrows:
             return
         fov = self.scene.camera.fov_y
-        self.overlays.draw_fig2(sample.point, self._arrows, fov, view, projection)
+        self.overlays.draw_fig2(sample.point, arrows, fov, view, projection)
         eye = np.linalg.inv(view)[:3, 3]
         length = fig2_length(sample.point, eye, fov)
         size = (self.width, self.height)
         tips = [panel.window_point(sample.point + 1.08 * length * d, view, projection, size)
-                for _, d, _ in self._arrows]  # fmt: skip
-        shown = [(label, tip) for (label, _, _), tip in zip(self._arrows, tips, strict=True)
-                 if tip is not None]  # fmt: skip
-        self._relabel(self._tip_labels, self._tip_batch, [label for label, _ in shown], 0, 0)
-        for label, (_, (tx, ty)) in zip(self._tip_labels, shown, strict=True):
-            if (label.x, label.y) != (round(tx), round(ty)):
-                label.position = (round(tx), round(ty), 0)
-        self._tip_batch.draw()
+                for _, d, _ in arrows]  # fmt: skip
+        self.tips.place([(label, tip) for (label, _, _), tip in zip(arrows, tips, strict=True)
+                         if tip is not None])  # fmt: skip
+        self.tips.draw()
 
     def _draw_fig5(self, view: np.ndarray, projection: np.ndarray) -> None:
         """Fig. 5 for the lights being dragged (every orbit light with `O`)."""
@@ -451,44 +395,20 @@ class SceneWindow(pyglet.window.Window):
             orbits.append((c.center, c.radius, azimuth, elevation, color))
             if self.show_hud:  # text, as the HUD's: none with the HUD off (H), arcs only
                 texts += fig5_labels(c.center, c.radius, azimuth, elevation)
-        if not orbits and not self._fig5_labels:
+        if not orbits and not self.angles.labels:
             return
         self.overlays.draw_fig5(orbits, view, projection)
         size = (self.width, self.height)
         placed = [(t, panel.window_point(p, view, projection, size)) for t, p in texts]
-        placed = [(t, p) for t, p in placed if p is not None]
-        self._relabel(self._fig5_labels, self._fig5_batch, [t for t, _ in placed], 0, 0)
-        for label, (_, (px, py)) in zip(self._fig5_labels, placed, strict=True):
-            if (label.x, label.y) != (round(px), round(py)):
-                label.position = (round(px), round(py), 0)
-        self._fig5_batch.draw()
-
-    def _relabel(self, labels: list, batch: object, lines: list[str], x: float,
-                 top: float) -> None:  # fmt: skip
-        """Make `labels` (in `batch`) show `lines` from `top` down at `x`, touching only the
-        labels that change (laying out a label is what costs)."""
-        while len(labels) > len(lines):
-            labels.pop().delete()
-        for i, line in enumerate(lines):
-            y = top - i * self._line_height
-            if i == len(labels):
-                labels.append(pyglet.text.Label(
-                    line, x=x, y=y, font_name=FONT, font_size=self.font_size,
-                    anchor_y="top", batch=batch,
-                ))  # fmt: skip
-                continue
-            label = labels[i]
-            if label.text != line:
-                label.text = line
-            if (label.x, label.y) != (x, y):
-                label.position = (x, y, 0)
+        self.angles.place([(t, p) for t, p in placed if p is not None])
+        self.angles.draw()
 
     def _set_view(self, **changes: object) -> None:
         self.state = dataclasses.replace(self.state, **changes)
 
     def on_resize(self, width: int, height: int) -> None:
         super().on_resize(width, height)
-        if hasattr(self, "_errors"):  # some platforms resize inside Window.__init__
+        if hasattr(self, "errors"):  # some platforms resize inside Window.__init__
             self._layout_errors()
 
     def on_close(self) -> None:
@@ -523,22 +443,22 @@ class SceneWindow(pyglet.window.Window):
             self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")
             self._draw_scene()
         self._fresh = False
-        if self._pick_request is not None:  # the scene's depth is in the buffer now
-            (px, py), self._pick_request = self._pick_request, None
-            self._pick(px, py, *self._camera)
+        request = self.picked.take_request()
+        if request is not None:  # the scene's depth is in the buffer now
+            self._pick(*request, *self._camera)
         self._update_pick(self._camera[0], self._positions)
         self._layout_panel(force=not self.input.dragging())  # catch up once the drag stops
-        if self._print_panel:
-            self._print_panel = False
+        if self.picked.print_pending:
+            self.picked.print_pending = False
             self._layout_panel(force=True)
             self._print_panel_text()
         self._draw_fig2(*self._camera)
         self._draw_fig5(*self._camera)
         if self.show_hud:
             self._draw_hud(now)
-        if self._panel_labels:
+        if self.panel_text.labels:
             self._panel_back.draw()
-            self._panel_batch.draw()
+            self.panel_text.draw()
         if self.state.markers:  # over the HUD's box: a marker is dimmed only when its light is off
             camera = self.controls.camera
             view = camera.view_matrix()
@@ -546,13 +466,12 @@ class SceneWindow(pyglet.window.Window):
             projection = camera.projection_matrix(width / max(height, 1))
             positions = self.controls.light_positions(self.time)
             self.overlays.draw_markers(self.scene, positions, view, projection)
-        if self._errors.text:
-            self._errors_back.draw()
-            self._errors.draw()
-        if self._message.text and now < self._message_until:
+        if self.errors.text:
+            self.errors.draw()
+        if self.message.text and now < self._message_until:
             self._draw_message()
-        elif self._message.text:
-            self._message.text = ""
+        elif self.message.text:
+            self.message.set_text("")
         if self._screenshot:
             self._screenshot = False
             self._save_screenshot()
@@ -576,69 +495,28 @@ class SceneWindow(pyglet.window.Window):
 
     def _draw_hud(self, now: float) -> None:
         shown = self.frame_seconds
-        if now - self._hud_updated < HUD_REFRESH and self._hud_labels:
+        if now - self._hud_updated < HUD_REFRESH and self.hud_lines.labels:
             shown = self._hud_frame
         else:
             self._hud_updated, self._hud_frame = now, shown
-        columns = int((self.width - 2 * self.margin) // self._char_width)
-        lines = hud.hud_lines(self.controls, shown, self.state, self.input.describe(), columns,
-                              self.input.dragging())  # fmt: skip
-        self._set_hud_lines(lines)
-        width = max((label.content_width for label in self._hud_labels), default=0)
-        height = len(lines) * self._line_height
+        lines = hud.hud_lines(self.controls, shown, self.state, self.input.describe(),
+                              self._columns(), self.input.dragging())  # fmt: skip
         m = self.margin
-        back = (0, self.height - height - 2 * m, width + 2 * m, height + 2 * m)
-        if back != self._hud_back_box:  # each assignment re-uploads the rectangle's vertices
-            self._hud_back_box = back
-            self._hud_back.position = back[:2]
-            self._hud_back.width, self._hud_back.height = back[2:]
+        self.hud_lines.show(lines, m, self.height - m)
+        width = self.hud_lines.content_width
+        height = len(lines) * self._line_height
+        self._hud_back.place((0, self.height - height - 2 * m, width + 2 * m, height + 2 * m))
         self._hud_back.draw()
-        self._hud_batch.draw()
-
-    def _set_hud_lines(self, lines: list[str]) -> None:
-        """Make the HUD's labels show `lines`, touching only the labels that change."""
-        labels = self._hud_labels
-        while len(labels) > len(lines):
-            labels.pop().delete()
-        for i, line in enumerate(lines):
-            y = self.height - self.margin - i * self._line_height
-            if i == len(labels):
-                labels.append(
-                    pyglet.text.Label(
-                        line, x=self.margin, y=y, font_name=FONT, font_size=self.font_size,
-                        anchor_y="top", batch=self._hud_batch,
-                    )
-                )  # fmt: skip
-                continue
-            label = labels[i]
-            if label.text != line:
-                label.text = line
-            if label.y != y:
-                label.y = y
+        self.hud_lines.draw()
 
     def _draw_message(self) -> None:
         """The message above the error box (if any) and the pick's panel (if up: the
-        message never covers its lines), on a dark backing."""
-        bottom = self._errors_back.height if self._errors.text else 0
-        if self._panel_labels:
-            bottom = max(bottom, self._panel_back.y + self._panel_back.height)
-        # Only what changed: assigning a label's width or y lays its text out again, even
-        # to the same value (about 0.9 ms a frame while a message is up).
-        width, y = max(self.width - 2 * self.margin, 16), bottom + self.margin
-        if self._message.width != width:
-            self._message.width = width
-        if self._message.y != y:
-            self._message.y = y
-        height = self._message.content_height + 2 * self.margin
-        if (self._message_back.y, self._message_back.width, self._message_back.height) != (
-            bottom,
-            self.width,
-            height,
-        ):
-            self._message_back.position = (0, bottom)
-            self._message_back.width, self._message_back.height = self.width, height
-        self._message_back.draw()
-        self._message.draw()
+        message never covers its lines)."""
+        bottom = self.errors.back.top if self.errors.text else 0
+        if self.panel_text.labels:
+            bottom = max(bottom, self._panel_back.top)
+        self.message.layout(bottom, self.width)
+        self.message.draw()
 
     def _save_file(self) -> None:
         saved = save.save(self.path, self._loaded_text, self.controls)

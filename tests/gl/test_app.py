@@ -57,16 +57,16 @@ def test_a_broken_file_shows_file_line_and_column_in_the_window(window: object):
     broken = good.replace("    color: [1, 1, 0]", "    colr: [1, 1, 0]")
     line = broken.splitlines().index("    colr: [1, 1, 0]") + 1
     path.write_text(broken)
-    _update_until(window, lambda: window._errors.text)
+    _update_until(window, lambda: window.errors.text)
     # wrapped to the window's width, at spaces or inside the path: compare without them
-    shown = "".join(window._errors.text.split())
+    shown = "".join(window.errors.text.split())
     assert "didnotload;showingthelastgoodone" in shown
     assert "".join(f"{path}:{line}:5: lights[1].colr: unknown key".split()) in shown
     assert window.scene.lights[1].diffuse == (1.0, 1.0, 0.0), "the last good scene is kept"
     window.on_draw()  # and it still draws
 
     path.write_text(good.replace("color: [1, 1, 0]", "color: [1, 0, 0]"))
-    _update_until(window, lambda: not window._errors.text)
+    _update_until(window, lambda: not window.errors.text)
     assert window.scene.lights[1].diffuse == (1.0, 0.0, 0.0)
 
 
@@ -82,12 +82,12 @@ def test_a_reloaded_scenes_warnings_are_printed_as_check_prints_them(window: obj
 def test_dragging_a_light_relays_only_its_own_hud_line(window: object):
     from pyglet.window import mouse
 
-    labels = list(window._hud_labels)
+    labels = list(window.hud_lines.labels)
     before = [label.text for label in labels]
     window.on_mouse_drag(400, 400, 20, 0, mouse.LEFT, 0)  # the blue light, 0.5 deg/px
     window.on_draw()
-    after = [label.text for label in window._hud_labels]
-    assert window._hud_labels == labels, "the same labels, not new ones"
+    after = [label.text for label in window.hud_lines.labels]
+    assert window.hud_lines.labels == labels, "the same labels, not new ones"
     changed = [i for i, (a, b) in enumerate(zip(before, after, strict=True)) if a != b]
     assert [after[i].split()[0] for i in changed if not after[i].startswith("frame")] == ["blue"]
     # In front of the egg, dragged right: the azimuth falls (issue 15), 45 - 10.
@@ -150,14 +150,14 @@ def test_a_ctrl_click_on_the_egg_picks_it_and_shows_explains_numbers(window: obj
     from eggscene.cpu.explain import explain
 
     _ctrl_click(window, 400, 500)  # 300 px from the top, on the egg
-    assert window.kept is not None and window.explanation.object == "egg"
+    assert window.picked.kept is not None and window.picked.explanation.object == "egg"
     (fresh,) = explain(live_scene(window.controls), [(400, 299)], (800, 800), window.time)
-    lines = [label.text for label in window._panel_labels]
+    lines = [label.text for label in window.panel_text.labels]
     assert lines == panel_lines(fresh, window.scene) and lines[0].startswith("egg at pixel 400,299")
     assert "picked egg at pixel 400,299" in window.out.getvalue()
 
     _ctrl_click(window, 5, 5)  # the background clears it
-    assert window.kept is None and window._panel_labels == []
+    assert window.picked.kept is None and window.panel_text.labels == []
 
 
 def test_escape_clears_the_pick_before_it_quits(window: object):
@@ -165,7 +165,7 @@ def test_escape_clears_the_pick_before_it_quits(window: object):
 
     _ctrl_click(window, 400, 500)
     window.on_key_press(key.ESCAPE, 0)
-    assert window.kept is None and not window.has_exit, "the first Esc clears"
+    assert window.picked.kept is None and not window.has_exit, "the first Esc clears"
 
 
 def test_e_then_a_plain_click_picks_and_its_drag_moves_no_light(window: object):
@@ -177,7 +177,7 @@ def test_e_then_a_plain_click_picks_and_its_drag_moves_no_light(window: object):
     window.on_mouse_drag(420, 500, 20, 0, mouse.LEFT, 0)
     window.on_mouse_release(420, 500, mouse.LEFT, 0)
     window.on_draw()
-    assert window.explanation.object == "egg"
+    assert window.picked.explanation.object == "egg"
     assert window.controls.lights["blue"].azimuth == blue, "the picking click drags nothing"
 
 
@@ -188,14 +188,14 @@ def test_dragging_a_light_updates_the_panel_once_per_change(window: object):
     from eggscene.cpu.explain import explain
 
     _ctrl_click(window, 400, 500)
-    before = window.pick_updates
+    before = window.picked.updates
     window.on_draw()
-    assert window.pick_updates == before, "nothing moved: not recomputed"
+    assert window.picked.updates == before, "nothing moved: not recomputed"
     window.on_mouse_drag(400, 400, 20, 0, mouse.LEFT, 0)  # the blue light
     window.on_draw()
-    assert window.pick_updates == before + 1
+    assert window.picked.updates == before + 1
     (fresh,) = explain(live_scene(window.controls), [(400, 299)], (800, 800), window.time)
-    got = window.explanation.sample.lights[0]
+    got = window.picked.explanation.sample.lights[0]
     assert got.light.name == "blue"
     np.testing.assert_allclose(got.diffuse, fresh.sample.lights[0].diffuse, rtol=1e-12)
 
@@ -210,7 +210,7 @@ def test_fig2s_normal_arrow_is_drawn_where_n_projects(window: object):
     plain = screen.read_framebuffer(800, 800).astype(int)
     _ctrl_click(window, 400, 500)
     shot = screen.read_framebuffer(800, 800).astype(int)
-    sample = window.explanation.sample
+    sample = window.picked.explanation.sample
     view, projection = window._camera
     eye = np.linalg.inv(view)[:3, 3]
     # Half way up N: the arrow's shaft, white, over the blue egg.
@@ -299,7 +299,7 @@ def test_the_panel_is_printed_on_a_pick_and_at_a_drags_end(window: object):
 
     _ctrl_click(window, 400, 500)
     ((header, lines),) = _printed_panels(window.out.getvalue())
-    assert lines == [label.text for label in window._panel_labels]
+    assert lines == [label.text for label in window.panel_text.labels]
     assert "blue azimuth 45 elevation 20" in header
     window.on_mouse_press(400, 400, mouse.LEFT, 0)
     window.on_mouse_drag(420, 400, 20, 0, mouse.LEFT, 0)  # the blue light: 45 - 10 degrees
@@ -309,4 +309,4 @@ def test_the_panel_is_printed_on_a_pick_and_at_a_drags_end(window: object):
     window.on_draw()
     (_, (header, lines)) = _printed_panels(window.out.getvalue())
     assert "blue azimuth 35 elevation 20" in header
-    assert lines == [label.text for label in window._panel_labels]
+    assert lines == [label.text for label in window.panel_text.labels]

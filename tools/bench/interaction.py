@@ -105,10 +105,10 @@ def bench_interaction(quick: bool) -> list[Result]:
     window.on_mouse_press(400, 500, mouse.LEFT, pyglet.window.key.MOD_CTRL)  # on the egg
     window.on_mouse_release(400, 500, mouse.LEFT, pyglet.window.key.MOD_CTRL)
     window.on_draw()
-    assert window.kept is not None, "the pick missed the egg"
-    updates = window.pick_updates
+    assert window.picked.kept is not None, "the pick missed the egg"
+    updates = window.picked.updates
     *_, picked_s, _, _ = drawn(still=False)
-    panel_updates = window.pick_updates - updates
+    panel_updates = window.picked.updates - updates
     window.clear_pick()
     window.close()
     shared.set_current()  # back to the headless context for the later sections

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 import pyglet.shapes
 import pyglet.text
 
-from eggscene.gl import screen
+from eggscene.gl.screen import Batch
 
 Color = tuple[int, int, int, int]
 Box = tuple[float, float, float, float]  # x, y (bottom-left), width, height; window pixels
@@ -48,7 +48,7 @@ class LabelLines:
 
     def __init__(self, font: Sequence[str], font_size: float, line_height: float) -> None:
         self.font, self.font_size, self.line_height = list(font), font_size, line_height
-        self.batch = screen.Batch()
+        self.batch = Batch()
         self.labels: list[pyglet.text.Label] = []
 
     @property

@@ -10,6 +10,7 @@ extra). STL has face normals only, as the format does.
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 import tempfile
@@ -21,7 +22,7 @@ import numpy as np
 
 from eggscene.commands.common import add_scene_argument, finite_float, load_or_report
 
-FORMATS = ("obj", "ply", "stl", "glb")
+FORMATS = ("obj", "ply", "stl", "glb", "c", "py")  # .c, .py: eggscene.export.command
 TRIMESH_HINT = "pip install 'eggscene[mesh]' (or: pip install trimesh), or write .obj"
 
 
@@ -118,6 +119,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"{prog}: cannot tell the format of {args.output!r} from its extension; use "
               + ", ".join(f".{f}" for f in FORMATS), file=sys.stderr)  # fmt: skip
         return 2
+    if kind in ("c", "py"):  # the scene as the exercise's program (eggscene.export)
+        return importlib.import_module("eggscene.export.command").run(args, kind)
     if kind != "obj":
         try:
             import trimesh  # noqa: F401

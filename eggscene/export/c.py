@@ -13,24 +13,24 @@ as glBegin(GL_TRIANGLES) with glNormal3fv / glVertex3fv into a display list.
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 
 from eggscene.export import gl1
 from eggscene.export.shapes import ArrayShape, GlutTeapot, GridShape, Syntax
+from eggscene.export.shapes import number as _num
 
 SYNTAX = Syntax(
     functions={"abs": "fabs", "min": "fmin", "max": "fmax"},
     power="pow({0}, {1})",
     select="(({0}) <= ({1}) ? ({2}) : ({3}))",
     sign="((({0}) > 0.0) - (({0}) < 0.0))",
+    pi="PI",
 )
+LINE_LENGTH = 100
 BUTTONS = {"left": "GLUT_LEFT_BUTTON", "middle": "GLUT_MIDDLE_BUTTON",
            "right": "GLUT_RIGHT_BUTTON"}  # fmt: skip
-
-
-def _num(x: float) -> str:
-    text = repr(float(x))
-    return text if any(ch in text for ch in ".en") else text + ".0"
 
 
 def _arg(arg: gl1.Arg) -> str:
@@ -46,17 +46,28 @@ def _arg(arg: gl1.Arg) -> str:
 
 
 def _comment(text: str, indent: str) -> list[str]:
-    lines = text.replace("*/", "* /").splitlines() or [""]  # a name must not end the comment
+    lines = []
+    for line in text.replace("*/", "* /").splitlines() or [""]:  # a name must not end it
+        lines += textwrap.wrap(line, LINE_LENGTH - len(indent) - 3, subsequent_indent=(
+            " " * (len(line) - len(line.lstrip())))) or [""]  # fmt: skip
     if len(lines) == 1:
         return [f"{indent}/* {lines[0]} */"]
-    return [f"{indent}/* {lines[0]}"] + [f"{indent} * {line}" for line in lines[1:]] + [
+    return [f"{indent}/* {lines[0]}"] + [f"{indent} * {line}".rstrip() for line in lines[1:]] + [
         f"{indent} */"]  # fmt: skip
 
 
 def _why(call: gl1.Call | gl1.Local) -> str:
     parts = [p for p in (call.key, getattr(call, "why", None)) if p]
-    text = ": ".join(parts).replace("*/", "* /")
-    return f"  /* {text} */" if parts else ""
+    return ": ".join(parts)
+
+
+def _commented(line: str, why: str, indent: str) -> list[str]:
+    """`line` with `why` after it, or above it where the two would pass the line length."""
+    if not why:
+        return [line]
+    if len(line) + len(why) + 6 <= LINE_LENGTH:
+        return [f"{line}  /* {why.replace('*/', '* /')} */"]
+    return [*_comment(why, indent), line]
 
 
 def statements(body: tuple[gl1.Statement, ...], program: gl1.Program, indent: str = "    "
@@ -67,10 +78,11 @@ def statements(body: tuple[gl1.Statement, ...], program: gl1.Program, indent: st
         if isinstance(s, gl1.Comment):
             out += _comment(s.text, indent)
         elif isinstance(s, gl1.Call):
-            out.append(f"{indent}{s.function}({', '.join(_arg(a) for a in s.args)});{_why(s)}")
+            out += _commented(f"{indent}{s.function}({', '.join(_arg(a) for a in s.args)});",
+                              _why(s), indent)  # fmt: skip
         elif isinstance(s, gl1.Local):
             values = ", ".join(_arg(v) for v in s.values)
-            out.append(f"{indent}GLfloat {s.name}[4] = {{{values}}};{_why(s)}")
+            out += _commented(f"{indent}GLfloat {s.name}[4] = {{{values}}};", _why(s), indent)
         elif isinstance(s, gl1.Draw):
             shape = program.shapes[s.shape]
             if isinstance(shape.code, GlutTeapot):
@@ -277,9 +289,11 @@ def _header(program: gl1.Program, output: str) -> list[str]:
     return _comment("\n".join(lines), "")
 
 
-HELPERS = r"""
-#define DEG (3.14159265358979323846 / 180.0)  /* radians per degree */
+CONSTANTS = """#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)  /* radians per degree */
+"""
 
+UNIT = """
 /* n / |n| into out; a zero (or not finite) normal stays as it is. */
 static void unit(const double n[3], GLfloat out[3])
 {
@@ -287,14 +301,18 @@ static void unit(const double n[3], GLfloat out[3])
     for (int k = 0; k < 3; k++)
         out[k] = (GLfloat)(length > 0.0 ? n[k] / length : n[k]);
 }
+"""
 
+SET3 = """
 static void set3(GLfloat out[3], double x, double y, double z)
 {
     out[0] = (GLfloat)x;
     out[1] = (GLfloat)y;
     out[2] = (GLfloat)z;
 }
+"""
 
+FACE_NORMAL = """
 /* The triangle's own normal, (b - a) x (c - a): normals: faceted. */
 static void face_normal(const GLfloat a[3], const GLfloat b[3], const GLfloat c[3])
 {
@@ -308,6 +326,20 @@ static void face_normal(const GLfloat a[3], const GLfloat b[3], const GLfloat c[
 """
 
 
+def _helpers(program: gl1.Program) -> list[str]:
+    """The helper functions the shapes use (C warns of an unused static function)."""
+    grids = [s.code for s in program.shapes if isinstance(s.code, GridShape)]
+    modes = {g.normal for g in grids}
+    out = [CONSTANTS]
+    if modes & {"formula", "derived", "faceted"}:
+        out.append(UNIT)
+    if any(g.fix for g in grids):
+        out.append(SET3)
+    if "faceted" in modes:
+        out.append(FACE_NORMAL)
+    return out
+
+
 def write(program: gl1.Program, output: str = "lab.c") -> str:
     """The C source of `program`."""
     w, h = program.size
@@ -318,7 +350,8 @@ def write(program: gl1.Program, output: str = "lab.c") -> str:
         "#include <stdio.h>",
         "#include <stdlib.h>",
         "#include <string.h>",
-        HELPERS,
+        "",
+        *_helpers(program),
     ]
     lines.append(f"static int window_width = {w}, window_height = {h};  /* window.size */")
     lines.append(f"static double start_time = {_num(program.start_time)};  /* seconds */")

@@ -396,15 +396,10 @@ def _camera(scene: Scene, states: list[State], drags: list[Drag]) -> list[Statem
                  key="camera.eye, camera.target, camera.up", why=why)]  # fmt: skip
 
 
-def _num(x: float) -> str:
-    text = repr(float(x))
-    return text if any(ch in text for ch in ".en") else text + ".0"
-
-
 def _orbit_code(radius: float, azimuth: str, elevation: str,
                 center: tuple[float, float, float]) -> tuple[Code, Code, Code]:  # fmt: skip
     """x = cx + R cos(az) cos(el), y = cy + R sin(el), z = cz + R sin(az) cos(el)."""
-    r, (cx, cy, cz) = _num(radius), (_num(c) for c in center)
+    r, (cx, cy, cz) = shape_adapter.number(radius), (shape_adapter.number(c) for c in center)
     az, el = f"({azimuth}) * DEG", f"({elevation}) * DEG"
     return (Code(f"{cx} + {r} * cos({az}) * cos({el})"), Code(f"{cy} + {r} * sin({el})"),
             Code(f"{cz} + {r} * sin({az}) * cos({el})"))  # fmt: skip
@@ -428,9 +423,9 @@ def _lights(scene: Scene, states: list[State], drags: list[Drag]) -> list[Statem
                                   f"{key}.control"))  # fmt: skip
             speed = o.speed
             if speed is not None and speed.azimuth:
-                az = f"{az} + {_num(math.degrees(speed.azimuth))} * t"
+                az = f"{az} + {shape_adapter.number(math.degrees(speed.azimuth))} * t"
             if speed is not None and speed.elevation:
-                el = f"{el} + {_num(math.degrees(speed.elevation))} * t"
+                el = f"{el} + {shape_adapter.number(math.degrees(speed.elevation))} * t"
             center = tuple(float(c) for c in o.center)
             at = _orbit_code(o.radius, az, el, center)
             out.append(Local(f"{name}_at", (*at, 1.0), key=f"{key}.orbit"))
@@ -443,7 +438,7 @@ def _lights(scene: Scene, states: list[State], drags: list[Drag]) -> list[Statem
             at = ()
         if light.type == "directional":
             if light.orbit is not None:  # shining from its orbit point towards the centre
-                position = Vec((*(Code(f"{name}_at[{k}] - {_num(center[k])}") for k in range(3)),
+                position = Vec((*(Code(f"{name}_at[{k}] - {shape_adapter.number(center[k])}") for k in range(3)),
                                 0.0))  # fmt: skip
                 why = "w = 0: at infinity, shining from its orbit point towards the centre"
             else:
@@ -476,7 +471,7 @@ def _lights(scene: Scene, states: list[State], drags: list[Drag]) -> list[Statem
 
 def _minus(a: float, b: float | Code) -> float | Code:
     if isinstance(b, Code):
-        return Code(f"{_num(a)} - {b.text}")
+        return Code(f"{shape_adapter.number(a)} - {b.text}")
     return a - b
 
 
@@ -493,7 +488,7 @@ def _node(scene: Scene, node: Node, parent: np.ndarray, out: list[Statement],
                                       *(float(c) for c in node.rotation.axis)),
                         key=f"{key}.rotation", why="degrees about the axis"))  # fmt: skip
     if node.spin is not None and node.spin.speed:
-        speed = _num(math.degrees(node.spin.speed))
+        speed = shape_adapter.number(math.degrees(node.spin.speed))
         out.append(Call("glRotated", (Code(f"{speed} * t"), *(float(c) for c in node.spin.axis)),
                         key=f"{key}.spin", why="degrees per second, t seconds"))  # fmt: skip
     if tuple(node.scale) != (1.0, 1.0, 1.0):

@@ -18,6 +18,7 @@ language's `Syntax`: the writers never see a tree.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -43,6 +44,7 @@ class Syntax:
     power: str
     select: str  # {0} <= {1} ? {2} : {3}
     sign: str  # {0}: -1, 0 or 1
+    pi: str  # the name of pi
 
 
 class Formula:
@@ -67,7 +69,7 @@ def formula(source: str) -> Formula:
     return Formula(ex.parse(source))
 
 
-def _number(x: float) -> str:
+def number(x: float) -> str:
     """A float literal that C and Python read alike (always with a point or an exponent, so
     that C never divides integers)."""
     text = repr(float(x))
@@ -78,7 +80,9 @@ def _code(node: ex.Node, s: Syntax) -> tuple[str, int]:  # noqa: C901
     """(text, binding level) of `node`; each part evaluated in eggscene's order."""
     op = node.op
     if op == "num":
-        text = _number(node.value)
+        if node.value == math.pi:  # folded from the formula's `pi`: written as a name again
+            return s.pi, _ATOM
+        text = number(node.value)
         return text, _NEG if text.startswith("-") else _ATOM
     if op == "var":
         return node.name, _ATOM

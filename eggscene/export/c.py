@@ -111,7 +111,7 @@ def _grid(name: str, code: GridShape) -> list[str]:
     lines += [
         f"static GLuint {name}_list;",
         "",
-        f"/* Whether cell (i, j) is wound the other way round (r_u x r_v points inward there). */",
+        "/* Whether cell (i, j) is wound the other way round (r_u x r_v points inward there). */",
         f"static int {name}_reversed(int i, int j)",
         "{",
         f"    return {_reversed_test(code)};",
@@ -132,7 +132,7 @@ def _grid(name: str, code: GridShape) -> list[str]:
     if code.normal == "derived":
         xu, yu, zu, xv, yv, zv = (f.code(SYNTAX) for f in code.normal_formulas)
         lines += [
-            "            /* the partial derivatives, and N = r_u x r_v as the exercise computes it */",
+            "            /* the partial derivatives; N = r_u x r_v as the exercise computes it */",
             f"            double xu = {xu};",
             f"            double yu = {yu};",
             f"            double zu = {zu};",
@@ -171,7 +171,7 @@ def _grid(name: str, code: GridShape) -> list[str]:
     lines += [
         "}",
         "",
-        f"/* Triangle (i0, j0), (i1, j1), (i2, j2) of the grid, counter-clockwise from outside. */",
+        "/* Triangle (i0, j0), (i1, j1), (i2, j2) of the grid, counter-clockwise from outside. */",
         f"static void {name}_triangle(int i0, int j0, int i1, int j1, int i2, int j2)",
         "{",
     ]  # fmt: skip
@@ -362,7 +362,7 @@ def write(program: gl1.Program, output: str = "lab.c") -> str:
         "",
     ]
     if program.states:
-        lines.append("/* What the mouse moves, in degrees (the exercise's azimuth and elevation) */")
+        lines.append("/* What the mouse moves, degrees (the exercise's azimuth and elevation) */")
         for s in program.states:
             lines.append(f"static double {s.name} = {_num(s.value)};  /* {s.key} */")
         lines.append("")

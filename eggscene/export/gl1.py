@@ -438,8 +438,9 @@ def _lights(scene: Scene, states: list[State], drags: list[Drag]) -> list[Statem
             at = ()
         if light.type == "directional":
             if light.orbit is not None:  # shining from its orbit point towards the centre
-                position = Vec((*(Code(f"{name}_at[{k}] - {shape_adapter.number(center[k])}") for k in range(3)),
-                                0.0))  # fmt: skip
+                towards = (Code(f"{name}_at[{k}] - {shape_adapter.number(center[k])}")
+                           for k in range(3))  # fmt: skip
+                position = Vec((*towards, 0.0))
                 why = "w = 0: at infinity, shining from its orbit point towards the centre"
             else:
                 d = light.travel_direction()

@@ -285,7 +285,7 @@ def write(program: gl1.Program, output: str = "lab.py") -> str:
         "",
         "import OpenGL",
         "",
-        "OpenGL.ERROR_CHECKING = False  # before importing GL: a glGetError after every call is slow",
+        "OpenGL.ERROR_CHECKING = False  # before importing GL: glGetError after every call is slow",
         "from OpenGL.GL import *  # noqa: E402, F403",
         "from OpenGL.GLU import *  # noqa: E402, F403",
         "from OpenGL.GLUT import *  # noqa: E402, F403",

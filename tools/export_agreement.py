@@ -197,7 +197,7 @@ def main(argv: list[str] | None = None) -> int:
     languages = args.language or list(LANGUAGES)
     server, display = xscreen.start_xvfb(f"{max(640, args.size)}x{max(480, args.size)}x24")
     status = 0
-    print(f"| scene | what | program | interior pixels | within 1 level | worst |")
+    print("| scene | what | program | interior pixels | within 1 level | worst |")
     print("|---|---|---|---:|---:|---:|")
     try:
         with tempfile.TemporaryDirectory(prefix="eggscene-agreement-") as tmp:

@@ -48,6 +48,9 @@ def _arg(arg: gl1.Arg) -> str:
 def _comment(text: str, indent: str) -> list[str]:
     lines = []
     for line in text.replace("*/", "* /").splitlines() or [""]:  # a name must not end it
+        if line.startswith("    "):  # a command: kept on its line, to be copied
+            lines.append(line)
+            continue
         lines += textwrap.wrap(line, LINE_LENGTH - len(indent) - 3, subsequent_indent=(
             " " * (len(line) - len(line.lstrip())))) or [""]  # fmt: skip
     if len(lines) == 1:
@@ -114,7 +117,7 @@ def _grid(name: str, code: GridShape) -> list[str]:
         "/* Whether cell (i, j) is wound the other way round (r_u x r_v points inward there). */",
         f"static int {name}_reversed(int i, int j)",
         "{",
-        f"    return {_reversed_test(code)};",
+        *_reversed_body(code),
         "}",
         "",
         f"static void {name}_build(void)",
@@ -210,12 +213,18 @@ def _grid(name: str, code: GridShape) -> list[str]:
     return lines
 
 
-def _reversed_test(code: GridShape) -> str:
-    if not code.reversed_cells:
-        return "0"
-    parts = [f"(i >= {i0} && i < {i1} && j >= {j0} && j < {j1})"
-             for i0, i1, j0, j1 in code.reversed_cells]  # fmt: skip
-    return " || ".join(parts)
+def _reversed_body(code: GridShape) -> list[str]:
+    """The body of `NAME_reversed(i, j)`: a test on the reversed rectangles, with only the
+    bounds that cut something (C warns of an unused parameter)."""
+    tests, used = [], set()
+    for i0, i1, j0, j1 in code.reversed_cells:
+        parts = [f"{var} >= {lo}" for var, lo in (("i", i0), ("j", j0)) if lo > 0]
+        parts += [f"{var} < {hi}" for var, hi, n in (("i", i1, code.nu), ("j", j1, code.nv))
+                  if hi < n]  # fmt: skip
+        used |= {p[0] for p in parts}
+        tests.append("(" + " && ".join(parts) + ")" if parts else "1")
+    lines = [f"    (void){var};" for var in ("i", "j") if var not in used]
+    return [*lines, f"    return {' || '.join(tests) or '0'};"]
 
 
 def _rows(values: np.ndarray, fmt: str) -> list[str]:

@@ -10,6 +10,7 @@ why, exit status 1, and no file; an output that is one of the scene's own files 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 
 from eggscene.commands.common import load_or_report, same_file, shown, write_atomically
@@ -51,6 +52,7 @@ def run(args: argparse.Namespace, kind: str) -> int:
                 return 2
     try:
         program = gl1.describe(scene, getattr(args, "time", 0.0))
+        program = dataclasses.replace(program, source=shown(args.scene))  # as the user wrote it
     except gl1.Refused as refused:
         print(f"{PROG}: {shown(args.scene)}: {refused.key}: cannot be exported to OpenGL "
               f"1.x: {refused.why}", file=sys.stderr)  # fmt: skip

@@ -262,6 +262,12 @@ def _check(scene: Scene) -> None:
                               "{preset: fixed-function}, which limits it to 128")  # fmt: skip
 
 
+def _degrees(radians: float) -> float:
+    """Degrees as the scene file gave them: rounded to 12 digits, so that 30 degrees, kept
+    as radians, comes back as 30.0 and not 29.999999999999996."""
+    return float(f"{math.degrees(radians):.12g}")
+
+
 def material_key(node: Node, material: Material, which: str = "material") -> str:
     """`materials.NAME`, or `objects.NODE.material` for an inline one."""
     return f"materials.{material.name}" if material.name else f"objects.{node.name}.{which}"
@@ -284,7 +290,7 @@ def describe(scene: Scene, start_time: float = 0.0) -> Program:
         _node(scene, node, np.eye(4), objects, shape_defs)
     animated = any(n.spin is not None and n.spin.speed for n in _walk(scene.objects)) or any(
         light.orbit is not None and light.orbit.speed is not None for light in scene.lights)
-    fov = math.degrees(scene.camera.fov_y)
+    fov = _degrees(scene.camera.fov_y)
     projection = (Call("gluPerspective", (fov, Code("aspect"), scene.camera.near,
                                           scene.camera.far),
                        key="camera.fov_y, camera.near, camera.far",
@@ -359,7 +365,7 @@ def _setup(scene: Scene) -> list[Statement]:
         if light.type == "spot":
             spot = light.spot
             out += [
-                Call("glLightf", (gl, Enum("GL_SPOT_CUTOFF"), math.degrees(spot.cutoff)),
+                Call("glLightf", (gl, Enum("GL_SPOT_CUTOFF"), _degrees(spot.cutoff)),
                      key=f"{key}.spot.cutoff", why="the cone's half-angle, degrees"),
                 Call("glLightf", (gl, Enum("GL_SPOT_EXPONENT"), float(spot.exponent)),
                      key=f"{key}.spot.exponent", why="max(-L.D, 0)^exponent"),
@@ -383,8 +389,8 @@ def _camera(scene: Scene, states: list[State], drags: list[Drag]) -> list[Statem
     # its azimuth and elevation.
     offset = np.subtract(eye, target)
     radius = float(np.linalg.norm(offset))
-    elevation = math.degrees(math.asin(max(-1.0, min(1.0, offset[1] / radius))))
-    azimuth = math.degrees(math.atan2(offset[2], offset[0]))
+    elevation = _degrees(math.asin(max(-1.0, min(1.0, offset[1] / radius))))
+    azimuth = _degrees(math.atan2(offset[2], offset[0]))
     states += [State("camera_azimuth", azimuth, "camera.eye"),
                State("camera_elevation", elevation, "camera.eye")]  # fmt: skip
     drags.append(Drag(c.control.button, "camera_azimuth", "camera_elevation",
@@ -416,16 +422,16 @@ def _lights(scene: Scene, states: list[State], drags: list[Drag]) -> list[Statem
         if light.orbit is not None:
             o = light.orbit
             az, el = f"{name}_azimuth", f"{name}_elevation"
-            states += [State(az, math.degrees(o.azimuth), f"{key}.orbit.azimuth"),
-                       State(el, math.degrees(o.elevation), f"{key}.orbit.elevation")]
+            states += [State(az, _degrees(o.azimuth), f"{key}.orbit.azimuth"),
+                       State(el, _degrees(o.elevation), f"{key}.orbit.elevation")]
             if light.control is not None:
                 drags.append(Drag(light.control.button, az, el, light.control.degrees_per_pixel,
                                   f"{key}.control"))  # fmt: skip
             speed = o.speed
             if speed is not None and speed.azimuth:
-                az = f"{az} + {shape_adapter.number(math.degrees(speed.azimuth))} * t"
+                az = f"{az} + {shape_adapter.number(_degrees(speed.azimuth))} * t"
             if speed is not None and speed.elevation:
-                el = f"{el} + {shape_adapter.number(math.degrees(speed.elevation))} * t"
+                el = f"{el} + {shape_adapter.number(_degrees(speed.elevation))} * t"
             center = tuple(float(c) for c in o.center)
             at = _orbit_code(o.radius, az, el, center)
             out.append(Local(f"{name}_at", (*at, 1.0), key=f"{key}.orbit"))
@@ -485,11 +491,11 @@ def _node(scene: Scene, node: Node, parent: np.ndarray, out: list[Statement],
         out.append(Call("glTranslated", tuple(float(c) for c in node.position),
                         key=f"{key}.position"))  # fmt: skip
     if node.rotation.angle:
-        out.append(Call("glRotated", (math.degrees(node.rotation.angle),
+        out.append(Call("glRotated", (_degrees(node.rotation.angle),
                                       *(float(c) for c in node.rotation.axis)),
                         key=f"{key}.rotation", why="degrees about the axis"))  # fmt: skip
     if node.spin is not None and node.spin.speed:
-        speed = shape_adapter.number(math.degrees(node.spin.speed))
+        speed = shape_adapter.number(_degrees(node.spin.speed))
         out.append(Call("glRotated", (Code(f"{speed} * t"), *(float(c) for c in node.spin.axis)),
                         key=f"{key}.spin", why="degrees per second, t seconds"))  # fmt: skip
     if tuple(node.scale) != (1.0, 1.0, 1.0):

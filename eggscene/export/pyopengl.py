@@ -86,10 +86,13 @@ def statements(body: tuple[gl1.Statement, ...], program: gl1.Program, indent: st
 
 
 def _reversed_test(code: GridShape) -> str:
-    if not code.reversed_cells:
-        return "False"
-    return " or ".join(f"({i0} <= i < {i1} and {j0} <= j < {j1})"
-                       for i0, i1, j0, j1 in code.reversed_cells)  # fmt: skip
+    tests = []
+    for i0, i1, j0, j1 in code.reversed_cells:
+        parts = [f"{lo} <= {var} < {hi}" for var, lo, hi, n in (("i", i0, i1, code.nu),
+                                                                 ("j", j0, j1, code.nv))
+                 if lo > 0 or hi < n]  # fmt: skip
+        tests.append("(" + " and ".join(parts) + ")" if parts else "True")
+    return " or ".join(tests) or "False"
 
 
 def _grid(name: str, code: GridShape) -> list[str]:
@@ -249,8 +252,8 @@ def _header(program: gl1.Program, output: str) -> list[str]:
         sets = " ".join(f"--set {s}" for s in program.settings)
         lines += ["eggscene draws what this program draws with:",
                   f"    eggscene render {program.source} {sets} -o same.png"]  # fmt: skip
-    wrapped = [w for line in lines for w in (textwrap.wrap(line, LINE_LENGTH, subsequent_indent=(
-        " " * (len(line) - len(line.lstrip())))) or [""])]  # fmt: skip
+    wrapped = [w for line in lines for w in ([line] if line.startswith("    ") else textwrap.wrap(
+        line, LINE_LENGTH, subsequent_indent=" " * (len(line) - len(line.lstrip()))) or [""])]
     safe = [line.replace("\\", "\\\\").replace('"""', '\\"""') for line in wrapped]
     return ['"""' + safe[0], *safe[1:], '"""']
 

@@ -9,6 +9,7 @@ reference's interior pixels. Prints a Markdown table; the exit status is 1 when 
 misses the goal (99 % of interior pixels within 1 level of 255, none over 3) or fails.
 
     python -m tools.export_agreement [--size 160] [--language c|py] [NAME ...]
+    python -m tools.export_agreement --shot docs/export_lab_c.png   # the README's picture
 """
 
 from __future__ import annotations
@@ -180,6 +181,40 @@ def measure(case: Case, language: str, display: str, folder: Path, size: int = S
     return agreement.compare(frame, agreement.reference_scene(scene, overrides), case.time or 0.0)
 
 
+def window_shot(output: Path, scene: Path = SCENES / "two_lights.yaml", size: int = 400) -> None:
+    """The C program of `scene` in its window on a virtual screen, grabbed into `output`
+    (through the project's atomic writer)."""
+    import subprocess
+
+    from PIL import Image
+
+    from eggscene.commands.common import write_atomically
+    from eggscene.config.loader import load_scene
+    from eggscene.export import agreement
+    from tools import xscreen
+
+    server, display = xscreen.start_xvfb("800x600x24")
+    try:
+        with tempfile.TemporaryDirectory(prefix="eggscene-shot-") as tmp:
+            source = Path(tmp) / "lab.c"
+            agreement.export(scene, source, [f"window.size=[{size}, {size}]"])
+            process = subprocess.Popen(agreement.build(source), env=xscreen.display_env(display))
+            try:
+                title = load_scene(scene).title
+                box = xscreen.geometry(display, xscreen.find_window(display, title))
+                image = xscreen.wait_for_grab(lambda: xscreen.grab(display, box),
+                                              lambda im: im.max() > 50, 20)  # fmt: skip
+            finally:
+                process.kill()
+                process.wait()
+    finally:
+        xscreen.stop(server)
+    if image is None:
+        raise RuntimeError("the program's window showed nothing")
+    picture = Image.fromarray(image.astype("uint8"))
+    write_atomically(str(output), lambda f: picture.save(f, format="PNG"))
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m tools.export_agreement",
                                      description=__doc__.split("\n\n")[0])  # fmt: skip
@@ -187,7 +222,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--size", type=int, default=SIZE, help=f"window side (default {SIZE})")
     parser.add_argument("--language", choices=LANGUAGES, action="append",
                         help="c or py (default: both)")  # fmt: skip
+    parser.add_argument("--shot", type=Path, metavar="OUT.png",
+                        help="grab the C program of scenes/two_lights.yaml in its window")
     args = parser.parse_args(argv)
+    if args.shot is not None:
+        window_shot(args.shot)
+        print(f"{args.shot}: the C program's window")
+        return 0
     from eggscene.gl import headless
 
     headless.select_headless()
@@ -197,11 +238,13 @@ def main(argv: list[str] | None = None) -> int:
     languages = args.language or list(LANGUAGES)
     server, display = xscreen.start_xvfb(f"{max(640, args.size)}x{max(480, args.size)}x24")
     status = 0
-    print("| scene | what | program | interior pixels | within 1 level | worst |")
-    print("|---|---|---|---:|---:|---:|")
+    print("| scene | what | interior pixels | "
+          + " | ".join(f".{lang}: within 1 level, worst" for lang in languages) + " |")
+    print("|---|---|---:|" + "---:|" * len(languages))
     try:
         with tempfile.TemporaryDirectory(prefix="eggscene-agreement-") as tmp:
             for case in cases:
+                pixels, cells = 0, []
                 for language in languages:
                     started = time.monotonic()
                     folder = Path(tmp) / f"{case.name}-{language}"
@@ -209,15 +252,16 @@ def main(argv: list[str] | None = None) -> int:
                     try:
                         a = measure(case, language, display, folder, args.size)
                     except Exception as error:  # report it and go on with the others
-                        print(f"| {case.name} | {case.what} | .{language} | failed: "
-                              f"{str(error).splitlines()[0]} | | |")  # fmt: skip
+                        cells.append(f"failed: {str(error).splitlines()[0]}")
                         status = 1
                         continue
                     status |= 0 if a.meets_goal else 1
-                    print(f"| {case.name} | {case.what} | .{language} | {a.pixels} | "
-                          f"{100 * a.within_one:.2f} % | {a.worst} |", flush=True)
+                    pixels = a.pixels
+                    cells.append(f"{100 * a.within_one:.2f} %, {a.worst}")
                     print(f"  {case.name}.{language}: {time.monotonic() - started:.1f} s",
                           file=sys.stderr)  # fmt: skip
+                print(f"| {case.name} | {case.what} | {pixels} | {' | '.join(cells)} |",
+                      flush=True)  # fmt: skip
     finally:
         xscreen.stop(server)
     return status

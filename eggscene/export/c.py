@@ -124,10 +124,8 @@ def _grid(name: str, code: GridShape) -> list[str]:
         "{",
         f"    for (int i = 0; i <= {n}_NU; i++) {{",
         f"        for (int j = 0; j <= {n}_NV; j++) {{",
-        f"            double u = i == {n}_NU ? {_num(u1)} : {_num(u0)} + ({_num(u1)} - {_num(u0)})"
-        f" * ((double)i / {n}_NU);",
-        f"            double v = j == {n}_NV ? {_num(v1)} : {_num(v0)} + ({_num(v1)} - {_num(v0)})"
-        f" * ((double)j / {n}_NV);",
+        f"            double u = {_parameter(u0, u1, 'i', f'{n}_NU')};",
+        f"            double v = {_parameter(v0, v1, 'j', f'{n}_NV')};",
         f"            {name}_point[i][j][0] = (GLfloat)({x});",
         f"            {name}_point[i][j][1] = (GLfloat)({y});",
         f"            {name}_point[i][j][2] = (GLfloat)({z});",
@@ -211,6 +209,14 @@ def _grid(name: str, code: GridShape) -> list[str]:
         "}",
     ]
     return lines
+
+
+def _parameter(low: float, high: float, index: str, steps: str) -> str:
+    """The grid's parameter at `index` of `steps`, its last sample exactly `high`."""
+    if (low, high) == (0.0, 1.0):
+        return f"(double){index} / {steps}"
+    return (f"{index} == {steps} ? {_num(high)} : {_num(low)} + ({_num(high)} - {_num(low)}) * "
+            f"((double){index} / {steps})")  # fmt: skip
 
 
 def _reversed_body(code: GridShape) -> list[str]:

@@ -85,6 +85,14 @@ def statements(body: tuple[gl1.Statement, ...], program: gl1.Program, indent: st
 # --- shapes --------------------------------------------------------------------------------
 
 
+def _parameter(low: float, high: float, index: str, steps: str) -> str:
+    """The grid's parameter at `index` of `steps`, its last sample exactly `high`."""
+    if (low, high) == (0.0, 1.0):
+        return f"{index} / {steps}"
+    return (f"{_num(high)} if {index} == {steps} else {_num(low)} + ({_num(high)} - "
+            f"{_num(low)}) * ({index} / {steps})")  # fmt: skip
+
+
 def _reversed_test(code: GridShape) -> str:
     tests = []
     for i0, i1, j0, j1 in code.reversed_cells:
@@ -113,11 +121,9 @@ def _grid(name: str, code: GridShape) -> list[str]:
         f"    point = [[None] * ({n}_NV + 1) for _ in range({n}_NU + 1)]",
         f"    normal = [[(0.0, 0.0, 1.0)] * ({n}_NV + 1) for _ in range({n}_NU + 1)]",
         f"    for i in range({n}_NU + 1):",
-        f"        u = {_num(u1)} if i == {n}_NU else {_num(u0)} + ({_num(u1)} - {_num(u0)}) * "
-        f"(i / {n}_NU)",
+        f"        u = {_parameter(u0, u1, 'i', f'{n}_NU')}",
         f"        for j in range({n}_NV + 1):",
-        f"            v = {_num(v1)} if j == {n}_NV else {_num(v0)} + ({_num(v1)} - {_num(v0)}) * "
-        f"(j / {n}_NV)",
+        f"            v = {_parameter(v0, v1, 'j', f'{n}_NV')}",
         f"            point[i][j] = ({x},",
         f"                           {y},",
         f"                           {z})",

@@ -113,6 +113,8 @@ def _code(node: ex.Node, s: Syntax) -> tuple[str, int]:  # noqa: C901
             inner, level = _code(arg, s)
             text += " / " + (inner if level == _ATOM else f"({inner})")
         return text, _PROD
+    if op == "pow" and node.args[1].is_const and node.args[1].value == 1.0:
+        return _code(node.args[0], s)  # u ** 1, as a derivative leaves it: u itself
     args = [_code(a, s)[0] for a in node.args]
     if op == "pow":
         return s.power.format(*args), _ATOM
@@ -320,7 +322,8 @@ def _fixes(computed: np.ndarray, wanted: np.ndarray) -> NormalFix:
 
     def one(values: np.ndarray) -> tuple[float, float, float] | None:
         first = values[0]
-        return tuple(float(c) for c in first) if np.allclose(values, first, atol=1e-12) else None
+        same = np.allclose(values, first, atol=1e-12)
+        return tuple(float(c) + 0.0 for c in first) if same else None  # + 0.0: no -0.0
 
     rows, columns = [], []
     for i in np.flatnonzero(bad.all(axis=1)):
@@ -333,7 +336,7 @@ def _fixes(computed: np.ndarray, wanted: np.ndarray) -> NormalFix:
         if n is not None:
             columns.append((int(j), n))
             bad[:, j] = False
-    points = [(int(i), int(j), tuple(float(c) for c in wanted[i, j]))
+    points = [(int(i), int(j), tuple(float(c) + 0.0 for c in wanted[i, j]))
               for i, j in zip(*np.nonzero(bad), strict=True)]  # fmt: skip
     return NormalFix(tuple(rows), tuple(columns), tuple(points))  # type: ignore[arg-type]
 

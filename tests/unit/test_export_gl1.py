@@ -29,6 +29,19 @@ def test_what_gl_cannot_do_is_one_note_per_key_with_its_setting():
     assert gl1.notes(nearest) == ()  # eggscene then draws what OpenGL 1.x draws
 
 
+@pytest.mark.parametrize(
+    "setting, key, setting_back",
+    [
+        ("lighting.shading=flat", "lighting.shading", "lighting.shading=gouraud"),
+        ("window.samples=4", "window.samples", "window.samples=0"),
+    ],
+)
+def test_flat_shading_and_multisampling_are_notes_too(setting, key, setting_back):
+    scene = load_scene(SCENES / "torus.yaml", overrides=[setting])
+    (note,) = [n for n in gl1.notes(scene) if n.key == key]
+    assert note.setting == setting_back
+
+
 def test_an_unattenuated_light_needs_no_ambient_note():
     scene = load_scene(SCENES / "torus.yaml")  # its lights have no attenuation
     assert "lighting.attenuate_ambient" not in [n.key for n in gl1.notes(scene)]

@@ -169,7 +169,7 @@ def all_cases() -> tuple[Case, ...]:
 
 def measure(case: Case, language: str, display: str, folder: Path, size: int = SIZE):
     """The `Agreement` of `case`'s program in `language` (c or py), drawn on `display`."""
-    from eggscene.export import agreement
+    from tools import program_agreement as agreement
 
     scene = case.scene_file(folder)
     overrides = [*case.overrides, f"window.size=[{size}, {size}]"]
@@ -190,7 +190,7 @@ def window_shot(output: Path, scene: Path = SCENES / "two_lights.yaml", size: in
 
     from eggscene.commands.common import write_atomically
     from eggscene.config.loader import load_scene
-    from eggscene.export import agreement
+    from tools import program_agreement as agreement
     from tools import xscreen
 
     server, display = xscreen.start_xvfb("800x600x24")

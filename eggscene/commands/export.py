@@ -22,7 +22,7 @@ import numpy as np
 
 from eggscene.commands.common import add_scene_argument, finite_float, load_or_report
 
-FORMATS = ("obj", "ply", "stl", "glb", "c", "py")  # .c, .py: eggscene.export.command
+FORMATS = ("obj", "ply", "stl", "glb", "c", "py")  # .c, .py: eggscene.commands.export_program
 TRIMESH_HINT = "pip install 'eggscene[mesh]' (or: pip install trimesh), or write .obj"
 
 
@@ -120,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
               + ", ".join(f".{f}" for f in FORMATS), file=sys.stderr)  # fmt: skip
         return 2
     if kind in ("c", "py"):  # the scene as the exercise's program (eggscene.export)
-        return importlib.import_module("eggscene.export.command").run(args, kind)
+        return importlib.import_module("eggscene.commands.export_program").run(args, kind)
     if kind != "obj":
         try:
             import trimesh  # noqa: F401

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from eggscene.config import expression as ex
+from eggscene import expression as ex
 from eggscene.scene import Shape
 
 # Levels of binding, loosest first: a part is put in parentheses where its place needs more.

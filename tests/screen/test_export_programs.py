@@ -13,8 +13,8 @@ import time
 import numpy as np
 import pytest
 
-from eggscene.export import agreement
 from tools import export_agreement, xscreen
+from tools import program_agreement as agreement
 
 NEEDS = pytest.mark.skipif(
     shutil.which("Xvfb") is None or shutil.which("cc") is None,

@@ -10,8 +10,9 @@ from pathlib import Path
 import pytest
 
 from eggscene.cli import main
+from eggscene.commands import export_program as command
 from eggscene.config.loader import load_scene
-from eggscene.export import c, command, gl1, pyopengl
+from eggscene.export import c, gl1, pyopengl
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENES = ROOT / "scenes"

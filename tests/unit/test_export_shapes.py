@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
+from eggscene import expression as ex
 from eggscene import geometry
-from eggscene.config import expression as ex
 from eggscene.export import c, pyopengl, shapes
 from eggscene.geometry import egg, parametric
-from eggscene.scene import Shape
+from eggscene.scene import Egg, Parametric, Teapot
 
 FORMULAS = [
     "(-90*u**5 + 225*u**4 - 270*u**3 + 180*u**2 - 45*u) * cos(pi*v)",
@@ -53,7 +53,7 @@ def test_a_minus_before_a_minus_is_parenthesised():
 
 
 def test_the_egg_loops_compute_eggscenes_egg():
-    code = shapes.shape_code(Shape("egg", 16))
+    code = shapes.shape_code(Egg(16))
     assert isinstance(code, shapes.GridShape) and code.normal == "formula"
     u = v = np.arange(17) / 16
     points = np.stack([f.values(u[:, None], v[None, :]) for f in code.position], -1)
@@ -77,7 +77,7 @@ def with_fix(code: shapes.GridShape, normals: np.ndarray) -> np.ndarray:
 
 
 def test_poles_get_eggscenes_limit_normal_as_constants():
-    sphere = Shape("parametric", x="cos(2*pi*u)*sin(pi*v)", y="cos(pi*v)",
+    sphere = Parametric(x="cos(2*pi*u)*sin(pi*v)", y="cos(pi*v)",
                    z="sin(2*pi*u)*sin(pi*v)", grid=(16, 8), normals="derived")  # fmt: skip
     code = shapes.shape_code(sphere)
     # v = 0 collapses to the top pole, where r_u x r_v is exactly 0 (sin(0) = 0); at v = 1
@@ -92,7 +92,7 @@ def test_poles_get_eggscenes_limit_normal_as_constants():
 
 
 def test_the_parametric_egg_has_its_three_poles_fixed():
-    egg_shape = Shape("parametric", x=shapes.EGG_POSITION[0], y=shapes.EGG_POSITION[1],
+    egg_shape = Parametric(x=shapes.EGG_POSITION[0], y=shapes.EGG_POSITION[1],
                       z=shapes.EGG_POSITION[2], grid=(32, 32), normals="derived")  # fmt: skip
     code = shapes.shape_code(egg_shape)
     assert sorted(i for i, _ in code.fix.rows) == [0, 16, 32]
@@ -103,7 +103,7 @@ def test_the_parametric_egg_has_its_three_poles_fixed():
 
 
 def test_an_inward_parametrisation_is_wound_the_other_way():
-    torus = Shape("parametric", x="(3 + cos(2*pi*v)) * cos(2*pi*u)", y="sin(2*pi*v)",
+    torus = Parametric(x="(3 + cos(2*pi*v)) * cos(2*pi*u)", y="sin(2*pi*v)",
                   z="(3 + cos(2*pi*v)) * sin(2*pi*u)", grid=(16, 8), normals="derived")
     code = shapes.shape_code(torus)
     assert code.reversed_cells == ((0, 16, 0, 8),) and not code.fix
@@ -112,9 +112,9 @@ def test_an_inward_parametrisation_is_wound_the_other_way():
 @pytest.mark.parametrize(
     "shape, kind",
     [
-        (Shape("teapot", 8, size=2.0), shapes.GlutTeapot),
-        (Shape("teapot", 5, size=2.0), shapes.ArrayShape),
-        (Shape("teapot", 8, normals="faceted"), shapes.ArrayShape),
+        (Teapot(8, size=2.0), shapes.GlutTeapot),
+        (Teapot(5, size=2.0), shapes.ArrayShape),
+        (Teapot(8, normals="faceted"), shapes.ArrayShape),
     ],
 )
 def test_glut_draws_the_teapot_only_at_its_own_resolution(shape, kind):

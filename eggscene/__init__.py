@@ -17,8 +17,9 @@ if TYPE_CHECKING:
     import numpy as np
 
     from eggscene.scene import Scene
+    from eggscene.web.notebook import Shown
 
-__all__ = ["SceneError", "load_scene", "load_scene_text", "render", "render_frames"]
+__all__ = ["SceneError", "load_scene", "load_scene_text", "render", "render_frames", "show"]
 __version__ = "0.1.0"
 
 
@@ -42,3 +43,11 @@ def render_frames(
     from eggscene.gl.headless import render_frames as _render_frames
 
     return _render_frames(scene, times, size=size)
+
+
+def show(scene_or_path: Scene | str, *overrides: str) -> Shown:
+    """The scene for a Jupyter notebook: shown there as the interactive web page, and as
+    `render`'s picture where JavaScript does not run. See `eggscene.web.notebook.show`."""
+    from eggscene.web.notebook import show as _show
+
+    return _show(scene_or_path, *overrides)

@@ -90,9 +90,12 @@ def url(path: str | Path, sets: tuple[str, ...] = (), **params: object) -> str:
 def open_page(browser: object, address: str, size: tuple[int, int] = (800, 800),
               scale: float = 1.0) -> Opened:  # fmt: skip
     """A new page (its own context, a viewport of `size` CSS pixels at device scale
-    `scale`) at `address`, its first frame drawn."""
+    `scale`) at `address`, its first frame drawn; every request it makes is logged."""
+    # bypass_csp: the page's own policy forbids eval, which the driver's waits use; and
+    # without it a request the script made would still show in the log below, not be
+    # blocked before it is made
     context = browser.new_context(viewport={"width": size[0], "height": size[1]},
-                                  device_scale_factor=scale)  # fmt: skip
+                                  device_scale_factor=scale, bypass_csp=True)  # fmt: skip
     page = context.new_page()
     opened = Opened(page, address)
     page.on("request", lambda request: opened.requests.append(request.url))

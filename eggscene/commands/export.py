@@ -114,6 +114,10 @@ def _write(path: str, write: object) -> None:
 def run(args: argparse.Namespace) -> int:
     prog = "eggscene export"
     kind = Path(args.output).suffix.lower().lstrip(".")
+    if kind == "html":  # the scene as a web page (issue 26)
+        from eggscene.web.command import run as run_page
+
+        return run_page(args)
     if kind not in FORMATS:
         print(f"{prog}: cannot tell the format of {args.output!r} from its extension; use "
               + ", ".join(f".{f}" for f in FORMATS), file=sys.stderr)  # fmt: skip

@@ -43,8 +43,9 @@ class Shown:
 
     def _repr_png_(self) -> bytes:
         if self._png is None:
-            import eggscene
             from PIL import Image
+
+            import eggscene
 
             out = io.BytesIO()
             Image.fromarray(eggscene.render(self.scene)).save(out, format="PNG")

@@ -1,0 +1,64 @@
+"""The exported page as a file: self-contained, small, the scene's meshes and program in it."""
+
+from __future__ import annotations
+
+import base64
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from eggscene import geometry
+from eggscene.shading.program import ProgramKey
+from eggscene.web import adapter, glsl_es
+from eggscene.web.page import SIZE_LIMIT, page_html
+
+SCENES = sorted((Path(__file__).resolve().parents[2] / "scenes").glob("*.yaml"))
+
+
+def data_of(text: str) -> dict:
+    match = re.search(r'<script type="application/json" id="eggscene-data">(.*?)</script>', text,
+                      re.S)  # fmt: skip
+    return json.loads(match.group(1))
+
+
+@pytest.mark.parametrize("path", SCENES, ids=lambda p: p.stem)
+def test_each_shipped_scene_is_one_small_file_that_names_no_address(path):
+    text = page_html(adapter.load(path))
+    assert len(text.encode("utf-8")) <= SIZE_LIMIT
+    assert not re.search(r"https?:|//[a-z0-9.-]+\.[a-z]{2,}/|\bsrc=|\bhref=|fetch\(|XMLHttp", text)
+    assert "default-src 'none'" in text  # the page's policy: the browser fetches nothing
+
+
+def test_the_meshes_are_the_float32_ones_the_renderer_uploads():
+    scene = adapter.load(SCENES[-1])  # two_lights
+    data = data_of(page_html(scene))
+    (mesh,) = data["scene"]["meshes"]
+    built = geometry.build(scene.objects[0].shape, np.float32)
+    positions = np.frombuffer(base64.b64decode(mesh["positions"]), "<f4").reshape(-1, 3)
+    indices = np.frombuffer(base64.b64decode(mesh["indices"]), "<u2").reshape(-1, 3)
+    np.testing.assert_array_equal(positions, built.positions)
+    np.testing.assert_array_equal(indices, built.triangles)
+
+
+def test_the_program_is_the_scenes_key_and_the_values_one_has_every_value_term():
+    scene = adapter.load(SCENES[-1], ["lighting.shading=gouraud"])
+    programs = data_of(page_html(scene))["programs"]
+    key = ProgramKey.for_scene(scene)
+    assert programs["scene"]["key"] == adapter.key_fields(key)
+    assert programs["scene"]["vertex"] == glsl_es.to_es(
+        adapter.stage_sources(key, glsl_es.FLAT_VERTEX)["vertex"])
+    assert programs["scene"]["uniforms"] == list(key.uniforms())
+    values = programs["values"]["key"]
+    assert values["emission"] and values["attenuation"] and values["specular"] == "phong"
+    assert "#define USE_EMISSION" in programs["values"]["fragment"].replace("\n#line", "") \
+        or "#define USE_EMISSION" in programs["values"]["vertex"]
+
+
+def test_the_script_cannot_be_ended_early_by_the_scenes_text():
+    scene = adapter.load(SCENES[-1], ["title='</script><script>alert(1)</script>'"])
+    text = page_html(scene)
+    assert text.count("</script>") == 2  # the data's and the page's own
+    assert data_of(text)["scene"]["title"] == "</script><script>alert(1)</script>"

@@ -541,6 +541,24 @@
   }
   const path = (obj, dotted) => dotted.split(".").reduce((v, k) => (v === null || v === undefined) ? null : v[k], obj);
 
+  function eyeOutside(mesh, model, eye, margin) {  // renderer._eye_outside
+    if (!mesh.box) {
+      const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+      for (let v = 0; v < mesh.vertices; v++)
+        for (let c = 0; c < 3; c++) {
+          lo[c] = Math.min(lo[c], mesh.positions[3 * v + c]); hi[c] = Math.max(hi[c], mesh.positions[3 * v + c]);
+        }
+      mesh.box = [lo, hi];
+    }
+    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+    for (let k = 0; k < 8; k++) {
+      const corner = [0, 1, 2].map((c) => mesh.box[(k >> (2 - c)) & 1][c]);
+      const w = point4(model, corner);
+      for (let c = 0; c < 3; c++) { lo[c] = Math.min(lo[c], w[c]); hi[c] = Math.max(hi[c], w[c]); }
+    }
+    return [0, 1, 2].some((c) => eye[c] < lo[c] - margin || eye[c] > hi[c] + margin);
+  }
+
   let draws = null;
   const frameTimes = [];
   function draw() {
@@ -553,7 +571,11 @@
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
     gl.enable(gl.DEPTH_TEST);
     gl.depthFunc(gl.LESS);
-    gl.disable(gl.CULL_FACE);  // nothing culled: what culling a closed mesh would leave
+    gl.cullFace(gl.BACK);
+    const p = projection();
+    // renderer._plane_reach: how far the near plane's corners are from the eye
+    const reach = scene.camera.near * Math.sqrt(1 + 1 / p[5] ** 2 + 1 / p[0] ** 2);
+    const [, eye] = worldOf(view);
     gl.useProgram(lit.program);
     gl.uniformMatrix4fv(lit.locations.u_projection, false, columns4(projection()));
     setUniform("u_global_ambient", "vec3", scene.lighting.global_ambient);
@@ -573,6 +595,11 @@
     for (const item of drawItems(state.time)) {
       const mv = mat4mul(view, item.model);
       gl.frontFace(det3(rot3(mv)) < 0 ? gl.CW : gl.CCW);  // a mirror turns the winding
+      // As the renderer: a closed mesh seen from outside its box has its back faces hidden
+      // behind its front ones, so culling them changes no pixel and halves the work.
+      if (meshes[item.node.mesh].closed && eyeOutside(meshes[item.node.mesh], item.model, eye, reach)) {
+        gl.enable(gl.CULL_FACE);
+      } else gl.disable(gl.CULL_FACE);
       gl.uniformMatrix4fv(lit.locations.u_model_view, false, columns4(mv));
       if (lit.locations.u_normal_matrix) {
         gl.uniformMatrix3fv(lit.locations.u_normal_matrix, false, columns3(normalMatrix(mv)));

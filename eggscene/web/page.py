@@ -29,7 +29,7 @@ canvas { display: block; }
 #hud, #panel, #error { position: absolute; font: 12px/1.35 monospace; color: #eee;
   background: rgba(0, 0, 0, 0.6); padding: 4px 6px; white-space: pre; pointer-events: none; }
 #hud { left: 0; top: 0; }
-#panel { right: 0; bottom: 0; display: none; }
+#panel { left: 0; right: 0; bottom: 0; display: none; font-size: 11px; white-space: pre-wrap; }
 #error { left: 0; top: 0; color: #f88; display: none; white-space: pre-wrap; }
 #explain-json { display: none; }"""
 

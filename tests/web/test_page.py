@@ -193,10 +193,10 @@ def test_the_page_fetches_nothing(tmp_path, opened):
 
 
 def test_screenshot_of_the_page_with_hud_markers_and_panel(tmp_path, opened):
-    """The README's picture: two_lights at 480 x 480 with its HUD, the lights' markers and a
+    """The README's picture: two_lights at 640 x 640 with its HUD, the lights' markers and a
     picked point's panel. Kept in docs/ when EGGSCENE_WRITE_DOCS=1, else in tmp_path."""
-    _, path = export(tmp_path, "two_lights", size=480)
-    page = opened(web_browser.url(path, pick="250,200"), size=(480, 480))
+    _, path = export(tmp_path, "two_lights", size=640)
+    page = opened(web_browser.url(path, pick="350,250"), size=(640, 640))
     assert page.page.is_visible("#hud") and page.page.is_visible("#panel")
     assert "blue light" in page.page.inner_text("#hud")
     assert "N.L" in page.page.inner_text("#panel")
@@ -205,7 +205,7 @@ def test_screenshot_of_the_page_with_hud_markers_and_panel(tmp_path, opened):
     from PIL import Image
 
     shot = np.asarray(Image.open(target).convert("RGB"))
-    assert shot.shape == (480, 480, 3)
+    assert shot.shape == (640, 640, 3)
     assert (shot.max(axis=2) > 40).mean() > 0.1  # the egg, the HUD and the panel, not blank
 
 

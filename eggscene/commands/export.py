@@ -116,7 +116,7 @@ def run(args: argparse.Namespace) -> int:
     prog = "eggscene export"
     kind = Path(args.output).suffix.lower().lstrip(".")
     if kind == "html":  # the scene as a web page (issue 26)
-        from eggscene.web.command import run as run_page
+        from eggscene.commands.export_page import run as run_page
 
         return run_page(args)
     if kind not in FORMATS:

@@ -45,10 +45,10 @@ class Shown:
         if self._png is None:
             from PIL import Image
 
-            import eggscene
+            from eggscene.gl import headless
 
             out = io.BytesIO()
-            Image.fromarray(eggscene.render(self.scene)).save(out, format="PNG")
+            Image.fromarray(headless.render(self.scene)).save(out, format="PNG")
             self._png = out.getvalue()
         return self._png
 

@@ -6,11 +6,11 @@ one draw call per object: moving a light or the camera, or spinning an object, u
 vertex data. `upload_count` counts the buffer uploads (glBufferData calls) so that a
 benchmark can assert it.
 
-The lights' uniforms are packed by walking `shading.lights.MEMBERS`, the table their GLSL
-struct is generated from. Light positions are world space; `draw` moves them to eye space
-with the view matrix only (float64, on the CPU), so they stay put when an object spins or
-the camera moves; the lights' other values are set once per scene (a program keeps its
-uniforms between frames).
+The lights' and the materials' uniforms are packed by walking `shading.lights.MEMBERS` and
+`shading.materials.MEMBERS`, the tables their GLSL structs are generated from. Light
+positions are world space; `draw` moves them to eye space with the view matrix only
+(float64, on the CPU), so they stay put when an object spins or the camera moves; the
+lights' other values are set once per scene (a program keeps its uniforms between frames).
 
 Normals go through the normal matrix, the inverse transpose of the model-view matrix's 3x3;
 flat shading does not use them: its geometry stage lights each triangle once, with its face
@@ -44,7 +44,7 @@ from eggscene.gl.program import LitProgram
 from eggscene.gl.raw import check, raw
 from eggscene.gl.state import SavedState
 from eggscene.scene import Material, Node, Scene, Shape
-from eggscene.shading import lights, uploads
+from eggscene.shading import lights, materials, uploads
 from eggscene.shading.program import LIGHT_DISTANCE_LIMIT, ProgramKey
 
 POLYGON_MODES = {"fill": gl.GL_FILL, "line": gl.GL_LINE, "point": gl.GL_POINT}
@@ -84,18 +84,12 @@ class _Object:
     reach: float
     model_view: np.ndarray
     normal_matrix: np.ndarray
-    material: tuple[tuple[str, str, np.ndarray], ...]
-    shininess: tuple[tuple[str, float], ...]
+    material: tuple[tuple[str, str, np.ndarray], ...]  # (uniform, GLSL type, value), both sides
 
 
 def _spins(node: Node) -> bool:
     """Whether `node` or a node below it spins (its matrices change with time)."""
     return node.spin is not None or any(_spins(child) for child in node.children)
-
-
-def _rgb(values: object) -> np.ndarray:
-    """(N, 3) float32 of a scene's colours."""
-    return uploads.float32(values).reshape(-1, 3)
 
 
 def _values(value: object) -> np.ndarray:
@@ -119,7 +113,7 @@ class _LightUniforms:
 
     @classmethod
     def of(cls, scene: Scene, key: ProgramKey) -> _LightUniforms:
-        members = lights.members({name for name, _ in key.defines()})
+        members = lights.members(dict(key.defines()))
         return cls(
             tuple(m for m in members if m in lights.PER_FRAME),
             tuple(
@@ -257,27 +251,18 @@ class Renderer:
         self.drawn_key = key
         self._uploaded = uploads.as_uploaded(scene)  # what the float32 uniforms can hold
         self._lights = _LightUniforms.of(self._uploaded, key)
+        self._material_members = materials.members(dict(key.defines()))
         # what `draw` keeps from one frame to the next while nothing it depends on changed
         self._frame_cache: tuple[object, _Frame] | None = None
         self._lights_cache: tuple[object, list] | None = None
         self._objects_cache: tuple[object, list[_Object]] | None = None
         self._background = tuple(self._uploaded.window.background)
-        self._global_ambient = _rgb(self._uploaded.lighting.global_ambient)
+        self._global_ambient = _values(self._uploaded.lighting.global_ambient)
         self._lights_move = any(
             light.orbit is not None and light.orbit.speed is not None
             for light in self._uploaded.enabled_lights
         )
         self._spins = any(_spins(node) for node in self._uploaded.objects)
-
-    def light_positions_eye(
-        self,
-        view: np.ndarray,
-        light_positions: Mapping[str, object] | None = None,
-        time: float = 0.0,
-    ) -> np.ndarray:
-        """(N, 4) float32 eye-space GL positions of the enabled lights (w = 0: directional,
-        xyz the unit vector towards it); see `eye_light_geometry`."""
-        return self.eye_light_geometry(view, light_positions, time)[0]
 
     def eye_light_geometry(
         self,
@@ -372,8 +357,6 @@ class Renderer:
                 lit.matrix("u_normal_matrix", obj.normal_matrix)
                 for name, glsl_type, value in obj.material:
                     lit.set(name, glsl_type, value)
-                for name, value in obj.shininess:
-                    lit.float(name, value)
                 obj.mesh.draw()
         check("Renderer.draw")
 
@@ -451,29 +434,29 @@ class Renderer:
                 and polygon_mode == "fill"
                 and _eye_outside(mesh.bounds, item.model_matrix, eye, reach)
             )
-            material, shininess = self._material(item.node.material)
+            material = self._material(item.node.material)
             if self.key.two_sided:
-                back = self._material(item.node.back_material or item.node.material, "u_back_")
-                material, shininess = material + back[0], shininess + back[1]
+                material += self._material(item.node.back_material or item.node.material,
+                                           back=True)  # fmt: skip
             objects.append(_Object(
                 mesh, gl.GL_CW if mirrored else gl.GL_CCW, cull,
                 _box_reach(mesh.bounds, model_view), model_view.astype(np.float32),
-                _normal_matrix(model_view), material, shininess,
+                _normal_matrix(model_view), material,
             ))  # fmt: skip
         self._objects_cache = (key, objects)
         return objects
 
     def _material(
-        self, material: Material, prefix: str = "u_"
-    ) -> tuple[tuple[tuple[str, str, np.ndarray], ...], tuple[tuple[str, float], ...]]:
-        """A material's vec3 uniforms and its shininess, as uploaded."""
-        vec3s = tuple(
-            (f"{prefix}{name}", "vec3", _rgb(getattr(material, field)))
-            for name, field in (("ka", "ambient"), ("kd", "diffuse"), ("ks", "specular"),
-                                ("ke", "emission"))
-        )  # fmt: skip
-        # as_uploaded's material: n <= float32's largest (inf would make pow(1, n) NaN)
-        return vec3s, ((f"{prefix}shininess", self._uploaded.lighting.shininess(material)),)
+        self, material: Material, back: bool = False
+    ) -> tuple[tuple[str, str, np.ndarray], ...]:
+        """(uniform, GLSL type, float32 value) of each member of `shading.materials.MEMBERS`
+        the program has, for one side, as uploaded: the shininess limited by the preset and
+        at most float32's largest (inf would make pow(1, n) NaN)."""
+        limited = self._uploaded.lighting.limited(material)
+        return tuple(
+            (materials.uniform_name(m, back), m.glsl_type, _values(m.value(limited)))
+            for m in self._material_members
+        )
 
     def delete(self) -> None:
         """Free the programs and buffers (in this renderer's context)."""

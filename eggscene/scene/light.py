@@ -23,6 +23,7 @@ from eggscene.scene.fields import (
     Text,
     Vector,
 )
+from eggscene.scene.formula import attenuation
 from eggscene.scene.options import LIGHT_TYPES, RGB, Vec3
 
 if TYPE_CHECKING:
@@ -31,7 +32,9 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class Attenuation:
-    """att = 1 / (constant + linear d + quadratic d^2), d the light-to-point distance."""
+    """The coefficients of att = 1 / (constant + linear d + quadratic d^2), d the
+    light-to-point distance (its text: `scene.formula.attenuation`), which the CPU reference
+    (`cpu.formula.attenuation`) and the shader (`lights_pars.glsl`) evaluate."""
 
     constant: float = 1.0
     linear: float = 0.0
@@ -40,9 +43,6 @@ class Attenuation:
     @property
     def is_none(self) -> bool:
         return (self.constant, self.linear, self.quadratic) == (1.0, 0.0, 0.0)
-
-    def factor(self, d: np.ndarray | float) -> np.ndarray | float:
-        return 1.0 / (self.constant + self.linear * d + self.quadratic * d * d)
 
 
 @dataclass(frozen=True)
@@ -176,13 +176,13 @@ ATTENUATION = Table(
     "attenuation",
     Attenuation,
     (
-        Field("constant", Number(low=0.0), "c in att = 1 / (c + l d + q d^2)"),
+        Field("constant", Number(low=0.0), f"c in att = {attenuation('c', 'l', 'q')}"),
         Field("linear", Number(low=0.0), "l: fall-off in proportion to the distance d"),
         Field("quadratic", Number(low=0.0), "q: fall-off with the square of the distance"),
     ),
     doc="The diffuse and specular terms (and the ambient one with `lighting.attenuate_ambient`) "
-    "are multiplied by att = 1 / (constant + linear d + quadratic d^2), d the distance from the "
-    "light to the point. Not all three may be 0.",
+    f"are multiplied by att = {attenuation()}, d the distance from the light to the point. "
+    "Not all three may be 0.",
     check=_check_attenuation,
 )
 

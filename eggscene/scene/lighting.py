@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from eggscene.scene.fields import COLOUR, Checks, Choice, Field, Flag, Table
@@ -26,6 +27,13 @@ class Lighting:
         if self.shininess_limit is None:
             return material.shininess
         return min(material.shininess, self.shininess_limit)
+
+    def limited(self, material: Material) -> Material:
+        """`material` as the formula takes it: its shininess at most `shininess_limit`."""
+        shininess = self.shininess(material)
+        if shininess == material.shininess:
+            return material
+        return dataclasses.replace(material, shininess=shininess)
 
 
 # OpenGL 1.x's fixed-function lighting, as far as the formula goes; keys given beside the

@@ -1,6 +1,6 @@
 """Assembling a program's GLSL from the chunks in `glsl/`. No GL here.
 
-The GLSL lives in `eggscene/glsl/*.glsl` chunks. A stage's entry chunk (`lit_vertex`,
+The GLSL lives in `eggscene/shading/glsl/*.glsl` chunks. A stage's entry chunk (`lit_vertex`,
 `lit_geometry`, `lit_fragment`) starts with `#version`; `assemble` puts the key's `#define`s
 right after it, then a `#line` so that the driver's line numbers are the chunk's own, and
 replaces every `#include <name>` line by that chunk (once per stage), framed by `#line`
@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
-from eggscene.shading import lights
+from eggscene.shading import lights, materials
 from eggscene.shading.program import ProgramKey, ShaderError
 
 STAGES = {"vertex": "lit_vertex", "geometry": "lit_geometry", "fragment": "lit_fragment"}
@@ -33,7 +33,7 @@ CHUNK_DIR = Path(__file__).parent / "glsl"
 _INCLUDE = re.compile(r"^\s*#\s*include\s*<([^>]*)>\s*(//.*)?$")
 _VERSION = re.compile(r"^\s*#\s*version\b")
 
-GENERATED = {lights.CHUNK: lights.declaration}
+GENERATED = {lights.CHUNK: lights.declaration, materials.CHUNK: materials.declaration}
 """Chunks written by Python from a table, by name: included like the files, so that their
 declarations cannot drift from the code that fills them."""
 
@@ -106,8 +106,8 @@ def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = Non
     ----------
     key : what to define
     stage : one of `key.stages`: 'vertex', 'fragment', and 'geometry' for flat shading
-    chunks : chunk texts by name that replace or add to those in `eggscene/glsl/` (for
-        tests and experiments); None uses the shipped chunks only
+    chunks : chunk texts by name that replace or add to those in `eggscene/shading/glsl/`
+        (for tests and experiments); None uses the shipped chunks only
 
     Raises
     ------

@@ -1,8 +1,8 @@
 """The lights as the shader sees them: one table, from a scene `Light` to GLSL.
 
-`MEMBERS` lists the fields of GLSL's `struct Light`, each under the name of the scene's
-attribute it comes from (`linear` is `light.attenuation.linear` in Python and
-`u_lights[i].linear` in GLSL). Everything else is derived from it: the struct's declaration
+`MEMBERS` lists the fields of GLSL's `struct Light` (rows of `table.Member`), each under the
+name of the scene's attribute it comes from (`linear` is `light.attenuation.linear` in Python
+and `u_lights[i].linear` in GLSL). Everything else is derived from it: the struct's declaration
 (the generated chunk `light_uniforms`, included by `lights_pars.glsl`), the uniforms a
 program must have (`ProgramKey.uniforms`), what the upload policy clips (`uploads`) and
 what the renderer packs. A new light key touches `scene/light.py`, this table, the GLSL
@@ -13,83 +13,21 @@ the CPU reference alike. No GL here.
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections.abc import Callable, Collection
-from dataclasses import dataclass
-from itertools import groupby
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
 from eggscene.scene import Light
+from eggscene.scene.formula import attenuation
+from eggscene.shading import table
+from eggscene.shading.table import LIGHT_COUNT, Member
 
 UNIFORM = "u_lights"
 """The GLSL array of `Light` structs, one per enabled light: ``uniform Light u_lights[N]``."""
 
 CHUNK = "light_uniforms"
 """The name of the generated chunk that declares the struct and the uniform."""
-
-
-@dataclass(frozen=True)
-class Member:
-    """One field of GLSL's `struct Light`.
-
-    Attributes
-    ----------
-    name : the GLSL field's name: the last part of `source`, prefixed by `convert`'s name
-        when the value is converted (`cos_cutoff` is cos(spot.cutoff))
-    glsl_type : 'vec4', 'vec3' or 'float'
-    source : the attribute path of its value on a scene `Light` (already
-        `uploads.as_uploaded`), e.g. 'attenuation.linear'; None for the members set each
-        frame (`PER_FRAME`: the position and the spot's axis, moved into eye space)
-    define : the #define the field exists under (None: always), so that a program without
-        specular neither declares nor expects the light's specular colour
-    comment : what it is, for the declaration
-    default : the value when `source` passes through None (a point light's `spot`, in a
-        program that also draws a spot): the one that changes nothing
-    convert : applied to the scene's value before it is uploaded (math.cos for the cutoff)
-    """
-
-    name: str
-    glsl_type: str
-    source: str | None
-    define: str | None
-    comment: str
-    default: object = None
-    convert: Callable[[float], float] | None = None
-
-    def scene_value(self, light: Light) -> object:
-        """The scene's value (before `convert`), or None when `source` passes through None."""
-        if self.source is None:
-            raise ValueError(f"{self.name} is set each frame, not read off the scene's light")
-        value: object = light
-        for part in self.source.split("."):
-            if value is None:
-                return None
-            value = getattr(value, part)
-        return value
-
-    def value(self, light: Light) -> object:
-        """Its uploaded value for `light`: a (3,) tuple for a vec3, a float for a float."""
-        value = self.scene_value(light)
-        if value is None:
-            value = self.default
-        return self.convert(value) if self.convert is not None else value
-
-    def replaced(self, light: Light, value: object) -> Light:
-        """`light` with this member's scene value replaced by `value` (for the upload
-        policy); `light` itself when it has none (no `spot`)."""
-        if self.source is None:
-            raise ValueError(f"{self.name} is not a value of the scene's light")
-        if self.scene_value(light) is None:
-            return light
-        return _replaced(light, self.source, value)
-
-
-def _replaced(obj: object, path: str, value: object) -> object:
-    head, _, rest = path.partition(".")
-    inner = _replaced(getattr(obj, head), rest, value) if rest else value
-    return dataclasses.replace(obj, **{head: inner})
 
 
 # fmt: off
@@ -107,12 +45,14 @@ PER_FRAME = (POSITION, SPOT_DIRECTION)
 
 MEMBERS = (
     POSITION,
-    Member("ambient",   "vec3",  "ambient",               None,              "Ia, as ka * Ia"),
-    Member("diffuse",   "vec3",  "diffuse",               None,              "Id"),
-    Member("specular",  "vec3",  "specular",              "USE_SPECULAR",    "Is"),
-    Member("constant",  "float", "attenuation.constant",  "USE_ATTENUATION", "att = 1 / (constant"),
-    Member("linear",    "float", "attenuation.linear",    "USE_ATTENUATION", "  + linear d"),
-    Member("quadratic", "float", "attenuation.quadratic", "USE_ATTENUATION", "  + quadratic d^2)"),
+    Member("ambient",   "vec3",  "ambient",               None,              "Ia, as ka * Ia",
+           symbol="Ia"),
+    Member("diffuse",   "vec3",  "diffuse",               None,              "Id", symbol="Id"),
+    Member("specular",  "vec3",  "specular",              "USE_SPECULAR",    "Is", symbol="Is"),
+    Member("constant",  "float", "attenuation.constant",  "USE_ATTENUATION",
+           f"att = {attenuation()}"),
+    Member("linear",    "float", "attenuation.linear",    "USE_ATTENUATION", ""),
+    Member("quadratic", "float", "attenuation.quadratic", "USE_ATTENUATION", ""),
     SPOT_DIRECTION,
     Member("cos_cutoff", "float", "spot.cutoff",          "USE_SPOT",        "cos(cutoff)",
            default=math.pi, convert=math.cos),
@@ -123,12 +63,12 @@ MEMBERS = (
 """The struct's fields in declaration order."""
 
 
-def members(defines: Collection[str]) -> tuple[Member, ...]:
-    """The members a program with these #define names has."""
-    return tuple(m for m in MEMBERS if m.define is None or m.define in defines)
+def members(defines: Mapping[str, str]) -> tuple[Member, ...]:
+    """The members a program with these #defines (names to values) has."""
+    return tuple(m for m in MEMBERS if m.exists(defines))
 
 
-def uniform_names(count: int, defines: Collection[str]) -> tuple[str, ...]:
+def uniform_names(count: int, defines: Mapping[str, str]) -> tuple[str, ...]:
     """The uniform of each member of each of `count` lights, as glGetUniformLocation names
     them (``u_lights[1].linear``), light by light."""
     return tuple(uniform_name(i, m) for i in range(count) for m in members(defines))
@@ -141,10 +81,7 @@ def uniform_name(index: int, member: Member) -> str:
 def uploaded(light: Light, clip: Callable[[object], object]) -> Light:
     """`light` with `clip` applied to every scene value the table uploads (not the members
     set each frame)."""
-    for m in MEMBERS:
-        if m.source is not None and m.scene_value(light) is not None:
-            light = m.replaced(light, clip(m.scene_value(light)))
-    return light
+    return table.uploaded(light, MEMBERS, clip)
 
 
 def eye_geometry(
@@ -187,20 +124,19 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 def declaration() -> str:
     """The generated chunk: the struct, each field under its #define, and the uniform."""
-    lines = [
+    width = max(len(f"{m.glsl_type} {m.name};") for m in MEMBERS)
+
+    def field(m: Member) -> str:
+        return f"    {f'{m.glsl_type} {m.name};':<{width}}  // {m.comment}".rstrip(" /")
+
+    return "\n".join([
         f"// Generated from eggscene/shading/lights.py (MEMBERS): the {UNIFORM} uniform, one",
         "// Light per enabled light. Edit the table, not this text.",
         "",
         "struct Light {",
-    ]
-    width = max(len(f"{m.glsl_type} {m.name};") for m in MEMBERS)
-    for define, group in groupby(MEMBERS, key=lambda m: m.define):
-        if define is not None:
-            lines.append(f"#if defined({define})")
-        for m in group:
-            field = f"{m.glsl_type} {m.name};"
-            lines.append(f"    {field:<{width}}  // {m.comment}".rstrip(" /"))
-        if define is not None:
-            lines.append("#endif")
-    lines += ["};", "", f"uniform Light {UNIFORM}[NUM_POINT_LIGHTS];", ""]
-    return "\n".join(lines)
+        *table.guarded(MEMBERS, field),
+        "};",
+        "",
+        f"uniform Light {UNIFORM}[{LIGHT_COUNT}];",
+        "",
+    ])  # fmt: skip

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 
 from eggscene.scene import MAX_LIGHTS, Scene
 from eggscene.scene.options import MODELS, SHADINGS, VIEWERS
-from eggscene.shading import constants, lights
+from eggscene.shading import constants, lights, materials
+from eggscene.shading.table import LIGHT_COUNT
 
 
 class ShaderError(Exception):
@@ -30,7 +31,8 @@ class ProgramKey:
 
     Attributes
     ----------
-    num_point_lights : int, 0..8, the scene's enabled lights
+    num_lights : int, 0..8, the scene's enabled lights (of every type: point, directional and
+        spot), #defined as NUM_LIGHTS
     shading : 'phong' (per fragment), 'gouraud' (per vertex) or 'flat' (once per triangle)
     specular : 'phong' ((R.V)^n), 'blinn' ((N.H)^n) or None: no specular code at all
     viewer : 'local' or 'infinite' with specular, else None
@@ -48,7 +50,7 @@ class ProgramKey:
         costs some 10 % of an 8-light frame, and without it needs neither
     """
 
-    num_point_lights: int = 1
+    num_lights: int = 1
     shading: str = "phong"
     specular: str | None = "phong"
     viewer: str | None = "local"
@@ -62,18 +64,16 @@ class ProgramKey:
     wide_range: bool = False
 
     def __post_init__(self) -> None:
-        if not 0 <= self.num_point_lights <= MAX_LIGHTS:
-            raise ValueError(
-                f"{self.num_point_lights} point lights; between 0 and {MAX_LIGHTS} allowed"
-            )
+        if not 0 <= self.num_lights <= MAX_LIGHTS:
+            raise ValueError(f"{self.num_lights} lights; between 0 and {MAX_LIGHTS} allowed")
         _check_choice("shading", self.shading, SHADINGS)
-        if self.specular is None or self.num_point_lights == 0:
+        if self.specular is None or self.num_lights == 0:
             object.__setattr__(self, "specular", None)
             object.__setattr__(self, "viewer", None)
         else:
             _check_choice("specular", self.specular, MODELS)
             _check_choice("viewer", self.viewer, VIEWERS)
-        if self.num_point_lights == 0:
+        if self.num_lights == 0:
             for name in ("attenuation", "directional", "spot", "two_sided", "wide_range"):
                 object.__setattr__(self, name, False)  # without lights both sides look alike
         if not self.attenuation:
@@ -95,7 +95,7 @@ class ProgramKey:
             any(c > 0 for c in light.specular) for light in lights
         )
         return cls(
-            num_point_lights=len(lights),
+            num_lights=len(lights),
             shading=lighting.shading,
             specular=lighting.model if specular else None,
             viewer=lighting.viewer,
@@ -120,28 +120,22 @@ class ProgramKey:
     def uniforms(self) -> tuple[str, ...]:
         """The uniforms the program must have, as glGetUniformLocation names them: exactly
         those its GLSL declares and uses under `defines()` (no u_ks without specular, no
-        u_normal_matrix for flat shading, which lights with face normals). A linked program
-        that lacks one is a `ShaderError` (`eggscene.gl.program`)."""
-        names = ["u_model_view", "u_projection", "u_ka", "u_global_ambient"]
-        if self.num_point_lights > 0:
+        u_normal_matrix for flat shading, which lights with face normals); the material's and
+        the lights' come from their tables (`materials`, `lights`). A linked program that
+        lacks one is a `ShaderError` (`eggscene.gl.program`)."""
+        names = ["u_model_view", "u_projection", "u_global_ambient"]
+        if self.num_lights > 0 and self.shading != "flat":
             # Without lights the normals light nothing, and the linker drops them; flat
             # shading lights with face normals.
-            if self.shading != "flat":
-                names.append("u_normal_matrix")
-            names.append("u_kd")
-        if self.specular is not None:
-            names += ["u_ks", "u_shininess"]
-        if self.emission:
-            names.append("u_ke")
-        if self.two_sided:
-            names += [f"u_back_{name[2:]}" for name in names if name in _MATERIAL_UNIFORMS]
-        defined = {name for name, _ in self.defines()}
-        return (*names, *lights.uniform_names(self.num_point_lights, defined))
+            names.append("u_normal_matrix")
+        defines = dict(self.defines())
+        return (*names, *materials.uniform_names(defines),
+                *lights.uniform_names(self.num_lights, defines))  # fmt: skip
 
     def defines(self) -> tuple[tuple[str, str], ...]:
         """(name, value) pairs, in order, each becoming `#define NAME VALUE`: the key's,
         then the constants shared with Python (`eggscene.shading.constants`)."""
-        out = [("NUM_POINT_LIGHTS", str(self.num_point_lights)), (f"SHADING_{self.shading}", "")]
+        out = [(LIGHT_COUNT, str(self.num_lights)), (f"SHADING_{self.shading}", "")]
         if self.specular is not None:
             out += [("USE_SPECULAR", ""), (f"SPECULAR_{self.specular}", "")]
             out.append((f"VIEWER_{self.viewer}", ""))
@@ -156,7 +150,7 @@ class ProgramKey:
         if self.spot:
             out.append(("USE_SPOT", ""))
         if self.two_sided:
-            out.append(("TWO_SIDED", ""))
+            out.append((materials.TWO_SIDED, ""))
         if self.clamp_output:
             out.append(("CLAMP_OUTPUT", ""))
         if self.wide_range:
@@ -191,7 +185,7 @@ def wide_range(scene: Scene) -> bool:
     for item in scene.draw_items():
         for m in (item.node.material, item.node.back_material):
             if m is not None:
-                colours += [m.ambient, m.diffuse, m.specular, m.emission]
+                colours += materials.colours(m)
     for light in scene.enabled_lights:
         colours += [light.ambient, light.diffuse, light.specular]
     if any(abs(c) > RANGE_LIMIT for colour in colours for c in colour):
@@ -209,10 +203,6 @@ def wide_range(scene: Scene) -> bool:
 
 def _norm(v: tuple[float, ...]) -> float:
     return math.sqrt(sum(x * x for x in v))
-
-
-_MATERIAL_UNIFORMS = ("u_ka", "u_kd", "u_ks", "u_shininess", "u_ke")
-"""The material's uniforms; with two_sided each has a u_back_ twin for the back faces."""
 
 
 def _check_choice(name: str, value: object, choices: tuple[str, ...]) -> None:

@@ -16,7 +16,7 @@ import dataclasses
 import numpy as np
 
 from eggscene.scene import Light, Material, Node, Scene
-from eggscene.shading import lights
+from eggscene.shading import lights, materials
 from eggscene.shading.constants import FLOAT32_MAX
 
 __all__ = ["FLOAT32_MAX", "as_uploaded", "float32"]
@@ -29,19 +29,14 @@ def float32(values: object) -> np.ndarray:
 
 
 def as_uploaded(scene: Scene) -> Scene:
-    """`scene` with every colour, attenuation coefficient and shininess clipped to
-    +-`FLOAT32_MAX`: the values the renderer uploads. `scene` itself when nothing is beyond
-    float32, so ``as_uploaded(scene) is scene`` says whether anything was clipped."""
+    """`scene` with the global ambient and every value of the materials' and the lights'
+    uniform tables (`materials.MEMBERS`, `lights.MEMBERS`: colours, shininess, attenuation
+    coefficients) clipped to +-`FLOAT32_MAX`: the values the renderer uploads. `scene`
+    itself when nothing is beyond float32, so ``as_uploaded(scene) is scene`` says whether
+    anything was clipped."""
 
     def material(m: Material) -> Material:
-        return dataclasses.replace(
-            m,
-            ambient=_rgb(m.ambient),
-            diffuse=_rgb(m.diffuse),
-            specular=_rgb(m.specular),
-            emission=_rgb(m.emission),
-            shininess=min(m.shininess, FLOAT32_MAX),
-        )
+        return materials.uploaded(m, _clip)
 
     def node(n: Node) -> Node:
         children = tuple(node(c) for c in n.children)
@@ -52,7 +47,7 @@ def as_uploaded(scene: Scene) -> Scene:
 
     def light(li: Light) -> Light:
         # every value the lights' uniform table uploads (the position is clipped in eye space)
-        return lights.uploaded(li, lambda v: _rgb(v) if isinstance(v, tuple) else _scalar(v))
+        return lights.uploaded(li, _clip)
 
     uploaded = dataclasses.replace(
         scene,
@@ -64,6 +59,11 @@ def as_uploaded(scene: Scene) -> Scene:
         lights=tuple(light(li) for li in scene.lights),
     )
     return scene if uploaded == scene else uploaded
+
+
+def _clip(value: object) -> object:
+    """A table's scene value clipped: an RGB tuple, or a number."""
+    return _rgb(value) if isinstance(value, tuple) else _scalar(value)
 
 
 def _clipped(values: object) -> np.ndarray:

@@ -356,7 +356,7 @@ def test_a_specular_factor_never_passes_one(float_target, shading, model, shinin
         scene = scene_of((light,), material=material, shading=shading, model=model)
         image = draw_float(float_target, scene, mesh=_facing_grid())
         assert np.isfinite(image).all()
-        # float32 rounding, and gouraud's interpolation (measured 4.4e-6; it was 1277x)
+        # float32 rounding, and gouraud's interpolation (measured 4.4e-6)
         assert image.max() <= 0.5 * (1 + 1e-5)
 
 
@@ -513,7 +513,7 @@ def test_render_command_reports_scene_errors(tmp_path):
 def test_shader_command_prints_the_program_without_gl():
     result = run_eggscene("shader", "scenes/two_lights.yaml", "--preprocessed")
     assert result.returncode == 0, result.stderr
-    assert "#define NUM_POINT_LIGHTS 2" in result.stdout
+    assert "#define NUM_LIGHTS 2" in result.stdout
     assert "---- vertex shader ----" in result.stdout
     assert "---- fragment shader ----" in result.stdout
     assert "u_ke" not in result.stdout  # no emission in that scene

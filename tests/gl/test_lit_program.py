@@ -22,7 +22,7 @@ FEATURES = [
     {"specular": None, "emission": True, "wide_range": True},
 ]
 KEYS = [
-    ProgramKey(num_point_lights=n, shading=shading, **features)
+    ProgramKey(num_lights=n, shading=shading, **features)
     for shading in ("phong", "gouraud", "flat")
     for n in (0, 1, 2)
     for features in FEATURES

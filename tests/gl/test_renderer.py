@@ -293,7 +293,7 @@ def test_disabled_light_is_left_out(renderer, target, sphere):
     second = Light("rim", diffuse=(0, 0, 1), specular=(0, 0, 1), position=(-8.0, -2.0, 5.0))
     disabled = make_scene((LIGHT, replace(second, enabled=False)))
     image = draw(renderer, target, disabled)
-    assert renderer.key.num_point_lights == 1
+    assert renderer.key.num_lights == 1
     assert np.array_equal(image, draw(renderer, target, make_scene()))
     assert not np.array_equal(image, draw(renderer, target, make_scene((LIGHT, second))))
 
@@ -493,7 +493,7 @@ def test_program_cache(gl_context, sphere):
         second = Light("rim", position=(-8.0, 0.0, 0.0))
         renderer.set_scene(make_scene((LIGHT, second)))
         assert renderer.program is not first and renderer.program_count == 2
-        assert renderer.key.num_point_lights == 2
+        assert renderer.key.num_lights == 2
         renderer.set_scene(make_scene())
         assert renderer.program is first and renderer.program_count == 2
     finally:

@@ -27,7 +27,7 @@ def test_the_values():
 
 
 KEYS = [ProgramKey(), ProgramKey(shading="flat", attenuation=True),
-        ProgramKey(num_point_lights=0, shading="gouraud")]  # fmt: skip
+        ProgramKey(num_lights=0, shading="gouraud")]  # fmt: skip
 
 
 @pytest.mark.parametrize("key", KEYS, ids=repr)

@@ -68,9 +68,10 @@ def _struct_fields(code: str) -> list[tuple[str, str]]:
 )
 def test_the_declaration_has_the_members_of_its_defines(defines):
     text = "\n".join(f"#define {name}" for name in defines) + "\n" + lights.declaration()
+    defines = dict.fromkeys(defines, "")
     fields = _struct_fields(preprocess(text))
     assert fields == [(m.glsl_type, m.name) for m in lights.members(defines)]
-    assert "uniform Light u_lights[NUM_POINT_LIGHTS];" in text
+    assert "uniform Light u_lights[NUM_LIGHTS];" in text
     assert lights.uniform_names(2, defines)[: len(fields)] == tuple(
         f"u_lights[0].{name}" for _, name in fields
     )
@@ -78,7 +79,7 @@ def test_the_declaration_has_the_members_of_its_defines(defines):
 
 
 def test_the_compiled_in_struct_is_the_generated_one():
-    key = ProgramKey(num_point_lights=2, attenuation=True)
+    key = ProgramKey(num_lights=2, attenuation=True)
     (fragment,) = [s for s in program_sources(key) if s.stage == "fragment"]
     assert lights.CHUNK in fragment.chunks
     assert fragment.chunk_texts[lights.CHUNK] == lights.declaration()

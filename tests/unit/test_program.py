@@ -43,9 +43,9 @@ def code_of(key: ProgramKey) -> str:
 
 def test_key_counts_enabled_lights_only():
     lights = (Light("a"), Light("b", enabled=False), Light("c"))
-    assert ProgramKey.for_scene(scene_with(lights)).num_point_lights == 2
+    assert ProgramKey.for_scene(scene_with(lights)).num_lights == 2
     defines = dict(ProgramKey.for_scene(scene_with(lights)).defines())
-    assert defines["NUM_POINT_LIGHTS"] == "2"
+    assert defines["NUM_LIGHTS"] == "2"
 
 
 def test_key_leaves_out_what_the_scene_does_not_use():
@@ -54,7 +54,7 @@ def test_key_leaves_out_what_the_scene_does_not_use():
     code = code_of(key)
     for absent in ("u_ks", "u_shininess", "specular_power(", "attenuation(", "u_ke", "reflect("):
         assert absent not in code
-    assert "uniform Light u_lights[NUM_POINT_LIGHTS];" in code
+    assert "uniform Light u_lights[NUM_LIGHTS];" in code
 
 
 def test_key_puts_in_what_the_scene_uses():
@@ -152,13 +152,13 @@ def test_a_disabled_light_or_an_unused_material_does_not_widen():
 
 
 def test_wide_range_code_caps_and_scales_and_the_plain_code_does_not():
-    plain = code_of(ProgramKey(num_point_lights=2, attenuation=True))
-    wide = code_of(ProgramKey(num_point_lights=2, attenuation=True, wide_range=True))
+    plain = code_of(ProgramKey(num_lights=2, attenuation=True))
+    wide = code_of(ProgramKey(num_lights=2, attenuation=True, wide_range=True))
     assert "capped(" not in plain[plain.index("vec3 shade(") :]
     assert "inversesqrt" in plain
     assert wide[wide.index("vec3 shade(") :].count("capped(") == 3
     assert "inversesqrt" not in wide
-    assert ProgramKey(num_point_lights=0, wide_range=True) == ProgramKey(num_point_lights=0)
+    assert ProgramKey(num_lights=0, wide_range=True) == ProgramKey(num_lights=0)
 
 
 def test_shipped_scenes_get_the_plain_program():
@@ -200,9 +200,9 @@ def test_shading_defines_choose_the_stage_that_lights(shading):
 def test_geometry_stage_only_in_the_flat_program():
     with pytest.raises(ValueError, match="stage 'geometry': the phong shading program's stages"):
         assemble(ProgramKey(shading="phong"), "geometry")
-    source = assemble(ProgramKey(shading="flat", num_point_lights=2), "geometry")
+    source = assemble(ProgramKey(shading="flat", num_lights=2), "geometry")
     lines = source.text.split("\n")
-    assert lines[:3] == ["#version 330 core", "#define NUM_POINT_LIGHTS 2", "#define SHADING_FLAT"]
+    assert lines[:3] == ["#version 330 core", "#define NUM_LIGHTS 2", "#define SHADING_FLAT"]
     assert source.chunks[0] == "lit_geometry"
     assert {"safe_math", "material_pars", "lights_pars", "lighting", "face_normal"} <= set(
         source.chunks
@@ -219,12 +219,12 @@ def test_equal_scenes_equal_keys_and_normalisation():
     assert ProgramKey.for_scene(scene_with(material=dull, model="blinn")) == ProgramKey.for_scene(
         scene_with(material=dull, viewer="infinite", attenuate_ambient=True)
     )
-    assert ProgramKey(num_point_lights=1) != ProgramKey(num_point_lights=2)
+    assert ProgramKey(num_lights=1) != ProgramKey(num_lights=2)
 
 
 def test_key_rejects_bad_values():
     with pytest.raises(ValueError, match="between 0 and 8"):
-        ProgramKey(num_point_lights=9)
+        ProgramKey(num_lights=9)
     with pytest.raises(ValueError, match="shading"):
         ProgramKey(shading="toon")
 
@@ -233,12 +233,12 @@ def test_key_rejects_bad_values():
 
 
 def test_defines_right_after_version_then_line():
-    source = assemble(ProgramKey(num_point_lights=3, attenuation=True), "fragment")
+    source = assemble(ProgramKey(num_lights=3, attenuation=True), "fragment")
     lines = source.text.split("\n")
     assert lines[0] == "#version 330 core"
-    defines = ProgramKey(num_point_lights=3, attenuation=True).defines()
+    defines = ProgramKey(num_lights=3, attenuation=True).defines()
     assert lines[1 : 1 + len(defines)] == [f"#define {n} {v}".rstrip() for n, v in defines]
-    assert lines[1] == "#define NUM_POINT_LIGHTS 3"
+    assert lines[1] == "#define NUM_LIGHTS 3"
     # Then #line: the entry chunk's second line is line 2 of source string 1.
     assert lines[1 + len(defines)] == "#line 2 1"
     assert source.chunks[0] == "lit_fragment"
@@ -253,6 +253,7 @@ def test_includes_resolved_with_line_directives():
         "lit_fragment",
         "safe_math",
         "material_pars",
+        "material_uniforms",  # generated (eggscene.shading.materials)
         "lights_pars",
         "light_uniforms",  # generated (eggscene.shading.lights)
         "lighting",
@@ -394,13 +395,13 @@ def test_uniforms_follow_the_key():
     assert "u_ke" in set(ProgramKey(emission=True).uniforms()) - base
     attenuated = set(ProgramKey(specular=None, attenuation=True).uniforms()) - base
     assert attenuated == {"u_lights[0].constant", "u_lights[0].linear", "u_lights[0].quadratic"}
-    two = ProgramKey(num_point_lights=2, specular="phong").uniforms()
+    two = ProgramKey(num_lights=2, specular="phong").uniforms()
     for i in (0, 1):
         for member in ("position", "ambient", "diffuse", "specular"):
             assert f"u_lights[{i}].{member}" in two
     assert not [name for name in two if name.endswith((".constant", ".linear", ".quadratic"))]
     assert "u_normal_matrix" not in ProgramKey(shading="flat").uniforms()  # face normals
-    dark = set(ProgramKey(num_point_lights=0, emission=True).uniforms())
+    dark = set(ProgramKey(num_lights=0, emission=True).uniforms())
     assert dark == {"u_model_view", "u_projection", "u_ka", "u_global_ambient", "u_ke"}
 
 
@@ -410,7 +411,7 @@ def _base(uniform: str) -> str:
 
 
 KEYS = [
-    ProgramKey(num_point_lights=n, shading=s, specular=m, attenuation=a, emission=e)
+    ProgramKey(num_lights=n, shading=s, specular=m, attenuation=a, emission=e)
     for n in (0, 1, 3)
     for s in ("phong", "gouraud", "flat")
     for m in (None, "phong")

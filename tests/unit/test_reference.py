@@ -86,10 +86,6 @@ def test_point_under_light_gets_diffuse_times_attenuation_exactly():
     np.testing.assert_allclose(out[0], np.array(kd) * (1.0, 0.8, 0.6) / 1.6, rtol=1e-15)
 
 
-def test_exercise_attenuation_at_distance_ten():
-    assert EXERCISE_ATT.factor(10.0) == pytest.approx(1 / 1.6, rel=1e-15)
-
-
 def test_mirror_configuration_gives_full_specular():
     # V = +z (infinite viewer), N at 45 degrees, L along +x: R = reflect(-L, N) = V, R.V = 1.
     material = Material(

@@ -51,6 +51,5 @@ def test_light_world_position_and_enabled():
     assert Scene("s", lights=(fixed, orbiting)).enabled_lights == (fixed,)
 
 
-def test_attenuation_factor_of_the_exercise():
-    assert Attenuation(1, 0.05, 0.001).factor(10) == pytest.approx(1 / 1.6)
+def test_attenuation_is_none_only_for_one_zero_zero():
     assert Attenuation().is_none and not Attenuation(1, 0.05, 0).is_none

@@ -9,7 +9,7 @@ vec3 shade(vec3 p, vec3 n, Material m)
 {
     vec3 color = m.ka * u_global_ambient;
     vec3 v = normalize(-p);
-    for (int i = 0; i < NUM_POINT_LIGHTS; ++i) {
+    for (int i = 0; i < NUM_LIGHTS; ++i) {
         vec3 to_light = u_lights[i].position.xyz - p;
         float d = length(to_light);
         vec3 l = to_light / d;

@@ -56,7 +56,7 @@ vec3 shade(vec3 p, vec3 n, Material m)  // p: eye space point; n: eye space unit
 #if defined(USE_EMISSION)
     color += m.ke;
 #endif
-#if NUM_POINT_LIGHTS > 0
+#if NUM_LIGHTS > 0
 #if defined(USE_SPECULAR)
 #if defined(VIEWER_INFINITE)
     const vec3 v = vec3(0.0, 0.0, 1.0);  // eye space: towards a viewer at infinity
@@ -64,7 +64,7 @@ vec3 shade(vec3 p, vec3 n, Material m)  // p: eye space point; n: eye space unit
     vec3 v = safe_normalize(-p);         // eye space: towards the eye
 #endif
 #endif
-    for (int i = 0; i < NUM_POINT_LIGHTS; ++i) {
+    for (int i = 0; i < NUM_LIGHTS; ++i) {
         float d;  // light to point distance (0 for a directional light)
         vec3 l;   // eye space, unit or zero: towards the light
 #if defined(USE_DIRECTIONAL)

@@ -1,10 +1,10 @@
-// The enabled lights: exactly NUM_POINT_LIGHTS of them, in eye space. Their world positions
+// The enabled lights: exactly NUM_LIGHTS of them, in eye space. Their world positions
 // (and a directional light's direction, a spot's axis) are moved by the view matrix only (on
 // the CPU), so they stay put when an object spins or the camera moves. Each is a Light of
 // u_lights, whose fields are generated from the table in eggscene/shading/lights.py, under the
 // scene's names.
 
-#if NUM_POINT_LIGHTS > 0
+#if NUM_LIGHTS > 0
 #include <light_uniforms>
 
 #if defined(USE_ATTENUATION)

@@ -24,6 +24,11 @@ from eggscene.commands.common import (
     output_image,
     parse_size,
 )
+from eggscene.cpu.explain import explain, number, vector
+from eggscene.cpu.formula import TERMS, UNLIT
+from eggscene.scene.formula import attenuation
+from eggscene.shading import lights as light_table
+from eggscene.shading import materials as material_table
 
 PROG = "eggscene explain"
 
@@ -88,8 +93,6 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
             print(f"{PROG}: pixel {x},{y} is outside the {width}x{height} image (x 0..{width - 1}"
                   f", y 0..{height - 1}, from the top-left corner)", file=sys.stderr)  # fmt: skip
             return 2
-    from eggscene.cpu.explain import explain
-
     explanations = explain(scene, list(args.pixels), size, args.time)
     image = None
     if not args.no_gpu or args.plot:
@@ -129,24 +132,18 @@ def _list(a) -> list | None:
     return None if a is None else [float(v) for v in np.asarray(a, dtype=np.float64)]
 
 
+def _json(term, value) -> object:
+    """A term's value as JSON: a list for a vector or a colour, else the number (or None)."""
+    return value if term.kind == "scalar" else _list(value)
+
+
 def _light_json(part, model: str) -> dict:
-    light = part.light
-    a = light.attenuation
+    light, a = part.light, part.light.attenuation
     return {
         "name": light.name,
         "type": light.type,
-        "L": _list(part.to_light),
-        "distance": part.distance,
-        "attenuation": part.attenuation,
         "attenuation_coefficients": [a.constant, a.linear, a.quadratic],
-        "spot": part.spot,
-        "n_dot_l": part.n_dot_l,
-        ("R" if model == "phong" else "H"): _list(part.reflected),
-        ("r_dot_v" if model == "phong" else "n_dot_h"): part.s,
-        "specular_factor": part.specular_factor,
-        "ambient": _list(part.ambient),
-        "diffuse": _list(part.diffuse),
-        "specular": _list(part.specular),
+        **{t.key_for(model): _json(t, getattr(part, t.name)) for t in TERMS},
     }
 
 
@@ -156,15 +153,15 @@ def _sample_json(sample, model: str) -> dict:
         "normal": _list(sample.normal),
         "view": _list(sample.view),
         "lights": [_light_json(p, model) for p in sample.lights],
-        "emission": _list(sample.emission),
-        "global_ambient": _list(sample.global_ambient),
+        **{t.key_for(model): _json(t, getattr(sample, t.name)) for t in UNLIT},
         "sum": _list(sample.unclamped),
         "clamped": _list(sample.clamped),
     }
 
 
 def to_json(e, scene, gpu_pixel) -> dict:
-    """One pixel's explanation as a JSON object (see the module's docstring)."""
+    """One pixel's explanation as a JSON object: the pixel, where the formula was evaluated,
+    each light's terms (keyed as `cpu.formula.TERMS` says), the sums and the GPU's pixel."""
     lighting = scene.lighting
     out: dict = {"pixel": list(e.pixel), "size": list(e.size), "object": e.object}
     if e.sample is None:
@@ -191,63 +188,134 @@ def to_json(e, scene, gpu_pixel) -> dict:
 
 
 # --- the text form ----------------------------------------------------------------------------
+# One line per term of `TERMS` (and of `UNLIT`), in their order: the formula with the numbers
+# put in where a term has its own line below, `symbol = value` for any other.
+
+_n, _v = number, vector
+
+SPECULAR_FACTOR = next(t for t in TERMS if t.name == "specular_factor")
 
 
-def _n(x: float) -> str:
-    return f"{x:.4g}"
+def _value(term, value) -> str:
+    return _n(value) if term.kind == "scalar" else _v(value)
 
 
-def _v(a) -> str:
-    return "(" + ", ".join(_n(float(v)) for v in np.asarray(a)) + ")"
+def _spot(part) -> str:
+    """The spot factor in a term's product: '*spot' for a spot light, else nothing."""
+    return "*spot" if part.light.type == "spot" else ""
 
 
-# The window's panel (app.panel) prints its numbers with these, so that the two agree.
-number, vector = _n, _v
+def _to_light(part, material, lighting) -> str:
+    if part.distance is None:
+        return f"L = {_v(part.to_light)}  (towards the light, at infinity)"
+    return f"L = {_v(part.to_light)}  (unit, towards the light),  d = {_n(part.distance)}"
+
+
+def _attenuation(part, material, lighting) -> str:
+    if part.distance is None:
+        return "att = 1  (a directional light is not attenuated)"
+    a = part.light.attenuation
+    text = attenuation(_n(a.constant), _n(a.linear), _n(a.quadratic), _n(part.distance))
+    return f"att = {text} = {_n(part.attenuation)}"
+
+
+def _spot_factor(part, material, lighting) -> str:
+    return (f"spot = (-L.D)^{_n(part.light.spot.exponent)} inside the cone, 0 outside"
+            f" = {_n(part.spot)}")  # fmt: skip
+
+
+def _reflected(part, material, lighting) -> str:
+    if lighting.model == "phong":
+        return f"R = reflect(-L, N) = 2(N.L)N - L = {_v(part.reflected)},  R.V = {_n(part.s)}"
+    return f"H = unit(L + V) = {_v(part.reflected)},  N.H = {_n(part.s)}"
+
+
+def _specular_factor(part, material, lighting) -> str:
+    label = SPECULAR_FACTOR.symbol_for(lighting.model)
+    if part.n_dot_l <= 0:
+        return f"{label} = 0  (N.L <= 0: the light is behind the surface)"
+    n = lighting.shininess(material)
+    return f"{label} = max({_n(part.s)}, 0)^{_n(n)} = {_n(part.specular_factor)}"
+
+
+def _ambient(part, material, lighting) -> str:
+    att = "*att" if lighting.attenuate_ambient else ""
+    return f"ambient  = ka*Ia{_spot(part)}{att} = {_v(part.ambient)}"
+
+
+def _lit(part, product: str, material_colour, light_colour, factor: float) -> str:
+    """A diffuse or specular term's product, att*spot*k*I*factor, and its numbers."""
+    spot = f"*{_n(part.spot)}" if _spot(part) else ""
+    return (f"att{_spot(part)}*{product} = {_n(part.attenuation)}{spot}*{_v(material_colour)}*"
+            f"{_v(light_colour)}*{_n(factor)}")  # fmt: skip
+
+
+def _diffuse(part, material, lighting) -> str:
+    product = _lit(part, "kd*Id*max(N.L, 0)", material.diffuse, part.light.diffuse,
+                   max(part.n_dot_l, 0.0))  # fmt: skip
+    return f"diffuse  = {product} = {_v(part.diffuse)}"
+
+
+def _specular(part, material, lighting) -> str:
+    label = SPECULAR_FACTOR.symbol_for(lighting.model)
+    product = _lit(part, f"ks*Is*{label}", material.specular, part.light.specular,
+                   part.specular_factor)  # fmt: skip
+    return f"specular = {product} = {_v(part.specular)}"
+
+
+def _said(part, material, lighting) -> None:
+    """A term written on the line of the one before it (d with L, S with R or H)."""
+    return None
+
+
+_LIGHT_TEXT = {
+    "to_light": _to_light, "distance": _said, "attenuation": _attenuation,
+    "spot": _spot_factor, "reflected": _reflected, "s": _said,
+    "specular_factor": _specular_factor, "ambient": _ambient, "diffuse": _diffuse,
+    "specular": _specular,
+}
+"""The terms whose line writes the formula out; the others read `symbol = value`."""
 
 
 def _light_text(part, material, lighting) -> list[str]:
     light = part.light
-    model = lighting.model
-    n = lighting.shininess(material)
-    a = light.attenuation
-    lines = [f"  light {light.name} ({light.type}): Ia = {_v(light.ambient)}, "
-             f"Id = {_v(light.diffuse)}, Is = {_v(light.specular)}"]  # fmt: skip
-    if part.distance is None:
-        lines.append(f"    L = {_v(part.to_light)}  (towards the light, at infinity)")
-        lines.append("    att = 1  (a directional light is not attenuated)")
-    else:
-        d = part.distance
-        lines.append(f"    L = {_v(part.to_light)}  (unit, towards the light),  d = {_n(d)}")
-        lines.append(f"    att = 1 / ({_n(a.constant)} + {_n(a.linear)}*{_n(d)} + "
-                     f"{_n(a.quadratic)}*{_n(d)}^2) = {_n(part.attenuation)}")  # fmt: skip
-    if light.type == "spot":
-        lines.append(f"    spot = (-L.D)^{_n(light.spot.exponent)} inside the cone, 0 outside"
-                     f" = {_n(part.spot)}")  # fmt: skip
-    lines.append(f"    N.L = {_n(part.n_dot_l)}")
-    if model == "phong":
-        lines.append(f"    R = reflect(-L, N) = 2(N.L)N - L = {_v(part.reflected)},  "
-                     f"R.V = {_n(part.s)}")  # fmt: skip
-        label = "(R.V)^n"
-    else:
-        lines.append(f"    H = unit(L + V) = {_v(part.reflected)},  N.H = {_n(part.s)}")
-        label = "(N.H)^n"
-    if part.n_dot_l <= 0:
-        lines.append(f"    {label} = 0  (N.L <= 0: the light is behind the surface)")
-    else:
-        lines.append(f"    {label} = max({_n(part.s)}, 0)^{_n(n)} = {_n(part.specular_factor)}")
-    att = "*att" if lighting.attenuate_ambient else ""
-    spot = "*spot" if light.type == "spot" else ""
-    lines.append(f"    ambient  = ka*Ia{spot}{att} = {_v(part.ambient)}")
-    lines.append(
-        f"    diffuse  = att{spot}*kd*Id*max(N.L, 0) = {_n(part.attenuation)}"
-        f"{'*' + _n(part.spot) if spot else ''}*{_v(material.diffuse)}*"
-        f"{_v(light.diffuse)}*{_n(max(part.n_dot_l, 0.0))} = {_v(part.diffuse)}"
-    )
-    lines.append(f"    specular = att{spot}*ks*Is*{label} = "
-                 f"{_n(part.attenuation)}{'*' + _n(part.spot) if spot else ''}*"
-                 f"{_v(material.specular)}*{_v(light.specular)}*{_n(part.specular_factor)} = "
-                 f"{_v(part.specular)}")  # fmt: skip
+    colours = ", ".join(f"{m.symbol} = {_v(m.scene_value(light))}"
+                        for m in light_table.MEMBERS if m.symbol)  # fmt: skip
+    lines = [f"  light {light.name} ({light.type}): {colours}"]
+    for t in TERMS:
+        if not t.applies(light):
+            continue
+        text = _LIGHT_TEXT.get(t.name)
+        line = (text(part, material, lighting) if text is not None else
+                f"{t.symbol_for(lighting.model)} = {_value(t, getattr(part, t.name))}")
+        if line is not None:
+            lines.append(f"    {line}")
     return lines
+
+
+_UNLIT_TEXT = {
+    "emission": lambda sample, material, lighting: f"emission ke = {_v(sample.emission)}",
+    "global_ambient": lambda sample, material, lighting: (
+        f"global ambient ka*Ga = {_v(material.ambient)}*{_v(lighting.global_ambient)} = "
+        f"{_v(sample.global_ambient)}"),
+}  # fmt: skip
+"""The same for the terms of `UNLIT`: the others read `name symbol = value`."""
+
+
+def _unlit_text(sample, material, lighting) -> list[str]:
+    lines = []
+    for t in UNLIT:
+        text = _UNLIT_TEXT.get(t.name)
+        line = (text(sample, material, lighting) if text is not None else
+                f"{t.name} {t.symbol} = {_v(getattr(sample, t.name))}")
+        lines.append(f"  {line}")
+    return lines
+
+
+def _sum(lighting) -> str:
+    """The sum's terms: 'ke + ka*Ga + sum over lights [ambient + diffuse + specular]'."""
+    colours = " + ".join(t.symbol_for(lighting.model) for t in TERMS if t.kind == "colour")
+    return " + ".join([*(t.symbol for t in UNLIT), f"sum over lights [{colours}]"])
 
 
 def _sample_text(sample, material, lighting, normal_says: str) -> list[str]:
@@ -263,10 +331,9 @@ def _sample_text(sample, material, lighting, normal_says: str) -> list[str]:
         lines += _light_text(part, material, lighting)
     if not sample.lights:
         lines.append("  no enabled light")
-    lines.append(f"  emission ke = {_v(sample.emission)}")
-    lines.append(f"  global ambient ka*Ga = {_v(material.ambient)}*{_v(lighting.global_ambient)}"
-                 f" = {_v(sample.global_ambient)}")  # fmt: skip
-    lines.append(f"  I = ke + ka*Ga + sum of the lights' terms = {_v(sample.unclamped)}")
+    lines += _unlit_text(sample, material, lighting)
+    unlit = " + ".join(t.symbol for t in UNLIT)
+    lines.append(f"  I = {unlit} + sum of the lights' terms = {_v(sample.unclamped)}")
     lines.append(f"  clamped to [0, 1]: {_v(sample.clamped)}")
     return lines
 
@@ -291,12 +358,14 @@ def to_text(e, scene, time: float, gpu_pixel) -> str:
     m = e.material
     side = "front face" if e.front else "back face (lit with -N and the back material)"
     where = "interior" if e.interior else "near a silhouette (rasterisers may differ)"
+    limited = lighting.limited(m)
+    coefficients = ", ".join(f"{c.symbol} = {_value_of(c, limited)}"
+                             for c in material_table.MEMBERS)  # fmt: skip
     lines = [
         f"{head}: {e.object}, {side}, {where}",
         f"  shading {lighting.shading}, model {lighting.model}, viewer {lighting.viewer}; "
-        f"I = ke + ka*Ga + sum over lights [ambient + diffuse + specular]",
-        f"  material: ka = {_v(m.ambient)}, kd = {_v(m.diffuse)}, ks = {_v(m.specular)}, "
-        f"n = {_n(lighting.shininess(m))}, ke = {_v(m.emission)}",
+        f"I = {_sum(lighting)}",
+        f"  material: {coefficients}",
     ]
     if e.vertices:
         for i, vertex in enumerate(e.vertices):
@@ -313,3 +382,9 @@ def to_text(e, scene, time: float, gpu_pixel) -> str:
         diff = tuple(int(g) - int(r) for g, r in zip(gpu_pixel, e.rgb8, strict=True))
         lines.append(f"  {gpu}, GPU - formula = {diff} levels")
     return "\n".join(lines)
+
+
+def _value_of(member, obj) -> str:
+    """A table member's value on `obj`, as the text writes it: a colour or a number."""
+    value = member.value(obj)
+    return _v(value) if member.glsl_type == "vec3" else _n(value)

@@ -1,7 +1,8 @@
 """`eggscene explain --plot OUT.png`: the exercise's Fig. 2 on the GPU image.
 
 At each explained pixel the vectors of the formula, projected by the scene's camera: N (white),
-V (grey), and per light L (solid) and R or H (dashed) in the light's colour. Arrows are a fixed
+V (grey), and per light its vector terms (`cpu.formula.TERMS`: L solid, R or H dashed) in the
+light's colour. Arrows are a fixed
 fraction of the point's distance to the eye long, so that they read the same at any zoom.
 matplotlib (Agg) is imported only here.
 """
@@ -11,6 +12,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+
+from eggscene.cpu.formula import TERMS
 
 ARROW = 0.18  # world length of an arrow, per unit of distance from the eye to the point
 
@@ -59,9 +62,10 @@ def plot(image: np.ndarray, scene, explanations: Sequence, path: str) -> None:
         arrows = [("N", s.normal, (1.0, 1.0, 1.0), "-"), ("V", s.view, (0.6, 0.6, 0.6), "-")]
         for part in s.lights:
             colour = _light_colour(part.light)
-            arrows.append((f"L {part.light.name}", part.to_light, colour, "-"))
-            arrows.append((f"{'R' if model == 'phong' else 'H'} {part.light.name}",
-                           part.reflected, colour, "--"))  # fmt: skip
+            vectors = [t for t in TERMS if t.kind == "vector" and t.applies(part.light)]
+            for i, t in enumerate(vectors):
+                arrows.append((f"{t.symbol_for(model)} {part.light.name}",
+                               getattr(part, t.name), colour, "-" if i == 0 else "--"))  # fmt: skip
         for label, vector, colour, style in arrows:
             start, end = _project(scene, (width, height),
                                   np.array([s.point, s.point + length * vector]))  # fmt: skip

@@ -31,6 +31,7 @@ from eggscene.scene.fields import (
     Variant,
     Vector,
 )
+from eggscene.scene.formula import FORMULA
 from eggscene.scene.scene import SCENE
 
 EXAMPLE = """\
@@ -62,13 +63,6 @@ lights:
     color: [1, 1, 0]
     orbit: {radius: 12, azimuth: 200, elevation: -10}
     control: {button: right}
-"""
-
-FORMULA = """\
-    I = ke + ka*Ga + sum over enabled lights [ ka*Ia*(att if attenuate_ambient else 1)
-                     + att * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
-    att = 1 / (constant + linear*d + quadratic*d^2),  d = the light's distance to the point
-    S = R.V, R = reflect(-L, N)   (model: phong)   or   S = N.H, H = unit(L + V)   (blinn)
 """
 
 INTRO = """\
@@ -152,9 +146,12 @@ def markdown() -> str:
     for path, table, variant in tables():
         parts.append(_section(path, table, variant))
         if table.name == "lighting":
-            parts.append("The colour of a point, per channel:\n\n" + FORMULA)
+            parts.append("The colour of a point p, per channel, every vector unit and in eye "
+                         "space (the eye at the origin, looking down -z):\n\n"
+                         + textwrap.indent(FORMULA, "    "))  # fmt: skip
             parts.append(
-                "ke is the material's emission, Ga the global ambient; the sum is clamped to "
+                "ke is the material's emission, Ga the global ambient, Ia, Id and Is a light's "
+                "ambient, diffuse and specular colours, D a spot's axis; the sum is clamped to "
                 "[0, 1] (with `gouraud` shading at each vertex before interpolation, as OpenGL "
                 "does).\n"
             )

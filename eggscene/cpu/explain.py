@@ -1,7 +1,7 @@
 """One pixel, term by term: the CPU reference's formula where the rasteriser put the pixel.
 
 Pure numpy, no GL. `explain` rasterises the scene as `reference.render_frame` does
-(`reference.draw`), finds the fragment a pixel shows and evaluates `reference.shade_terms`
+(`reference.draw`), finds the fragment a pixel shows and evaluates `formula.shade_terms`
 there: with the same pixel centre, barycentric weights, normal, side and material, so that its
 colour is exactly the reference's pixel (and within a level of the GPU's on interior pixels).
 The terms are computed in eye space, as the shader does, and given in world space.
@@ -15,36 +15,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from eggscene.cpu import raster, reference
+from eggscene.cpu import formula, raster, reference
 from eggscene.geometry import transform
 from eggscene.geometry.mesh import Mesh
 from eggscene.scene import Light, Material, Scene, Shape
 
 
 @dataclass(frozen=True, eq=False)
-class LightPart:
-    """One light's terms at one point; vectors unit, world space; colours (3,) RGB.
+class LightPart(formula.LightTerms):
+    """One light's terms (`formula.TERMS`) at one point: each (N, 3) array of `LightTerms`
+    a (3,) vector, unit and world space, or an RGB colour; each (N,) a float.
 
     `distance` is None for a directional light (att is then 1); `reflected` is R (model
     phong) or H (blinn), `s` R.V or N.H, `specular_factor` max(S, 0)^n where N.L > 0.
     """
 
     light: Light
-    to_light: np.ndarray
-    distance: float | None
-    attenuation: float
-    spot: float
-    n_dot_l: float
-    reflected: np.ndarray
-    s: float
-    specular_factor: float
-    ambient: np.ndarray
-    diffuse: np.ndarray
-    specular: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
-class Sample:
+class Sample(formula.UnlitTerms):
     """The formula at one point: where it was evaluated, each light's terms, the sums.
 
     Attributes
@@ -53,17 +43,15 @@ class Sample:
     normal : (3,) N as lit (unit; -N on a back face with two-sided lighting), world space
     view : (3,) V, unit, towards the eye, world space
     lights : one part per enabled light
-    emission, global_ambient : (3,) ke and ka*Ga
     unclamped, clamped : (3,) the sum, before and after clamping to [0, 1]
     weight : the barycentric weight of this vertex (gouraud), else 1
+    emission, global_ambient : (3,) ke and ka*Ga (`formula.UNLIT`)
     """
 
     point: np.ndarray
     normal: np.ndarray
     view: np.ndarray
     lights: tuple[LightPart, ...]
-    emission: np.ndarray
-    global_ambient: np.ndarray
     unclamped: np.ndarray
     clamped: np.ndarray
     weight: float = 1.0
@@ -211,8 +199,8 @@ def _explain_one(
     point = weights @ drawn.positions[corners]  # eye space
     lights = [li for li in scene.lights if li.enabled]
 
-    def evaluate(points: np.ndarray, normals: np.ndarray) -> reference.Terms:
-        return reference.shade_terms(points, sign * normals, material, drawn.lights, lighting)
+    def evaluate(points: np.ndarray, normals: np.ndarray) -> formula.Terms:
+        return formula.shade_terms(points, sign * normals, material, drawn.lights, lighting)
 
     vertices: tuple[Sample, ...] = ()
     if lighting.shading == "gouraud":
@@ -235,6 +223,16 @@ def _explain_one(
     )  # fmt: skip
 
 
+def number(x: float) -> str:
+    """A number as `eggscene explain`'s text and the window's panel write it (4 digits)."""
+    return f"{x:.4g}"
+
+
+def vector(a: object) -> str:
+    """A vector or a colour as `number` writes each component: ``(0.1, 0.2, 0.3)``."""
+    return "(" + ", ".join(number(float(v)) for v in np.asarray(a)) + ")"
+
+
 def _rgb8(color: np.ndarray) -> np.ndarray:
     return np.round(np.clip(color, 0.0, 1.0) * 255).astype(int)
 
@@ -245,36 +243,54 @@ def _world(view: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return inverse[:3, :3], inverse[:3, 3]
 
 
-def _sample(terms: reference.Terms, i: int, view: np.ndarray, lights: list[Light]) -> Sample:
+def _at(term: formula.Term, values: np.ndarray, i: int, rotation: np.ndarray) -> object:
+    """Point `i` of a term's `values`, in world space: a vector moved by `rotation` (the
+    eye -> world rotation), a float, or an RGB colour."""
+    if term.kind == "vector":
+        return rotation @ values[i]
+    if term.kind == "scalar":
+        return float(values[i])
+    return np.array(values[i])
+
+
+def _sample(terms: formula.Terms, i: int, view: np.ndarray, lights: list[Light]) -> Sample:
     """Point `i` of `terms`, moved into world space."""
     rotation, translation = _world(view)
-    parts = tuple(
-        LightPart(
-            light=light,
-            to_light=rotation @ t.to_light[i],
-            distance=None if light.type == "directional" else float(t.distance[i]),
-            attenuation=float(t.attenuation[i]),
-            spot=float(t.spot[i]),
-            n_dot_l=float(t.n_dot_l[i]),
-            reflected=rotation @ t.reflected[i],
-            s=float(t.s[i]),
-            specular_factor=float(t.specular_factor[i]),
-            ambient=np.array(t.ambient[i]),
-            diffuse=np.array(t.diffuse[i]),
-            specular=np.array(t.specular[i]),
-        )
-        for light, t in zip(lights, terms.lights, strict=True)
-    )
+    parts = []
+    for light, t in zip(lights, terms.lights, strict=True):
+        values = {term.name: _at(term, getattr(t, term.name), i, rotation)
+                  for term in formula.TERMS}  # fmt: skip
+        if light.type == "directional":
+            values["distance"] = None  # no distance: att is 1
+        parts.append(LightPart(light=light, **values))
     return Sample(
         point=rotation @ terms.points[i] + translation,
         normal=rotation @ terms.normal[i],
         view=rotation @ terms.view[i],
-        lights=parts,
-        emission=np.array(terms.emission),
-        global_ambient=np.array(terms.global_ambient),
+        lights=tuple(parts),
         unclamped=np.array(terms.unclamped[i]),
         clamped=np.array(terms.clamped[i]),
-    )
+        **{term.name: _at(term, getattr(terms, term.name), i, rotation)
+           for term in formula.UNLIT},
+    )  # fmt: skip
+
+
+def _blend(weights: list[float], values: list) -> object:
+    """The weighted sum of the vertices' `values`; None when one is None; the value itself
+    when all three are equal (not re-rounded by the sum)."""
+    if any(value is None for value in values):
+        return None
+    first = np.asarray(values[0], dtype=np.float64)
+    if all(np.array_equal(first, value) for value in values[1:]):
+        return first
+    pairs = zip(weights, values, strict=True)
+    return sum(wi * np.asarray(value, dtype=np.float64) for wi, value in pairs)
+
+
+def _blended(term: formula.Term, weights: list[float], values: list) -> object:
+    """`_blend` of a term's values, a float for a scalar term."""
+    value = _blend(weights, values)
+    return float(value) if term.kind == "scalar" and value is not None else value
 
 
 def _mix(vertices: tuple[Sample, ...], point_eye: np.ndarray, normal_eye: np.ndarray,
@@ -283,37 +299,25 @@ def _mix(vertices: tuple[Sample, ...], point_eye: np.ndarray, normal_eye: np.nda
     the clamped colours); the point and normal are the pixel's own, for reference."""
     rotation, translation = _world(view)
     w = [v.weight for v in vertices]
-
-    def blend(values: list) -> object:
-        if any(value is None for value in values):
-            return None
-        pairs = zip(w, values, strict=True)
-        return sum(wi * np.asarray(value, dtype=np.float64) for wi, value in pairs)
-
     parts = []
     for j, first in enumerate(vertices[0].lights):
         per = [v.lights[j] for v in vertices]
-        fields = {
-            f.name: blend([getattr(p, f.name) for p in per])
-            for f in dataclasses.fields(LightPart)
-            if f.name != "light"
-        }
-        for name in ("distance", "attenuation", "spot", "n_dot_l", "s", "specular_factor"):
-            if fields[name] is not None:
-                fields[name] = float(fields[name])
-        parts.append(LightPart(light=first.light, **fields))
+        parts.append(LightPart(light=first.light, **{
+            term.name: _blended(term, w, [getattr(p, term.name) for p in per])
+            for term in formula.TERMS
+        }))  # fmt: skip
     normal = rotation @ normal_eye
     length = np.linalg.norm(normal)
     return Sample(
         point=rotation @ point_eye + translation,
         normal=normal / length if length > 0 else normal,
-        view=blend([v.view for v in vertices]),
+        view=_blend(w, [v.view for v in vertices]),
         lights=tuple(parts),
-        emission=vertices[0].emission,
-        global_ambient=vertices[0].global_ambient,
-        unclamped=blend([v.unclamped for v in vertices]),
-        clamped=blend([v.clamped for v in vertices]),
-    )
+        unclamped=_blend(w, [v.unclamped for v in vertices]),
+        clamped=_blend(w, [v.clamped for v in vertices]),
+        **{term.name: _blended(term, w, [getattr(v, term.name) for v in vertices])
+           for term in formula.UNLIT},
+    )  # fmt: skip
 
 
 @dataclass(frozen=True, eq=False)

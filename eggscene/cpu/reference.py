@@ -1,277 +1,47 @@
-"""The CPU lighting reference: the scene format's formula in float64, on the renderer's meshes.
+"""The CPU lighting reference: the formula (`eggscene.cpu.formula`) on the renderer's meshes.
 
-Pure numpy, no GL. `shade` evaluates the formula of docs/scene-format.md at given eye-space points
-and is the single source of truth that tests and tools compare against; `render` rasterises a
-scene (`eggscene.cpu.raster`) with the same meshes, camera and shading mode as the GPU renderer,
-and `render_frame` also says which pixels are safe to compare (away from silhouettes).
+Pure numpy, no GL. `render` rasterises a scene (`eggscene.cpu.raster`) with the same meshes,
+camera and shading mode as the GPU renderer and evaluates the formula at its pixels, and
+`render_frame` also says which pixels are safe to compare (away from silhouettes). The
+formula's own names (`shade`, `shade_terms`, `EyeLight`, `eye_lights`, ...) are importable
+from here too.
 
-The formula, per channel, with every vector a unit vector in eye space::
-
-    I = ke + ka*Ga + sum over enabled lights [ ka*Ia*spot*(att if attenuate_ambient else 1)
-                      + att*spot * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
-    att = 1 / (constant + linear*d + quadratic*d^2)     (1 for a directional light)
-    L = normalize(position - p), or a directional light's -direction (GL's w = 0)
-    spot = 1 (point, directional, cutoff 180); 0 where -L.D < cos(cutoff); else (-L.D)^exponent
-    S = R.V, R = reflect(-L, N)   (model phong)      S = N.H, H = normalize(L + V)   (blinn)
-    V = normalize(-p)             (viewer local)     V = (0, 0, 1)                (infinite)
-
-clamped to [0, 1]. The spot factor multiplies the light's ambient term too, always, as the
-OpenGL 1.x specification (2.14.1: att * spot * (acm*acli + ...)); the attenuation only with
-attenuate_ambient (lighting.glsl says the same). Lighting is one-sided: normals are used as
-given, as OpenGL's default; with `lighting.two_sided` a back face (clockwise on screen, for a
-mirrored node counter-clockwise, as the renderer's glFrontFace) is lit with -N and the node's
-back material.
-Where it is evaluated depends on the shading mode, as in the GPU program: per fragment
+With `lighting.two_sided` a back face (clockwise on screen, for a mirrored node
+counter-clockwise, as the renderer's glFrontFace) is lit with -N and the node's back material.
+Where the formula is evaluated depends on the shading mode, as in the GPU program: per fragment
 (phong), per vertex and then interpolated (gouraud), or once per triangle, at its centroid with
 its face normal, the colour filling the triangle (flat).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from eggscene.cpu import raster
+from eggscene.cpu.formula import (
+    TERMS,
+    UNLIT,
+    EyeLight,
+    LightTerms,
+    Terms,
+    attenuation,
+    eye_lights,
+    shade,
+    shade_terms,
+    spot_factor,
+)
 from eggscene.geometry import transform
 from eggscene.geometry.mesh import Mesh
-from eggscene.scene import MAX_LIGHTS, RGB, Attenuation, Light, Lighting, Material, Scene, Shape
-from eggscene.shading import lights as light_table
-from eggscene.shading.constants import MIN_ATTENUATION_DENOMINATOR
+from eggscene.scene import Scene, Shape
 
-
-@dataclass(frozen=True, eq=False)
-class EyeLight:
-    """A light as the shader sees it: its position (and axis) already in eye space.
-
-    Attributes
-    ----------
-    position : (3,) float64, eye space; for a directional light (w = 0) the unit vector
-        towards it
-    ambient, diffuse, specular : RGB intensities Ia, Id, Is
-    attenuation : the 1 / (c + l d + q d^2) coefficients
-    w : 1 for a point or spot light, 0 for a directional one (GL_POSITION's w)
-    spot_direction : (3,) float64 unit, eye space, a spot's axis; None: no cone
-    cutoff : the cone's half-angle in radians, pi for none
-    exponent : spot = (-L.D)^exponent inside the cone
-    """
-
-    position: np.ndarray
-    ambient: RGB
-    diffuse: RGB
-    specular: RGB
-    attenuation: Attenuation
-    w: float = 1.0
-    spot_direction: np.ndarray | None = None
-    cutoff: float = np.pi
-    exponent: float = 0.0
-
-
-def eye_lights(
-    lights: Sequence[Light],
-    view: np.ndarray,
-    light_positions: Mapping[str, object] | None = None,
-    time: float = 0.0,
-) -> tuple[EyeLight, ...]:
-    """The enabled `lights` at animation time `time` (moving orbits) moved into eye space by
-    the world -> eye matrix `view` (4, 4), as the renderer moves them
-    (`shading.lights.eye_geometry`); `light_positions` maps names to (3,) world positions
-    that replace the lights' own (dragged orbits)."""
-    out = []
-    overrides = dict(light_positions or {})
-    for light in lights:
-        if not light.enabled:
-            continue
-        position, axis = light_table.eye_geometry(light, view, overrides.get(light.name),
-                                                  time)  # fmt: skip
-        spot = light.spot if light.type == "spot" else None
-        out.append(
-            EyeLight(
-                position[:3],
-                light.ambient,
-                light.diffuse,
-                light.specular,
-                light.attenuation,
-                w=float(position[3]),
-                spot_direction=axis if spot is not None else None,
-                cutoff=spot.cutoff if spot is not None else np.pi,
-                exponent=spot.exponent if spot is not None else 0.0,
-            )
-        )
-    if len(out) > MAX_LIGHTS:
-        raise ValueError(f"{len(out)} enabled lights; at most {MAX_LIGHTS} are supported")
-    return tuple(out)
-
-
-@dataclass(frozen=True, eq=False)
-class LightTerms:
-    """One light's part of the formula at N points; every vector unit, eye space.
-
-    Attributes
-    ----------
-    to_light : (N, 3) L, towards the light
-    distance : (N,) d, from the point to the light; 0 for a directional light (no distance)
-    attenuation : (N,) att = 1 / (constant + linear d + quadratic d^2), the shader's floor
-        on the denominator included
-    spot : (N,) the spot factor (1 without a cone)
-    n_dot_l : (N,) N.L
-    reflected : (N, 3) R = reflect(-L, N) (model phong) or H = unit(L + V) (blinn)
-    s : (N,) R.V (phong) or N.H (blinn)
-    specular_factor : (N,) max(S, 0)^n where N.L > 0, else 0
-    ambient : (N, 3) ka*Ia*spot (times att with attenuate_ambient)
-    diffuse : (N, 3) att*spot*kd*Id*max(N.L, 0)
-    specular : (N, 3) att*spot*ks*Is*specular_factor
-    """
-
-    to_light: np.ndarray
-    distance: np.ndarray
-    attenuation: np.ndarray
-    spot: np.ndarray
-    n_dot_l: np.ndarray
-    reflected: np.ndarray
-    s: np.ndarray
-    specular_factor: np.ndarray
-    ambient: np.ndarray
-    diffuse: np.ndarray
-    specular: np.ndarray
-
-
-@dataclass(frozen=True, eq=False)
-class Terms:
-    """The formula at N points, term by term (`shade_terms`); eye space.
-
-    Attributes
-    ----------
-    points : (N, 3) where it was evaluated
-    normal : (N, 3) N, unit (zero where the given normal was zero)
-    view : (N, 3) V, unit, towards the eye
-    emission : (3,) ke
-    global_ambient : (3,) ka*Ga
-    lights : one `LightTerms` per enabled light, in order
-    unclamped : (N, 3) the sum of every term, before clamping
-    """
-
-    points: np.ndarray
-    normal: np.ndarray
-    view: np.ndarray
-    emission: np.ndarray
-    global_ambient: np.ndarray
-    lights: tuple[LightTerms, ...]
-    unclamped: np.ndarray
-
-    @property
-    def clamped(self) -> np.ndarray:
-        """(N, 3) the sum clipped to [0, 1], as the framebuffer (and GL per vertex) does."""
-        return np.clip(self.unclamped, 0.0, 1.0)
-
-
-def shade(
-    points_eye: np.ndarray,
-    normals_eye: np.ndarray,
-    material: Material,
-    lights_eye: Sequence[EyeLight],
-    lighting: Lighting,
-    clamp: bool = True,
-) -> np.ndarray:
-    """Evaluate the lighting formula at points on a surface.
-
-    Parameters
-    ----------
-    points_eye : (N, 3) float, surface points, eye space
-    normals_eye : (N, 3) float, surface normals, eye space; normalised here (a zero normal
-        gives no diffuse or specular light)
-    material : ka, kd, ks, n and ke
-    lights_eye : the enabled lights, eye space (see `eye_lights`)
-    lighting : model, viewer, global ambient, attenuate_ambient, shininess limit
-    clamp : clip the result to [0, 1], as the framebuffer (and OpenGL per vertex) does
-
-    Returns
-    -------
-    (N, 3) float64 RGB
-    """
-    terms = shade_terms(points_eye, normals_eye, material, lights_eye, lighting)
-    return terms.clamped if clamp else terms.unclamped
-
-
-def shade_terms(
-    points_eye: np.ndarray,
-    normals_eye: np.ndarray,
-    material: Material,
-    lights_eye: Sequence[EyeLight],
-    lighting: Lighting,
-) -> Terms:
-    """The lighting formula at points on a surface, every term of it kept (see `shade`,
-    which sums these; `eggscene explain` prints them)."""
-    p = np.asarray(points_eye, dtype=np.float64).reshape(-1, 3)
-    n = _normalize(np.asarray(normals_eye, dtype=np.float64).reshape(-1, 3))
-    ka, kd, ks, ke = (
-        np.asarray(c, dtype=np.float64)
-        for c in (material.ambient, material.diffuse, material.specular, material.emission)
-    )
-    shininess = lighting.shininess(material)
-
-    if lighting.viewer == "local":
-        v = _normalize(-p)
-    elif lighting.viewer == "infinite":
-        v = np.broadcast_to(np.array([0.0, 0.0, 1.0]), p.shape)
-    else:
-        raise ValueError(f"unknown viewer {lighting.viewer!r}; expected 'local' or 'infinite'")
-    if lighting.model not in ("phong", "blinn"):
-        raise ValueError(f"unknown model {lighting.model!r}; expected 'phong' or 'blinn'")
-
-    global_ambient = ka * np.asarray(lighting.global_ambient, dtype=np.float64)
-    color = np.broadcast_to(ke + global_ambient, p.shape).copy()
-    terms = []
-    for light in lights_eye:
-        if light.w == 0:  # directional: the unit vector towards it, no distance
-            l_dir = np.broadcast_to(np.asarray(light.position, dtype=np.float64), p.shape)
-            d = np.zeros(len(p))
-        else:
-            to_light = np.asarray(light.position, dtype=np.float64) - p  # eye space
-            d = np.linalg.norm(to_light, axis=1)
-            l_dir = to_light / np.where(d > 0, d, 1.0)[:, None]
-        a = light.attenuation
-        # The shader's floor (lights_pars.glsl, the same constant): with constant 0 and the
-        # light at the point, att is 1e6, not inf, so that att * 0 is 0, not NaN.
-        denominator = a.constant + a.linear * d + a.quadratic * d * d
-        att = 1.0 / np.maximum(denominator, MIN_ATTENUATION_DENOMINATOR)[:, None]
-        spot = spot_factor(light, l_dir)[:, None]
-        n_dot_l = np.einsum("ij,ij->i", n, l_dir)
-        lit = (n_dot_l > 0)[:, None]
-        if lighting.model == "phong":
-            reflected = 2 * n_dot_l[:, None] * n - l_dir  # R = reflect(-L, N)
-            s = np.einsum("ij,ij->i", reflected, v)
-        else:
-            reflected = _normalize(l_dir + v)  # H
-            s = np.einsum("ij,ij->i", n, reflected)
-        # 0^0 = 1: with n = 0 the specular factor is 1 wherever the light reaches (N.L > 0).
-        spec = np.where(lit, np.power(np.maximum(s, 0.0)[:, None], shininess), 0.0)
-        diffuse = np.maximum(n_dot_l, 0.0)[:, None]
-        ambient = ka * np.asarray(light.ambient) * spot
-        if lighting.attenuate_ambient:
-            ambient = ambient * att
-        diffuse_term = att * spot * (kd * np.asarray(light.diffuse) * diffuse)
-        specular_term = att * spot * (ks * np.asarray(light.specular) * spec)
-        color += ambient
-        color += diffuse_term + specular_term
-        terms.append(
-            LightTerms(l_dir, d, att[:, 0], spot[:, 0], n_dot_l, reflected, s, spec[:, 0],
-                       np.broadcast_to(ambient, p.shape), diffuse_term, specular_term)
-        )  # fmt: skip
-    return Terms(p, n, v, ke, global_ambient, tuple(terms), color)
-
-
-def spot_factor(light: EyeLight, l_dir: np.ndarray) -> np.ndarray:
-    """(N,) OpenGL 1.x's spot factor at points whose unit (or zero) directions towards the
-    light are `l_dir` (N, 3), eye space: 1 without a cone (cutoff pi); 0 where -L.D <
-    cos(cutoff); else (-L.D)^exponent, 0^0 = 1."""
-    if light.spot_direction is None or light.cutoff >= np.pi:
-        return np.ones(len(l_dir))
-    c = -(l_dir @ np.asarray(light.spot_direction, dtype=np.float64))  # -L.D
-    inside = c >= np.cos(light.cutoff)
-    # numpy's 0.0 ** 0 is 1, as OpenGL's; c >= cos(cutoff) >= 0 inside (cutoff <= 90)
-    return np.where(inside, np.power(np.clip(c, 0.0, 1.0), light.exponent), 0.0)
+__all__ = [
+    "TERMS", "UNLIT", "Drawn", "EyeLight", "Frame", "LightTerms", "Terms", "attenuation",
+    "coverage_mask", "draw", "eye_lights", "interior_mask", "render", "render_frame", "shade",
+    "shade_terms", "spot_factor",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -613,8 +383,3 @@ def interior_mask(
         for dx in (-1, 0, 1):
             near_jump |= pad_jump[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w]
     return same & ~near_jump
-
-
-def _normalize(v: np.ndarray) -> np.ndarray:
-    length = np.linalg.norm(v, axis=-1, keepdims=True)
-    return v / np.where(length > 0, length, 1.0)

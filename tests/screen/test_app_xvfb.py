@@ -271,8 +271,8 @@ def test_left_drag_moves_the_blue_light_only(app: App):
     app.drag(1, 120, 0)  # 120 px at 0.5 deg/px: azimuth 45 -> -15 degrees
     after = app.wait_for(lambda image: not np.array_equal(image, before), "the drag")
     moved = _highlight(after[..., BLUE]) - _highlight(before[..., BLUE])
-    # The light is in front of the egg and follows the mouse (issue 15): to the right, round
-    # the egg's right side, and its highlight follows.
+    # The light is in front of the egg and follows the mouse: to the right, round the egg's
+    # right side, and its highlight follows.
     assert moved[1] > 15, f"blue highlight moved by {moved} px (row, column)"
     assert np.array_equal(after[..., RED], before[..., RED]), "the yellow light moved"
 
@@ -793,10 +793,9 @@ def test_a_driver_too_old_is_one_line_and_a_failure(xdisplay: str, override: dic
 
 
 def test_a_ctrl_click_on_the_egg_shows_the_panel_with_explains_numbers(app: App):
-    """Issue 11: a real Ctrl+click picks the egg; the window says the point that `explain`
+    """A real Ctrl+click picks the egg; the window says the point that `explain`
     gives for that pixel, and the panel's text appears at the bottom right."""
-    from eggscene.commands.explain import vector
-    from eggscene.cpu.explain import explain
+    from eggscene.cpu.explain import explain, vector
 
     scene = load_scene(app.scene, [f"window.size=[{SIZE},{SIZE}]"])
     (e,) = explain(scene, [(SIZE // 2, SIZE * 3 // 8)], (SIZE, SIZE))
@@ -839,11 +838,10 @@ def _numbers(text: str) -> np.ndarray:
 
 
 def test_dragging_a_light_changes_the_panels_diffuse_term_as_the_formula_says(app: App):
-    """Issue 11: Ctrl+click on the egg, then drag the blue light (the left button): the panel
+    """Ctrl+click on the egg, then drag the blue light (the left button): the panel
     printed at the drag's end gives the blue light's diffuse term that the CPU reference
     (`eggscene explain`'s) gives for that pixel with the orbit angles the window printed."""
-    from eggscene.commands.explain import vector
-    from eggscene.cpu.explain import explain
+    from eggscene.cpu.explain import explain, vector
 
     pixel = (SIZE // 2, SIZE * 3 // 8)
     app.xdotool("mousemove", "--window", app.window, *pixel,

@@ -4,6 +4,7 @@ and the argument errors; no GL (the GPU image is injected, or --no-gpu)."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,7 @@ from eggscene.commands import explain as command
 from eggscene.config.loader import load_scene
 from eggscene.cpu import reference
 from eggscene.cpu.explain import explain
+from eggscene.cpu.formula import TERMS, UNLIT
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENE = str(ROOT / "scenes" / "two_lights.yaml")
@@ -181,3 +183,47 @@ def test_plot_draws_the_arrows_on_the_image(tmp_path, capsys, fake_gpu):
     assert picture.shape[0] >= 64
     white = np.all(picture > 240, axis=2)  # N is drawn in white; the scene has no white
     assert white.sum() > 20
+
+
+JSON_LIGHT_KEYS = {
+    "phong": ["name", "type", "attenuation_coefficients", "L", "distance", "attenuation",
+              "spot", "n_dot_l", "R", "r_dot_v", "specular_factor", "ambient", "diffuse",
+              "specular"],
+    "blinn": ["name", "type", "attenuation_coefficients", "L", "distance", "attenuation",
+              "spot", "n_dot_l", "H", "n_dot_h", "specular_factor", "ambient", "diffuse",
+              "specular"],
+}  # fmt: skip
+"""The keys users and tests read: a change here is a change of the JSON format."""
+
+
+@pytest.mark.parametrize("model", ["phong", "blinn"])
+def test_the_json_keys_are_the_terms_and_stay_what_they_were(capsys, fake_gpu, model):
+    scene = load_scene(LIGHT_TYPES, [f"lighting.model={model}", "lighting.shading=gouraud"])
+    x, y = interior_pixels(scene, 1)[0]
+    (doc,) = run_json(capsys, LIGHT_TYPES, "--size", "64x64", "--pixel", f"{x},{y}", "--set",
+                      f"lighting.model={model}", "--set", "lighting.shading=gouraud")  # fmt: skip
+    sample_keys = ["point", "normal", "view", "lights", "emission", "global_ambient", "sum",
+                   "clamped"]  # fmt: skip
+    for sample in (doc, *doc["vertices"]):
+        assert [k for k in sample if k in sample_keys] == sample_keys
+        for light in sample["lights"]:
+            assert list(light) == JSON_LIGHT_KEYS[model]
+    assert [t.key_for(model) for t in TERMS] == JSON_LIGHT_KEYS[model][3:]
+
+
+def test_the_text_has_a_line_for_every_term(capsys, fake_gpu):
+    scene = load_scene(LIGHT_TYPES)
+    x, y = interior_pixels(scene, 1)[0]
+    (e,) = explain(scene, [(x, y)], SIZE)
+    text = command.to_text(e, scene, 0.0, None)
+    for part in e.sample.lights:
+        block = text.split(f"light {part.light.name} ")[1].split("\n  light ")[0]
+        if part.light.type == "directional":  # at infinity: no d
+            assert "towards the light, at infinity" in block
+            continue
+        for t in TERMS:
+            symbol = t.symbol_for(scene.lighting.model)
+            assert (re.search(rf"(^|\W){re.escape(symbol)}\s*=", block) is not None
+                    ) == t.applies(part.light), (part.light.name, symbol)  # fmt: skip
+    for t in UNLIT:
+        assert f" {t.symbol} = " in text

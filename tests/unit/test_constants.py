@@ -8,7 +8,7 @@ import re
 import numpy as np
 import pytest
 
-from eggscene.cpu import reference
+from eggscene.cpu import formula
 from eggscene.shading import constants, uploads
 from eggscene.shading.assemble import CHUNK_DIR, program_sources
 from eggscene.shading.program import ProgramKey
@@ -23,7 +23,7 @@ def test_the_values():
     assert constants.MIN_ATTENUATION_DENOMINATOR == 1e-6
     # one place: the upload policy and the CPU reference use these very objects
     assert uploads.FLOAT32_MAX is constants.FLOAT32_MAX
-    assert reference.MIN_ATTENUATION_DENOMINATOR is constants.MIN_ATTENUATION_DENOMINATOR
+    assert formula.MIN_ATTENUATION_DENOMINATOR is constants.MIN_ATTENUATION_DENOMINATOR
 
 
 KEYS = [ProgramKey(), ProgramKey(shading="flat", attenuation=True),

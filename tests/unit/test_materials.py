@@ -1,14 +1,16 @@
 """The material's uniform table: from the scene's Material to GLSL's struct Material, its
-uniforms and their back-face twins, the accessors and the upload policy, all from
-`shading.materials.MEMBERS`. No GL here."""
+uniforms and their back-face twins, the accessors, the upload policy and the CPU reference's
+reading, all from `shading.materials.MEMBERS`. No GL here."""
 
 from __future__ import annotations
 
 import dataclasses
 import re
 
+import numpy as np
 import pytest
 
+from eggscene.cpu.formula import reflectances
 from eggscene.scene import Lighting, Material
 from eggscene.scene.material import MATERIAL
 from eggscene.shading import materials
@@ -45,6 +47,13 @@ def test_uploaded_replaces_every_table_value_and_nothing_else():
                                  if isinstance(v, tuple) else 2 * v)  # fmt: skip
     assert doubled == Material((0.2, 0.4, 0.6), (0.8, 1.0, 1.2), (1.4, 1.6, 1.8), 400.0,
                                (2.0, 3.0, 4.0), name="porcelain")  # fmt: skip
+
+
+def test_the_reference_reads_the_table_with_the_presets_limit():
+    m = reflectances(MATERIAL_VALUES, Lighting(shininess_limit=128.0))
+    assert m.shininess == 128.0 and m.ka.dtype == np.float64
+    np.testing.assert_array_equal(m.ke, [1.0, 1.5, 2.0])
+    assert reflectances(MATERIAL_VALUES, Lighting()).shininess == 200.0
 
 
 def test_the_presets_limit_keeps_an_unlimited_material_itself():

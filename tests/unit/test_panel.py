@@ -10,9 +10,10 @@ import pytest
 
 from eggscene.app.controllers import SceneControls, live_scene
 from eggscene.app.panel import panel_lines, window_point
-from eggscene.commands.explain import to_text, vector
+from eggscene.commands.explain import to_text
 from eggscene.config.loader import load_scene
-from eggscene.cpu.explain import explain, explain_kept, pick
+from eggscene.cpu.explain import explain, explain_kept, pick, vector
+from eggscene.cpu.formula import TERMS, UNLIT
 
 ROOT = Path(__file__).resolve().parents[2]
 SIZE = (200, 200)
@@ -35,6 +36,24 @@ def test_the_panel_prints_explains_numbers(scene):
         assert vector(v) in text and vector(v) in panel
     assert str(tuple(e.rgb8.tolist())) in text and str(tuple(e.rgb8.tolist())) in panel
     assert panel_lines(explain(scene, [(0, 0)], SIZE)[0], scene) == [], "background: none"
+
+
+def test_the_panel_has_every_term_of_each_light():
+    scene = load_scene(ROOT / "scenes" / "three_light_types.yaml")
+    (e,) = explain(scene, [PIXEL], SIZE)
+    assert e.object == "egg"
+    lines = panel_lines(e, scene)
+    for part in e.sample.lights:
+        start = next(i for i, line in enumerate(lines)
+                     if line.startswith(f"{part.light.name} ({part.light.type}): "))  # fmt: skip
+        block = "\n".join(lines[start : start + 4])
+        assert "diffuse = " in lines[start + 2]  # where the window's test reads it
+        for t in TERMS:
+            shown = f"{t.symbol_for(scene.lighting.model)} = " in block
+            assert shown == t.applies(part.light), (part.light.name, t.name)
+    assert "d = inf" in "\n".join(lines), "the directional light is at infinity"
+    for t in UNLIT:
+        assert f"{t.symbol} = {vector(getattr(e.sample, t.name))}" in "\n".join(lines)
 
 
 @pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])

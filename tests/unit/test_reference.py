@@ -86,6 +86,17 @@ def test_point_under_light_gets_diffuse_times_attenuation_exactly():
     np.testing.assert_allclose(out[0], np.array(kd) * (1.0, 0.8, 0.6) / 1.6, rtol=1e-15)
 
 
+def test_exercise_attenuation_at_distance_ten():
+    assert reference.attenuation(EXERCISE_ATT, np.array([10.0]))[0] == pytest.approx(
+        1 / 1.6, rel=1e-15)
+
+
+def test_attenuation_floors_its_denominator_as_the_shader_does():
+    # constant 0 and the light at the point: 1 / 1e-6, not inf (att * 0 stays 0, not NaN)
+    att = reference.attenuation(Attenuation(0.0, 1.0, 0.0), np.array([0.0, 1e-9, 2.0]))
+    np.testing.assert_array_equal(att, [1e6, 1e6, 0.5])
+
+
 def test_mirror_configuration_gives_full_specular():
     # V = +z (infinite viewer), N at 45 degrees, L along +x: R = reflect(-L, N) = V, R.V = 1.
     material = Material(
@@ -524,7 +535,7 @@ def test_a_window_rasterises_its_pixels_as_the_whole_viewport_does(window):
     np.testing.assert_array_equal(part.edge_distance, whole.edge_distance[inside])
 
 
-# --- issue 12: directional and spot lights --------------------------------------------------
+# --- directional and spot lights -----------------------------------------------------------
 
 
 def test_a_directional_light_has_no_distance_and_no_attenuation():

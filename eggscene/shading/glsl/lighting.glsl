@@ -1,20 +1,23 @@
-// The exercise's lighting formula (docs/scene-format.md), per channel, for one surface point,
-// extended to the whole of OpenGL 1.x's (format v2):
+// The lighting formula (eggscene/scene/formula.py, docs/scene-format.md), per channel, for
+// one surface point p, every vector unit and in eye space (the eye at the origin looking
+// down -z):
 //
-//   I = ke + ka*Ga + sum over lights [ ka*Ia*spot*(att if attenuate_ambient else 1)
+//   I = ke + ka*Ga + sum over enabled lights [ ka*Ia*spot*(att if attenuate_ambient else 1)
 //                    + att*spot * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
-//   S = R.V, R = reflect(-L, N) (model phong)  or  S = N.H, H = normalize(L + V) (blinn)
-//   L = normalize(position - p), or for a directional light (w = 0) the unit vector
-//       position.xyz towards it, with att = 1
-//   spot = 1 (point and directional lights, cutoff 180), else 0 outside the cone and
-//          max(-L.D, 0)^exponent inside (lights_pars: spot_factor)
+//   att = 1 / (constant + linear*d + quadratic*d^2),  d = |position - p|   (directional: att = 1)
+//   L = normalize(position - p), or a directional light's -direction   (GL's w = 0)
+//   spot = 1 (point, directional, cutoff 180); 0 where -L.D < cos(cutoff); else (-L.D)^exponent
+//   S = R.V, R = reflect(-L, N)   (model phong)      S = N.H, H = normalize(L + V)   (blinn)
+//   V = normalize(-p)             (viewer local)     V = (0, 0, 1)                (infinite)
+//
+// A directional light (w = 0) has the unit vector towards it, position.xyz, as L; the spot
+// factor is lights_pars' spot_factor, the attenuation its attenuation().
 //
 // The spot factor multiplies the light's ambient term too, always, as the OpenGL 1.x
 // specification writes it (section 2.14.1: att_i * spot_i * (acm*acli + ...)): a spot's own
 // ambient lights only its cone. The attenuation multiplies it only with attenuate_ambient
 // (the exercise's formula does not; OpenGL, the fixed-function preset, does).
 //
-// Every vector is in eye space: the eye at the origin looking down -z.
 // Lighting is one-sided by default, as OpenGL's: N is used as given, also on back faces. With
 // TWO_SIDED the caller lights a back face (gl_FrontFacing false: wound clockwise on screen,
 // as glFrontFace decides it) with -N and the back material, as GL_LIGHT_MODEL_TWO_SIDE.

@@ -8,10 +8,12 @@
 #include <light_uniforms>
 
 #if defined(USE_ATTENUATION)
-// The smallest denominator used, MIN_ATTENUATION_DENOMINATOR (1e-6, #defined from
-// eggscene.shading.constants): with constant = 0 and the light at the surface (d = 0) the
-// formula's att is infinite; it is capped at 1e6 instead, which saturates to white.
-// A directional light has attenuation (1, 0, 0) and d = 0: att = 1, as OpenGL's w = 0.
+// att = 1 / (constant + linear*d + quadratic*d^2) (eggscene/scene/formula.py), as the CPU
+// reference's attenuation() (eggscene/cpu/formula.py) evaluates it. The smallest denominator
+// used is MIN_ATTENUATION_DENOMINATOR (1e-6, #defined from eggscene.shading.constants): with
+// constant = 0 and the light at the surface (d = 0) the formula's att is infinite; it is
+// capped at 1e6 instead, which saturates to white. A directional light has attenuation
+// (1, 0, 0) and d = 0: att = 1, as OpenGL's w = 0.
 float attenuation(Light light, float d)  // d: the light-to-point distance, eye space
 {
     // d * d overflows to +inf for d > ~1.8e19: the denominator is then +inf and att 0.
@@ -25,8 +27,8 @@ float attenuation(Light light, float d)  // d: the light-to-point distance, eye 
 // 0..90, cos >= 0), 0 outside the cone (-L.D < cos(cutoff)), else (-L.D)^exponent, with
 // 0^0 = 1 as OpenGL (GLSL's pow(0, 0) is undefined). A point or directional light in a
 // program with a spot has cutoff 180. A spot at the point (L = 0) has -L.D = 0: outside
-// every cone (cos(90 degrees) is 6e-17 > 0), so it lights the point with nothing. (Mesa's fixed function tests -L.D > cos(cutoff); the
-// two differ only on the cone's exact edge.)
+// every cone (cos(90 degrees) is 6e-17 > 0), so it lights the point with nothing. (Mesa's
+// fixed function tests -L.D > cos(cutoff); the two differ only on the cone's exact edge.)
 float spot_factor(Light light, vec3 l)  // l: eye space, unit (or zero), towards the light
 {
     if (light.cos_cutoff < 0.0) {

@@ -22,14 +22,14 @@ from eggscene.cpu.explain import INTERIOR_REACH
 from eggscene.geometry.bounds import scene_sphere
 from eggscene.geometry.transform import MAX_FOCAL
 from eggscene.scene import Light, Material, Node, Scene, Shape
-from eggscene.shading import constants, lights
+from eggscene.shading import constants, lights, materials
 from eggscene.shading.assemble import assemble
 from eggscene.shading.program import ProgramKey
 
-MATERIAL_UNIFORMS = (("ka", "ambient"), ("kd", "diffuse"), ("ks", "specular"),
-                     ("ke", "emission"))  # fmt: skip
+MATERIAL_UNIFORMS = tuple((m.name, m.source) for m in materials.MEMBERS if m.glsl_type == "vec3")
 """The material's vec3 uniforms (`u_` + name, `u_back_` + name with two-sided lighting) and
-the material field each comes from, as the renderer uploads them; `u_shininess` besides."""
+the material field each comes from, read off the materials' table as the renderer packs them;
+`u_shininess` besides (the page limits it as the preset says)."""
 
 
 def load(path: str | Path, overrides: Sequence[str] = ()) -> Scene:

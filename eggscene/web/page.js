@@ -671,7 +671,7 @@
       lines.push(`t = ${state.time.toFixed(2)} s${state.paused ? " (paused)" : ""}   Space: pause  H: HUD  L: markers`);
       lines.push("Ctrl+click (or E, then click): explain   R: reset   Home: camera");
       const mean = frameTimes.reduce((a, b) => a + b, 0) / Math.max(frameTimes.length, 1);
-      lines.push(`${program.key.shading} shading, ${program.key.num_point_lights} lights; frame ${mean.toFixed(1)} ms (CPU side)`);
+      lines.push(`${program.key.shading} shading, ${program.key.num_lights} lights; frame ${mean.toFixed(1)} ms (CPU side)`);
     }
     hud.textContent = lines.join("\n");
   }

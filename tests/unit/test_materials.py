@@ -112,10 +112,10 @@ def test_a_new_row_follows_into_the_glsl_the_uniforms_and_the_range(monkeypatch)
 
 
 def test_the_range_decision_reads_every_colour_of_the_table():
-    from eggscene.scene import Node, Scene, Shape
+    from eggscene.scene import Egg, Node, Scene
 
     for m in materials.MEMBERS:
         if m.glsl_type == "vec3":
             huge = dataclasses.replace(Material(), **{m.source: (1e13, 0.0, 0.0)})
-            scene = Scene("s", objects=(Node("n", shape=Shape("egg"), material=huge),))
+            scene = Scene("s", objects=(Node("n", shape=Egg(), material=huge),))
             assert wide_range(scene), m.name

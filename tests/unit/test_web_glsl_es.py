@@ -11,7 +11,7 @@ from eggscene.shading.program import ProgramKey
 from eggscene.web import adapter, glsl_es
 
 KEYS = [
-    ProgramKey(num_point_lights=n, shading=shading, specular=specular, two_sided=two_sided,
+    ProgramKey(num_lights=n, shading=shading, specular=specular, two_sided=two_sided,
                attenuation=True, spot=True, directional=True, emission=True)
     for n, shading, specular, two_sided in itertools.product(
         (0, 1, 8), ("phong", "gouraud", "flat"), ("phong", "blinn", None), (False, True))
@@ -33,12 +33,14 @@ def test_es_stages_are_the_assembled_ones_but_the_version_line(key):
 
 
 def test_flat_vertex_lights_the_triangle_with_the_geometry_stages_chunks():
-    key = ProgramKey(num_point_lights=2, shading="flat", two_sided=True)
+    key = ProgramKey(num_lights=2, shading="flat", two_sided=True)
     vertex = adapter.stage_sources(key, glsl_es.FLAT_VERTEX)["vertex"]
     geometry = assemble(key, "geometry")
     for chunk in ("safe_math", "material_pars", "lights_pars", "lighting", "face_normal"):
         assert chunk in geometry.chunks
-        assert geometry.chunk_texts[chunk].strip().split("\n")[-1] in vertex
+        # each chunk's last line of its own (an #include is replaced by the included text)
+        lines = geometry.chunk_texts[chunk].strip().split("\n")
+        assert [line for line in lines if not line.startswith("#include")][-1] in vertex
     assert "flat out vec3 g_color;" in vertex and "flat out vec3 g_back_color;" in vertex
     assert "flat in vec3 g_color;" in assemble(key, "fragment").text
 

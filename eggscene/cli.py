@@ -12,6 +12,7 @@ import sys
 from collections.abc import Sequence
 
 from eggscene import __version__
+from eggscene.errors import BuildError
 
 # name -> (module, one-line help); each module has add_arguments(parser) and run(args) -> int.
 COMMANDS = {
@@ -98,6 +99,9 @@ def _main(argv: Sequence[str] | None) -> int:
         return int(module.run(args))
     except KeyboardInterrupt:
         return 130
+    except BuildError as error:  # a shape that loaded but cannot be built: said, not a trace
+        print(f"eggscene {args.command}: {error}", file=sys.stderr)
+        return 1
 
 
 def _never_fail_to_print() -> None:

@@ -60,3 +60,13 @@ class SceneError(Exception):
 
     def __str__(self) -> str:
         return report(self.problems)
+
+
+class BuildError(ValueError):
+    """A shape whose mesh cannot be built although its scene loaded: a surface with no area,
+    a mesh file changed since. `hint` says what to do, or is None (its str has both). Here,
+    in the lowest layer, so that the command line can name it without importing numpy."""
+
+    def __init__(self, message: str, hint: str | None = None) -> None:
+        super().__init__(message if hint is None else f"{message} ({hint})")
+        self.message, self.hint = message, hint

@@ -14,7 +14,7 @@ from collections.abc import Callable
 from typing import BinaryIO, TextIO
 
 from eggscene.config.loader import load_scene, shown
-from eggscene.errors import Problem, SceneError
+from eggscene.errors import BuildError, Problem, SceneError
 from eggscene.scene import SAMPLES, WINDOW_SIZES, Scene
 
 
@@ -233,6 +233,8 @@ def guarded_gl(prog: str, draw: Callable[[], object], hint: str = "") -> tuple[i
 
     try:
         return 0, draw()
+    except BuildError as error:  # not the GL's fault: a mesh that cannot be built
+        print(f"{prog}: {error}", file=sys.stderr)
     except HeadlessUnavailable as error:
         print(f"{prog}: no offscreen OpenGL: {error}{hint}", file=sys.stderr)
     except ShaderError as error:

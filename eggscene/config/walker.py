@@ -20,7 +20,7 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from eggscene.config import formulas, yamltree
 from eggscene.config.budget import MeshBudget
 from eggscene.config.readers import Validator, describe, fmt, given_names
-from eggscene.errors import listing
+from eggscene.errors import Problem, listing
 from eggscene.scene import Scene
 from eggscene.scene.fields import (
     Choice,
@@ -72,6 +72,19 @@ class _Checks:
 
     def warn(self, key: str | None, message: str, hint: str | None = None) -> None:
         self.walker.r.warn(*self._at(key), message, hint)
+
+    def error_in(self, key: str, item: int | None, offset: int, message: str,
+                 hint: str | None = None) -> None:  # fmt: skip
+        node, path = self._at(key)
+        if item is not None and isinstance(node, SequenceNode) and item < len(node.value):
+            node, path = node.value[item], f"{path}[{item}]"
+        if not isinstance(node, ScalarNode):
+            self.walker.r.error(node, path, message, hint)
+            return
+        r = self.walker.r
+        line, column = formulas.place_in(node, offset, r.file)
+        r.problems.append(Problem(yamltree.place_of(node, r.file).file, line, column, path,
+                                  message, hint))  # fmt: skip
 
     def section(self, key: str) -> Any:
         return self.walker.top.get(key)

@@ -12,18 +12,21 @@ Sums and products are n-ary nodes, so `u + u + ... + u` is one level deep: the t
 is its nesting (parentheses, calls, powers, unary minus), at most `MAX_DEPTH`, and every
 recursive walk below stays far from Python's recursion limit.
 
-`derivative(node, "u")` is symbolic and exact; `evaluate(node, u, v, backend)` works for
+`derivative(node, "u")` is symbolic and exact, a graph sharing its parts (linear in the
+formula's size, `dag`); `evaluate(node, u, v, backend)` works for
 numpy float or complex arrays (`numpy_backend()`, complex step too), Python floats (`MATH`)
 and mpmath numbers (`mpmath_backend()`). `bounded(node, box)` proves a formula finite on a
 whole parameter box by interval arithmetic, without numpy (`eggscene check` imports none).
 Numbers and pi, e are float64 as written.
 """
 
+from eggscene.expression.dag import Program, program
 from eggscene.expression.derivative import derivative
 from eggscene.expression.evaluate import (
     MATH,
     Backend,
     evaluate,
+    evaluate_all,
     first_nonfinite,
     mpmath_backend,
     numpy_backend,
@@ -49,6 +52,6 @@ from eggscene.expression.tree import (
 __all__ = [
     "BINARY", "CONSTANTS", "FUNCTIONS", "MATH", "MAX_DEPTH", "MAX_LENGTH", "ONE", "UNARY",
     "VARIABLES", "ZERO", "Backend", "ExpressionError", "Interval", "Node", "bounded",
-    "derivative", "evaluate", "first_nonfinite", "mpmath_backend", "num", "numpy_backend",
-    "parse", "uses",
+    "Program", "derivative", "evaluate", "evaluate_all", "first_nonfinite", "mpmath_backend",
+    "num", "numpy_backend", "parse", "program", "uses",
 ]

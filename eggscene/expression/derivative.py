@@ -9,15 +9,33 @@ from eggscene.expression.evaluate import fold as _fold
 from eggscene.expression.tree import ONE, ZERO, Node, num
 
 
-def derivative(node: Node, var: str) -> Node:
-    """d node / d var, as a tree (symbolic, exact; simplified where a part is constant)."""
+def derivative(node: Node, var: str, memo: dict | None = None) -> Node:
+    """d node / d var (symbolic, exact; simplified where a part is constant), as a graph
+    that shares its sub-expressions with `node` and with itself.
+
+    Each distinct node is differentiated once (`memo`, by identity: pass one dict to share
+    the work between the derivatives of several formulas), so that the result has at most a
+    few nodes for each of `node`'s and costs linear time: a product's factors are used
+    again, never differentiated again (as a tree, a 25-level formula's derivative would
+    have billions of nodes).
+    """
+    memo = {} if memo is None else memo
+    found = memo.get(id(node))
+    if found is not None:
+        return found[1]
+    out = _derivative(node, var, memo)
+    memo[id(node)] = (node, out)  # the node kept alive, so that its id is not reused
+    return out
+
+
+def _derivative(node: Node, var: str, memo: dict) -> Node:  # noqa: C901, PLR0911, PLR0912
     op, a = node.op, node.args
     at = node.offset
     if op == "num":
         return ZERO
     if op == "var":
         return ONE if node.name == var else ZERO
-    d = [derivative(x, var) for x in a]
+    d = [derivative(x, var, memo) for x in a]
     if op == "neg":
         return _neg(d[0])
     if op == "sum":
@@ -30,7 +48,7 @@ def derivative(node: Node, var: str) -> Node:
         half = len(a) // 2
         left = _prod(list(a[:half]), list(node.signs[:half]), at)
         right = _prod(list(a[half:]), list(node.signs[half:]), at)
-        dl, dr = derivative(left, var), derivative(right, var)
+        dl, dr = derivative(left, var, memo), derivative(right, var, memo)
         return _sum([_prod([dl, right], [1, 1], at), _prod([left, dr], [1, 1], at)], [1, 1], at)
     if op == "pow":
         base, exponent = a

@@ -9,6 +9,7 @@ import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
+from eggscene.expression.dag import Program, program
 from eggscene.expression.tree import ExpressionError, Node, num
 
 
@@ -119,38 +120,52 @@ def evaluate(node: Node, u, v, backend: Backend | None = None,  # noqa: ANN001
     `trace(node, value, argument values)`, if given, sees every node's value as it is made
     (to find where a value first stops being finite).
     """
+    return evaluate_all(program([node]), u, v, backend, trace)[0]
+
+
+def evaluate_all(code: Program, u, v, backend: Backend | None = None,  # noqa: ANN001
+                 trace: Callable[[Node, object, tuple], None] | None = None) -> list:  # fmt: skip
+    """The value of each of `code`'s roots at (u, v), each distinct node computed once and
+    its value dropped after its last use (`eggscene.expression.dag`)."""
     backend = backend or numpy_backend()
+    values: list[object] = [None] * code.size
+    for k, node in enumerate(code.steps):
+        args = [values[a] for a in code.args[k]]
+        values[k] = out = _step(node, args, u, v, backend)
+        if trace is not None:
+            trace(node, out, tuple(args))
+        for a in code.free[k]:
+            values[a] = None
+    return [values[r] for r in code.roots]
+
+
+def _step(node: Node, args: list, u, v, backend: Backend) -> object:  # noqa: ANN001
     op = node.op
     if op == "num":
         return node.value
     if op == "var":
         return u if node.name == "u" else v
-    args = [evaluate(a, u, v, backend, trace) for a in node.args]
     if op == "neg":
-        out = -args[0]
-    elif op == "sum":
+        return -args[0]
+    if op == "sum":
         out = args[0] if node.signs[0] == 1 else -args[0]
         for x, s in zip(args[1:], node.signs[1:], strict=True):
             out = out + x if s == 1 else out - x
-    elif op == "prod":
-        top = [x for x, p in zip(args, node.signs, strict=True) if p == 1]
-        out = top[0] if top else 1.0
-        for x in top[1:]:
-            out = out * x
-        for x, p in zip(args, node.signs, strict=True):
-            if p == -1:
-                out = out / x
-    elif op == "pow":
-        out = _power(backend, node, args[0], args[1])
-    elif op == "sign":
-        out = backend.sign(args[0])
-    elif op == "select":
-        out = backend.select(*args)
-    else:
-        out = backend.functions[op](*args)
-    if trace is not None:
-        trace(node, out, tuple(args))
-    return out
+        return out
+    if op == "prod":
+        # In the order written, as the interval bounds go (`interval._interval`): a bound
+        # proven for `a * b / c` holds for the values only if they are made the same way.
+        out = args[0] if node.signs[0] == 1 else 1.0 / args[0]
+        for x, p in zip(args[1:], node.signs[1:], strict=True):
+            out = out * x if p == 1 else out / x
+        return out
+    if op == "pow":
+        return _power(backend, node, args[0], args[1])
+    if op == "sign":
+        return backend.sign(args[0])
+    if op == "select":
+        return backend.select(*args)
+    return backend.functions[op](*args)
 
 
 def _power(backend: Backend, node: Node, base, exponent):  # noqa: ANN001, ANN202
@@ -169,35 +184,54 @@ def _power(backend: Backend, node: Node, base, exponent):  # noqa: ANN001, ANN20
 
 def uses(node: Node) -> set[str]:
     """The variables `node` depends on."""
-    if node.op == "var":
-        return {node.name}
-    out: set[str] = set()
-    for a in node.args:
-        out |= uses(a)
-    return out
+    return {n.name for n in program([node]).steps if n.op == "var"}
 
 
-def first_nonfinite(node: Node, u, v) -> tuple[Node, int, float] | None:  # noqa: ANN001
-    """(the innermost node whose value first stops being finite, the flat index of a grid
-    point where it does, that value), or None when `node` is finite on all of (u, v)."""
+def first_nonfinite(node: Node, u, v, limit: float = math.inf  # noqa: ANN001
+                    ) -> tuple[Node, int, float] | None:  # fmt: skip
+    """(the innermost node whose value first stops being finite, the flat index of a point
+    where it does, that value), or None when `node` is finite on all of (u, v) (broadcast).
+    A root finite everywhere but beyond `limit` somewhere gives, at its first such point, the
+    innermost part beyond the limit whose arguments are within it."""
     import numpy as np
 
+    shape = np.broadcast_shapes(np.shape(u), np.shape(v))
     found: list[tuple[Node, int, float]] = []
 
     def trace(n: Node, value: object, args: tuple) -> None:
-        if found:
+        if found or n.op in ("num", "var"):
             return
-        value = np.broadcast_to(np.asarray(value), np.broadcast_shapes(u.shape, v.shape))
         bad = ~np.isfinite(value)
+        if not bad.any():
+            return
+        bad = np.broadcast_to(bad, shape).copy()
         for a in args:
-            bad &= np.isfinite(np.broadcast_to(np.asarray(a), bad.shape))
+            bad &= np.broadcast_to(np.isfinite(a), shape)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
-            found.append((n, i, complex(value.reshape(-1)[i]).real))
+            found.append((n, i, complex(np.broadcast_to(value, shape).reshape(-1)[i]).real))
 
     with np.errstate(all="ignore"):
-        evaluate(node, u, v, numpy_backend(), trace)
-    return found[0] if found else None
+        (value,) = evaluate_all(program([node]), u, v, numpy_backend(), trace)
+    if found:
+        return found[0]
+    big = np.broadcast_to(np.abs(value) > limit, shape)
+    if not big.any():
+        return None
+    i = int(np.flatnonzero(big)[0])
+    ui, vi = (np.broadcast_to(x, shape).reshape(-1)[i] for x in (u, v))
+    over: list[tuple[Node, float]] = []  # at that point: the first part beyond the limit
+
+    def beyond(n: Node, x: object, args: tuple) -> None:
+        # a constant beyond the limit is fine on its own (u * 1e35 / 1e10 is not beyond)
+        if not over and n.args and abs(x) > limit and all(
+                abs(a) <= limit for a, an in zip(args, n.args, strict=True) if an.args):
+            over.append((n, float(np.real(x))))
+
+    with np.errstate(all="ignore"):
+        evaluate_all(program([node]), ui, vi, numpy_backend(), beyond)
+    part, x = over[0] if over else (node, float(np.broadcast_to(value, shape).reshape(-1)[i]))
+    return part, i, x
 
 
 def fold(node: Node, converter: object = None) -> Node:

@@ -5,29 +5,39 @@ from __future__ import annotations
 
 import math
 
+from eggscene.expression.dag import program
 from eggscene.expression.tree import Node
 
 Interval = tuple[float, float]
 _UNBOUNDED: Interval = (-math.inf, math.inf)
 
 
-def bounded(node: Node, u: Interval, v: Interval) -> bool:
-    """Whether `node` is proven finite for every u, v in the boxes (interval arithmetic, pure
-    Python). False means "not proven": the caller evaluates the grid to find out."""
+def bounded(node: Node, u: Interval, v: Interval, limit: float = math.inf) -> bool:
+    """Whether `node` is proven finite, and within +-`limit`, for every u, v in the boxes
+    (interval arithmetic, pure Python). False means "not proven": the caller evaluates the
+    grid to find out."""
+    code = program([node])
+    values: list[Interval | None] = [None] * code.size
     try:
-        low, high = _interval(node, u, v)
+        for k, n in enumerate(code.steps):
+            low, high = _interval(n, [values[a] for a in code.args[k]], u, v)
+            if math.isnan(low) or math.isnan(high):  # 0 * inf, inf - inf: no bound at all
+                low, high = _UNBOUNDED
+            values[k] = (low, high)
     except (OverflowError, ValueError, ZeroDivisionError):
         return False
-    return math.isfinite(low) and math.isfinite(high)
+    low, high = values[code.roots[0]]
+    return math.isfinite(low) and math.isfinite(high) and max(-low, high) <= limit
 
 
-def _interval(node: Node, u: Interval, v: Interval) -> Interval:  # noqa: C901, PLR0911, PLR0912
+def _interval(node: Node, a: list, u: Interval, v: Interval  # noqa: C901, PLR0911, PLR0912
+              ) -> Interval:  # fmt: skip
+    """`node`'s interval from its arguments' intervals `a`."""
     op = node.op
     if op == "num":
         return node.value, node.value
     if op == "var":
         return u if node.name == "u" else v
-    a = [_interval(x, u, v) for x in node.args]
     for lo, hi in a:
         if not (math.isfinite(lo) and math.isfinite(hi)):
             return _UNBOUNDED

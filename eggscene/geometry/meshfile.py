@@ -34,6 +34,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import DTypeLike
 
+from eggscene.errors import BuildError
 from eggscene.files import Unreadable, read_regular
 from eggscene.geometry.mesh import Mesh, with_normal_mode
 from eggscene.options import MESH_FORMATS
@@ -44,12 +45,8 @@ if TYPE_CHECKING:
 TRIMESH_HINT = "pip install 'eggscene[mesh]' (or: pip install trimesh)"
 
 
-class MeshFileError(ValueError):
+class MeshFileError(BuildError):
     """A mesh file that cannot be used: `message` and a `hint` (or None)."""
-
-    def __init__(self, message: str, hint: str | None = None) -> None:
-        super().__init__(message if hint is None else f"{message} ({hint})")
-        self.message, self.hint = message, hint
 
 
 @dataclass(frozen=True, eq=False)

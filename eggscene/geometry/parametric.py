@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import DTypeLike
 
 import eggscene.expression as ex
+from eggscene.errors import BuildError
 from eggscene.geometry.mesh import Mesh, with_normal_mode
 
 if TYPE_CHECKING:
@@ -32,25 +33,44 @@ if TYPE_CHECKING:
 WELD_TOLERANCE = 1e-9  # relative to the surface's extent: samples this close are one point
 
 
+# Memory for the values alive at once while formulas are evaluated: the grid is evaluated in
+# blocks of points small enough that the graph's widest moment (`Program.width` values of a
+# block each, complex for the tools' complex step) fits.
+EVALUATION_BYTES = 64 << 20
+MIN_BLOCK = 4096  # points: below this numpy's per-call overhead dominates
+
+
 @dataclass(frozen=True, eq=False)
 class Surface:
-    """A shape's formulas parsed, with the derivatives `derived` normals need."""
+    """A shape's formulas parsed; the derivatives `derived` normals need, made when first
+    asked for (`normals: none` never differentiates)."""
 
     r: tuple[ex.Node, ex.Node, ex.Node]
-    r_u: tuple[ex.Node, ex.Node, ex.Node]
-    r_v: tuple[ex.Node, ex.Node, ex.Node]
-    r_uv: tuple[ex.Node, ex.Node, ex.Node]
     normal: tuple[ex.Node, ...]  # the given normal formulas, or ()
+
+    @functools.cached_property
+    def _memo(self) -> dict[str, dict]:
+        # one memo per variable, shared by x, y, z and by r_uv = d(r_u)/dv with r_v
+        return {"u": {}, "v": {}}
+
+    @functools.cached_property
+    def r_u(self) -> tuple[ex.Node, ex.Node, ex.Node]:
+        return tuple(ex.derivative(t, "u", self._memo["u"]) for t in self.r)  # type: ignore[return-value]
+
+    @functools.cached_property
+    def r_v(self) -> tuple[ex.Node, ex.Node, ex.Node]:
+        return tuple(ex.derivative(t, "v", self._memo["v"]) for t in self.r)  # type: ignore[return-value]
+
+    @functools.cached_property
+    def r_uv(self) -> tuple[ex.Node, ex.Node, ex.Node]:
+        return tuple(ex.derivative(t, "v", self._memo["v"]) for t in self.r_u)  # type: ignore[return-value]
 
 
 @functools.lru_cache(maxsize=64)
 def surface(x: str, y: str, z: str, normal: tuple[str, ...] = ()) -> Surface:
     """The parsed formulas of a surface (ExpressionError if one is wrong)."""
     r = tuple(ex.parse(s) for s in (x, y, z))
-    r_u = tuple(ex.derivative(t, "u") for t in r)
-    r_v = tuple(ex.derivative(t, "v") for t in r)
-    r_uv = tuple(ex.derivative(t, "v") for t in r_u)
-    return Surface(r, r_u, r_v, r_uv, tuple(ex.parse(s) for s in normal))  # type: ignore[arg-type]
+    return Surface(r, tuple(ex.parse(s) for s in normal))  # type: ignore[arg-type]
 
 
 def of(shape: Parametric) -> Surface:
@@ -76,13 +96,35 @@ def samples(
 
 
 def vector(nodes: Sequence[ex.Node], u, v, backend: ex.Backend | None = None):  # noqa: ANN001, ANN201
-    """The three formulas `nodes` at (u, v), stacked on a last axis of 3 (numpy backend)."""
-    with np.errstate(all="ignore"):
-        parts = [ex.evaluate(n, u, v, backend) for n in nodes]
+    """The three formulas `nodes` at (u, v), stacked on a last axis of 3 (numpy backend), in
+    blocks of points within EVALUATION_BYTES; with another `backend`, the list of values."""
+    code = ex.program(nodes)
     if backend is not None:
-        return parts
+        with np.errstate(all="ignore"):
+            return ex.evaluate_all(code, u, v, backend)
     shape = np.broadcast_shapes(np.shape(u), np.shape(v))
-    return np.stack([np.broadcast_to(p, shape) for p in parts], axis=-1)
+    uf = np.broadcast_to(u, shape).reshape(-1)
+    vf = np.broadcast_to(v, shape).reshape(-1)
+    out: np.ndarray | None = None
+    for block in blocks(len(uf), code.width):
+        with np.errstate(all="ignore"):
+            parts = ex.evaluate_all(code, uf[block], vf[block])
+        n = block.stop - block.start
+        values = np.stack([np.broadcast_to(p, (n,)) for p in parts], axis=-1)
+        if out is None or out.dtype != np.result_type(out, values):
+            out = np.empty((len(uf), len(nodes)), np.result_type(values)) if out is None else \
+                out.astype(np.result_type(out, values))
+        out[block] = values
+    if out is None:
+        out = np.empty((0, len(nodes)))
+    return out.reshape(*shape, len(nodes))
+
+
+def blocks(points: int, width: int, itemsize: int = 16) -> list[slice]:
+    """Slices of `points` flat points, each small enough that `width` values a point of
+    `itemsize` bytes fit in EVALUATION_BYTES."""
+    size = max(MIN_BLOCK, EVALUATION_BYTES // (itemsize * max(width, 1)))
+    return [slice(start, min(start + size, points)) for start in range(0, points, size)]
 
 
 def position(shape: Parametric, u, v) -> np.ndarray:  # noqa: ANN001
@@ -142,8 +184,11 @@ def grid(shape: Parametric) -> Grid:
     flat = np.arange((nu + 1) * (nv + 1)).reshape(nu + 1, nv + 1)
     pairs: list[tuple[np.ndarray, np.ndarray]] = []
 
-    def close(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        return np.abs(a - b).max(axis=-1) <= tol
+    def close(a: np.ndarray, b: np.ndarray) -> np.ndarray:  # a component at a time: less memory
+        out = np.abs(a[..., 0] - b[..., 0]) <= tol
+        for k in (1, 2):
+            out &= np.abs(a[..., k] - b[..., k]) <= tol
+        return out
 
     rows = close(p, p[:, :1]).all(axis=1)  # collapsed rows: one point each
     cols = close(p, p[:1, :]).all(axis=0)
@@ -158,23 +203,46 @@ def grid(shape: Parametric) -> Grid:
                 pairs.append((last, candidate))
                 break
     parent = _union(flat.size, pairs)
-    canonical, vertex = np.unique(parent, return_inverse=True)
-    vertex = vertex.reshape(nu + 1, nv + 1).astype(np.uint32)
+    del flat, pairs
+    # Each group's smallest index is its root (`_union`): the vertices are the roots in order,
+    # numbered by a running count (np.unique's sort would cost seconds at 2048 x 2048).
+    root = parent == np.arange(parent.size)
+    canonical = np.flatnonzero(root)
+    vertex = (np.cumsum(root, dtype=np.int64) - 1)[parent].astype(np.uint32)
+    vertex = vertex.reshape(nu + 1, nv + 1)
+    del parent, root
 
     # Bands of cells between collapsed rows / columns: one orientation each.
     row_band = np.cumsum(np.r_[0, rows[1:nu]])  # cell row i -> band (split after row i)
     col_band = np.cumsum(np.r_[0, cols[1:nv]])
     cell_band = row_band[:, None] * (col_band[-1] + 1) + col_band[None, :]  # (nu, nv)
     c00, c10, c11, c01 = vertex[:-1, :-1], vertex[1:, :-1], vertex[1:, 1:], vertex[:-1, 1:]
-    tri = np.stack([np.stack([c00, c10, c11], -1), np.stack([c00, c11, c01], -1)], 2)
-    band = np.repeat(cell_band[:, :, None], 2, axis=2).reshape(-1)
-    tri = tri.reshape(-1, 3)
+    cells = np.empty((nu, nv, 2, 3), dtype=np.uint32)  # filled in place: no stacked copies
+    for t, corners in enumerate(((c00, c10, c11), (c00, c11, c01))):
+        for k, c in enumerate(corners):
+            cells[:, :, t, k] = c
+    # Only edges at a welded or border vertex can be unpaired or cross a band: any other
+    # edge joins two cells of one band, run in opposite directions by the grid's layout.
+    special = np.bincount(vertex.reshape(-1), minlength=len(canonical)) > 1
+    for edge in (vertex[0], vertex[-1], vertex[:, 0], vertex[:, -1]):
+        special[edge] = True
+    tri = cells.reshape(-1, 3)
     keep = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])
-    tri, band = tri[keep], band[keep]
-    band_flip = _orient_bands(tri, band, int(cell_band.max()) + 1)
-    tri = np.where((band_flip[band] < 0)[:, None], tri[:, ::-1], tri)
+    if not keep.any():
+        raise BuildError("the surface has no area: every cell of its grid collapses to a line "
+                         "or a point", "x, y, z must together depend on both u and v")
+    band = np.broadcast_to(cell_band[:, :, None], (nu, nv, 2)).reshape(-1)
+    near = keep & special[tri].any(axis=1)
+    band_flip = _orient_bands(tri[near], band[near], int(cell_band.max()) + 1, special)
+    if (band_flip < 0).any():
+        reverse = (band_flip[cell_band] < 0)
+        cells[reverse] = cells[reverse][..., ::-1]
+    tri = tri[keep]
+    del cells, keep, band
     positions = p.reshape(-1, 3)[canonical]
-    closed = _watertight(tri, len(canonical))
+    del p
+    closed = _watertight(tri[special[tri].any(axis=1)], len(canonical), special)
+    del special
     if closed and _signed_volume(positions, tri) < 0:
         tri, band_flip = tri[:, ::-1], -band_flip
 
@@ -219,12 +287,14 @@ def _edges(tri: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return e, np.tile(np.arange(len(tri)), 3)
 
 
-def _orient_bands(tri: np.ndarray, band: np.ndarray, bands: int) -> np.ndarray:
-    """+-1 per band so that bands sharing an edge run it in opposite directions."""
+def _orient_bands(tri: np.ndarray, band: np.ndarray, bands: int, special: np.ndarray
+                  ) -> np.ndarray:  # fmt: skip
+    """+-1 per band so that bands sharing an edge run it in opposite directions (`tri`: the
+    triangles at a `special` vertex, where bands meet)."""
     flip = np.ones(bands, dtype=np.int64)
-    if bands == 1:
+    if bands == 1 or len(tri) == 0:
         return flip
-    e, t = _edges(tri)
+    e, t = _special_edges(tri, special)
     key = np.minimum(e[:, 0], e[:, 1]) * (int(e.max()) + 1) + np.maximum(e[:, 0], e[:, 1])
     order = np.argsort(key, kind="stable")
     k = key[order]
@@ -251,36 +321,50 @@ def _orient_bands(tri: np.ndarray, band: np.ndarray, bands: int) -> np.ndarray:
     return flip
 
 
-def _watertight(tri: np.ndarray, vertices: int) -> bool:
-    """Every edge in exactly two triangles, in opposite directions."""
+def _special_edges(tri: np.ndarray, special: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`_edges` of `tri` that have a `special` end."""
+    e, t = _edges(tri)
+    at = special[e[:, 0]] | special[e[:, 1]]
+    return e[at], t[at]
+
+
+def _watertight(tri: np.ndarray, vertices: int, special: np.ndarray) -> bool:
+    """Every edge with a `special` end in exactly two triangles, in opposite directions
+    (`tri`: the triangles at a special vertex, all that such an edge can be in)."""
     if len(tri) == 0:
         return False
-    e, _ = _edges(tri)
-    directed = e[:, 0] * vertices + e[:, 1]
-    reverse = e[:, 1] * vertices + e[:, 0]
-    directed_sorted = np.sort(directed)
-    if (directed_sorted[1:] == directed_sorted[:-1]).any():
+    e, _ = _special_edges(tri, special)
+    directed = np.sort(e[:, 0] * vertices + e[:, 1])
+    if (directed[1:] == directed[:-1]).any():
         return False
-    return bool(np.isin(reverse, directed_sorted).all())
+    reverse = np.sort(e[:, 1] * vertices + e[:, 0])
+    return bool(np.array_equal(directed, reverse))
 
 
 def _signed_volume(p: np.ndarray, tri: np.ndarray) -> float:
-    a, b, c = (p[tri[:, i]] for i in range(3))
-    return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6)
+    total = 0.0
+    for block in blocks(len(tri), 12):  # a few arrays of (n, 3) at a time
+        a, b, c = (p[tri[block, i]] for i in range(3))
+        total += float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum())
+    return total / 6
 
 
 def derived_normals(shape: Parametric, g: Grid) -> np.ndarray:
     """(V, 3) float64 unit normals of `g`'s vertices: r_u x r_v oriented, limits at poles."""
     s = of(shape)
     nv1 = len(g.v)
-    i, j = np.divmod(g.sample, nv1)
-    u, v = g.u[i], g.v[j]
-    n = np.cross(vector(s.r_u, u, v), vector(s.r_v, u, v)) * g.flip[i, j][:, None]
-    length = np.linalg.norm(n, axis=1)
-    n = _unit(n)
+    n = np.empty((len(g.sample), 3))
+    bad = np.zeros(len(g.sample), dtype=bool)
+    width = ex.program(s.r_u + s.r_v).width + 12  # and the few (n, 3) arrays made here
+    for block in blocks(len(g.sample), width):  # the memory of a block, not of the mesh
+        i, j = np.divmod(g.sample[block], nv1)
+        u, v = g.u[i], g.v[j]
+        c = np.cross(vector(s.r_u, u, v), vector(s.r_v, u, v)) * g.flip[i, j][:, None]
+        n[block] = _unit(c)
+        bad[block] = ~np.isfinite(np.linalg.norm(c, axis=1))
     for k in np.flatnonzero(g.poles):
         n[k] = _pole_normal(shape, g, k)
-    bad = ~np.isfinite(n).all(axis=1) | (np.linalg.norm(n, axis=1) == 0) | ~np.isfinite(length)
+    bad |= ~np.isfinite(n).all(axis=1) | ~n.any(axis=1)
     if bad.any():  # a singular point that is no pole: the oriented faces around it
         n[bad] = _unit(_face_sum(g.positions, g.triangles))[bad]
     return n
@@ -330,36 +414,67 @@ def _face_sum(p: np.ndarray, tri: np.ndarray, only: int | None = None) -> np.nda
 def mesh(shape: Parametric, dtype: DTypeLike = np.float32) -> Mesh:
     """`shape` as a welded mesh, positions and normals computed in float64, stored in `dtype`."""
     g = grid(shape)
+    positions = g.positions.astype(dtype)
     if shape.normals == "given":
         nv1 = len(g.v)
         i, j = np.divmod(g.sample, nv1)
-        normals = given_normal(shape, g.u[i], g.v[j])
-    else:
-        normals = derived_normals(shape, g)
-    base = Mesh(g.positions.astype(dtype), normals.astype(dtype), g.triangles, g.closed)
+        normals = given_normal(shape, g.u[i], g.v[j]).astype(dtype)
+    elif shape.normals == "derived":
+        normals = derived_normals(shape, g).astype(dtype)
+    else:  # none, faceted: replaced below, never computed (nor the derivatives)
+        normals = np.broadcast_to(np.zeros(1, dtype), positions.shape)
+    base = Mesh(positions, normals, g.triangles, g.closed)
     mode = shape.normals if shape.normals in ("faceted", "none") else "analytic"
     return with_normal_mode(base, mode)
 
 
-def nonfinite(values: Mapping[str, object], keys: Sequence[str]) -> list[tuple[str, str]]:
-    """(key, message) for each formula among `keys` of a parametric table's `values` that is
-    not finite somewhere on its grid: the innermost part that stops being finite, and the
-    first (u, v) where it does."""
+@dataclass(frozen=True)
+class Unbounded:
+    """A formula not finite (or beyond the limit) somewhere on its grid: `key` (and `item`,
+    its index in a list of formulas such as `normal`; None for one), the part's characters
+    `offset`..`end` in the source and what it is there."""
+
+    key: str
+    item: int | None
+    offset: int
+    message: str
+
+
+def nonfinite(values: Mapping[str, object], keys: Sequence[str], limit: float = np.inf
+              ) -> list[Unbounded]:  # fmt: skip
+    """Each formula among `keys` of a parametric table's `values` that is not finite, or
+    beyond +-`limit`, somewhere on its grid: the innermost part that stops being finite (or
+    the formula itself, when it is finite but too large), and the first (u, v) where it
+    does. Evaluated in blocks of grid rows, so that memory stays within EVALUATION_BYTES."""
     u, v = samples(values["u_range"], values["v_range"], values["grid"])  # type: ignore[arg-type]
-    uu, vv = u[:, None], v[None, :]
     out = []
     for key in keys:
         sources = values[key]
         sources = sources if isinstance(sources, tuple) else (sources,)
         for n, source in enumerate(sources):
-            found = ex.first_nonfinite(ex.parse(source), uu, vv)
+            node = ex.parse(source)
+            found = _first_unbounded(node, u, v, limit)
             if found is None:
                 continue
-            node, index, value = found
-            i, j = np.unravel_index(index, (len(u), len(v)))
-            part = source[node.offset : node.end] if node.end else source
-            part = part if len(part) <= 40 else part[:37] + "..."
-            where = f"[{n}] " if len(sources) > 1 else ""
-            out.append((key, f"{where}{part} is {value:g} at (u, v) = ({u[i]:.6g}, {v[j]:.6g})"))
+            part, (i, j), value = found
+            text = source[part.offset : part.end] if part.end else source
+            text = text if len(text) <= 40 else text[:37] + "..."
+            beyond = "" if not np.isfinite(value) else f", beyond +-{limit:g}"
+            message = f"{text} is {value:g}{beyond} at (u, v) = ({u[i]:.6g}, {v[j]:.6g})"
+            out.append(Unbounded(key, n if len(sources) > 1 else None,
+                                 part.offset if part.end else 0, message))  # fmt: skip
             break
     return out
+
+
+def _first_unbounded(node: ex.Node, u: np.ndarray, v: np.ndarray, limit: float
+                     ) -> tuple[ex.Node, tuple[int, int], float] | None:  # fmt: skip
+    rows = max(1, blocks(len(u) * len(v), ex.program([node]).width)[0].stop // len(v))
+    for start in range(0, len(u), rows):
+        uu = u[start : start + rows, None]
+        found = ex.first_nonfinite(node, uu, v[None, :], limit)
+        if found is not None:
+            part, index, value = found
+            i, j = np.unravel_index(index, (len(uu), len(v)))
+            return part, (start + int(i), int(j)), value
+    return None

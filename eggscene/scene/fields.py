@@ -207,6 +207,12 @@ class Checks(Protocol):
         """Report a warning at `key`'s value: the scene still loads."""
         ...
 
+    def error_in(self, key: str, item: int | None, offset: int, message: str,
+                 hint: str | None = None) -> None:  # fmt: skip
+        """Report a problem at character `offset` of the formula that is `key`'s value (or
+        item `item` of its list), where the file has that character."""
+        ...
+
     def section(self, key: str) -> Any:
         """The scene's top-level `key` as read so far (sections are read in the scene
         table's order: `lighting` before `objects`), or None."""

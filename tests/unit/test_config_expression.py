@@ -148,3 +148,42 @@ def test_a_formula_not_finite_on_the_grid_names_the_part_and_the_point():
 def test_given_normals_need_their_formulas():
     (message,) = problems(scene('"u"', "    normals: given\n"))
     assert "normals: given needs a normal" in message
+
+
+def test_values_beyond_float32_are_located_errors():
+    (message,) = problems(scene('"u + u*1e35"'))
+    assert message.startswith("s.yaml:4:13: objects[0].x: u*1e35 is ")  # at the part
+    assert "beyond +-1e+30" in message
+
+
+def test_a_product_is_evaluated_in_the_order_its_bound_was_proven():
+    # proven finite as written, left to right; multiplying first would reach inf
+    node = ex.parse("1e300*u/1e300*1e10")
+    assert ex.bounded(node, (0.0, 1.0), (0.0, 1.0), limit=1e30)
+    assert np.isfinite(ex.evaluate(node, np.linspace(0, 1, 11), 0.0)).all()
+
+
+def test_ranges_near_the_float_limits_are_refused():
+    (a, b) = problems(scene('"u"', "    u: [-1e308, 1e308]\n"))
+    assert "objects[0].u[0]: -1e+308 is out of range" in a and "objects[0].u[1]" in b
+
+
+@pytest.mark.parametrize("missing", ["u", "v"])
+def test_a_surface_without_area_is_refused_at_check(missing):
+    other = "v" if missing == "u" else "u"
+    text = (f'objects:\n  - shape: parametric\n    x: "cos({other})"\n    y: "sin({other})"\n'
+            f'    z: "{other}"\nlights: []\n')
+    (message,) = problems(text)
+    assert f"the surface has no area: none of x, y, z depends on {missing}" in message
+
+
+def test_a_surface_that_collapses_numerically_is_one_line_not_a_traceback(tmp_path, capsys):
+    from eggscene.cli import main
+
+    path = tmp_path / "flat.yaml"
+    path.write_text('objects:\n  - shape: parametric\n    x: u\n    y: "v - v"\n    z: u\n'
+                    "lights: []\n")  # fmt: skip
+    assert main(["export", str(path), "-o", str(tmp_path / "out.obj")]) == 1
+    err = capsys.readouterr().err
+    assert err.strip().splitlines()[-1].startswith("eggscene export: the surface has no area")
+    assert "Traceback" not in err and not (tmp_path / "out.obj").exists()

@@ -6,10 +6,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, ClassVar
 
-from eggscene.expression import bounded, parse
+from eggscene.expression import Node, bounded, derivative, parse, program, uses
 from eggscene.options import PARAMETRIC_NORMALS
-from eggscene.scene.fields import Checks, Choice, Expression, Field, Grid, Table, Vector
-from eggscene.scene.shape import Shape
+from eggscene.scene.fields import Checks, Choice, Expression, Field, Grid, Number, Table, Vector
+from eggscene.scene.shape import EXTENT_LIMIT, Shape
 
 if TYPE_CHECKING:
     from eggscene.geometry.mesh import Mesh
@@ -46,9 +46,17 @@ class Parametric(Shape):
                           "none", self.normal)  # fmt: skip
 
 
+# Operations (distinct nodes of the formulas and the derivatives a build evaluates, times the
+# grid's points) one shape may cost: about 5 s of numpy on one core (measured: ~4e8 a second
+# at 2048 x 2048), refused at `check` rather than found out by a render that never ends.
+MAX_OPERATIONS = 2_000_000_000
+
+
 def _check_parametric(c: Checks) -> None:
     """`normal` goes with `normals: given` (and it needs one); each parameter range has
-    two different ends; `x`, `y`, `z` (and a given `normal`) are finite at every grid point."""
+    two different ends within +-EXTENT_LIMIT; the surface depends on both u and v; its
+    evaluation is within MAX_OPERATIONS; `x`, `y`, `z` (and a given `normal`) are finite and
+    within +-EXTENT_LIMIT at every grid point (float32 vertices)."""
     given = c.values.get("normals") == "given"
     if given and not c.given("normal"):
         c.error("normals", "normals: given needs a normal",
@@ -64,18 +72,53 @@ def _check_parametric(c: Checks) -> None:
     keys = ["x", "y", "z"] + (["normal"] if given else [])
     if any(not c.values.get(k) for k in keys):
         return  # a formula that could not be read is reported already
+    r = [parse(c.values[k]) for k in ("x", "y", "z")]
+    lost = [name for name in ("u", "v") if not any(name in uses(t) for t in r)]
+    if lost:
+        c.error(None, f"the surface has no area: none of x, y, z depends on {lost[0]}",
+                f"a surface needs both u and v, e.g. z: {lost[0]}")
+        return
+    if not _within_budget(c, r, given):
+        return
     u, v = c.values["u_range"], c.values["v_range"]
     boxes = (tuple(sorted(u)), tuple(sorted(v)))
     sources = [s for k in keys for s in (c.values[k] if k == "normal" else (c.values[k],))]
-    if all(bounded(parse(s), *boxes) for s in sources):
+    if all(bounded(parse(s), *boxes, limit=EXTENT_LIMIT) for s in sources):
         return  # proven finite everywhere, without numpy (`check` imports none)
     from eggscene.geometry.parametric import nonfinite  # numpy
 
-    for key, message in nonfinite(c.values, keys):
-        c.error(key, message,
-                "keep the formula finite on the whole grid: change the range, or guard it "
-                "(e.g. sqrt(abs(...)), max(..., 1e-9))")
+    for found in nonfinite(c.values, keys, EXTENT_LIMIT):
+        c.error_in(found.key, found.item, found.offset, found.message,
+                   "keep the formula finite, within +-1e30 (float32 vertices), on the whole "
+                   "grid: change the range, or guard it (e.g. sqrt(abs(...)), max(..., 1e-9))")
 
+
+def _within_budget(c: Checks, r: list[Node], given: bool) -> bool:
+    """Whether building the shape costs at most MAX_OPERATIONS (reported if not)."""
+    nu, nv = c.values["grid"]
+    points = (nu + 1) * (nv + 1)
+    normals = c.values.get("normals")
+    roots = list(r)
+    if normals == "derived":  # r_u and r_v at every vertex (r_uv only along pole rows)
+        memo_u: dict = {}
+        memo_v: dict = {}
+        roots += [derivative(t, "u", memo_u) for t in r]
+        roots += [derivative(t, "v", memo_v) for t in r]
+    elif given:
+        roots += [parse(s) for s in c.values["normal"]]
+    operations = program(roots).size * points
+    if operations <= MAX_OPERATIONS:
+        return True
+    what = "and their derivatives " if normals == "derived" else ""
+    c.error("resolution" if c.given("resolution") else None,
+            f"the formulas {what}cost {program(roots).size:,} operations a point, "
+            f"{operations:.2g} on the {nu} x {nv} grid, over the budget of "
+            f"{MAX_OPERATIONS:.0e}", "lower the resolution, or simplify the formulas")
+    return False
+
+
+# Range ends as float32 can hold them, and whose difference float64 can (the grid's steps).
+RANGE_END = Number(low=-EXTENT_LIMIT, high=EXTENT_LIMIT)
 
 PARAMETRIC = Table(
     Parametric.kind,
@@ -88,8 +131,10 @@ PARAMETRIC = Table(
         Field("y", Expression(), "y(u, v), as x", required=True, example="sin(2*pi*v)"),
         Field("z", Expression(), "z(u, v), as x", required=True,
               example="(3 + cos(2*pi*v)) * sin(2*pi*u)"),
-        Field("u", Vector(2), "the range of u, [from, to]", attr="u_range"),
-        Field("v", Vector(2), "the range of v, [from, to]", attr="v_range"),
+        Field("u", Vector(2, RANGE_END), "the range of u, [from, to], each within +-1e30",
+              attr="u_range"),
+        Field("v", Vector(2, RANGE_END), "the range of v, [from, to], each within +-1e30",
+              attr="v_range"),
         Field("resolution", Grid(1, 2048), "steps N of both u and v, or [nu, nv]; two "
               "triangles per grid cell", attr="grid"),
         Field("normals", Choice(PARAMETRIC_NORMALS), "derived: exact (differentiated "

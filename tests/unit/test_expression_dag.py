@@ -1,0 +1,114 @@
+"""The expression graph (`eggscene.expression.dag`): derivatives that share their parts and
+cost linear time and size, evaluations that visit each distinct node once and free values
+after their last use, and the budget that refuses at `check` what would cost too much."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from eggscene import load_scene_text
+from eggscene.config import expression as ex
+from eggscene.errors import SceneError
+from eggscene.geometry import parametric
+from eggscene.scene import Parametric
+
+
+def nested(levels: int) -> str:
+    """A formula of `levels` nested products (the red team's kind: 25 levels in 164
+    characters), whose derivative as a tree doubles with every level."""
+    f = "u"
+    for k in range(levels):
+        f = f"({f})*v+u" if k % 2 else f"sin({f})*u"
+    return f
+
+
+def test_derivatives_of_nested_products_grow_linearly():
+    sizes = []
+    for levels in (8, 16, 25, 32):
+        node = ex.parse(nested(levels))
+        d = ex.derivative(node, "u")
+        dd = ex.derivative(d, "v")
+        sizes.append((ex.program([node]).size, ex.program([d]).size, ex.program([dd]).size))
+    for f, d, dd in sizes:
+        assert d <= 8 * f and dd <= 8 * d, sizes
+    # twice the levels, about twice the nodes: not 2 ** 8 times
+    assert sizes[1][2] < 3 * sizes[0][2], sizes
+
+
+def test_an_evaluation_computes_each_shared_node_once():
+    x = ex.parse("sin(u*v)")
+    shared = ex.num(1.0)
+    graph = ex.Node("sum", (x, x, ex.Node("prod", (x, x), signs=(1, 1)), shared), signs=(1,) * 4)
+    seen: list[ex.Node] = []
+    value = ex.evaluate(graph, 0.3, 0.7, ex.MATH, trace=lambda n, *_: seen.append(n))
+    assert value == pytest.approx(2 * np.sin(0.21) + np.sin(0.21) ** 2 + 1)
+    assert len(seen) == len({id(n) for n in seen}) == ex.program([graph]).size
+
+
+def test_values_are_freed_after_their_last_use():
+    chain = ex.program([ex.parse("sin(" * 60 + "u" + ")" * 60)])
+    assert (chain.size, chain.width) == (61, 2)  # an argument and its result
+    code = ex.program([ex.derivative(ex.parse(nested(30)), "u")])
+    assert code.width < code.size / 3, (code.size, code.width)
+
+
+def test_the_red_teams_nested_formula_checks_and_builds_in_a_second():
+    text = (f'objects:\n  - shape: parametric\n    x: "{nested(25)}"\n    y: v\n    z: u*v\n'
+            "    resolution: 256\nlights: []\n")
+    start = time.perf_counter()
+    scene = load_scene_text(text, "s.yaml")
+    mesh = parametric.mesh(scene.objects[0].shape)
+    assert time.perf_counter() - start < 5  # measured 0.6 s; exponential: never finishes
+    assert np.isfinite(mesh.normals).all()
+
+
+def test_normals_none_never_differentiates():
+    shape = Parametric("u*cos(v)", "u*sin(v)", "v", grid=(8, 8), normals="none")
+    parametric.surface.cache_clear()
+    parametric.mesh(shape)
+    assert "r_u" not in vars(parametric.of(shape)), "r_u was built for normals: none"
+
+
+def test_a_costly_formula_is_refused_at_check_with_its_cost():
+    f = "+".join(f"sin({k}*u+v)*cos(u*{k})" for k in range(60))  # 1,299 characters
+    text = f'objects:\n  - shape: parametric\n    x: "{f}"\n    y: v\n    z: u\n' \
+           "    resolution: 2048\nlights: []\n"  # fmt: skip
+    start = time.perf_counter()
+    with pytest.raises(SceneError) as caught:
+        load_scene_text(text, "s.yaml")
+    assert time.perf_counter() - start < 3
+    (problem,) = caught.value.problems
+    assert problem.path == "objects[0].resolution"
+    assert "operations a point" in problem.message and "over the budget" in problem.message
+    load_scene_text(text.replace("2048", "64"), "s.yaml")  # the same formula, coarser: fine
+
+
+def test_evaluation_memory_follows_blocks_not_the_grid():
+    import tracemalloc
+
+    s = parametric.surface("+".join(f"sin({k}*u+v)*cos(u*{k})" for k in range(60)), "v", "u")
+    u, v = np.linspace(0, 1, 1000)[:, None], np.linspace(0, 1, 1000)[None, :]
+    tracemalloc.start()
+    out = parametric.vector(s.r_u, u, v)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    # measured 75 MB: the output (24 MB), u and v flat (16 MB), one block's values; the
+    # whole grid's would be 181 values x 8 MB
+    assert peak < parametric.EVALUATION_BYTES + out.nbytes + 16e6 + 8e6, peak
+
+
+def test_a_large_surface_builds_within_its_memory_budget():
+    import tracemalloc
+
+    n = 1024
+    shape = Parametric("(3 + cos(2*pi*v)) * cos(2*pi*u)", "sin(2*pi*v)",
+                       "(3 + cos(2*pi*v)) * sin(2*pi*u)", grid=(n, n))  # fmt: skip
+    tracemalloc.start()
+    parametric.mesh(shape)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    # measured ~140 bytes a point at 2048 (580 MB RSS, from 3.8 GB); 400 before
+    assert peak < parametric.EVALUATION_BYTES + 200 * (n + 1) ** 2, peak / (n + 1) ** 2

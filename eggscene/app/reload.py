@@ -10,9 +10,11 @@ files the last good scene reads (`shape: mesh`) are watched too, by their stat: 
 ctime and inode (ctime cannot be put back, and a mesh may be 64 MB, too much to hash 4
 times a second).
 
-In the window, `SceneReloader(background=True)` watches and loads in a thread of its own, so
-that checking a huge file never stops the frame loop; the UI thread takes the results in
-`poll()`, and the last good scene is only ever changed there.
+In the window, `SceneReloader(background=True)` watches, loads and builds the new scene's
+meshes (`prepare`) in a thread of its own, so that neither a huge file nor a costly formula
+stops the frame loop: the window keeps drawing the last good scene meanwhile (a formula's
+work is bounded at load, `MAX_OPERATIONS`). The UI thread takes the results in `poll()`, and
+only uploads; the last good scene is only ever changed there.
 """
 
 from __future__ import annotations
@@ -21,13 +23,17 @@ import hashlib
 import queue
 import threading
 import time
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from eggscene.config.loader import load_scene, read_scene_bytes
 from eggscene.errors import Problem, SceneError, report
-from eggscene.scene import Scene
+from eggscene.scene import Scene, Shape
+
+if TYPE_CHECKING:
+    from eggscene.geometry.mesh import Mesh
 
 POLL_SECONDS = 0.25
 
@@ -95,9 +101,11 @@ def mesh_files(scene: Scene) -> list[str]:
 
 @dataclass(frozen=True)
 class Reloaded:
-    """The file loaded: draw `scene` from now on."""
+    """The file loaded: draw `scene` from now on; `meshes`, built in the thread by `prepare`,
+    are those of its shapes the UI thread need not build (`Renderer.set_scene`)."""
 
     scene: Scene
+    meshes: Mapping[Shape, Mesh] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -125,6 +133,7 @@ class SceneReloader:
         watcher: FileWatcher | None = None,
         loader: Callable[[Path, Sequence[str]], Scene] = load_scene,
         background: bool = False,
+        prepare: Callable[[Scene], Mapping[Shape, Mesh]] | None = None,
     ) -> None:
         self.path = Path(path)
         self.overrides = list(overrides)
@@ -134,6 +143,7 @@ class SceneReloader:
         self.watcher.watch_also(mesh_files(scene))
         self._loader = loader
         self.background = background
+        self._prepare = prepare
         self._results: queue.SimpleQueue = queue.SimpleQueue()
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
@@ -167,30 +177,36 @@ class SceneReloader:
             if outcome is not None:
                 self._results.put(outcome)
 
-    def _check(self) -> Scene | tuple[Problem, ...] | None:
-        """A loaded scene, the problems of a failed load, or None when the file is as it was.
-        Touches no state but the watcher's: it may run in the thread."""
+    def _check(self) -> Reloaded | tuple[Problem, ...] | None:
+        """A loaded scene (its meshes prepared), the problems of a failed load, or None when
+        the file is as it was. Touches no state but the watcher's: it may run in the thread."""
         if not self.watcher.changed():
             return None
         try:
             scene = self._loader(self.path, self.overrides)
             self.watcher.watch_also(mesh_files(scene))
-            return scene
         except SceneError as error:
             return error.problems
         except Exception as error:  # a loader bug must not end the app; report it as such
             message = f"could not load ({type(error).__name__}: {error}); this is a bug"
             return (Problem(str(self.path), None, None, "", message),)
+        if self._prepare is None:
+            return Reloaded(scene)
+        try:
+            return Reloaded(scene, self._prepare(scene))
+        except Exception as error:  # a mesh that cannot be built: the file's problem
+            return (Problem(str(self.path), None, None, "", f"cannot build its meshes: "
+                            f"{type(error).__name__}: {error}"),)  # fmt: skip
 
-    def _take(self, outcome: Scene | tuple[Problem, ...] | None) -> Reloaded | Failed | None:
+    def _take(self, outcome: Reloaded | tuple[Problem, ...] | None) -> Reloaded | Failed | None:
         if outcome is None:
             return None
         if isinstance(outcome, tuple):
             self.problems = outcome
             return Failed(outcome)
-        self._previous, self.scene = self.scene, outcome
+        self._previous, self.scene = self.scene, outcome.scene
         self.problems = ()
-        return Reloaded(outcome)
+        return outcome
 
     def reject(self, message: str) -> Failed:
         """The scene just reloaded could not be drawn (a shader failed, say): go back to the
@@ -198,3 +214,13 @@ class SceneReloader:
         self.scene = self._previous
         self.problems = (Problem(str(self.path), None, None, "", message),)
         return Failed(self.problems)
+
+
+def build_meshes(scene: Scene) -> dict[Shape, Mesh]:
+    """The float32 meshes of `scene`'s shapes, as the renderer would build them (`prepare`
+    for the window's reloader: built in its thread, uploaded by the UI thread)."""
+    import numpy as np
+
+    from eggscene import geometry
+
+    return {shape: geometry.build(shape, np.float32) for shape in scene.shapes()}

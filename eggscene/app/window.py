@@ -17,7 +17,7 @@ import dataclasses
 import math
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from datetime import datetime
 from pathlib import Path
 from typing import TextIO
@@ -33,7 +33,8 @@ from eggscene.app.controllers import SceneControls, live_scene
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, InputMap
 from eggscene.app.live import Live
 from eggscene.app.pick_session import PickSession
-from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader
+from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader, build_meshes
+from eggscene.geometry.mesh import Mesh
 from eggscene.geometry.transform import angle_at
 from eggscene.gl import pick as gl_pick
 from eggscene.gl import screen
@@ -41,7 +42,7 @@ from eggscene.gl.labels import Backing, LabelLines, TextBox
 from eggscene.gl.overlay_shapes import fig2_length, fig5_labels, marker_color
 from eggscene.gl.overlays import Overlays
 from eggscene.gl.renderer import Renderer
-from eggscene.scene import Scene
+from eggscene.scene import Scene, Shape
 
 MOUSE_BUTTONS = ((mouse.LEFT, "left"), (mouse.MIDDLE, "middle"), (mouse.RIGHT, "right"))
 KEY_ACTIONS = {getattr(key, name): action for name, action in ACTIONS.items()}
@@ -97,8 +98,11 @@ class SceneWindow(pyglet.window.Window):
         self.renderer = Renderer(scene)
         self._loaded_text = _read_text(path)  # what Ctrl+S checks the file against
         self.overlays = Overlays()
-        # Watched and loaded in a thread: checking a huge file must not stop the frames.
-        self.reloader = SceneReloader(path, scene, overrides, watcher=watcher, background=True)
+        # Watched, loaded and its meshes built in a thread: neither a huge file nor a costly
+        # formula may stop the frames (the keys' resolution included, read when it builds).
+        self.reloader = SceneReloader(path, scene, overrides, watcher=watcher, background=True,
+                                      prepare=lambda s: build_meshes(self.live.apply(s)))
+
         self._set_controls(SceneControls.from_scene(scene))
         self.state = hud.View(hud=hud.default_hud(width, height))
         self.time = 0.0  # animation clock, seconds; stands still while paused
@@ -157,15 +161,15 @@ class SceneWindow(pyglet.window.Window):
             self.time += dt
         result = self.reloader.poll()
         if isinstance(result, Reloaded):
-            self._reloaded(result.scene)
+            self._reloaded(result.scene, result.meshes)
         elif isinstance(result, Failed):
             self._failed(result, "did not load")
 
-    def _reloaded(self, file_scene: Scene) -> None:
+    def _reloaded(self, file_scene: Scene, built: Mapping[Shape, Mesh] | None = None) -> None:
         old = self.scene
         scene = self.live.apply(file_scene)
         try:
-            self.renderer.set_scene(scene)
+            self.renderer.set_scene(scene, built)
         except Exception as error:  # a shader or a mesh that fails must not end the app
             self.renderer.set_scene(old)
             self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")

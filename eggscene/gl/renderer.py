@@ -239,14 +239,16 @@ class Renderer:
         and shared, so that the overlays draw the same vertices."""
         return self._meshes[shape]
 
-    def set_scene(self, scene: Scene) -> None:
+    def set_scene(self, scene: Scene, built: Mapping[Shape, Mesh] | None = None) -> None:
         """Draw `scene` from now on (live reload): reuses cached programs and meshes, uploads
-        the shapes that are new and frees those no longer drawn."""
+        the shapes that are new (from `built` where it has them: meshes built off this
+        thread) and frees those no longer drawn."""
         key = ProgramKey.for_scene(scene, clamp_output=self._clamp_output, wide=self._wide)
         self.program_for(key)
         shapes = scene.shapes()
         for shape in shapes - self._meshes.keys():
             given = self._given_meshes.get(shape)
+            given = (built or {}).get(shape) if given is None else given
             mesh = given if given is not None else geometry.build(shape, np.float32)
             self._meshes[shape] = GpuMesh(mesh)
             self.upload_count += GpuMesh.uploads

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import time
 from pathlib import Path
 
 import pytest
@@ -206,3 +207,54 @@ def test_a_changed_mesh_file_reloads_the_scene(tmp_path: Path, clock: Clock):
     assert outcome.scene.objects[0].shape.digest != first.digest
     clock.tick()
     assert reloader.poll() is None
+
+
+COSTLY = """\
+objects:
+  - shape: parametric
+    x: "(3 + cos(2*pi*v)) * cos(2*pi*u)"
+    y: "sin(2*pi*v)"
+    z: "(3 + cos(2*pi*v)) * sin(2*pi*u)"
+    resolution: 1024
+lights: []
+"""
+
+
+def test_a_costly_surface_is_built_in_the_thread_while_poll_returns_at_once(tmp_path: Path):
+    from eggscene.app.reload import build_meshes
+
+    path = tmp_path / "s.yaml"
+    path.write_text(COSTLY.replace("1024", "4"))
+    r = SceneReloader(path, load_scene(path), watcher=FileWatcher(path, interval=0.02),
+                      background=True, prepare=build_meshes)  # fmt: skip
+    try:
+        assert r.poll() is None
+        path.write_text(COSTLY)  # about a second of building (1M vertices)
+        slowest, result = 0.0, None
+        deadline = time.monotonic() + 60
+        while result is None and time.monotonic() < deadline:
+            start = time.perf_counter()
+            result = r.poll()
+            slowest = max(slowest, time.perf_counter() - start)
+            time.sleep(0.01)
+        assert isinstance(result, Reloaded)
+        (shape,) = result.scene.shapes()
+        assert result.meshes[shape].vertex_count == 1024 * 1024  # welded on u and v
+        assert slowest < 0.05, f"poll() took {slowest:.3f} s: the UI thread built the mesh"
+    finally:
+        r.close()
+
+
+def test_a_mesh_that_cannot_be_built_in_the_thread_is_the_files_problem(tmp_path: Path):
+    path = tmp_path / "s.yaml"
+    path.write_text(COSTLY.replace("1024", "4"))
+    scene = load_scene(path)
+
+    def refuse(_: object) -> dict:
+        raise ValueError("no area")
+
+    r = SceneReloader(path, scene, watcher=FileWatcher(path, interval=0.0), prepare=refuse)
+    path.write_text(COSTLY.replace("1024", "5"))
+    result = r.poll()
+    assert isinstance(result, Failed) and "cannot build its meshes" in str(result)
+    assert r.scene is scene

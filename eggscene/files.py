@@ -1,4 +1,5 @@
-"""Reading a file that a scene names (the scene itself, a mesh): bounded and regular-only.
+"""Reading a file that a scene names (the scene itself, a mesh): bounded and regular-only;
+writing every output: atomically, never over an input, with the umask's or the old file's mode.
 
 Opened without blocking, so that a FIFO (or a device such as /dev/zero, a directory) is
 refused at once instead of waiting for a writer, and never read past the limit, so that a
@@ -7,9 +8,13 @@ huge or endless file costs no more than the limit.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import stat
+import tempfile
+from collections.abc import Callable, Iterable
 from pathlib import Path
+from typing import BinaryIO
 
 
 class Unreadable(Exception):
@@ -67,3 +72,76 @@ def read_regular(path: str | Path, limit: int, noun: str, over_hint: str) -> byt
     if len(raw) > limit:
         raise Unreadable(f"file is over the {limit:,}-byte limit", over_hint)
     return raw
+
+
+class Unwritable(Exception):
+    """Why an output was not written: `message` (the output would replace an input, its
+    folder is missing, it is a folder...)."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.message = message
+
+
+def same_file(a: str | Path, b: str | Path) -> bool:
+    """Whether paths `a` and `b` name one file: the same path once resolved (symlinks and
+    `..` followed), or an existing file reached twice (a hard link)."""
+    try:
+        if os.path.realpath(a) == os.path.realpath(b):
+            return True
+        return os.path.samefile(a, b)
+    except (OSError, ValueError):
+        return False
+
+
+def check_output(path: str | Path, inputs: Iterable[str | Path] = ()) -> None:
+    """Unwritable unless `path` can be an output: not one of `inputs` (the scene, its mesh
+    files: what the command read), not a folder, in a folder that exists. The one rule every
+    command's output follows, checked before the work starts and again when writing."""
+    for source in inputs:
+        if same_file(path, source):
+            raise Unwritable(f"{path} is an input ({source}), which the output would replace; "
+                             "write it elsewhere")  # fmt: skip
+    if os.path.isdir(path):
+        raise Unwritable(f"{path} is a directory")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise Unwritable(f"the folder {folder} does not exist")
+
+
+def new_mode(path: str | Path) -> int:
+    """The permissions for the file written at `path`: the replaced file's, or for a new file
+    what the umask gives (never mkstemp's 0600)."""
+    try:
+        return stat.S_IMODE(os.stat(path).st_mode)
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
+
+
+def write_atomically(path: str | Path, write: Callable[[BinaryIO], object],
+                     inputs: Iterable[str | Path] = ()) -> None:  # fmt: skip
+    """Call `write(file)` on a temporary file beside `path`, then rename it to `path`: the old
+    file stays whole until the new one is, a failed write (a full disk, an exception in
+    `write`) leaves no truncated file behind, only the old one, and the file gets `new_mode`.
+    Through a symlink, the link's target is replaced (the link stays a link).
+
+    Raises Unwritable (`check_output`'s rule) or OSError.
+    """
+    check_output(path, inputs)
+    target = os.path.realpath(path)  # a link is written through, not replaced by a file
+    directory = os.path.dirname(target)
+    fd, temporary = tempfile.mkstemp(dir=directory, prefix=f".{os.path.basename(target)}.",
+                                     suffix=".tmp")  # fmt: skip
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(temporary, new_mode(target))
+        os.replace(temporary, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(temporary)
+        raise

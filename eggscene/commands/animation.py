@@ -14,7 +14,8 @@ import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from typing import TYPE_CHECKING, TextIO
 
-from eggscene.commands.common import IMAGE_FORMATS, image_format, shown, write_atomically
+from eggscene.commands.common import IMAGE_FORMATS, image_format, shown
+from eggscene.files import Unwritable, new_mode, write_atomically
 
 if TYPE_CHECKING:
     import numpy as np
@@ -168,7 +169,7 @@ def _write_video(frames: Iterable[np.ndarray], path: str, fps: float,
         if process.returncode != 0:
             raise OSError(f"ffmpeg failed (status {process.returncode}): "
                           f"{error.decode(errors='replace').strip()[-500:]}")  # fmt: skip
-        os.chmod(temporary, 0o666 & ~_umask())
+        os.chmod(temporary, new_mode(path))
         os.replace(temporary, path)
     except BaseException:
         with contextlib.suppress(OSError):
@@ -185,17 +186,11 @@ def _chain(first: np.ndarray, rest: Iterator[np.ndarray]) -> Iterator[np.ndarray
     yield from rest
 
 
-def _umask() -> int:
-    umask = os.umask(0)
-    os.umask(umask)
-    return umask
-
-
 def render_status(write: Callable[[], tuple[int, int]], path: str, frames: int, prog: str) -> int:
     """Run `write`; say what was written on stdout (0), or why not on stderr (1)."""
     try:
         width, height = write()
-    except (OSError, KeyError) as error:  # KeyError: a Pillow built without the format
+    except (OSError, KeyError, Unwritable) as error:  # KeyError: a Pillow without the format
         print(f"{prog}: cannot write {shown(path)}: {error}", file=sys.stderr)
         return 1
     print(f"{shown(path)}: {width}x{height}, {frames} frames")

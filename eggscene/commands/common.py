@@ -3,18 +3,16 @@
 from __future__ import annotations
 
 import argparse
-import contextlib
 import math
 import os
 import re
-import stat
 import sys
-import tempfile
 from collections.abc import Callable
-from typing import BinaryIO, TextIO
+from typing import TextIO
 
 from eggscene.config.loader import load_scene, shown
 from eggscene.errors import BuildError, Problem, SceneError
+from eggscene.files import Unwritable, check_output, write_atomically
 from eggscene.scene import SAMPLES, WINDOW_SIZES, Scene
 
 
@@ -68,6 +66,24 @@ def load_or_report(path: str, overrides: list[str]) -> Scene | None:
         return None
     print_warnings(scene)
     return scene
+
+
+def inputs(scene: Scene, path: str | None = None) -> list[str]:
+    """The files a command read for `scene` (the scene file at `path`, its mesh files): what
+    no output may replace (`eggscene.files.check_output`)."""
+    found = [str(scene.source)] if scene.source is not None else ([path] if path else [])
+    return found + sorted({file for shape in scene.shapes() for file in shape.files()})
+
+
+def refuse_output(prog: str, output: str, scene: Scene, path: str | None = None) -> bool:
+    """Whether `output` must not be written for `scene` (said on stderr): it is one of the
+    scene's `inputs`, a folder, or in a folder that does not exist."""
+    try:
+        check_output(output, inputs(scene, path))
+    except Unwritable as error:
+        print(f"{prog}: {error.message}", file=sys.stderr)
+        return True
+    return False
 
 
 def is_shader_exception(error: BaseException) -> bool:
@@ -179,49 +195,15 @@ def save_image(image: object, path: str, prog: str) -> int:
     try:
         write_atomically(path, lambda f: Image.fromarray(image).save(f, format=format_,
                                                                      **options))  # fmt: skip
+    except Unwritable as error:  # its inputs were refused before the work (status 2)
+        print(f"{prog}: cannot write {shown(path)}: {error.message}", file=sys.stderr)
+        return 1
     except (OSError, KeyError) as error:  # KeyError: a Pillow built without this format
         print(f"{prog}: cannot write {shown(path)}: {error}", file=sys.stderr)
         return 1
     height, width = image.shape[:2]
     print(f"{shown(path)}: {width}x{height}")
     return 0
-
-
-def write_atomically(path: str, write: Callable[[BinaryIO], object]) -> None:
-    """Call `write(file)` on a temporary file beside `path`, then rename it to `path`: the old
-    file stays whole until the new one is, and a failed write (a full disk) leaves no
-    truncated file behind, only the old one."""
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, temporary = tempfile.mkstemp(dir=directory, prefix=f".{os.path.basename(path)}.",
-                                     suffix=".tmp")  # fmt: skip
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        try:  # the permissions a new file gets (mkstemp's are 0600), or the old file's
-            mode = stat.S_IMODE(os.stat(path).st_mode)
-        except OSError:
-            umask = os.umask(0)
-            os.umask(umask)
-            mode = 0o666 & ~umask
-        os.chmod(temporary, mode)
-        os.replace(temporary, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(temporary)
-        raise
-
-
-def same_file(a: str, b: str) -> bool:
-    """Whether paths `a` and `b` name one file: the same path once resolved (symlinks and
-    `..` followed), or an existing file reached twice (a hard link)."""
-    try:
-        if os.path.realpath(a) == os.path.realpath(b):
-            return True
-        return os.path.samefile(a, b)
-    except (OSError, ValueError):
-        return False
 
 
 def guarded_gl(prog: str, draw: Callable[[], object], hint: str = "") -> tuple[int, object]:

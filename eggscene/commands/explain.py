@@ -20,10 +20,14 @@ from eggscene.commands.common import (
     add_scene_argument,
     finite_float,
     guarded_gl,
+    inputs,
     load_or_report,
     output_image,
     parse_size,
+    refuse_output,
 )
+from eggscene.commands.explain_plot import plot_available
+from eggscene.files import Unwritable
 
 PROG = "eggscene explain"
 
@@ -78,9 +82,13 @@ def gpu_image(scene, size: tuple[int, int], time: float) -> np.ndarray:
 
 def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
     """Explain the pixels; `gpu` replaces `gpu_image` (tests without GL)."""
+    if args.plot and not plot_available(PROG):  # before any work, not a traceback after it
+        return 2
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
+    if args.plot and refuse_output(PROG, args.plot, scene, args.scene):
+        return 2
     size = args.size or tuple(scene.window.size)
     width, height = size
     for x, y in args.pixels:
@@ -107,8 +115,8 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
         from eggscene.commands.explain_plot import plot
 
         try:
-            plot(image, scene, explanations, args.plot)
-        except (OSError, ValueError) as error:
+            plot(image, scene, explanations, args.plot, inputs(scene, args.scene))
+        except (OSError, ValueError, Unwritable) as error:
             print(f"{PROG}: cannot write {args.plot}: {error}", file=sys.stderr)
             return 1
         print(f"{args.plot}: {width}x{height}, {len(explanations)} pixel(s) marked",

@@ -8,9 +8,13 @@ matplotlib (Agg) is imported only here.
 
 from __future__ import annotations
 
+import os
+import sys
 from collections.abc import Sequence
 
 import numpy as np
+
+from eggscene.files import write_atomically
 
 ARROW = 0.18  # world length of an arrow, per unit of distance from the eye to the point
 
@@ -31,8 +35,24 @@ def _light_colour(light) -> tuple[float, float, float]:
     return tuple(float(0.6 * v + 0.4) for v in c)  # lightened: blue on black is unreadable
 
 
-def plot(image: np.ndarray, scene, explanations: Sequence, path: str) -> None:
-    """Write `image` ((H, W, 3) uint8) with each explanation's arrows to `path`."""
+PLOT_HINT = "pip install 'eggscene[plot]' (or: pip install matplotlib)"
+
+
+def plot_available(prog: str) -> bool:
+    """Whether matplotlib can be imported; if not, one line on stderr naming the extra."""
+    import importlib.util
+
+    if importlib.util.find_spec("matplotlib") is not None:
+        return True
+    print(f"{prog}: --plot needs matplotlib, which is not installed: {PLOT_HINT}",
+          file=sys.stderr)  # fmt: skip
+    return False
+
+
+def plot(image: np.ndarray, scene, explanations: Sequence, path: str,
+         inputs: Sequence[str] = ()) -> None:  # fmt: skip
+    """Write `image` ((H, W, 3) uint8) with each explanation's arrows to `path` (atomically,
+    never over one of `inputs`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -70,5 +90,9 @@ def plot(image: np.ndarray, scene, explanations: Sequence, path: str) -> None:
                 "shrinkA": 0, "shrinkB": 0})  # fmt: skip
             ax.text(end[0], end[1], f" {label}", color=colour, fontsize=9, va="center",
                     bbox={"facecolor": "black", "alpha": 0.4, "pad": 1, "lw": 0})  # fmt: skip
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+    kind = os.path.splitext(path)[1].lower().lstrip(".")
+    kind = {"jpg": "jpeg", "tif": "tiff"}.get(kind, kind)
+    try:
+        write_atomically(path, lambda f: fig.savefig(f, dpi=dpi, format=kind), inputs)
+    finally:
+        plt.close(fig)

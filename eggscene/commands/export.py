@@ -10,16 +10,22 @@ extra). STL has face normals only, as the format does.
 from __future__ import annotations
 
 import argparse
-import os
+import re
 import sys
-import tempfile
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from eggscene.commands.common import add_scene_argument, finite_float, load_or_report
+from eggscene.commands.common import (
+    add_scene_argument,
+    finite_float,
+    inputs,
+    load_or_report,
+    refuse_output,
+)
+from eggscene.files import Unwritable, write_atomically
 
 FORMATS = ("obj", "ply", "stl", "glb")
 TRIMESH_HINT = "pip install 'eggscene[mesh]' (or: pip install trimesh), or write .obj"
@@ -72,13 +78,27 @@ def world_meshes(scene: object, time: float = 0.0, names: Iterable[str] | None =
     return out
 
 
+# Characters that end or break a line in a line-based file (OBJ's `o NAME`, a comment).
+_LINE_BREAKING = re.compile("[\x00-\x1f\x7f\x85\u2028\u2029]")
+
+
+def line_safe(name: str) -> str:
+    """`name` on one line: each control or line-breaking character as a \\xNN (\\uNNNN)
+    escape, so that an object called "a\\nv 0 0 0" cannot add lines (and shift indices)."""
+    def escape(match: re.Match[str]) -> str:
+        code = ord(match.group())
+        return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
+
+    return _LINE_BREAKING.sub(escape, name)
+
+
 def write_obj(meshes: Iterable[WorldMesh], stream: object) -> None:
     """Wavefront OBJ: per object `o NAME`, its `v` and `vn` (one normal per vertex, the same
     index) and `f a//a b//b c//c`, indices 1-based and global over the file."""
     stream.write("# eggscene export\n")
     base = 1
     for m in meshes:
-        stream.write(f"o {m.name}\n")
+        stream.write(f"o {line_safe(m.name)}\n")
         stream.writelines(f"v {x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in m.positions)
         stream.writelines(f"vn {x:.9g} {y:.9g} {z:.9g}\n" for x, y, z in m.normals)
         stream.writelines(f"f {a}//{a} {b}//{b} {c}//{c}\n" for a, b, c in m.triangles + base)
@@ -95,20 +115,7 @@ def write_trimesh(meshes: list[WorldMesh], path: str, kind: str) -> None:
             file_type="glb")  # fmt: skip
     else:
         data = trimesh.util.concatenate(parts).export(file_type=kind)
-    _write(path, lambda f: f.write(data if isinstance(data, bytes) else data.encode()))
-
-
-def _write(path: str, write: object) -> None:
-    """Write through a temporary file beside `path`, then rename: no half-written file."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".export-", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    write_atomically(path, lambda f: f.write(data if isinstance(data, bytes) else data.encode()))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -128,6 +135,8 @@ def run(args: argparse.Namespace) -> int:
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
+    if refuse_output(prog, args.output, scene, args.scene):  # before the meshes are built
+        return 2
     names = [item.node.name for item in scene.draw_items(args.time)]
     missing = [n for n in args.object or () if n not in names]
     if missing:
@@ -145,9 +154,12 @@ def run(args: argparse.Namespace) -> int:
                 text.flush()
                 text.detach()
 
-            _write(args.output, obj)
+            write_atomically(args.output, obj, inputs(scene, args.scene))
         else:
             write_trimesh(meshes, args.output, kind)
+    except Unwritable as error:
+        print(f"{prog}: {error.message}", file=sys.stderr)
+        return 2
     except OSError as error:
         print(f"{prog}: cannot write {args.output}: {error.strerror or error}", file=sys.stderr)
         return 1

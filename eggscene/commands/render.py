@@ -21,11 +21,12 @@ from eggscene.commands.common import (
     image_format,
     load_or_report,
     parse_size,
-    same_file,
+    refuse_output,
     shown,
     with_samples,
 )
 from eggscene.commands.draw import PROG, render_scene
+from eggscene.files import same_file
 
 
 def positive_int(text: str) -> int:
@@ -141,6 +142,8 @@ def run(args: argparse.Namespace) -> int:
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
+    if refuse_output(PROG, args.output, scene, args.scene):  # a mesh file, a folder...
+        return 2
     return render_scene(scene, args.output, args.size, args.time, frames, args.fps)
 
 

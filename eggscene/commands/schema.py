@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
+
+from eggscene.files import Unreadable, Unwritable, read_regular, write_atomically
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -32,11 +33,16 @@ def run(args: argparse.Namespace) -> int:
 
         text = schema_text()
     if args.check:
+        # the one bounded, regular-file-only reader: /dev/zero, a FIFO, a folder are refused
+        limit = 4 * len(text.encode("utf-8")) + 4096  # far past any up-to-date file
         try:
-            current = Path(args.check).read_text(encoding="utf-8")
-        except OSError as error:
-            print(f"{args.check}: cannot read: {error.strerror}", file=sys.stderr)
+            raw = read_regular(args.check, limit, "schema", "regenerate it with -o")
+            current = raw.decode("utf-8")
+        except Unreadable as error:
+            print(f"{args.check}: {error.message}", file=sys.stderr)
             return 1
+        except UnicodeDecodeError:
+            current = None  # not UTF-8: not what would be written
         if current != text:
             what = "--markdown " if args.markdown else ""
             print(f"{args.check}: out of date; regenerate with "
@@ -45,7 +51,15 @@ def run(args: argparse.Namespace) -> int:
         print(f"{args.check}: up to date")
         return 0
     if args.output:
-        Path(args.output).write_text(text, encoding="utf-8")
+        try:
+            write_atomically(args.output, lambda f: f.write(text.encode("utf-8")))
+        except Unwritable as error:
+            print(f"eggscene schema: {error.message}", file=sys.stderr)
+            return 1
+        except OSError as error:
+            print(f"eggscene schema: cannot write {args.output}: {error.strerror or error}",
+                  file=sys.stderr)  # fmt: skip
+            return 1
         print(f"wrote {args.output}", file=sys.stderr)
         return 0
     sys.stdout.write(text)

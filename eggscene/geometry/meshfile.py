@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import hashlib
 import io
+import re
 from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
@@ -64,6 +65,71 @@ def digest(raw: bytes) -> str:
     return hashlib.sha256(raw).hexdigest()
 
 
+# The triangles a mesh file may declare: trimesh's parse and our weld and normals cost about
+# 560 bytes and 20 us a triangle (measured: a binary PLY of 1 M faces, 644 MB peak and 23 s),
+# so 1.5 M keeps one file under about 1 GB, checked from the header before trimesh starts.
+MAX_TRIANGLES = 1_500_000
+# The fewest bytes a vertex and a face take in each format (a binary PLY's three float32s
+# and a list of three int32s with its count byte; an OBJ's "v 0 0 0" and "f 1 2 3" lines):
+# a header that declares more than the file can hold is refused, not trusted.
+_MIN_BYTES = {"ply_binary": (12, 13), "ply_ascii": (6, 8)}
+# An OBJ face index of 0 (or -0): OBJ counts from 1, and trimesh would take it as the last.
+_OBJ_ZERO_INDEX = re.compile(rb"(?m)^f(?=[ \t])[^\n]*?[ \t/]-?0+(?=[/ \t\r\n]|$)")
+
+
+def declared(raw: bytes, suffix: str) -> tuple[int, int] | None:
+    """(vertices, triangles) a file says it holds, from its header or by counting its lines,
+    without parsing it; None when the format does not say (a glTF's buffers bound it)."""
+    if suffix == "ply":
+        end = raw.find(b"end_header")
+        header = raw[: end if end >= 0 else 4096].decode("ascii", "replace")
+        counts = dict(re.findall(r"(?m)^element[ \t]+(\w+)[ \t]+(\d+)", header))
+        vertices, faces = int(counts.get("vertex", 0)), int(counts.get("face", 0))
+        kind = "ply_ascii" if re.search(r"(?m)^format[ \t]+ascii", header) else "ply_binary"
+        per_vertex, per_face = _MIN_BYTES[kind]
+        if vertices * per_vertex + faces * per_face > len(raw):
+            raise MeshFileError(f"the header declares {vertices:,} vertices and {faces:,} "
+                                f"faces, more than its {len(raw):,} bytes can hold",
+                                "is it a valid, complete file?")  # fmt: skip
+        return vertices, faces
+    if suffix == "obj":
+        return (raw.count(b"\nv ") + raw.startswith(b"v "),
+                raw.count(b"\nf ") + raw.startswith(b"f "))
+    if suffix == "stl":
+        if raw[:5].lower() == b"solid" and b"facet" in raw[:1024]:
+            return 3 * raw.count(b"facet normal"), raw.count(b"facet normal")
+        faces = int.from_bytes(raw[80:84], "little") if len(raw) >= 84 else 0
+        if 84 + 50 * faces > len(raw):
+            raise MeshFileError(f"the header declares {faces:,} triangles, more than its "
+                                f"{len(raw):,} bytes can hold", "is it a complete .stl?")
+        return 3 * faces, faces
+    return None
+
+
+def _check_declared(raw: bytes, suffix: str) -> bytes:
+    """`raw` as trimesh should read it: refused when it declares more than MAX_TRIANGLES (or
+    the vertex budget) or holds an OBJ index 0; an OBJ that is not UTF-8 (a Latin-1 comment)
+    decoded with replacement, as trimesh would otherwise guess with an optional package."""
+    counts = declared(raw, suffix)
+    if counts is not None:
+        vertices, triangles = counts
+        if triangles > MAX_TRIANGLES or vertices > 3 * MAX_TRIANGLES:  # 3: a triangle soup's
+            raise MeshFileError(f"it declares {vertices:,} vertices and {triangles:,} faces, "
+                                f"over the limit of {MAX_TRIANGLES:,} triangles and "
+                                f"{3 * MAX_TRIANGLES:,} vertices",
+                                "decimate it (e.g. Blender's Decimate modifier)")  # fmt: skip
+    if suffix == "obj":
+        zero = _OBJ_ZERO_INDEX.search(raw)
+        if zero is not None:
+            line = raw.count(b"\n", 0, zero.start()) + 1
+            raise MeshFileError(f"line {line}: a face index is 0", "OBJ indices count from 1")
+        try:
+            raw.decode("utf-8")
+        except UnicodeDecodeError:
+            raw = raw.decode("utf-8", "replace").encode("utf-8")
+    return raw
+
+
 def parse(raw: bytes, suffix: str) -> Parsed:
     """The triangles of a file's bytes; `suffix` its format (`obj`, `ply`, ...).
 
@@ -75,6 +141,7 @@ def parse(raw: bytes, suffix: str) -> Parsed:
     if suffix not in MESH_FORMATS:
         raise MeshFileError(f"unknown mesh format {'.' + suffix if suffix else '(none)'}",
                             "the file name ends in " + ", ".join(f".{f}" for f in MESH_FORMATS))
+    raw = _check_declared(raw, suffix)  # before trimesh's memory is spent
     try:
         import trimesh
     except ImportError:

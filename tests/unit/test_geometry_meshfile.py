@@ -191,7 +191,8 @@ def test_non_regular_over_limit_corrupt_and_unknown_files(tmp_path, monkeypatch)
     (p,) = problems(scene(tmp_path, "words.obj"))
     assert p.message == "the file has no triangles" and (p.line, p.column) == (5, 11)
     (tmp_path / "junk.obj").write_bytes(b"\x00\xff\xfe" * 100)
-    assert problems(scene(tmp_path, "junk.obj"))[0].message.startswith("trimesh cannot read")
+    # bytes that are not text are read as text with replacements: no faces in them
+    assert problems(scene(tmp_path, "junk.obj"))[0].message == "the file has no triangles"
     (tmp_path / "junk.glb").write_bytes(b"glTF\x02\x00\x00\x00garbage")
     assert "trimesh cannot read it as .glb" in problems(scene(tmp_path, "junk.glb"))[0].message
     (tmp_path / "m.xyz").write_text(CUBE)
@@ -239,3 +240,51 @@ def test_the_key_is_the_resolved_path_and_the_content(tmp_path, monkeypatch):
     with pytest.raises(meshfile.MeshFileError, match="changed since the scene was loaded"):
         geometry.build(c)
     assert geometry.build(a).vertex_count == 8
+
+
+def test_a_latin1_comment_in_an_obj_is_read(tmp_path):
+    (tmp_path / "cube.obj").write_bytes("# caf\xe9 cr\xe9\xe9\n".encode("latin-1")
+                                         + CUBE.encode())  # fmt: skip
+    loaded = load_scene(scene(tmp_path, "cube.obj"))
+    assert loaded.objects[0].shape.vertices > 0
+
+
+def test_an_obj_index_0_is_refused_at_its_line(tmp_path):
+    (tmp_path / "zero.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 0 1 2\n")
+    (p,) = problems(scene(tmp_path, "zero.obj"))
+    assert p.message == "line 5: a face index is 0" and "count from 1" in p.hint
+    (tmp_path / "ten.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/10 2/10 3/10\n")
+    load_scene(scene(tmp_path, "ten.obj"))  # 10 is not 0
+
+
+def test_the_format_is_the_name_the_scene_uses_not_a_link_targets(tmp_path):
+    (tmp_path / "data").write_text(CUBE)  # no extension
+    (tmp_path / "cube.obj").symlink_to(tmp_path / "data")
+    scene_ = load_scene(scene(tmp_path, "cube.obj"))
+    assert geometry.build(scene_.objects[0].shape).triangle_count == 12
+
+
+def _binary_ply(vertices: int, faces: int, body: bytes) -> bytes:
+    return (f"ply\nformat binary_little_endian 1.0\nelement vertex {vertices}\n"
+            "property float x\nproperty float y\nproperty float z\n"
+            f"element face {faces}\nproperty list uchar int vertex_indices\nend_header\n"
+            ).encode() + body  # fmt: skip
+
+
+def test_declared_counts_are_bounded_before_trimesh_parses(tmp_path, monkeypatch):
+    from eggscene.geometry import meshfile
+
+    n = meshfile.MAX_TRIANGLES + 1
+    (tmp_path / "big.ply").write_bytes(_binary_ply(3, n, bytes(13 * n + 36)))
+    (tmp_path / "lies.ply").write_bytes(_binary_ply(3, 1000, bytes(100)))
+
+    def no_trimesh(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        raise AssertionError("trimesh was called")
+
+    import trimesh
+
+    monkeypatch.setattr(trimesh, "load", no_trimesh)
+    (big,) = problems(scene(tmp_path, "big.ply"))
+    assert f"{n:,} faces, over the limit" in big.message
+    (lies,) = problems(scene(tmp_path, "lies.ply"))
+    assert "more than its" in lies.message

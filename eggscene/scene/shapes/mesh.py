@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, ClassVar
 
 from eggscene.files import Unreadable, read_regular
@@ -50,7 +52,8 @@ def _check_mesh(c: Checks) -> None:
     written = c.values.get("file")
     if not written:
         return  # reported already
-    path = (c.directory / written).resolve()
+    # absolute, but not resolved: the format is the name the scene uses, not a link target's
+    path = Path(os.path.abspath(c.directory / written))
     c.values["file"] = str(path)
     suffix = path.suffix.lower().lstrip(".")
     if suffix not in MESH_FORMATS:

@@ -94,10 +94,12 @@ def same_file(a: str | Path, b: str | Path) -> bool:
         return False
 
 
-def check_output(path: str | Path, inputs: Iterable[str | Path] = ()) -> None:
+def check_output(path: str | Path, inputs: Iterable[str | Path] = (),
+                 new_folder: bool = False) -> None:  # fmt: skip
     """Unwritable unless `path` can be an output: not one of `inputs` (the scene, its mesh
-    files: what the command read), not a folder, in a folder that exists. The one rule every
-    command's output follows, checked before the work starts and again when writing."""
+    files: what the command read), not a folder, in a folder that exists (unless the command
+    makes it: `new_folder`). The one rule every command's output follows, checked before the
+    work starts and again when writing."""
     for source in inputs:
         if same_file(path, source):
             raise Unwritable(f"{path} is an input ({source}), which the output would replace; "
@@ -105,7 +107,7 @@ def check_output(path: str | Path, inputs: Iterable[str | Path] = ()) -> None:
     if os.path.isdir(path):
         raise Unwritable(f"{path} is a directory")
     folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
+    if not new_folder and not os.path.isdir(folder):
         raise Unwritable(f"the folder {folder} does not exist")
 
 

@@ -7,10 +7,12 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 from collections.abc import Callable, Iterable, Iterator
 from typing import TYPE_CHECKING, TextIO
 
@@ -37,29 +39,78 @@ EVEN_SIDES = "pad=ceil(iw/2)*2:ceil(ih/2)*2"
 ANIMATION_EXTENSIONS = (*PILLOW_ANIMATIONS, *VIDEOS)
 
 
+# Frames of one animation: a day at 24 fps for the formats that stream (video, a pattern);
+# those Pillow writes hold every frame, so they are bounded by HELD_BYTES of frames too.
+MAX_FRAMES = 2_073_600
+HELD_BYTES = 1_000_000_000
+# Frames per second every format can time: Pillow's GIF, APNG and WebP store a frame's
+# duration in milliseconds (GIF: centiseconds) in 16 bits, at most 65,535 ms; above 1000 fps
+# a frame lasts under a millisecond, which none of them can say.
+FPS_RANGE = (1000 / 65535, 1000.0)
+MAX_PATTERN_WIDTH = 64  # `%0Nd`: a file name's digits, not a billion-character name
+
+
 class AnimationError(ValueError):
     """An output that cannot be written (no ffmpeg, an unknown extension)."""
 
 
-def frame_times(start: float, frames: int, fps: float) -> list[float]:
-    """Frame k at `start + k / fps` seconds, k = 0 .. frames - 1."""
-    return [start + k / fps for k in range(frames)]
+def frame_times(start: float, frames: int, fps: float) -> Iterator[float]:
+    """Frame k at `start + k / fps` seconds, k = 0 .. frames - 1, made as they are drawn."""
+    return (start + k / fps for k in range(frames))
+
+
+_DIRECTIVE = re.compile(r"%[-+ #0]*(\d*)(?:\.(\d*))?([a-zA-Z%]?)")
 
 
 def is_pattern(path: str) -> bool:
-    """Whether `path` names one file per frame (`frames/%04d.png`)."""
-    try:
-        return "%" in os.path.basename(path) and path % 0 != path % 1
-    except (TypeError, ValueError):
+    """Whether `path` names one file per frame (`frames/%04d.png`); its widths are looked at
+    before it is formatted (`%999999999d` would make a gigabyte string)."""
+    name = os.path.basename(path)
+    if "%" not in name:
         return False
+    for width, precision, _ in _DIRECTIVE.findall(path):
+        if int(width or 0) > MAX_PATTERN_WIDTH or int(precision or 0) > MAX_PATTERN_WIDTH:
+            return True  # a pattern, and check_output says what is wrong with it
+    try:
+        return path % 0 != path % 1
+    except (TypeError, ValueError, OverflowError):
+        return False
+
+
+def check_frames(path: str, frames: int, fps: float, size: tuple[int, int] | None) -> None:
+    """AnimationError unless `frames` at `fps` can be written to `path` (as `check_output`
+    accepts it): within MAX_FRAMES, FPS_RANGE, and for the formats that hold every frame
+    (not video or a pattern), within HELD_BYTES at `size` (None: not known yet)."""
+    low, high = FPS_RANGE
+    if not low <= fps <= high:
+        raise AnimationError(f"--fps {fps:g} is out of range: animations are timed in "
+                             f"milliseconds, {low:.4g} to {high:g} frames per second")
+    if frames > MAX_FRAMES:
+        raise AnimationError(f"{frames:,} frames is over the limit of {MAX_FRAMES:,}")
+    streams = is_pattern(path) or os.path.splitext(path)[1].lower() in VIDEOS
+    if not streams and size is not None:
+        width, height = size
+        held = frames * width * height * 3
+        if held > HELD_BYTES:
+            raise AnimationError(f"{frames:,} frames of {width}x{height} would hold "
+                                 f"{held / 1e9:,.1f} GB (the format keeps every frame until "
+                                 f"the end), over {HELD_BYTES / 1e9:g} GB",
+                                 )  # fmt: skip
 
 
 def check_output(path: str) -> None:
     """AnimationError unless `path` is an animation we can write here: its extension is one
     of ANIMATION_EXTENSIONS (a video needs ffmpeg on PATH), or it is a frame pattern whose
-    extension is an image format."""
+    extension is an image format, whose widths are at most MAX_PATTERN_WIDTH and which
+    makes names of no null byte."""
     suffix = os.path.splitext(path)[1].lower()
+    if "\0" in path:
+        raise AnimationError(f"the output {path!r} has a null byte, which no file name can")
     if is_pattern(path):
+        if any(int(w or 0) > MAX_PATTERN_WIDTH or int(p or 0) > MAX_PATTERN_WIDTH
+               for w, p, _ in _DIRECTIVE.findall(path)):  # fmt: skip
+            raise AnimationError(f"the frame pattern {shown(path)} is wider than "
+                                 f"{MAX_PATTERN_WIDTH} characters a number")
         try:
             image_format(path)
         except ValueError as error:
@@ -161,14 +212,22 @@ def _write_video(frames: Iterable[np.ndarray], path: str, fps: float,
                "-s", f"{width}x{height}", "-r", f"{fps:g}", "-i", "-", "-vf", EVEN_SIDES,
                *options, temporary]  # fmt: skip
     process = subprocess.Popen(command, stdin=subprocess.PIPE, stderr=subprocess.PIPE)
+    # Read all the while: a verbose ffmpeg fills the pipe and would block, and its last
+    # words ("Unknown encoder") are what to show, not our "Broken pipe".
+    said = _Drained(process.stderr)
     try:
         assert process.stdin is not None
-        for frame in _chain(first, iterator):
-            process.stdin.write(frame.tobytes())
-        _, error = process.communicate()
+        try:
+            for frame in _chain(first, iterator):
+                process.stdin.write(frame.tobytes())
+            process.stdin.close()
+        except BrokenPipeError:  # ffmpeg stopped reading: it says why below
+            pass
+        process.wait()
+        said.join()
         if process.returncode != 0:
             raise OSError(f"ffmpeg failed (status {process.returncode}): "
-                          f"{error.decode(errors='replace').strip()[-500:]}")  # fmt: skip
+                          f"{said.text() or 'no message'}")  # fmt: skip
         os.chmod(temporary, new_mode(path))
         os.replace(temporary, path)
     except BaseException:
@@ -179,6 +238,24 @@ def _write_video(frames: Iterable[np.ndarray], path: str, fps: float,
             os.unlink(temporary)
         raise
     return width, height
+
+
+class _Drained(threading.Thread):
+    """A pipe read to its end in a thread, its last KEEP bytes kept."""
+
+    KEEP = 4000
+
+    def __init__(self, pipe: object) -> None:
+        super().__init__(daemon=True)
+        self.pipe, self.tail = pipe, b""
+        self.start()
+
+    def run(self) -> None:
+        for chunk in iter(lambda: self.pipe.read1(4096), b""):
+            self.tail = (self.tail + chunk)[-self.KEEP :]
+
+    def text(self) -> str:
+        return self.tail.decode(errors="replace").strip()[-500:]
 
 
 def _chain(first: np.ndarray, rest: Iterator[np.ndarray]) -> Iterator[np.ndarray]:

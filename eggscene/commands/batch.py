@@ -10,6 +10,7 @@ import contextlib
 import io
 import multiprocessing
 import os
+import signal
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -59,14 +60,49 @@ def run_job(job: Job) -> Done:
     return Done(status, out.getvalue(), err.getvalue())
 
 
+def _worker_signals() -> None:
+    """In each worker: Ctrl+C is the parent's to handle (the terminal sends it to the whole
+    process group, and a worker's KeyboardInterrupt would print a traceback); the parent's
+    SIGTERM ends the worker through SystemExit, so that a write in progress removes its
+    temporary file (`files.write_atomically`) instead of leaving it."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _exit_now)
+
+
+def _exit_now(signum: int, frame: object) -> None:
+    raise SystemExit(128 + signum)
+
+
 def run_batch(jobs: list[Job], workers: int) -> int:
-    """Draw every job with `workers` processes (1: in this one); 0, or 1 if any failed."""
+    """Draw every job with `workers` processes (1: in this one); 0, or 1 if any failed.
+
+    Ctrl+C stops at once: no job is started after it, the workers are ended (what they were
+    writing is removed, never left half-written) and nothing more is printed; then
+    KeyboardInterrupt goes on to the command line (status 130)."""
     if workers <= 1 or len(jobs) == 1:
         results = map(run_job, jobs)
         return _report(results, len(jobs), PROG)
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context) as pool:
-        return _report(pool.map(run_job, jobs), len(jobs), PROG)
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context,
+                               initializer=_worker_signals)  # fmt: skip
+    try:
+        status = _report(pool.map(run_job, jobs), len(jobs), PROG)
+    except KeyboardInterrupt:
+        _stop(pool)
+        raise
+    pool.shutdown()
+    return status
+
+
+def _stop(pool: ProcessPoolExecutor) -> None:
+    """End the workers now (SIGTERM: see `_worker_signals`) and drop the jobs not started."""
+    processes = list(getattr(pool, "_processes", {}).values())  # the executor's own record
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        with contextlib.suppress(OSError, ValueError):
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
 
 
 def _report(results: object, total: int, prog: str) -> int:

@@ -75,11 +75,12 @@ def inputs(scene: Scene, path: str | None = None) -> list[str]:
     return found + sorted({file for shape in scene.shapes() for file in shape.files()})
 
 
-def refuse_output(prog: str, output: str, scene: Scene, path: str | None = None) -> bool:
+def refuse_output(prog: str, output: str, scene: Scene, path: str | None = None,
+                  new_folder: bool = False) -> bool:  # fmt: skip
     """Whether `output` must not be written for `scene` (said on stderr): it is one of the
-    scene's `inputs`, a folder, or in a folder that does not exist."""
+    scene's `inputs`, a folder, or in a folder that does not exist (and is not made)."""
     try:
-        check_output(output, inputs(scene, path))
+        check_output(output, inputs(scene, path), new_folder)
     except Unwritable as error:
         print(f"{prog}: {error.message}", file=sys.stderr)
         return True

@@ -88,17 +88,23 @@ def frame_count(args: argparse.Namespace) -> int | None:
     if args.frames is not None:
         return args.frames
     if args.duration is not None:
-        return max(1, round(args.duration * args.fps))
+        count = args.duration * args.fps  # 1e308 * 1e308 is inf, which round() refuses
+        return max(1, round(count)) if count <= animation.MAX_FRAMES else animation.MAX_FRAMES + 1
     return None
 
 
-def check_output(path: str, frames: int | None) -> str | None:
-    """Why `path` cannot be written (a still's image format, an animation's), or None."""
+def check_output(path: str, frames: int | None, fps: float = 24.0,
+                 size: tuple[int, int] | None = None) -> str | None:  # fmt: skip
+    """Why `path` cannot be written (a still's image format, an animation's format, frame
+    count, rate and memory at `size`), or None: all known before anything is drawn."""
     try:
         if frames is None:
+            if "\0" in path:
+                raise ValueError(f"the output {path!r} has a null byte, which no file name can")
             image_format(path)
         else:
             animation.check_output(path)
+            animation.check_frames(path, frames, fps, size)
     except ValueError as error:
         return str(error)
     return None
@@ -132,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
     if is_batch(args):
         return run_batch(args, frames)
     args.scene = args.scenes[0]
-    problem = check_output(args.output, frames)
+    problem = check_output(args.output, frames, args.fps, args.size)
     if problem is not None:
         args.usage_error(f"argument -o/--output: {problem}")  # exits with status 2
     if same_file(args.output, args.scene):  # the picture would overwrite the scene file
@@ -142,7 +148,13 @@ def run(args: argparse.Namespace) -> int:
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
-    if refuse_output(PROG, args.output, scene, args.scene):  # a mesh file, a folder...
+    pattern = frames is not None and animation.is_pattern(args.output)
+    first = args.output % 0 if pattern else args.output  # a pattern's folder is made
+    if refuse_output(PROG, first, scene, args.scene, new_folder=pattern):  # a mesh file...
+        return 2
+    problem = check_output(args.output, frames, args.fps, args.size or scene.window.size)
+    if problem is not None:  # the frames the scene's own size would hold
+        print(f"{PROG}: {problem}", file=sys.stderr)
         return 2
     return render_scene(scene, args.output, args.size, args.time, frames, args.fps)
 
@@ -152,6 +164,9 @@ def run_batch(args: argparse.Namespace, frames: int | None) -> int:
     from eggscene.commands import batch
 
     outputs = [batch.output_path(args.output, scene, frames) for scene in args.scenes]
+    problem = check_output(outputs[0], frames, args.fps, args.size)
+    if problem is not None:
+        args.usage_error(f"argument -o/--output: {problem}")
     clashes = sorted({shown(o) for o in outputs if outputs.count(o) > 1})
     if clashes:
         args.usage_error(f"argument -o/--output: two scenes would write {', '.join(clashes)}")

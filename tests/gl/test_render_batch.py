@@ -61,3 +61,45 @@ def test_two_scenes_with_one_stem_are_a_usage_error(tmp_path, capsys):
                   "-o", str(tmp_path / "out")])  # fmt: skip
     assert exit_.value.code == 2 and "two scenes would write" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("when", ["early", "writing"])
+def test_ctrl_c_stops_a_batch_at_once_writing_nothing_more(tmp_path, when):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    scenes = []
+    for k in range(8):  # each a GIF of 40 frames: seconds of work in all
+        path = tmp_path / f"s{k}.yaml"
+        shutil.copy(SCENES / "teapot.yaml", path)
+        scenes.append(str(path))
+    out = tmp_path / "out"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "eggscene", "render", *scenes, "-o", f"{out}/", "--jobs", "2",
+         "--frames", "60", "--size", "256x256"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True,
+    )  # fmt: skip
+    deadline = time.monotonic() + 60
+    if when == "early":  # while the workers start (import pyglet, make a context)
+        while not out.exists() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        time.sleep(0.3)
+    while when == "writing" and not (out.exists() and any(out.iterdir())) \
+            and time.monotonic() < deadline:  # fmt: skip
+        time.sleep(0.05)  # the workers have started writing
+    assert process.poll() is None, "the batch ended before Ctrl+C could be tested"
+    os.killpg(process.pid, signal.SIGINT)  # as the terminal does: the whole group
+    start = time.monotonic()
+    _, err = process.communicate(timeout=30)
+    stopped = time.monotonic() - start
+    written = sorted(p.name for p in out.iterdir())
+    time.sleep(1.0)
+    assert sorted(p.name for p in out.iterdir()) == written, "outputs were written after exit"
+    assert process.returncode == 130
+    assert stopped < 3, f"{stopped:.1f} s to stop"
+    assert b"Traceback" not in err, err.decode()
+    assert all(not name.endswith(".tmp") for name in written), written
+    assert len([n for n in written if n.endswith(".gif")]) < len(scenes)

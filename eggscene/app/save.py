@@ -1,5 +1,6 @@
 """`Ctrl+S`: the live light orbits and camera written back into the scene file, changing only
-those numbers (ruamel.yaml's round trip keeps the comments, the order and the flow style).
+those numbers' characters: the edit is made in the text at the places PyYAML gives its nodes
+(a round trip through a YAML library would re-emit flow lists, CRLF and indentation).
 
 No pyglet: the window calls `save(path, loaded_text, controls)` and shows what it returns.
 Angles are written in degrees, rounded to `DECIMALS`; the live controllers are then set to
@@ -9,16 +10,18 @@ exactly what was written, so that the reload the write causes moves nothing.
 from __future__ import annotations
 
 import dataclasses
-import io
 import math
 import os
 import shlex
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+import yaml
+
 from eggscene.app.controllers import CameraOrbit, SceneControls
 from eggscene.app.hud import degrees, signed_degrees
+from eggscene.config.yamltree import MAX_FILE_BYTES
+from eggscene.files import Unreadable, Unwritable, read_regular, write_atomically
 
 DECIMALS = 4  # degrees to 1e-4 (a 0.2 mm step at 100 m) and lengths to 1e-4 units
 
@@ -78,78 +81,219 @@ def set_line(path: Path, found: dict[tuple[object, ...], object]) -> str:
     return shlex.join(words)
 
 
-def _entry(lights: object, name: str, index: int) -> object:
-    """The file's mapping of the light `name` (by its name, else by its place)."""
-    for entry in lights:
-        if isinstance(entry, dict) and entry.get("name") == name:
-            return entry
-    return lights[index]
+class Unsaved(Exception):
+    """Why the values cannot be written into the text in place (`message`)."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message)
+        self.message = message
 
 
-def _mapping_indent(text: str) -> int:
-    """How far the file indents a mapping inside a mapping (2 unless it shows otherwise)."""
-    previous = ""
-    for line in text.splitlines():
-        stripped = line.strip()
-        if not stripped or stripped.startswith("#"):
+def number_text(value: float) -> str:
+    """`value` as YAML 1.1 reads it back as the same number (PyYAML's floats need a dot:
+    `1e-05` would be a string)."""
+    if isinstance(value, int) or float(value).is_integer() and abs(value) < 1e15:
+        return str(int(value))
+    text = repr(float(value))
+    mantissa, e, exponent = text.partition("e")
+    return f"{mantissa if '.' in mantissa else mantissa + '.0'}{e}{exponent}"
+
+
+def _text_of(value: object) -> str:
+    if isinstance(value, list):
+        return "[" + ", ".join(number_text(v) for v in value) + "]"
+    return number_text(value)  # type: ignore[arg-type]
+
+
+def _references(root: yaml.Node) -> dict[int, int]:
+    """How many times each node is reached from `root`: more than once through an alias."""
+    seen: dict[int, int] = {}
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        seen[id(node)] = seen.get(id(node), 0) + 1
+        if seen[id(node)] > 1:
             continue
-        if (
-            previous.endswith(":")
-            and not previous.lstrip().startswith("-")
-            and not previous[:1].isspace()
-        ):
-            width = len(line) - len(line.lstrip())
-            if width and not stripped.startswith("-"):
-                return width
-        previous = line.rstrip()
-    return 2
+        if isinstance(node, yaml.MappingNode):
+            stack.extend(x for pair in node.value for x in pair)
+        elif isinstance(node, yaml.SequenceNode):
+            stack.extend(node.value)
+    return seen
+
+
+class _Editor:
+    """Edits of one text at the places of its YAML nodes; nothing else is touched."""
+
+    def __init__(self, text: str) -> None:
+        self.text = text
+        self.newline = "\r\n" if "\r\n" in text else "\n"
+        try:
+            self.root = yaml.compose(text, Loader=yaml.SafeLoader)
+        except yaml.YAMLError as error:
+            raise Unsaved(f"it does not parse now: {error}") from None
+        self.counts = _references(self.root) if self.root is not None else {}
+        self.edits: list[tuple[int, int, str]] = []
+
+    def shared(self, node: yaml.Node, what: str) -> None:
+        """Unsaved if `node` is reached through an alias too: an edit would change it
+        everywhere the anchor is used."""
+        if self.counts.get(id(node), 0) > 1:
+            raise Unsaved(f"{what} is shared through a YAML anchor (line "
+                          f"{node.start_mark.line + 1}) and would change everywhere it is used")
+
+    def get(self, mapping: yaml.Node, key: str) -> yaml.Node | None:
+        """`key`'s own value in `mapping` (not one a merge key `<<` brings)."""
+        for k, v in mapping.value:
+            if isinstance(k, yaml.ScalarNode) and k.value == key:
+                return v
+        return None
+
+    def replace(self, node: yaml.Node, text: str) -> None:
+        self.edits.append((node.start_mark.index, node.end_mark.index, text))
+
+    def insert(self, mapping: yaml.MappingNode, key: str, text: str) -> None:
+        """`key: text` added to `mapping`, as its first entry, in its style."""
+        if mapping.flow_style:
+            at = mapping.start_mark.index + 1
+            self.edits.append((at, at, f"{key}: {text}" + (", " if mapping.value else "")))
+            return
+        if not mapping.value:
+            raise Unsaved(f"there is no place for {key} in the file's mapping")
+        first = mapping.value[0][0]
+        at = first.start_mark.index
+        self.edits.append((at, at, f"{key}: {text}{self.newline}{' ' * first.start_mark.column}"))
+
+    def append(self, text: str) -> None:
+        end = len(self.text)
+        lead = "" if not self.text or self.text.endswith("\n") else self.newline
+        self.edits.append((end, end, lead + text.replace("\n", self.newline)))
+
+    def result(self) -> str:
+        out, last = self.text, None
+        for start, end, text in sorted(self.edits, reverse=True):
+            if last is not None and end > last:
+                raise Unsaved("two values overlap in the file")
+            out, last = out[:start] + text + out[end:], start
+        return out
+
+
+def _light_entry(editor: _Editor, name: str, index: int) -> yaml.Node:
+    lights = editor.get(editor.root, "lights")
+    if not isinstance(lights, yaml.SequenceNode):
+        raise Unsaved("its lights are not a list here")
+    editor.shared(lights, "lights")
+    for entry in lights.value:
+        if isinstance(entry, yaml.MappingNode):
+            named = editor.get(entry, "name")
+            if isinstance(named, yaml.ScalarNode) and named.value == name:
+                return entry
+    if index < len(lights.value):
+        return lights.value[index]
+    raise Unsaved(f"no light {name!r} in the file")
 
 
 def rewritten(text: str, controls: SceneControls, found: dict[tuple[object, ...], object]) -> str:
-    """`text` (the scene file) with the `found` values put in place; everything else as it was."""
-    from ruamel.yaml import YAML
-    from ruamel.yaml.comments import CommentedMap
-    from ruamel.yaml.util import load_yaml_guess_indent
+    """`text` (the scene file) with the `found` values put in place, character for character
+    everywhere else: line endings, flow and block styles, indentation, comments and quoting
+    stay as written (a key the file did not have is added beside its siblings). A value
+    shared through an anchor is refused (`Unsaved`); one that a merge key `<<` gives is
+    written as this mapping's own key, which overrides the merge here and nowhere else. The
+    result must load as `text` with exactly the `found` values changed, or it is refused."""
+    editor = _Editor(text)
+    if not isinstance(editor.root, yaml.MappingNode):
+        raise Unsaved("it is not a mapping")
+    names = [light.name for light in controls.scene.lights]
+    for keys, value in found.items():
+        place = ".".join(str(k) for k in keys)
+        if keys[0] == "lights":
+            entry = _light_entry(editor, str(keys[1]), names.index(str(keys[1])))
+            editor.shared(entry, f"the light {keys[1]}")
+            orbit = editor.get(entry, "orbit")
+            if not isinstance(orbit, yaml.MappingNode):
+                raise Unsaved(f"{place}: the light has no orbit mapping of its own")
+            editor.shared(orbit, f"{keys[1]}'s orbit")
+            _put(editor, orbit, str(keys[3]), value, place)
+        else:
+            camera = editor.get(editor.root, "camera")
+            if camera is None:
+                editor.append(f"camera:\n  {keys[1]}: {_text_of(value)}\n")
+                continue
+            if not isinstance(camera, yaml.MappingNode):
+                raise Unsaved("its camera is not a mapping")
+            editor.shared(camera, "the camera")
+            _put(editor, camera, str(keys[1]), value, place)
+    out = editor.result()
+    _verify(text, out, controls, found)
+    return out
 
-    _, sequence, offset = load_yaml_guess_indent(text)
-    yaml = YAML()  # round trip
-    yaml.preserve_quotes = True
-    yaml.width = 4096  # never re-wrap a line
-    # The file's own indentation: "  - name: egg" is a sequence of indent 4, its dash at 2
-    yaml.indent(mapping=_mapping_indent(text), sequence=sequence or 2, offset=offset or 0)
-    data = yaml.load(text)
+
+def _put(editor: _Editor, mapping: yaml.MappingNode, key: str, value: object,
+         place: str) -> None:  # fmt: skip
+    node = editor.get(mapping, key)
+    if node is None:
+        editor.insert(mapping, key, _text_of(value))
+        return
+    editor.shared(node, place)
+    items = node.value if isinstance(node, yaml.SequenceNode) else []
+    if isinstance(value, list) and len(items) == len(value) and all(
+            isinstance(x, yaml.ScalarNode) for x in items):  # fmt: skip
+        for item, v in zip(items, value, strict=True):  # each number in its place
+            editor.shared(item, place)
+            editor.replace(item, number_text(v))
+    elif isinstance(node, yaml.ScalarNode) or isinstance(value, list) and node.flow_style:
+        editor.replace(node, _text_of(value))
+    else:
+        raise Unsaved(f"{place} is not written as a number or a list of numbers")
+
+
+def _verify(before: str, after: str, controls: SceneControls,
+            found: dict[tuple[object, ...], object]) -> None:  # fmt: skip
+    """Unsaved unless `after` loads as `before` with exactly the `found` values changed."""
+    expected = yaml.safe_load(before)
     names = [light.name for light in controls.scene.lights]
     for keys, value in found.items():
         if keys[0] == "lights":
-            entry = _entry(data["lights"], keys[1], names.index(keys[1]))
-            orbit = entry.setdefault("orbit", CommentedMap())
-            orbit[keys[3]] = value
+            entries = expected["lights"]
+            entry = next((e for e in entries if isinstance(e, dict)
+                          and e.get("name") == keys[1]), None)  # fmt: skip
+            entry = entries[names.index(str(keys[1]))] if entry is None else entry
+            entry["orbit"][keys[3]] = value
         else:
-            camera = data.setdefault("camera", CommentedMap())
-            if keys[1] in camera and len(camera[keys[1]]) == len(value):
-                for i, v in enumerate(value):  # in place: the sequence keeps its flow style
-                    camera[keys[1]][i] = v
-            else:
-                camera[keys[1]] = value
-    out = io.StringIO()
-    yaml.dump(data, out)
-    return out.getvalue()
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    """Beside the file, then renamed over it (a reader never sees half), its mode kept."""
-    mode = path.stat().st_mode & 0o7777
-    fd, temp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+            expected.setdefault("camera", {})[keys[1]] = value
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(temp, mode)
-        os.replace(temp, path)
-    except BaseException:
-        Path(temp).unlink(missing_ok=True)
-        raise
+        got = yaml.safe_load(after)
+    except yaml.YAMLError:
+        got = None
+    if got != expected:
+        raise Unsaved("the edit would change more than the dragged values")
+
+
+def read_text(path: Path, strict: bool = False) -> str:
+    """The scene file's text as it is on disk, line endings as they are (CRLF stays CRLF, as
+    the edit keeps them), read by the loader's bounded reader; '' if it cannot be read (then
+    Ctrl+S refuses), or with `strict` ValueError (not UTF-8, not a regular file...)."""
+    try:
+        return read_regular(path, MAX_FILE_BYTES, "scene", "").decode("utf-8")
+    except Unreadable as error:
+        if strict:
+            raise ValueError(error.message) from None
+    except UnicodeDecodeError:
+        if strict:
+            raise
+    return ""
+
+
+def writable(path: Path) -> bool:
+    """Whether the user means the file to be written: a write bit in its mode (root may write
+    anything, but a file made read-only says no to everyone) and the system agrees, for the
+    file (through a link: its target) and the folder the new one is made in."""
+    target = Path(os.path.realpath(path))
+    try:
+        mode = target.stat().st_mode
+    except OSError:
+        return False
+    return bool(mode & 0o222) and os.access(target, os.W_OK) and os.access(target.parent,
+                                                                           os.W_OK)
 
 
 def snap(controls: SceneControls, found: dict[tuple[object, ...], object]) -> None:
@@ -182,18 +326,23 @@ def save(path: Path, loaded_text: str, controls: SceneControls) -> Saved:
     if not found:
         return Saved(False, "nothing to save: the orbits and the camera are the file's")
     try:
-        current = path.read_text(encoding="utf-8")
-    except OSError as error:
-        return Saved(False, f"not saved: {error.strerror}: {path}", line)
+        current: str | None = read_text(path, strict=True)
+    except ValueError:  # gone, not UTF-8 now, over the limit: not what was loaded
+        current = None
     if current != loaded_text:
         return Saved(False, f"not saved: {path} changed on disk since it was loaded", line)
-    if not os.access(path, os.W_OK) or not os.access(path.parent, os.W_OK):
+    if not writable(path):
         return Saved(False, f"not saved: {path} is read-only; the same as options on stdout",
                      line)  # fmt: skip
-    text = rewritten(current, controls, found)
     try:
-        _write_atomic(path, text)
-    except OSError as error:
-        return Saved(False, f"not saved: {error.strerror}: {path}", line)
+        text = rewritten(current, controls, found)
+    except Unsaved as error:
+        return Saved(False, f"not saved: {error.message}; the same as options on stdout",
+                     line)  # fmt: skip
+    try:
+        write_atomically(path, lambda f: f.write(text.encode("utf-8")))
+    except (OSError, Unwritable) as error:
+        reason = getattr(error, "strerror", None) or getattr(error, "message", str(error))
+        return Saved(False, f"not saved: {reason}: {path}", line)
     snap(controls, found)
     return Saved(True, f"saved {len(found)} value(s) to {path}", line, text)

@@ -542,11 +542,8 @@ class SceneWindow(pyglet.window.Window):
 
 
 def _read_text(path: Path) -> str:
-    """The scene file's text as it is now ('' if it cannot be read: Ctrl+S then refuses)."""
-    try:
-        return path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        return ""
+    """The scene file's text as it is now, as Ctrl+S reads it ('' if it cannot be read)."""
+    return save.read_text(path)
 
 
 def refresh_interval(window: pyglet.window.Window) -> float:

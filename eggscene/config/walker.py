@@ -51,6 +51,12 @@ def _join(path: str, key: str) -> str:
     return f"{path}.{key}" if path else key
 
 
+def _made_by_override(node: Node) -> bool:
+    """Whether `node` was made by a `--set` (its place is the override's, `overrides.label`),
+    not read from the file."""
+    return str(getattr(node.start_mark, "name", "")).startswith("--set ")
+
+
 class _Checks:
     """What a table's check sees of one mapping (`eggscene.scene.fields.Checks`)."""
 
@@ -346,8 +352,16 @@ class Walker:
                          f"{describe(node)}", "e.g. materials: {white: {diffuse: [1, 1, 1]}}")
             return ()
         seen: dict[str, Node] = {}
-        for key, value in yamltree.mapping_items(node, self.r.merge_error(path)):
+        items = list(yamltree.mapping_items(node, self.r.merge_error(path)))
+        for key, value in items:
             name = key.value if isinstance(key, ScalarNode) else None
+            if name and _made_by_override(key):  # as in a list: --set names what exists
+                names = [k.value for k, _ in items
+                         if isinstance(k, ScalarNode) and not _made_by_override(k)]  # fmt: skip
+                self.r.error(key, _join(path, name), f"no {table.name} named {name!r}",
+                             f"the file's are {listing(names)}" if names else
+                             f"the file names no {table.name}s")  # fmt: skip
+                continue
             if not name:
                 self.r.error(key, path, f"a {table.name} name must be a plain string",
                              "e.g. white_shiny")

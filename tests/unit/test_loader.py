@@ -725,3 +725,15 @@ def test_a_list_as_a_key_in_a_merged_mapping_is_a_problem_not_a_crash():
     assert only_problem("camera: {<<: {[1]: 2}, fov_y: 3}\n") == (
         "s.yaml:1:15: camera: a key must be a plain name (e.g. color: [1, 1, 1])"
     )
+
+
+def test_an_unknown_name_in_a_set_of_a_named_mapping_is_an_error():
+    scene = Path(__file__).resolve().parents[2] / "scenes" / "two_lights.yaml"
+    with pytest.raises(SceneError) as caught:
+        load_scene(scene, overrides=["materials.nosuch.shininess=30"])
+    (problem,) = caught.value.problems
+    assert problem.file == "--set materials.nosuch.shininess=30"
+    assert problem.message == "no material named 'nosuch'"
+    assert "white_shiny" in problem.hint
+    shiny = load_scene(scene, overrides=["materials.white_shiny.shininess=30"])
+    assert shiny.objects[0].material.shininess == 30

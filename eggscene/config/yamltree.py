@@ -77,11 +77,16 @@ def compose(text: str, file: str) -> Node | None:
         root = yaml.compose(text, Loader=Loader)
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
+        hint = _syntax_hint(error)
+        unclosed = "flow" in (error.context or "") and "<stream end>" in (error.problem or "")
+        if unclosed and error.context_mark is not None:  # the file's end says nothing: the
+            mark = error.context_mark  # bracket opened there and never closed does
+            hint = "this bracket is never closed: close it where its list or mapping ends"
         place = Place(file, mark.line + 1, mark.column + 1) if mark else Place(file, None, None)
         what = error.problem or str(error)
         if error.context:
             what = f"{error.context}, {what}"
-        raise TreeError(place, f"YAML syntax error: {what}", _syntax_hint(error)) from None
+        raise TreeError(place, f"YAML syntax error: {what}", hint) from None
     except yaml.reader.ReaderError as error:  # a character YAML forbids; no mark, a position
         place = place_at(text, error.position, file)
         raise TreeError(

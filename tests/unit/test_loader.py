@@ -737,3 +737,12 @@ def test_an_unknown_name_in_a_set_of_a_named_mapping_is_an_error():
     assert "white_shiny" in problem.hint
     shiny = load_scene(scene, overrides=["materials.white_shiny.shininess=30"])
     assert shiny.objects[0].material.shininess == 30
+
+
+def test_a_bracket_never_closed_is_placed_at_the_bracket_not_the_files_end():
+    text = "title: x\nlights: [{name: a, color: [1, 1, 0]\n\n\n# more lines\n\n"
+    with pytest.raises(SceneError) as caught:
+        load_scene_text(text, "s.yaml")
+    (problem,) = caught.value.problems
+    assert (problem.line, problem.column) == (2, 10)  # the `{`, not line 7
+    assert "never closed" in problem.hint

@@ -367,7 +367,7 @@ def test_three_mistakes_give_three_located_messages():
 
 def test_yaml_syntax_error_names_line_and_column():
     message = only_problem("lights:\n  - {name: a\n")
-    assert message.startswith("s.yaml:3:1: YAML syntax error")
+    assert message.startswith("s.yaml:2:5: YAML syntax error")  # the `{` never closed
 
 
 def test_empty_file_and_not_a_mapping():

@@ -94,7 +94,7 @@ ERRORS = """\
 Every problem in a file is reported in one run, each as
 `FILE:LINE:COLUMN: KEY.PATH: what is wrong (hint)`, for example
 
-    bad.yaml:1:17: camera.fov_y: 0 is out of range (must be > 0 and < 180)
+    bad.yaml:1:17: camera.fov_y: 0 is out of range (must be >= 0.112 and < 180)
     bad.yaml:2:11: lights[0].colour: unknown key (did you mean 'color'?)
 
 `--set KEY.PATH=VALUE` (on `check`, `render` and `run`) sets any key from the command line;

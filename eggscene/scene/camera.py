@@ -6,12 +6,19 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from eggscene.options import Vec3
+from eggscene.options import WINDOW_SIZES, Vec3
 from eggscene.scene.control import CONTROL, Control
 from eggscene.scene.fields import VEC3, Checks, Field, Number, Section, Table
 
 if TYPE_CHECKING:
     import numpy as np
+
+
+# The narrowest field of view, degrees: a pixel of the largest image (WINDOW_SIZES' 8192)
+# must span more than float32's resolution of the eye-space coordinates the GPU projects
+# (2**-23 of their size, both ends): below it the picture breaks up (at 1e-8 degrees half of
+# it is black) while the float64 reference still draws it whole.
+MIN_FOV_Y = round(math.degrees(2 * 2**-23 * WINDOW_SIZES[1]), 3)
 
 
 @dataclass(frozen=True)
@@ -91,8 +98,9 @@ CAMERA = Table(
         Field("eye", VEC3, "where the camera is, world space"),
         Field("target", VEC3, "the point it looks at, world space"),
         Field("up", VEC3, "the direction that is up on the screen; not along eye - target"),
-        Field("fov_y", Number(low=0.0, high=180.0, low_open=True, high_open=True,
-                              unit="degrees"), "the vertical field of view"),
+        Field("fov_y", Number(low=MIN_FOV_Y, high=180.0, high_open=True, unit="degrees"),
+              f"the vertical field of view; at least {MIN_FOV_Y:g}, where a pixel of the "
+              "largest image still spans more than float32 can resolve"),
         Field("near", Number(low=0.0, low_open=True), "the near clipping plane's distance"),
         Field("far", Number(low=0.0, low_open=True), "the far clipping plane's distance, > near"),
         Field("control", Section(lambda: CONTROL),

@@ -27,7 +27,7 @@ def test_every_key_has_a_row_with_its_default_and_range():
         for f in table.fields:
             row = next(line for line in section.splitlines() if line.startswith(f"| `{f.key}` |"))
             assert f.doc.replace("|", "\\|") in row, (table.name, f.key)
-    assert "| `fov_y` | number | > 0 and < 180, degrees | `70` |" in text
+    assert "| `fov_y` | number | >= 0.112 and < 180, degrees | `70` |" in text
     assert "| `resolution` | integer | >= 4 and <= 2048 | `64` |" in text  # the egg's
     assert "| `resolution` | integer | >= 2 and <= 256 | `8` |" in text  # the teapot's
 

@@ -224,7 +224,7 @@ def test_duplicate_material_names_are_reported():
         ),
         ("window: {size: [800]}", "s.yaml:1:16: window.size: expected a list of 2 numbers"),
         ("window: {background: [2, 0, 0]}", "s.yaml:1:23: window.background[0]: 2 is out of"),
-        ("camera: {fov_y: 180}", "s.yaml:1:17: camera.fov_y: 180 is out of range (must be > 0"),
+        ("camera: {fov_y: 180}", "s.yaml:1:17: camera.fov_y: 180 is out of range (must be >="),
         ("camera: {near: 0}", "s.yaml:1:16: camera.near: 0 is out of range (must be > 0)"),
         ("camera: {near: 5, far: 2}", "s.yaml:1:24: camera.far: far (2) must be greater than"),
         ("camera: {up: [0, 0, 1]}", "s.yaml:1:14: camera.up: up is parallel to the view"),

@@ -54,3 +54,16 @@ def test_light_world_position_and_enabled():
 def test_attenuation_factor_of_the_exercise():
     assert Attenuation(1, 0.05, 0.001).factor(10) == pytest.approx(1 / 1.6)
     assert Attenuation().is_none and not Attenuation(1, 0.05, 0).is_none
+
+
+def test_a_field_of_view_too_narrow_for_float32_is_refused():
+    from eggscene import SceneError, load_scene_text
+    from eggscene.scene.camera import MIN_FOV_Y
+
+    # a pixel of an 8192-pixel image at the narrowest field of view: twice float32's epsilon
+    assert math.radians(MIN_FOV_Y) / 8192 >= 2 * 2**-23
+    for fov in ("1e-10", "1e-320", "0.1"):
+        with pytest.raises(SceneError, match=r"camera.fov_y: .* is out of range"):
+            load_scene_text(f"camera: {{fov_y: {fov}}}\nlights: []\n", "s.yaml")
+    scene = load_scene_text(f"camera: {{fov_y: {MIN_FOV_Y}}}\nlights: []\n", "s.yaml")
+    assert scene.camera.fov_y == pytest.approx(math.radians(MIN_FOV_Y))

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from collections.abc import Callable
 
@@ -107,7 +108,7 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
     gpu_pixels = [None if image is None else image[y, x] for x, y in args.pixels]
     if args.json:
         document = [to_json(e, scene, g) for e, g in zip(explanations, gpu_pixels, strict=True)]
-        print(json.dumps(document, indent=2))
+        print(json.dumps(strict_json(document), indent=2, allow_nan=False))
     else:
         print("\n\n".join(to_text(e, scene, args.time, g)
                           for e, g in zip(explanations, gpu_pixels, strict=True)))  # fmt: skip
@@ -131,6 +132,18 @@ def _gpu(draw: GpuImage, scene, size: tuple[int, int], time: float) -> np.ndarra
 
 
 # --- the JSON form ----------------------------------------------------------------------------
+
+
+def strict_json(value: object) -> object:
+    """`value` with every non-finite number as null: JSON has no NaN or Infinity (Python's
+    json writes them, and strict parsers refuse the document)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: strict_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [strict_json(v) for v in value]
+    return value
 
 
 def _list(a) -> list | None:

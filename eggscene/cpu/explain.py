@@ -163,25 +163,51 @@ def _interior(
     a `window` (what `drawn` rasterised), computed inside it only (False outside), which is
     the whole frame's answer at least INTERIOR_REACH pixels inside its border."""
     width, height = drawn.size
-    frags = drawn.fragments
-    item = np.full(width * height, -1, dtype=np.int64)
-    depth = np.full(width * height, np.inf)
-    if drawn.items:
-        corners = drawn.triangles[frags.triangle]
-        point = np.sum(frags.weights[:, :, None] * drawn.positions[corners], axis=1)
-        item[frags.pixel] = drawn.triangle_item[frags.triangle]
-        depth[frags.pixel] = -point[:, 2]
-    item_2d = item.reshape(height, width)[::-1]
-    depth_2d = depth.reshape(height, width)[::-1]
-    footprint = 2 * np.tan(scene.camera.fov_y / 2) / height
     if window is None:
-        return reference.interior_mask(item_2d, depth_2d, footprint), item_2d
-    x0, y0, x1, y1 = window  # rows counted from the bottom: top-first rows height - y1 ..
-    rows = slice(height - y1, height - y0)
-    interior = np.zeros((height, width), dtype=bool)
-    interior[rows, x0:x1] = reference.interior_mask(item_2d[rows, x0:x1],
-                                                    depth_2d[rows, x0:x1], footprint)  # fmt: skip
-    return interior, item_2d
+        window = (0, 0, width, height)
+        whole = True
+    else:
+        whole = False
+    # Arrays of the window only (rows counted from the bottom), not of the frame: at
+    # 8192 x 8192 the frame's would be 1.2 GB for the 7 x 7 pixels around one explained.
+    x0, y0, x1, y1 = window
+    w, h = x1 - x0, y1 - y0
+    frags = drawn.fragments
+    item = np.full(w * h, -1, dtype=np.int64)
+    depth = np.full(w * h, np.inf)
+    if drawn.items:
+        y, x = np.divmod(frags.pixel, width)
+        inside = (x >= x0) & (x < x1) & (y >= y0) & (y < y1)
+        local = (y[inside] - y0) * w + (x[inside] - x0)
+        triangles = frags.triangle[inside]
+        corners = drawn.triangles[triangles]
+        point = np.sum(frags.weights[inside][:, :, None] * drawn.positions[corners], axis=1)
+        item[local] = drawn.triangle_item[triangles]
+        depth[local] = -point[:, 2]
+    item_2d = item.reshape(h, w)[::-1]  # top row first
+    depth_2d = depth.reshape(h, w)[::-1]
+    footprint = 2 * np.tan(scene.camera.fov_y / 2) / height
+    mask = reference.interior_mask(item_2d, depth_2d, footprint)
+    if whole:
+        return mask, item_2d
+    return _InWindow(mask, window, height), item_2d
+
+
+class _InWindow:
+    """An interior mask computed in a window, indexed [y, x] as the frame's (top-left
+    origin; False outside the window)."""
+
+    def __init__(self, mask: np.ndarray, window: tuple[int, int, int, int], height: int
+                 ) -> None:  # fmt: skip
+        self.mask, self.window, self.height = mask, window, height
+
+    def __getitem__(self, at: tuple[int, int]) -> bool:
+        y, x = at
+        x0, y0, x1, y1 = self.window
+        row = y - (self.height - y1)  # the window's top row is the frame's height - y1
+        if not (0 <= row < self.mask.shape[0] and x0 <= x < x1):
+            return False
+        return bool(self.mask[row, x - x0])
 
 
 def _explain_one(

@@ -133,10 +133,13 @@ def rasterize(
         axis=1,
     )
 
-    zbuf = np.full(width * height, np.inf)
-    owner = np.full(width * height, -1, dtype=np.int64)
-    best_weights = np.zeros((width * height, 3))
-    best_edge = np.zeros(width * height)
+    # Buffers of the window's pixels only: the viewport's would be 48 bytes a pixel (3.2 GB
+    # at 8192 x 8192) for explain's 7 x 7.
+    ww, wh = max(x1 - x0, 0), max(y1 - y0, 0)
+    zbuf = np.full(ww * wh, np.inf)
+    owner = np.full(ww * wh, -1, dtype=np.int64)
+    best_weights = np.zeros((ww * wh, 3))
+    best_edge = np.zeros(ww * wh)
 
     for chunk in _chunks(counts, CHUNK_CANDIDATES):
         c = counts[chunk]
@@ -161,7 +164,7 @@ def rasterize(
         if not inside.any():
             continue
         t, px, py, b, depth = t[inside], px[inside], py[inside], b[inside], depth[inside]
-        pix = py * width + px
+        pix = (py - y0) * ww + (px - x0)  # in the window's buffers
 
         # Nearest per pixel inside the chunk; ties to the earlier triangle, as GL_LESS does.
         order = np.lexsort((t, depth, pix))
@@ -180,9 +183,10 @@ def rasterize(
         best_edge[pix] = np.min(b * (np.abs(area[t])[:, None] / edge_len[t]), axis=1)
 
     covered = np.flatnonzero(owner >= 0)
+    ly, lx = np.divmod(covered, max(ww, 1))
     return Fragments(
         size=(width, height),
-        pixel=covered,
+        pixel=(ly + y0) * width + (lx + x0),  # the viewport's flat index, ascending as before
         triangle=tri_ids[owner[covered]],
         weights=best_weights[covered],
         depth=zbuf[covered],

@@ -229,12 +229,15 @@ def shade_terms(
             d = np.zeros(len(p))
         else:
             to_light = np.asarray(light.position, dtype=np.float64) - p  # eye space
-            d = np.linalg.norm(to_light, axis=1)
-            l_dir = to_light / np.where(d > 0, d, 1.0)[:, None]
+            d, l_dir = _direction_and_length(to_light)
         a = light.attenuation
         # The shader's floor (lights_pars.glsl, the same constant): with constant 0 and the
-        # light at the point, att is 1e6, not inf, so that att * 0 is 0, not NaN.
-        denominator = a.constant + a.linear * d + a.quadratic * d * d
+        # light at the point, att is 1e6, not inf, so that att * 0 is 0, not NaN. A term whose
+        # coefficient is 0 is 0 at any distance (0 * d * d would be NaN once d * d is inf).
+        with np.errstate(over="ignore"):
+            none = np.zeros_like(d)
+            denominator = (a.constant + (a.linear * d if a.linear else none)
+                           + (a.quadratic * d * d if a.quadratic else none))  # fmt: skip
         att = 1.0 / np.maximum(denominator, MIN_ATTENUATION_DENOMINATOR)[:, None]
         spot = spot_factor(light, l_dir)[:, None]
         n_dot_l = np.einsum("ij,ij->i", n, l_dir)
@@ -613,6 +616,19 @@ def interior_mask(
         for dx in (-1, 0, 1):
             near_jump |= pad_jump[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w]
     return same & ~near_jump
+
+
+def _direction_and_length(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(|v|, v / |v|) per row, without overflow: scaled by the largest component first, as
+    the shader's `direction_and_length` (safe_math.glsl), so that a light 1e300 away is that
+    far in the direction it is, not at an infinite distance with L = 0 (0 for v = 0)."""
+    scale = np.max(np.abs(v), axis=1)
+    safe = np.where(scale > 0, scale, 1.0)
+    u = v / safe[:, None]
+    length = np.linalg.norm(u, axis=1)
+    with np.errstate(over="ignore"):
+        d = scale * length
+    return d, u / np.where(length > 0, length, 1.0)[:, None]
 
 
 def _normalize(v: np.ndarray) -> np.ndarray:

@@ -54,3 +54,48 @@ def test_the_window_spares_the_interior_tests_reach():
     assert explaining.window_around([(10, 20)], (64, 48)) == (7, 24, 14, 31)
     assert explaining.window_around([(0, 0)], (64, 48)) == (0, 44, 4, 48)
     assert explaining.window_around([(5, 5), (60, 40)], (64, 48)) == (2, 4, 64, 46)
+
+
+def test_a_light_far_away_gives_finite_terms_and_strict_json(capsys):
+    import json
+
+    from eggscene.cli import main
+
+    teapot = str(Path(__file__).resolve().parents[2] / "scenes" / "teapot.yaml")
+    sets = ["--set", "lights[0].position=[1e300, 1e300, 1e300]"]
+    for attenuation in ("{constant: 1, linear: 0.05, quadratic: 0.001}",
+                        "{constant: 1, linear: 0, quadratic: 0}"):  # fmt: skip
+        args = ["explain", teapot, "--pixel", "400,400", "--no-gpu", "--json", *sets,
+                "--set", f"lights[0].attenuation={attenuation}"]  # fmt: skip
+        assert main(args) == 0
+        out = capsys.readouterr().out
+
+        def refuse(name: str) -> None:
+            raise AssertionError(f"{name} is not JSON")
+
+        (pixel,) = json.loads(out, parse_constant=refuse)
+        (light,) = pixel["lights"]
+        assert light["L"] == pytest.approx([3**-0.5] * 3)  # towards it, not 0
+        assert light["distance"] == pytest.approx(3**0.5 * 1e300)
+        assert 0 <= light["attenuation"] <= 1
+        assert all(0 <= c <= 1 for c in pixel["clamped"])
+
+
+def test_strict_json_has_no_nan_or_infinity():
+    from eggscene.commands.explain import strict_json
+
+    assert strict_json({"a": [float("nan"), 1.0, float("inf")], "b": (2.0,)}) == {
+        "a": [None, 1.0, None], "b": [2.0]}
+
+
+def test_explain_memory_follows_the_window_not_the_frame():
+    import tracemalloc
+
+    scene = load_scene(Path(__file__).resolve().parents[2] / "scenes" / "teapot.yaml")
+    explaining.explain(scene, [(10, 10)], (64, 64))  # imports and caches out of the count
+    tracemalloc.start()
+    (e,) = explaining.explain(scene, [(4096, 4096)], (8192, 8192))
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert e.sample is not None
+    assert peak < 50e6, peak  # measured 1.3 MB; the frame's buffers were 3.3 GB

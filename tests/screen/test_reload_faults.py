@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -135,4 +136,37 @@ def test_faults_keep_the_last_good_scene_and_the_dragged_light(
         "the good file reloaded, the blue light still dragged",
         timeout=5,
     )
+    app.alive()
+
+
+COSTLY_OBJECT = """
+  - name: torus
+    shape: parametric
+    x: "(3 + cos(2*pi*v)) * cos(2*pi*u)"
+    y: "sin(2*pi*v)"
+    z: "(3 + cos(2*pi*v)) * sin(2*pi*u)"
+    resolution: 2048
+    position: [30, 0, 0]
+"""
+
+
+def test_a_costly_surface_saved_over_the_scene_does_not_stop_the_frames(
+    start_app: Callable[..., App], scene_copy: Path
+):
+    """Its mesh (4.2 M vertices, seconds to build) is built off the UI thread: meanwhile a
+    drag still moves the light on screen, and the scene reloads when the mesh is ready."""
+    app = start_app()
+    good = scene_copy.read_text()
+    start = app.grab()
+    reloads = app.stdout().count("reloaded")
+    marker = "\nlights:\n"
+    assert good.count(marker) == 1
+    _put(scene_copy, good.replace(marker, COSTLY_OBJECT + marker).encode())
+    time.sleep(0.6)  # the reload thread has seen the change and is building
+    app.drag(1, 120, 0)
+    app.wait_for(lambda image: not np.array_equal(image, start), "the drag while building",
+                 timeout=2)  # fmt: skip
+    assert app.stdout().count("reloaded") == reloads, "the mesh was built too fast to tell"
+    app.wait_for(lambda image: app.stdout().count("reloaded") > reloads, "the reload",
+                 timeout=90, settled=False)  # fmt: skip
     app.alive()

@@ -81,7 +81,7 @@ def compose(text: str, file: str) -> Node | None:
         unclosed = "flow" in (error.context or "") and "<stream end>" in (error.problem or "")
         if unclosed and error.context_mark is not None:  # the file's end says nothing: the
             mark = error.context_mark  # bracket opened there and never closed does
-            hint = "this bracket is never closed: close it where its list or mapping ends"
+            hint = "this bracket is never closed"
         place = Place(file, mark.line + 1, mark.column + 1) if mark else Place(file, None, None)
         what = error.problem or str(error)
         if error.context:

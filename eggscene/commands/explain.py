@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from collections.abc import Callable
 
@@ -20,12 +21,16 @@ from eggscene.commands.common import (
     add_scene_argument,
     finite_float,
     guarded_gl,
+    inputs,
     load_or_report,
     output_image,
     parse_size,
+    refuse_output,
 )
+from eggscene.commands.explain_plot import plot_available
 from eggscene.cpu.explain import explain, number, vector
 from eggscene.cpu.formula import TERMS, UNLIT
+from eggscene.files import Unwritable
 from eggscene.scene.formula import attenuation
 from eggscene.shading import lights as light_table
 from eggscene.shading import materials as material_table
@@ -83,9 +88,13 @@ def gpu_image(scene, size: tuple[int, int], time: float) -> np.ndarray:
 
 def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
     """Explain the pixels; `gpu` replaces `gpu_image` (tests without GL)."""
+    if args.plot and not plot_available(PROG):  # before any work, not a traceback after it
+        return 2
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
+    if args.plot and refuse_output(PROG, args.plot, scene, args.scene):
+        return 2
     size = args.size or tuple(scene.window.size)
     width, height = size
     for x, y in args.pixels:
@@ -102,7 +111,7 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
     gpu_pixels = [None if image is None else image[y, x] for x, y in args.pixels]
     if args.json:
         document = [to_json(e, scene, g) for e, g in zip(explanations, gpu_pixels, strict=True)]
-        print(json.dumps(document, indent=2))
+        print(json.dumps(strict_json(document), indent=2, allow_nan=False))
     else:
         print("\n\n".join(to_text(e, scene, args.time, g)
                           for e, g in zip(explanations, gpu_pixels, strict=True)))  # fmt: skip
@@ -110,8 +119,8 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
         from eggscene.commands.explain_plot import plot
 
         try:
-            plot(image, scene, explanations, args.plot)
-        except (OSError, ValueError) as error:
+            plot(image, scene, explanations, args.plot, inputs(scene, args.scene))
+        except (OSError, ValueError, Unwritable) as error:
             print(f"{PROG}: cannot write {args.plot}: {error}", file=sys.stderr)
             return 1
         print(f"{args.plot}: {width}x{height}, {len(explanations)} pixel(s) marked",
@@ -126,6 +135,18 @@ def _gpu(draw: GpuImage, scene, size: tuple[int, int], time: float) -> np.ndarra
 
 
 # --- the JSON form ----------------------------------------------------------------------------
+
+
+def strict_json(value: object) -> object:
+    """`value` with every non-finite number as null: JSON has no NaN or Infinity (Python's
+    json writes them, and strict parsers refuse the document)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: strict_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [strict_json(v) for v in value]
+    return value
 
 
 def _list(a) -> list | None:

@@ -10,7 +10,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from eggscene.commands.common import load_or_report, same_file, write_atomically
+from eggscene.commands.common import load_or_report
+from eggscene.files import Unwritable, same_file, write_atomically
 
 PROG = "eggscene export"
 
@@ -29,6 +30,9 @@ def run(args: argparse.Namespace) -> int:
     data = page_html(scene).encode("utf-8")
     try:
         write_atomically(args.output, lambda f: f.write(data))
+    except Unwritable as error:
+        print(f"{PROG}: cannot write {args.output}: {error.message}", file=sys.stderr)
+        return 2
     except OSError as error:
         print(f"{PROG}: cannot write {args.output}: {error.strerror or error}", file=sys.stderr)
         return 1

@@ -13,8 +13,10 @@ import argparse
 import dataclasses
 import sys
 
-from eggscene.commands.common import load_or_report, same_file, shown, write_atomically
+from eggscene.commands.common import load_or_report
+from eggscene.config.loader import shown
 from eggscene.export import gl1, shapes
+from eggscene.files import Unwritable, same_file, write_atomically
 
 PROGRAMS = ("c", "py")  # the suffixes of the programs `eggscene export` writes
 PROG = "eggscene export"
@@ -62,6 +64,9 @@ def run(args: argparse.Namespace, kind: str) -> int:
     text = writer(kind).write(program, args.output)
     try:
         write_atomically(args.output, lambda f: f.write(text.encode("utf-8")))
+    except Unwritable as error:
+        print(f"{PROG}: cannot write {shown(args.output)}: {error.message}", file=sys.stderr)
+        return 2
     except OSError as error:
         print(f"{PROG}: cannot write {shown(args.output)}: {error.strerror or error}",
               file=sys.stderr)  # fmt: skip

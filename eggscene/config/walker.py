@@ -20,7 +20,7 @@ from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from eggscene.config import formulas, yamltree
 from eggscene.config.budget import MeshBudget
 from eggscene.config.readers import Validator, describe, fmt, given_names
-from eggscene.errors import listing
+from eggscene.errors import Problem, listing
 from eggscene.scene import Scene
 from eggscene.scene.fields import (
     Choice,
@@ -51,6 +51,12 @@ def _join(path: str, key: str) -> str:
     return f"{path}.{key}" if path else key
 
 
+def _made_by_override(node: Node) -> bool:
+    """Whether `node` was made by a `--set` (its place is the override's, `overrides.label`),
+    not read from the file."""
+    return str(getattr(node.start_mark, "name", "")).startswith("--set ")
+
+
 class _Checks:
     """What a table's check sees of one mapping (`eggscene.scene.fields.Checks`)."""
 
@@ -72,6 +78,19 @@ class _Checks:
 
     def warn(self, key: str | None, message: str, hint: str | None = None) -> None:
         self.walker.r.warn(*self._at(key), message, hint)
+
+    def error_in(self, key: str, item: int | None, offset: int, message: str,
+                 hint: str | None = None) -> None:  # fmt: skip
+        node, path = self._at(key)
+        if item is not None and isinstance(node, SequenceNode) and item < len(node.value):
+            node, path = node.value[item], f"{path}[{item}]"
+        if not isinstance(node, ScalarNode):
+            self.walker.r.error(node, path, message, hint)
+            return
+        r = self.walker.r
+        line, column = formulas.place_in(node, offset, r.file)
+        r.problems.append(Problem(yamltree.place_of(node, r.file).file, line, column, path,
+                                  message, hint))  # fmt: skip
 
     def section(self, key: str) -> Any:
         return self.walker.top.get(key)
@@ -333,8 +352,16 @@ class Walker:
                          f"{describe(node)}", "e.g. materials: {white: {diffuse: [1, 1, 1]}}")
             return ()
         seen: dict[str, Node] = {}
-        for key, value in yamltree.mapping_items(node, self.r.merge_error(path)):
+        items = list(yamltree.mapping_items(node, self.r.merge_error(path)))
+        for key, value in items:
             name = key.value if isinstance(key, ScalarNode) else None
+            if name and _made_by_override(key):  # as in a list: --set names what exists
+                names = [k.value for k, _ in items
+                         if isinstance(k, ScalarNode) and not _made_by_override(k)]  # fmt: skip
+                self.r.error(key, _join(path, name), f"no {table.name} named {name!r}",
+                             f"the file's are {listing(names)}" if names else
+                             f"the file names no {table.name}s")  # fmt: skip
+                continue
             if not name:
                 self.r.error(key, path, f"a {table.name} name must be a plain string",
                              "e.g. white_shiny")

@@ -278,8 +278,14 @@ def reflectances(material: Material, lighting: Lighting) -> SimpleNamespace:
 def attenuation(a: Attenuation, d: np.ndarray) -> np.ndarray:
     """att (`scene.formula.attenuation`) at the distances `d` (N,), as `lights_pars.glsl`'s
     attenuation(): the denominator at least MIN_ATTENUATION_DENOMINATOR, so that with
-    constant 0 and the light at the point att is 1e6, not inf (att * 0 is then 0, not NaN)."""
-    denominator = a.constant + a.linear * d + a.quadratic * d * d
+    constant 0 and the light at the point att is 1e6, not inf (att * 0 is then 0, not NaN).
+    A term whose coefficient is 0 is 0 at any distance (0 * d * d would be NaN once d * d is
+    inf)."""
+    d = np.asarray(d, dtype=np.float64)
+    with np.errstate(over="ignore"):
+        none = np.zeros_like(d)
+        denominator = (a.constant + (a.linear * d if a.linear else none)
+                       + (a.quadratic * d * d if a.quadratic else none))  # fmt: skip
     return 1.0 / np.maximum(denominator, MIN_ATTENUATION_DENOMINATOR)
 
 
@@ -314,8 +320,7 @@ def shade_terms(
             d = np.zeros(len(p))
         else:
             to_light = np.asarray(light.position, dtype=np.float64) - p  # eye space
-            d = np.linalg.norm(to_light, axis=1)
-            l_dir = to_light / np.where(d > 0, d, 1.0)[:, None]
+            d, l_dir = _direction_and_length(to_light)
         att = attenuation(light.attenuation, d)[:, None]
         spot = spot_factor(light, l_dir)[:, None]
         n_dot_l = np.einsum("ij,ij->i", n, l_dir)
@@ -359,6 +364,19 @@ def spot_factor(light: EyeLight, l_dir: np.ndarray) -> np.ndarray:
     inside = c >= np.cos(light.cutoff)
     # numpy's 0.0 ** 0 is 1, as OpenGL's; c >= cos(cutoff) >= 0 inside (cutoff <= 90)
     return np.where(inside, np.power(np.clip(c, 0.0, 1.0), light.exponent), 0.0)
+
+
+def _direction_and_length(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(|v|, v / |v|) per row, without overflow: scaled by the largest component first, as
+    the shader's `direction_and_length` (safe_math.glsl), so that a light 1e300 away is that
+    far in the direction it is, not at an infinite distance with L = 0 (0 for v = 0)."""
+    scale = np.max(np.abs(v), axis=1)
+    safe = np.where(scale > 0, scale, 1.0)
+    u = v / safe[:, None]
+    length = np.linalg.norm(u, axis=1)
+    with np.errstate(over="ignore"):
+        d = scale * length
+    return d, u / np.where(length > 0, length, 1.0)[:, None]
 
 
 def _normalize(v: np.ndarray) -> np.ndarray:

@@ -224,7 +224,7 @@ def test_duplicate_material_names_are_reported():
         ),
         ("window: {size: [800]}", "s.yaml:1:16: window.size: expected a list of 2 numbers"),
         ("window: {background: [2, 0, 0]}", "s.yaml:1:23: window.background[0]: 2 is out of"),
-        ("camera: {fov_y: 180}", "s.yaml:1:17: camera.fov_y: 180 is out of range (must be > 0"),
+        ("camera: {fov_y: 180}", "s.yaml:1:17: camera.fov_y: 180 is out of range (must be >="),
         ("camera: {near: 0}", "s.yaml:1:16: camera.near: 0 is out of range (must be > 0)"),
         ("camera: {near: 5, far: 2}", "s.yaml:1:24: camera.far: far (2) must be greater than"),
         ("camera: {up: [0, 0, 1]}", "s.yaml:1:14: camera.up: up is parallel to the view"),
@@ -367,7 +367,7 @@ def test_three_mistakes_give_three_located_messages():
 
 def test_yaml_syntax_error_names_line_and_column():
     message = only_problem("lights:\n  - {name: a\n")
-    assert message.startswith("s.yaml:3:1: YAML syntax error")
+    assert message.startswith("s.yaml:2:5: YAML syntax error")  # the `{` never closed
 
 
 def test_empty_file_and_not_a_mapping():
@@ -725,3 +725,24 @@ def test_a_list_as_a_key_in_a_merged_mapping_is_a_problem_not_a_crash():
     assert only_problem("camera: {<<: {[1]: 2}, fov_y: 3}\n") == (
         "s.yaml:1:15: camera: a key must be a plain name (e.g. color: [1, 1, 1])"
     )
+
+
+def test_an_unknown_name_in_a_set_of_a_named_mapping_is_an_error():
+    scene = Path(__file__).resolve().parents[2] / "scenes" / "two_lights.yaml"
+    with pytest.raises(SceneError) as caught:
+        load_scene(scene, overrides=["materials.nosuch.shininess=30"])
+    (problem,) = caught.value.problems
+    assert problem.file == "--set materials.nosuch.shininess=30"
+    assert problem.message == "no material named 'nosuch'"
+    assert "white_shiny" in problem.hint
+    shiny = load_scene(scene, overrides=["materials.white_shiny.shininess=30"])
+    assert shiny.objects[0].material.shininess == 30
+
+
+def test_a_bracket_never_closed_is_placed_at_the_bracket_not_the_files_end():
+    text = "title: x\nlights: [{name: a, color: [1, 1, 0]\n\n\n# more lines\n\n"
+    with pytest.raises(SceneError) as caught:
+        load_scene_text(text, "s.yaml")
+    (problem,) = caught.value.problems
+    assert (problem.line, problem.column) == (2, 10)  # the `{`, not line 7
+    assert "never closed" in problem.hint

@@ -21,6 +21,10 @@ COMMANDS = {
     "run": ("eggscene.commands.run", "open a window with the scene; the mouse moves the lights"),
     "export": ("eggscene.commands.export", "write the drawn meshes to .obj / .ply / .stl / .glb"),
     "explain": ("eggscene.commands.explain", "why a pixel has its colour, term by term"),
+    "normals": (
+        "eggscene.commands.normals",
+        "check the normals each object draws against the exact ones",
+    ),
     "schema": (
         "eggscene.commands.schema",
         "print the scene format as a JSON Schema, or (--markdown) its reference",

@@ -12,9 +12,10 @@ import json
 import math
 import sys
 import time
-from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any, TextIO
+
+from eggscene.commands.table import fmt, table  # noqa: F401  (every tool prints with them)
 
 PLOT_HINT = "pip install 'eggscene[plot]' (or: pip install matplotlib)"
 
@@ -71,50 +72,6 @@ def save_figure(fig: Any, path: str, top: float = 1.0) -> None:
     fig.tight_layout(rect=(0, 0, 1, top))
     fig.savefig(path, dpi=110)
     pyplot().close(fig)
-
-
-def fmt(value: object, digits: int = 2) -> str:
-    """A table cell: floats in short scientific notation, None as '-', the rest as str."""
-    if value is None:
-        return "-"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if value == 0:
-            return "0"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        if 1e-3 <= abs(value) < 1e5:
-            return f"{value:.{digits + 1}g}"
-        return f"{value:.{digits}e}"
-    return str(value)
-
-
-def table(headers: Sequence[str], rows: Iterable[Sequence[object]], digits: int = 2) -> str:
-    """A plain-text table, columns padded to their widest cell; numbers right-aligned."""
-    body = [[fmt(c, digits) for c in row] for row in rows]
-    numeric = [
-        all(_numeric(row[i]) for row in body) if body else False for i in range(len(headers))
-    ]
-    widths = [max([len(h)] + [len(row[i]) for row in body]) for i, h in enumerate(headers)]
-
-    def line(cells: Sequence[str]) -> str:
-        return "  ".join(
-            c.rjust(w) if num else c.ljust(w)
-            for c, w, num in zip(cells, widths, numeric, strict=True)
-        ).rstrip()
-
-    return "\n".join([line(headers), line(["-" * w for w in widths])] + [line(r) for r in body])
-
-
-def _numeric(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return cell in ("-", "nan", "inf", "-inf")
-    return True
 
 
 def write_json(data: object, destination: str) -> None:

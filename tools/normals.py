@@ -3,8 +3,8 @@
     python -m tools.normals                      # egg and teapot, float64 and float32
     python -m tools.normals --full               # every (method, h, dtype) row, not just the best
     python -m tools.normals --json out.json --plot docs/numerics/work_precision.png
-    python -m tools.normals SCENE [--plot errors.png]   # every object of a scene
-                                                        # (tools/normals_scene.py)
+    python -m tools.normals SCENE [--plot errors.png]   # every object of a scene: the
+                                                        # installed `eggscene normals SCENE`
 
 For each surface and dtype, on a sample of points (random interior points; the stiff places:
 the egg's poles u = 0, 1/2, 1 and points 1e-k away, k = 1..15, and its seam v = 0 / 1; the
@@ -217,8 +217,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument(
         "scene",
         nargs="?",
-        help="a scene file: check the normals of each of its objects instead (egg, teapot, "
-        "parametric derived or given, meshes); --random, --seed, --json and --plot apply",
+        help="a scene file: check the normals of each of its objects instead, as "
+        "`eggscene normals SCENE` does; --random, --seed, --json and --plot apply",
     )
     p.add_argument(
         "--set",
@@ -278,9 +278,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ImportError:
         p.error("the exact references need mpmath: pip install mpmath (or eggscene[tools])")
     if args.scene is not None:
-        from tools import normals_scene
+        from eggscene.commands import normals as command
 
-        return normals_scene.main(args)
+        args.overrides = args.set
+        return command.run(args)
 
     samples = []
     if args.surface in ("egg", "all"):

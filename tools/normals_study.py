@@ -2,7 +2,7 @@
 (their stiff places included), the normals from numerical partial derivatives over a sweep of
 steps and the analytic ones, each row measured against the exact normal (mpmath), and the
 verdict on the analytic normals against their tolerance (`TOLERANCE_ULPS`, which
-`tools.normals_scene` applies to a scene's egg and teapot too)."""
+`eggscene normals` applies to a scene's egg and teapot too)."""
 
 from __future__ import annotations
 
@@ -13,13 +13,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from eggscene.geometry import egg, teapot
+from eggscene.normals import check
 from tools import _report, numerics
 
-TOLERANCE_ULPS = {"egg": numerics.ANALYTIC_TOLERANCE_ULPS, "teapot": 32}
-"""Ulps (of the dtype) of 1 radian the analytic normals may be off by. The egg's: its tests'
-4 ulps. The teapot's: 32, because its tangents come from differences of control points up to
-~25 times longer than themselves near the tip of the spout (measured worst: 18 ulps in
-float64; 8 in float32, the control nets' rounding included)."""
+TOLERANCE_ULPS = {k: check.TOLERANCE_ULPS[k] for k in ("egg", "teapot")}
+"""Ulps (of the dtype) of 1 radian the analytic normals may be off by: the library's
+(`eggscene.normals.check`, which says why), applied to float32 as to float64 (measured
+worst: 8 teapot ulps in float32, the control nets' rounding included)."""
 
 FLOAT32_REAL_H_MIN = 7
 """float32 real stencils stop at h = 1e-7: below eps32 ~ 1.2e-7, u + h == u for u ~ 1."""

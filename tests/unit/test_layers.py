@@ -20,7 +20,7 @@ TOOLS = ROOT / "tools"
 FACADE = "__init__"
 LAYERS = (
     "errors", "options", "files", "expression", "geometry", "scene", "config", "shading",
-    "cpu", "gl", "app", "commands", FACADE, "cli", "__main__",
+    "cpu", "normals", "gl", "app", "commands", FACADE, "cli", "__main__",
 )  # fmt: skip
 """eggscene's layers, lowest first: a sub-package (`eggscene/scene/`) or a top-level module
 (`eggscene/errors.py`); each imports only those before it. The package's own `__init__` (the
@@ -28,7 +28,7 @@ facade: `load_scene`, `render`, `__version__`) is for users: only the command li
 imports it."""
 
 GL_MODULES = ("pyglet.gl", "pyglet.graphics")  # pyglet's OpenGL, in any form
-NO_GL_LAYERS = ("scene", "config", "geometry", "shading", "cpu")
+NO_GL_LAYERS = ("scene", "config", "geometry", "shading", "cpu", "normals")
 """Layers that run without a context: no pyglet at all, nor the layers that use it."""
 
 

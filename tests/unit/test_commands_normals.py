@@ -1,7 +1,9 @@
-"""tools.normals SCENE: every object's normals against their reference, on the seed scenes."""
+"""`eggscene normals SCENE`: every object's normals against their reference, on the seed
+scenes; the teapot's apexes taken as limits; few points left to mpmath; the bar on a tty."""
 
 from __future__ import annotations
 
+import io
 import json
 from pathlib import Path
 
@@ -9,8 +11,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from tools import normals as tool
-from tools import normals_scene
+from eggscene import cli
+from eggscene.commands import progress
+from eggscene.normals import check
 
 pytest.importorskip("mpmath")
 
@@ -21,7 +24,7 @@ SMALL = ["--random", "20", "--quiet"]
 
 
 def _run(capsys, scene: str, *extra: str) -> tuple[int, dict]:
-    code = tool.main([scene, *SMALL, "--json", "-", *extra])
+    code = cli.main(["normals", scene, *SMALL, "--json", "-", *extra])
     return code, json.loads(capsys.readouterr().out)
 
 
@@ -44,9 +47,9 @@ def test_derived_egg_passes_within_a_few_ulps(capsys):
     assert code == 0 and data["ok"] is True
     (egg,) = data["objects"]
     assert egg["failures"] == {"nan": 0, "zero": 0, "inward": 0}
-    assert egg["max"] <= normals_scene.PARAMETRIC_TOLERANCE_ULPS * np.finfo(float).eps
+    assert egg["max"] <= check.tolerance("parametric")
     assert egg["median"] < 1e-15
-    assert len(egg["worst"]) == normals_scene.WORST and egg["worst"][0]["angle"] == egg["max"]
+    assert len(egg["worst"]) == check.WORST and egg["worst"][0]["angle"] == egg["max"]
     # the positions alone agree with the reference: complex step to rounding, central to 1e-9
     methods = egg["methods"]
     assert methods["complex h=1e-20"]["max"] < 1e-13
@@ -95,9 +98,8 @@ def test_meshes_are_checked_against_their_faces(capsys, mode, ok):
 
 def test_the_heat_map_is_drawn(tmp_path, capsys):
     path = tmp_path / "heat.png"
-    code = tool.main(
-        [GIVEN, *SMALL, "--set", "objects[0].children[0].resolution=16", "--plot", str(path)]
-    )
+    code = cli.main(["normals", GIVEN, *SMALL, "--set", "objects[0].children[0].resolution=16",
+                     "--plot", str(path)])  # fmt: skip
     assert code == 1 and "FAIL: egg" in capsys.readouterr().out
     with Image.open(path) as image:
         pixels = np.asarray(image.convert("RGB")).reshape(-1, 3).astype(int)
@@ -107,5 +109,54 @@ def test_the_heat_map_is_drawn(tmp_path, capsys):
 
 
 def test_an_unreadable_scene_is_exit_2(tmp_path, capsys):
-    assert tool.main([str(tmp_path / "missing.yaml"), "--quiet"]) == 2
-    assert "tools.normals" in capsys.readouterr().err
+    assert cli.main(["normals", str(tmp_path / "missing.yaml"), "--quiet"]) == 2
+    assert "missing.yaml" in capsys.readouterr().err
+
+
+def test_the_teapot_of_fig_1_passes_its_apexes_taken_as_limits(capsys):
+    """The lid knob's apex row (patches 12-15, u = 0) is drawn as one vertex with normal
+    (0, 1, 0): its reference is the normal at the apex, not r_v x r_u along freeglut's tiny
+    loop (which turns down for 0.27 < v < 0.73 and was 16 false 'inward' normals)."""
+    code, data = _run(capsys, str(ROOT / "scenes" / "teapot.yaml"))
+    (teapot,) = data["objects"]
+    assert code == 0 and teapot["ok"], teapot
+    assert teapot["failures"] == {"nan": 0, "zero": 0, "inward": 0}
+    assert teapot["max"] <= check.tolerance("teapot")
+
+
+def test_a_128_step_surface_leaves_only_its_poles_and_worst_points_to_mpmath(capsys):
+    """Why it takes a second, not half a minute: long double everywhere, mpmath (a
+    millisecond a point) only where long double cannot decide, here the three pole rows, and
+    at the points reported as the worst."""
+    code, data = _run(capsys, DERIVED)
+    (egg,) = data["objects"]
+    assert code == 0 and egg["points"] == 129 * 129 + 20
+    assert 3 * 129 <= egg["exact_points"] <= 3 * 129 + check.WORST
+
+
+def test_the_command_is_installed_in_the_cli_and_works_from_any_folder(tmp_path, monkeypatch,
+                                                                      capsys):  # fmt: skip
+    monkeypatch.chdir(tmp_path)  # no tools/ here: the command is the package's
+    assert cli.main(["normals", DERIVED, "--set", "objects[0].children[0].resolution=8",
+                     "--random", "4"]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert "egg (parametric, normals: derived): 85 points" in out  # 9 x 9 + 4
+    assert out.rstrip().endswith("OK: every object's normals are within tolerance")
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_the_progress_bar_is_drawn_on_a_terminal_only():
+    terminal, log = _Terminal(), io.StringIO()
+    for stream in (terminal, log):
+        bar = progress.Bar("eggscene normals", 2, stream=stream)
+        bar.step("egg")
+        bar.step("teapot")
+        bar.done()
+    assert "eggscene normals [" + "." * 30 + "] 0/2 egg" in terminal.getvalue()
+    assert "[" + "#" * 15 + "." * 15 + "] 1/2 teapot" in terminal.getvalue()
+    assert terminal.getvalue().endswith("\r\x1b[K")  # cleared: the report starts clean
+    assert log.getvalue() == ""

@@ -29,12 +29,18 @@ COMMANDS = {
         "eggscene.commands.schema",
         "print the scene format as a JSON Schema, or (--markdown) its reference",
     ),
+    "scenes": ("eggscene.commands.scenes", "list the example scenes, or copy them into a folder"),
+    "docs": ("eggscene.commands.docs", "print where the scene format's reference is installed"),
 }
 
 # Where every key of a scene file is described; the subcommands that read one say so too.
 FORMAT_REFERENCE = "docs/scene-format.md"
 # Printed as written (not re-wrapped: argparse would break the path at its hyphen).
-FORMAT_EPILOG = f"Scene file format (every key, its type, range, default): {FORMAT_REFERENCE}"
+FORMAT_EPILOG = (
+    "Scene file format (every key, its type, range, default): `eggscene docs` prints where\n"
+    f"it is installed ({FORMAT_REFERENCE} in the repository); example scenes to start\n"
+    "from: `eggscene scenes` lists them, `eggscene scenes DIR` copies them into DIR."
+)
 
 # The status of a command whose output was closed early (`eggscene shader S | head`): what the
 # shell reports for a program ended by SIGPIPE, 128 + 13, as `yes | head` gives.

@@ -17,7 +17,7 @@ from typing import Any, TextIO
 
 from eggscene.commands.table import fmt, table  # noqa: F401  (every tool prints with them)
 
-PLOT_HINT = "pip install 'eggscene[plot]' (or: pip install matplotlib)"
+PLOT_HINT = "pip install matplotlib (an eggscene dependency: reinstall it)"
 
 
 def add_output_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,7 +34,7 @@ def add_output_arguments(parser: argparse.ArgumentParser) -> None:
         "--plot",
         metavar="FILE.png",
         default=None,
-        help=f"draw the results with matplotlib into FILE.png (needs the plot extra: {PLOT_HINT})",
+        help=f"draw the results with matplotlib into FILE.png (needs matplotlib: {PLOT_HINT})",
     )
     parser.add_argument(
         "--quiet",

@@ -276,7 +276,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         import mpmath  # noqa: F401
     except ImportError:
-        p.error("the exact references need mpmath: pip install mpmath (or eggscene[tools])")
+        p.error("the exact references need mpmath: reinstall eggscene (pip install mpmath)")
     if args.scene is not None:
         from eggscene.commands import normals as command
 

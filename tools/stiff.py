@@ -436,7 +436,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             import mpmath  # noqa: F401
         except ImportError:
-            p.error("the exact references need mpmath: pip install mpmath (or eggscene[tools])")
+            p.error("the exact references need mpmath: reinstall eggscene (pip install mpmath)")
     try:
         headless.ensure_context()
     except headless.HeadlessUnavailable as error:

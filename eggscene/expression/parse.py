@@ -7,6 +7,7 @@ import ast
 import dataclasses
 import math
 
+from eggscene.expression import mistakes
 from eggscene.expression.evaluate import fold as _fold
 from eggscene.expression.tree import (
     BINARY,
@@ -34,6 +35,9 @@ def parse(source: str) -> Node:
     # A formula may span lines (a YAML block): each line break is a space, one character for
     # one, so offsets still count the characters of `source`.
     flat = source.replace("\r", " ").replace("\n", " ").replace("\t", " ")
+    mistake = mistakes.juxtaposed(flat)  # `2u`, `pi u`: before Python calls them syntax
+    if mistake is not None:
+        raise mistake
     try:
         tree = ast.parse(flat.strip(), mode="eval")  # its brackets are bounded above
     except SyntaxError as error:
@@ -89,6 +93,11 @@ class _Converter:
                                      node.end_col_offset or 0) - len(node.attr) - 1
         raise ExpressionError(message, at, hint)
 
+    def span(self, node: ast.AST) -> tuple[int, int]:
+        """(start, end) of `node` in the stripped source."""
+        return (_offset(self.source, node.lineno, node.col_offset),
+                _offset(self.source, node.end_lineno, node.end_col_offset))  # fmt: skip
+
     def node(self, node: ast.AST, depth: int) -> Node:
         out = self._node(node, depth)
         if out.end or getattr(node, "end_lineno", None) is None:
@@ -136,6 +145,11 @@ class _Converter:
             return _fold(Node("pow", (base, exponent), offset=at), self)
         if isinstance(node, ast.Call):
             return self.call(node, depth)
+        if isinstance(node, ast.BinOp) and type(node.op) in _SYMBOLS:  # `^`: at the operator
+            error = mistakes.operator(self.source, _SYMBOLS[type(node.op)], self.span(node.left),
+                                      self.span(node.right))  # fmt: skip
+            error.offset += self.lead
+            raise error
         self.fail(node, _what(node) + " is not allowed",
                   "numbers, u, v, pi, e, + - * / **, parentheses and functions")
         raise AssertionError  # fail raised
@@ -172,6 +186,10 @@ class _Converter:
         args = tuple(self.node(a, depth + 1) for a in node.args)
         op = "pow" if name == "pow" else name
         return _fold(Node(op, args, offset=self.at(node)), self)
+
+
+_SYMBOLS = {ast.BitXor: "^", ast.FloorDiv: "//", ast.Mod: "%", ast.BitAnd: "&", ast.BitOr: "|",
+            ast.LShift: "<<", ast.RShift: ">>", ast.MatMult: "@"}  # fmt: skip
 
 
 def _show(value: object) -> str:

@@ -104,18 +104,18 @@ def load_scene_text(
         root = yamltree.compose(text, name)
     except yamltree.TreeError as error:
         raise SceneError([_tree_problem(error)]) from None
-    for override in overrides:
+    for number, override in enumerate(overrides, 1):
         try:
-            parts, value = grafts.parse_override(override)
+            parts, value = grafts.parse_override(override, number)
             if root is not None:  # an empty file stays empty: a truncated file is no scene
-                root = grafts.apply_override(root, parts, value, grafts.label(override))
+                root = grafts.apply_override(root, parts, value, grafts.label(number))
         except yamltree.TreeError as error:
             problems.append(_tree_problem(error))
     default_title = Path(name).stem if source is not None else "eggscene"
     walker = Walker(name, source)
     scene = walker.scene(root, default_title, source)
     problems += walker.problems
-    labels = [grafts.label(o) for o in overrides]
+    labels = [grafts.label(number) for number in range(1, len(overrides) + 1)]
     if problems:
         raise SceneError(sorted(problems, key=lambda p: _reading_order(p, labels)))
     warnings = sorted(scene.warnings, key=lambda p: _reading_order(p, labels))

@@ -97,14 +97,18 @@ Every problem in a file is reported in one run, each as
     bad.yaml:1:17: camera.fov_y: 0 is out of range (must be > 0 and < 180)
     bad.yaml:2:11: lights[0].colour: unknown key (did you mean 'color'?)
 
-`--set KEY.PATH=VALUE` (on `check`, `render` and `run`) sets any key from the command line;
-list items are reached by name (`lights.blue.orbit.azimuth=90`) or index (`lights.0...`), and
-the value is read as YAML and checked like the file.
+`--set KEY.PATH=VALUE` (on `check`, `render`, `run`, `shader`, `export`, `explain` and
+`normals`) sets any key from the command line; list items are reached by name
+(`lights.blue.orbit.azimuth=90`, and, names being unique across the scene,
+`objects.egg.normals=none` for an object among another's `children`) or index
+(`lights.0...`), and the value is read as YAML and checked like the file. A problem in a
+value is placed at its option, counted in command-line order: `--set #2: lights[0].color: ...`.
 
 Warnings are printed the same way with `warning:` before the message; the scene still loads
-(`eggscene check --strict` refuses it): a colour of whole numbers above 1 ("looks like 0-255;
-colours are 0..1"), an angle that equals a common radian value (1.5708, 3.1416, 0.7854,
-6.2832: "angles are degrees"), a scene without lights or without objects.
+(`eggscene check --strict` refuses it): a colour of whole numbers that looks like 8-bit
+levels, one above 2 or most above 1 ("looks like 0-255; colours are 0..1"; `[0, 0, 2]`, an
+over-bright blue, is allowed as it is), an angle that equals a common radian value (1.5708,
+3.1416, 0.7854, 6.2832: "angles are degrees"), a scene without lights or without objects.
 """
 
 

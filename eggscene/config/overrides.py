@@ -25,14 +25,17 @@ MAX_INDEX_DIGITS = 9  # no list in a scene has a billion items; int() refuses 4,
 MAX_SHOWN = 100  # characters of a key path shown in a message
 
 
-def label(text: str) -> str:
-    """How the override `text` is named as a place in messages: `--set KEY.PATH=VALUE`."""
-    return f"--set {text}"
+def label(number: int) -> str:
+    """How the `number`th override (from 1, in command-line order) is named as a place in
+    messages: `--set #2`, since its text may be long (a formula) and its key path is said
+    anyway."""
+    return f"--set #{number}"
 
 
-def parse_override(text: str) -> tuple[list[str | int], Node]:
-    """`KEY.PATH=VALUE` -> (path parts, value node); list indices become ints."""
-    label_ = label(text)
+def parse_override(text: str, number: int = 1) -> tuple[list[str | int], Node]:
+    """`KEY.PATH=VALUE`, the `number`th --set -> (path parts, value node); list indices
+    become ints."""
+    label_ = label(number)
     key, sep, value = text.partition("=")
     if not sep or not key.strip():
         raise TreeError(Place(label_, None, None), "override must look like KEY.PATH=VALUE")
@@ -81,7 +84,9 @@ def apply_override(root: Node | None, parts: list[str | int], value: Node, label
     """Graft `value` at `parts` into the tree, creating mappings on the way; returns the root.
 
     A name in a list's position picks the item whose `name` is that name, so
-    `lights.blue.orbit.azimuth` reaches the light called blue. The mappings and lists on the
+    `lights.blue.orbit.azimuth` reaches the light called blue, and, names being unique across
+    the scene, `objects.egg.normals` reaches the object called egg among any object's
+    `children`. The mappings and lists on the
     way are copied, not changed: one of them may be an alias (`*p`) shared with other places,
     which must keep the file's value.
     """
@@ -94,11 +99,14 @@ def apply_override(root: Node | None, parts: list[str | int], value: Node, label
         shown = _short(".".join(str(p) for p in parts[: depth + 1]))
         if isinstance(node, SequenceNode):
             index = part if isinstance(part, int) else _index_by_name(node, part)
+            if index is None and not isinstance(part, int):  # a child's name: `objects.egg`
+                node, index = _nested_by_name(node, part)
             if index is None or not 0 <= index < len(node.value):
                 raise TreeError(
                     Place(label, None, None),
                     f"{shown}: no item {_short(repr(part))} in this list",
-                    f"it has {len(node.value)} items" + _names_hint(node),
+                    f"it has {len(node.value)} item{'s' * (len(node.value) != 1)}"
+                    + _names_hint(node),
                 )
             if last:
                 node.value[index] = value
@@ -150,12 +158,81 @@ def _index_by_name(node: SequenceNode, name: str) -> int | None:
     return None
 
 
+def _path_by_name(node: SequenceNode, name: str) -> list[int] | None:
+    """The indices from `node` down through the items' `children` lists to the item named
+    `name` (names are unique across the scene), or None."""
+    for i, item in enumerate(node.value):
+        children = _children(item)
+        if children is not None:
+            index = _index_by_name(children, name)
+            if index is not None:
+                return [i, index]
+            deeper = _path_by_name(children, name)
+            if deeper is not None:
+                return [i, *deeper]
+    return None
+
+
+def _children(item: Node) -> SequenceNode | None:
+    if isinstance(item, MappingNode):
+        for k, v in item.value:
+            if getattr(k, "value", None) == "children" and isinstance(v, SequenceNode):
+                return v
+    return None
+
+
+def _nested_by_name(node: SequenceNode, name: str) -> tuple[SequenceNode, int | None]:
+    """The `children` list holding the item named `name` somewhere below `node`'s items, and
+    its index there (or `node` and None); the items and lists on the way are copied, as
+    `apply_override` copies what it goes through."""
+    path = _path_by_name(node, name)
+    if path is None:
+        return node, None
+    for index in path[:-1]:
+        item = node.value[index] = _unshared(node.value[index])
+        for i, (k, v) in enumerate(item.value):
+            if getattr(k, "value", None) == "children" and isinstance(v, SequenceNode):
+                node = _unshared(v)
+                item.value[i] = (k, node)
+                break
+    return node, path[-1]
+
+
 def _names_hint(node: SequenceNode) -> str:
-    names = [
+    names = _names(node)
+    below = [n for item in node.value if (c := _children(item)) is not None
+             for n in _all_names(c)]  # fmt: skip
+    return (f", named {listing(names)}" if names else "") + (
+        f"; below them {listing(below)}" if below else "")
+
+
+def _names(node: SequenceNode) -> list[str]:
+    return [
         v.value
         for item in node.value
         if isinstance(item, MappingNode)
         for k, v in item.value
         if getattr(k, "value", None) == "name" and isinstance(v, ScalarNode)
     ]
-    return f", named {listing(names)}" if names else ""
+
+
+def _all_names(node: SequenceNode) -> list[str]:
+    """The names of the items of `node` and of all their children, depth first."""
+    out = []
+    for item, name in zip(node.value, _names_per_item(node), strict=True):
+        out += [name] if name is not None else []
+        children = _children(item)
+        out += _all_names(children) if children is not None else []
+    return out
+
+
+def _names_per_item(node: SequenceNode) -> list[str | None]:
+    out = []
+    for item in node.value:
+        found = None
+        if isinstance(item, MappingNode):
+            for k, v in item.value:
+                if getattr(k, "value", None) == "name" and isinstance(v, ScalarNode):
+                    found = v.value
+        out.append(found)
+    return out

@@ -396,8 +396,11 @@ class Walker:
 
 
 def _looks_0_255(values: list) -> bool:
-    """Whole numbers 0..255, some above 1: a colour written as 8-bit levels."""
-    return all(type(x) is int and 0 <= x <= 255 for x in values) and any(x > 1 for x in values)
+    """Whole numbers 0..255, one above 2 or most above 1: a colour written as 8-bit levels.
+    Colours above 1 are allowed (an over-bright light), and [0, 0, 2] is one, not 8-bit."""
+    if not values or not all(type(x) is int and 0 <= x <= 255 for x in values):
+        return False
+    return any(x > 2 for x in values) or sum(x > 1 for x in values) > len(values) / 2
 
 
 def _is_null(node: Node) -> bool:

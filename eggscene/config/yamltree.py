@@ -60,7 +60,9 @@ def place_of(node: Node, file: str) -> Place:
     mark = node.start_mark
     name = getattr(mark, "name", None)
     if isinstance(name, str) and name.startswith("--set"):
-        file = name  # a value that came from the command line says so
+        # a value from the command line is placed at its option: a line and column within
+        # a one-line value would say nothing more
+        return Place(name, None, None)
     return Place(file, mark.line + 1, mark.column + 1)
 
 

@@ -92,7 +92,7 @@ def test_a_bad_override_is_located_and_status_1(tmp_path: Path, capsys: pytest.C
     line = _one_line_error(
         [scene, "-o", str(tmp_path / "x.png"), "--set", "camera.fov_y=-5"], capsys
     )
-    assert line.startswith("--set camera.fov_y=-5:1:1: camera.fov_y: -5 is out of range")
+    assert line.startswith("--set #1: camera.fov_y: -5 is out of range")
 
 
 def test_xvfb_that_never_answers_fails_within_its_timeout(tmp_path: Path, monkeypatch):

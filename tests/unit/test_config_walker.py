@@ -90,7 +90,27 @@ def test_warnings_come_in_reading_order_and_from_set_too():
         "lights.0.orbit.azimuth=1.5708",
     )
     assert [w.split(": ")[0] for w in found] == [
-        "s.yaml:1:42", "s.yaml:2:18", "--set lights.0.orbit.azimuth=1.5708:1:1"
+        "s.yaml:1:42", "s.yaml:2:18", "--set #1"
     ]
     assert found[2].endswith("lights[0].orbit.azimuth: 1.5708 looks like radians; angles are "
                              "degrees (did you mean 90?)")
+
+
+@pytest.mark.parametrize(
+    ("color", "warned"),
+    [("[0, 0, 2]", False), ("[2, 1, 1]", False), ("[1.5, 3, 4]", False), ("[0, 0, 3]", True),
+     ("[0, 2, 2]", True), ("[255, 255, 0]", True), ("[0, 0, 200]", True)],
+)  # fmt: skip
+def test_only_a_colour_that_really_looks_like_0_255_is_warned(color, warned):
+    """Colours above 1 are allowed (an over-bright light): [0, 0, 2] is one. Whole numbers
+    with one above 2, or most above 1, are 8-bit levels."""
+    found = warnings("objects: [{shape: egg}]\nlights: [{color: [1, 1, 1]}]\n",
+                     f"lights.0.color={color}")  # fmt: skip
+    assert (any("looks like 0-255" in w for w in found)) is warned, found
+
+
+def test_a_set_value_is_placed_at_its_option_by_number():
+    found = warnings("objects: [{shape: egg}]\nlights: [{name: blue}]\n", "title=x",
+                     "lights.blue.color=[0, 0, 200]")  # fmt: skip
+    assert found == ["--set #2: lights[0].color: [0, 0, 200] looks like 0-255; colours are "
+                     "0..1 (e.g. [0, 0, 0.784])"]  # fmt: skip

@@ -43,7 +43,7 @@ def problems(text: str, overrides: list[str] | tuple = ()) -> tuple:
 )  # fmt: skip
 def test_every_set_problem_is_a_located_message(override: str):
     found = problems(GOOD, [override])
-    assert len(found) == 1 and found[0].file == f"--set {override}"
+    assert len(found) == 1 and found[0].file == "--set #1"
 
 
 # 2. an empty document stays empty --------------------------------------------------------

@@ -446,16 +446,15 @@ def test_override_adds_missing_keys_and_parses_yaml_values():
 def test_override_values_are_validated_like_the_file():
     found = problems(TWO, "lights.blue.orbit.radius=-2", "objects.0.resolution=abc")
     assert found == [
-        "--set lights.blue.orbit.radius=-2:1:1: lights[0].orbit.radius: -2 is out of range "
-        "(must be > 0)",
-        "--set objects.0.resolution=abc:1:1: objects[0].resolution: expected an integer, "
+        "--set #1: lights[0].orbit.radius: -2 is out of range (must be > 0)",
+        "--set #2: objects[0].resolution: expected an integer, "
         "got 'abc' (a whole number such as 64, without quotes)",
     ]
 
 
 def test_override_to_a_missing_item_names_the_items():
     assert only_problem(TWO, "lights.green.color=[0, 1, 0]") == (
-        "--set lights.green.color=[0, 1, 0]: lights.green: no item 'green' in this list "
+        "--set #1: lights.green: no item 'green' in this list "
         "(it has 2 items, named blue, yellow)"
     )
 
@@ -467,7 +466,7 @@ def test_malformed_override():
 
 def test_override_errors_and_file_errors_come_together():
     found = problems("camera: {fov_y: 0}\n", "camera.near=-1")
-    assert [p.split(":")[0] for p in found] == ["s.yaml", "--set camera.near=-1"]
+    assert [p.split(":")[0] for p in found] == ["s.yaml", "--set #1"]
 
 
 def _alias_bomb() -> str:
@@ -488,7 +487,7 @@ def _alias_bomb() -> str:
     ids=["cyclic list", "cyclic merge", "exponential"],
 )
 def test_an_override_with_a_cyclic_or_exploding_alias_is_refused(override: str, message: str):
-    assert only_problem(TWO, override).startswith(f"--set {override}:1:1: {message}; refused (")
+    assert only_problem(TWO, override).startswith(f"--set #1: {message}; refused (")
 
 
 # --- the result is frozen ---------------------------------------------------------------------
@@ -592,7 +591,7 @@ def test_an_integer_beyond_a_float_is_a_located_problem(text: str, where: str):
 def test_an_integer_beyond_a_float_in_an_override_is_a_located_problem():
     override = f"camera.fov_y={'9' * 400}"
     assert only_problem(TWO, override) == (
-        f"--set {override}:1:1: camera.fov_y: {BEYOND_A_FLOAT} {FLOAT_RANGE}"
+        f"--set #1: camera.fov_y: {BEYOND_A_FLOAT} {FLOAT_RANGE}"
     )
 
 
@@ -611,7 +610,7 @@ def test_a_control_character_is_located():
 
 def test_override_with_a_control_character_or_no_key_is_a_problem_not_a_crash():
     assert "not valid YAML" in only_problem(TWO, "title=\x01")
-    assert only_problem(TWO, ".=1") == "--set .=1: '.' names no key to set"
+    assert only_problem(TWO, ".=1") == "--set #1: '.' names no key to set"
 
 
 def test_override_through_an_alias_changes_only_that_place():
@@ -724,4 +723,34 @@ def test_an_eye_and_target_further_apart_than_a_float_are_refused():
 def test_a_list_as_a_key_in_a_merged_mapping_is_a_problem_not_a_crash():
     assert only_problem("camera: {<<: {[1]: 2}, fov_y: 3}\n") == (
         "s.yaml:1:15: camera: a key must be a plain name (e.g. color: [1, 1, 1])"
+    )
+
+
+NESTED = """\
+objects:
+  - name: spinner
+    spin: {axis: [0, 1, 0], speed: 30}
+    children:
+      - name: arm
+        children:
+          - {name: egg, shape: egg, resolution: 16}
+      - {name: pot, shape: teapot}
+lights: [{name: blue, position: [0, 0, 10]}]
+"""
+
+
+def test_override_by_name_reaches_a_nested_object():
+    """Names are unique across the scene: `objects.egg` is the egg wherever it hangs."""
+    scene = load(NESTED, "objects.egg.normals=none", "objects.pot.size=2",
+                 "objects.arm.position=[1, 0, 0]")  # fmt: skip
+    spinner = scene.objects[0]
+    arm, pot = spinner.children
+    assert arm.children[0].shape.normals == "none" and arm.children[0].shape.resolution == 16
+    assert pot.shape.size == 2 and tuple(arm.position) == (1, 0, 0)
+
+
+def test_override_to_a_missing_nested_name_lists_the_names_below():
+    assert only_problem(NESTED, "objects.eg.normals=none") == (
+        "--set #1: objects.eg: no item 'eg' in this list (it has 1 item, named spinner; "
+        "below them arm, egg, pot)"
     )

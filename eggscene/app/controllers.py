@@ -20,6 +20,7 @@ from eggscene.geometry import transform
 from eggscene.geometry.bounds import scene_sphere
 from eggscene.geometry.orbit import orbit_position, wrap
 from eggscene.scene import Camera, Light, Scene
+from eggscene.scene.control import Control
 
 MAX_CAMERA_ELEVATION = math.radians(89.0)  # short of the pole, where look_at degenerates
 ZOOM_PER_CLICK = 0.9  # one scroll click towards the target scales the distance by this
@@ -66,7 +67,10 @@ class CameraOrbit:
         self.target = np.asarray(camera.target, dtype=np.float64)  # world space; pan moves it
         offset = np.asarray(camera.eye, dtype=np.float64) - self.target
         radius, azimuth, elevation = orbit_angles(self.basis.T @ offset)
-        radians_per_pixel = math.radians(camera.control.degrees_per_pixel if camera.control else 0)
+        # A camera the file binds no button to still turns, on the window's free button
+        # (`input.InputMap`), at a control's default rate.
+        control = camera.control or Control(button="middle")
+        radians_per_pixel = math.radians(control.degrees_per_pixel)
         self.orbit = OrbitController(radius, azimuth, elevation, radians_per_pixel)
 
     def drag(self, dx: float, dy: float) -> None:

@@ -37,6 +37,18 @@ def _map_nodes(nodes: tuple[Node, ...], steps: int) -> tuple[Node, ...]:
     return tuple(out)
 
 
+def _without_normals(nodes: tuple[Node, ...]) -> tuple[Node, ...]:
+    """`nodes` with the egg's, the teapot's and parametric shapes' normals `none` (a mesh from
+    a file has no such mode: it keeps its own)."""
+    out = []
+    for node in nodes:
+        shape = node.shape
+        if shape is not None and shape.kind != "mesh" and shape.normals != "none":
+            shape = dataclasses.replace(shape, normals="none")
+        out.append(dataclasses.replace(node, shape=shape, children=_without_normals(node.children)))
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class Live:
     """The keys' changes: `shading` and `model` (None: the file's) and `steps`, how many times
@@ -45,9 +57,12 @@ class Live:
     shading: str | None = None
     model: str | None = None
     steps: int = 0
+    no_normals: bool = False  # `X`: every shape lit with normals: none (Fig. 3's flat look)
 
     def apply(self, scene: Scene) -> Scene:
         """`scene` (the file's) with these changes."""
+        if self.no_normals:
+            scene = dataclasses.replace(scene, objects=_without_normals(scene.objects))
         lighting = scene.lighting
         if self.shading is not None or self.model is not None:
             lighting = dataclasses.replace(
@@ -57,6 +72,10 @@ class Live:
             )
         objects = _map_nodes(scene.objects, self.steps) if self.steps else scene.objects
         return dataclasses.replace(scene, lighting=lighting, objects=objects)
+
+    def other_normals(self) -> Live:
+        """The scene's normals <-> none (Fig. 4 against Fig. 3)."""
+        return dataclasses.replace(self, no_normals=not self.no_normals)
 
     def next_shading(self, scene: Scene) -> Live:
         """phong -> gouraud -> flat -> phong, from what `scene` (the file's) is drawn with."""

@@ -28,9 +28,9 @@ import pyglet.text
 from PIL import Image
 from pyglet.window import key, mouse
 
-from eggscene.app import hud, panel, save
+from eggscene.app import hud, layout, panel, save
 from eggscene.app.controllers import SceneControls, live_scene
-from eggscene.app.input import ACTIONS, CTRL_ACTIONS, InputMap
+from eggscene.app.input import ACTIONS, CTRL_ACTIONS, SHIFT_ACTIONS, InputMap
 from eggscene.app.live import Live
 from eggscene.app.pick_session import PickSession
 from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader
@@ -46,6 +46,7 @@ from eggscene.scene import Scene
 MOUSE_BUTTONS = ((mouse.LEFT, "left"), (mouse.MIDDLE, "middle"), (mouse.RIGHT, "right"))
 KEY_ACTIONS = {getattr(key, name): action for name, action in ACTIONS.items()}
 CTRL_KEY_ACTIONS = {getattr(key, name): action for name, action in CTRL_ACTIONS.items()}
+SHIFT_KEY_ACTIONS = {getattr(key, name): action for name, action in SHIFT_ACTIONS.items()}
 FONT = ["DejaVu Sans Mono", "Menlo", "Consolas", "Liberation Mono", "monospace"]
 FONT_SIZE = 10
 MARGIN = 8
@@ -53,7 +54,9 @@ HUD_REFRESH = 0.25  # seconds between frame-time updates on the HUD: readable, c
 ERROR_COLOR = (255, 110, 110, 255)
 MESSAGE_COLOR = (255, 255, 255, 255)
 MESSAGE_SECONDS = 4.0  # how long a message (the screenshot's path, a save) stays
-HUD_BACK, PANEL_BACK, BOX_BACK = (0, 0, 0, 150), (0, 0, 0, 170), (0, 0, 0, 190)
+PANEL_BACK, BOX_BACK = (0, 0, 0, 170), (0, 0, 0, 190)
+SHADOW = (0, 0, 0, 255)  # the HUD's and the labels' text outline: no band over the picture
+PANEL_MORE = "... (the whole panel is on stdout)"
 
 
 def screenshot_path(scene_path: Path, now: datetime | None = None) -> Path:
@@ -79,13 +82,17 @@ class SceneWindow(pyglet.window.Window):
         err: TextIO = sys.stderr,
         watcher: FileWatcher | None = None,
     ) -> None:
-        width, height = scene.window.size
         samples = scene.window.samples  # fixed for the window's life: a reload keeps it
         config = screen.window_config(samples)
+        width, height = layout.fit_screen(scene.window.size, _screen_size())
         super().__init__(
             width, height, caption=scene.title, resizable=True, vsync=True, config=config
         )
         self.path, self.out, self.err = path, out, err
+        if (width, height) != scene.window.size:
+            w, h = scene.window.size
+            print(f"window {w}x{h} shrunk to {width}x{height} to fit the screen", file=out,
+                  flush=True)  # fmt: skip
         if samples and (config is None or config.samples < samples):
             print(f"window.samples {samples}: the screen has no multisampled config with "
                   f"that many samples; drawing with {config.samples if config else 0}",
@@ -100,21 +107,24 @@ class SceneWindow(pyglet.window.Window):
         # Watched and loaded in a thread: checking a huge file must not stop the frames.
         self.reloader = SceneReloader(path, scene, overrides, watcher=watcher, background=True)
         self._set_controls(SceneControls.from_scene(scene))
-        self.state = hud.View(hud=hud.default_hud(width, height))
         self.time = 0.0  # animation clock, seconds; stands still while paused
         self.frame_seconds: float | None = None
         self._last_draw: float | None = None
         self._hud_updated = 0.0
-        self._screenshot = False
+        self._screenshot: str | None = None  # "bare" (S) or "hud" (Shift+S): due this frame
         self._fresh = False  # the scene was just reloaded and has not been drawn yet
         self._previous: SceneControls | None = None  # the controls before a reload
         self._hud_frame: float | None = None
         probe = pyglet.text.Label("M" * 32, font_name=FONT, font_size=self.font_size)
         self._char_width = max(probe.content_width / 32, 1.0)  # monospace: one advance
         self._line_height = probe.content_height
+        full = hud.hud_lines(self.controls, None, hud.View(), self.input.describe(),
+                             self._columns())  # fmt: skip
+        self.state = hud.View(hud=layout.hud_mode(width, height, len(full), self._line_height))
 
-        def lines() -> LabelLines:
-            return LabelLines(FONT, self.font_size, self._line_height)
+        def lines(shadow: bool = False) -> LabelLines:
+            return LabelLines(FONT, self.font_size, self._line_height,
+                              shadow=SHADOW if shadow else None)  # fmt: skip
 
         def box(color: tuple[int, int, int, int]) -> TextBox:
             return TextBox(FONT, self.font_size, self.margin, color, BOX_BACK, width)
@@ -122,13 +132,13 @@ class SceneWindow(pyglet.window.Window):
         # One single-line label per HUD line: while a light is dragged only its own line
         # changes, and laying out one line costs a fraction of relaying the whole multi-line
         # text (measured side by side: 0.2 ms for one line, 1.9 to 2.7 ms for the whole HUD).
-        self.hud_lines, self._hud_back = lines(), Backing(HUD_BACK)
+        self.hud_lines, self._hud_box = lines(shadow=True), (0.0, 0.0, 0.0, 0.0)
         self.errors, self._error_text = box(ERROR_COLOR), ""
         self.message, self._message_until = box(MESSAGE_COLOR), 0.0
         self.picked = PickSession()
         self.panel_text, self._panel_back = lines(), Backing(PANEL_BACK)
-        self.tips = lines()  # the names at Fig. 2's tips
-        self.angles = lines()  # Fig. 5's angles
+        self.tips = lines(shadow=True)  # the names at Fig. 2's tips
+        self.angles = lines(shadow=True)  # Fig. 5's angles
         self.frame_interval = refresh_interval(self)
         # At the frame rate, not `schedule`'s every loop turn, which would spin a core.
         pyglet.clock.schedule_interval(self.update, self.frame_interval)
@@ -175,7 +185,7 @@ class SceneWindow(pyglet.window.Window):
         if scene.title != old.title:
             self.set_caption(scene.title)
         if scene.window.size != old.window.size:
-            self.set_size(*scene.window.size)
+            self.set_size(*layout.fit_screen(scene.window.size, _screen_size()))
         self._set_errors("")
         self._loaded_text = _read_text(self.path)
         print(f"{self.path}: reloaded", file=self.out, flush=True)
@@ -247,6 +257,7 @@ class SceneWindow(pyglet.window.Window):
         self.input.drag(
             dx, dy, [name for bit, name in MOUSE_BUTTONS if buttons & bit],
             pan=bool(modifiers & key.MOD_SHIFT), height=self.height,
+            alt=bool(modifiers & key.MOD_ALT),
         )  # fmt: skip
 
     def on_mouse_scroll(self, x: int, y: int, scroll_x: float, scroll_y: float) -> None:
@@ -255,6 +266,8 @@ class SceneWindow(pyglet.window.Window):
     def on_key_press(self, symbol: int, modifiers: int) -> bool:
         if modifiers & key.MOD_CTRL:
             action = CTRL_KEY_ACTIONS.get(symbol)
+        elif modifiers & key.MOD_SHIFT and symbol in SHIFT_KEY_ACTIONS:
+            action = SHIFT_KEY_ACTIONS[symbol]
         else:
             action = KEY_ACTIONS.get(symbol)
         file_scene = self.reloader.scene
@@ -288,10 +301,16 @@ class SceneWindow(pyglet.window.Window):
             self._set_view(markers=not self.state.markers)
         elif action == "normals":
             self._set_view(normals=not self.state.normals)
+        elif action == "no_normals":
+            self._set_live(self.live.other_normals())
+            self.say("lit with normals: none (Fig. 3)" if self.live.no_normals
+                     else "lit with the scene's normals")  # fmt: skip
         elif action in ("line", "point", "fill"):
             self._set_view(polygon_mode=action)
         elif action == "screenshot":
-            self._screenshot = True
+            self._screenshot = "bare"  # the picture alone, as `eggscene render` draws it
+        elif action == "screenshot_hud":
+            self._screenshot = "hud"  # what the window shows
         return pyglet.event.EVENT_HANDLED
 
     # -- the picked point ----------------------------------------------------------------------
@@ -341,10 +360,16 @@ class SceneWindow(pyglet.window.Window):
         PANEL_REFRESH seconds (unless `force`), else at once."""
         if not self.picked.layout_due(self.input.dragging(), time.perf_counter(), force):
             return
-        lines = panel.panel_lines(self.picked.explanation, self.picked.scene)
-        columns = max((len(line) for line in lines), default=0)
-        # Bottom right, growing upwards: under the egg, clear of the HUD at the top left.
         m = self.margin
+        # Bottom right, growing upwards, within the window and below the HUD: wrapped to the
+        # window's width and cut to the height left (the whole of it is printed on stdout).
+        # (and a line kept free above it for the message that a pick says)
+        room = (self.height - 7 * m - self._line_height
+                - (self._hud_box[3] if self.show_hud else 0))  # fmt: skip
+        lines = layout.fit_lines(panel.panel_lines(self.picked.explanation, self.picked.scene),
+                                 self._columns() - 2, int(room // self._line_height),
+                                 PANEL_MORE)  # fmt: skip
+        columns = max((len(line) for line in lines), default=0)
         x = max(self.width - m - columns * self._char_width, m)
         h = len(lines) * self._line_height
         self.panel_text.show(lines, x, h + 3 * m)
@@ -354,9 +379,10 @@ class SceneWindow(pyglet.window.Window):
         """The panel's text on stdout, one block (for a script or a screen test): a header
         with each orbit light's live angles in degrees (as `--set lights[i].orbit.azimuth=`
         takes them), the panel's lines, an end line."""
-        lines = self.panel_text.texts
-        if self.picked.kept is None or not lines:
+        if self.picked.kept is None or not self.panel_text.labels:
             return
+        # whole, as the window would show it given the room (it may show it wrapped and cut)
+        lines = panel.panel_lines(self.picked.explanation, self.picked.scene)
         orbits = ", ".join(
             f"{name} azimuth {math.degrees(c.azimuth):.9g} elevation "
             f"{math.degrees(c.elevation):.9g}" for name, c in self.controls.lights.items()
@@ -376,9 +402,22 @@ class SceneWindow(pyglet.window.Window):
         size = (self.width, self.height)
         tips = [panel.window_point(sample.point + 1.08 * length * d, view, projection, size)
                 for _, d, _ in arrows]  # fmt: skip
-        self.tips.place([(label, tip) for (label, _, _), tip in zip(arrows, tips, strict=True)
-                         if tip is not None])  # fmt: skip
+        self.tips.place(self._placed([(label, tip) for (label, _, _), tip
+                                      in zip(arrows, tips, strict=True) if tip is not None]))
         self.tips.draw()
+
+    def _taken(self) -> list[layout.Box]:
+        """The boxes of the HUD and the panel, which no other label may cover."""
+        boxes = [self._hud_box] if self.show_hud else []
+        return boxes + ([self._panel_back.box] if self.panel_text.labels else [])
+
+    def _placed(self, texts: list[tuple[str, tuple[float, float]]],
+                taken: list[layout.Box] | None = None) -> list[tuple[str, tuple[float, float]]]:
+        """`texts` at their points (top left), moved into the window and off the HUD, the
+        panel and each other (names at one arrow tip spread apart)."""
+        wanted = [(t, p, len(t) * self._char_width, self._line_height) for t, p in texts]
+        return layout.place_labels(wanted, (self.width, self.height),
+                                   self._taken() if taken is None else taken, self.margin)
 
     def _draw_fig5(self, view: np.ndarray, projection: np.ndarray) -> None:
         """Fig. 5 for the lights being dragged (every orbit light with `O`)."""
@@ -400,7 +439,10 @@ class SceneWindow(pyglet.window.Window):
         self.overlays.draw_fig5(orbits, view, projection)
         size = (self.width, self.height)
         placed = [(t, panel.window_point(p, view, projection, size)) for t, p in texts]
-        self.angles.place([(t, p) for t, p in placed if p is not None])
+        tips = [(*p, len(t) * self._char_width, self._line_height)
+                for t, p in self.tips.placed_texts()] if self.picked.arrows else []
+        taken = self._taken() + [(x, y - h, w, h) for x, y, w, h in tips]
+        self.angles.place(self._placed([(t, p) for t, p in placed if p is not None], taken))
         self.angles.draw()
 
     def _set_view(self, **changes: object) -> None:
@@ -443,6 +485,9 @@ class SceneWindow(pyglet.window.Window):
             self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")
             self._draw_scene()
         self._fresh = False
+        if self._screenshot == "bare":  # before any overlay or text: the picture alone
+            self._screenshot = None
+            self._save_screenshot()
         request = self.picked.take_request()
         if request is not None:  # the scene's depth is in the buffer now
             self._pick(*request, *self._camera)
@@ -454,26 +499,26 @@ class SceneWindow(pyglet.window.Window):
             self._print_panel_text()
         self._draw_fig2(*self._camera)
         self._draw_fig5(*self._camera)
-        if self.show_hud:
-            self._draw_hud(now)
-        if self.panel_text.labels:
-            self._panel_back.draw()
-            self.panel_text.draw()
-        if self.state.markers:  # over the HUD's box: a marker is dimmed only when its light is off
+        if self.state.markers:  # under the HUD's text, which has no backing to dim them
             camera = self.controls.camera
             view = camera.view_matrix()
             width, height = self.get_framebuffer_size()
             projection = camera.projection_matrix(width / max(height, 1))
             positions = self.controls.light_positions(self.time)
             self.overlays.draw_markers(self.scene, positions, view, projection)
+        if self.show_hud:
+            self._draw_hud(now)
+        if self.panel_text.labels:
+            self._panel_back.draw()
+            self.panel_text.draw()
         if self.errors.text:
             self.errors.draw()
         if self.message.text and now < self._message_until:
             self._draw_message()
         elif self.message.text:
             self.message.set_text("")
-        if self._screenshot:
-            self._screenshot = False
+        if self._screenshot == "hud":
+            self._screenshot = None
             self._save_screenshot()
 
     def _draw_scene(self) -> None:
@@ -505,8 +550,8 @@ class SceneWindow(pyglet.window.Window):
         self.hud_lines.show(lines, m, self.height - m)
         width = self.hud_lines.content_width
         height = len(lines) * self._line_height
-        self._hud_back.place((0, self.height - height - 2 * m, width + 2 * m, height + 2 * m))
-        self._hud_back.draw()
+        # No backing: the text's outline keeps it readable, and the picture keeps its colours.
+        self._hud_box = (0, self.height - height - 2 * m, width + 2 * m, height + 2 * m)
         self.hud_lines.draw()
 
     def _draw_message(self) -> None:
@@ -535,6 +580,15 @@ class SceneWindow(pyglet.window.Window):
             print(f"screenshot not saved: {error}", file=self.err, flush=True)
             return
         self.say(f"screenshot saved: {path}")
+
+
+def _screen_size() -> tuple[int, int] | None:
+    """The default screen's size in pixels, or None when the display does not say."""
+    try:
+        found = pyglet.display.get_display().get_default_screen()
+    except Exception:  # a platform without the query: the file's size as it is
+        return None
+    return int(found.width), int(found.height)
 
 
 def _read_text(path: Path) -> str:

@@ -46,10 +46,17 @@ class LabelLines:
     """Lines of text, one single-line label each, drawn as one batch: when one line changes
     (a dragged light's), only its label is laid out again."""
 
-    def __init__(self, font: Sequence[str], font_size: float, line_height: float) -> None:
+    def __init__(self, font: Sequence[str], font_size: float, line_height: float,
+                 shadow: Color | None = None,
+                 color: Color = (255, 255, 255, 255)) -> None:  # fmt: skip
+        """`shadow`: a copy of the text in that colour one pixel down and right, drawn first,
+        which keeps it readable over any picture without a backing darkening the picture."""
         self.font, self.font_size, self.line_height = list(font), font_size, line_height
+        self.color = color
         self.batch = Batch()
         self.labels: list[pyglet.text.Label] = []
+        self.shadow = None if shadow is None else LabelLines(font, font_size, line_height,
+                                                              color=shadow)  # fmt: skip
 
     @property
     def texts(self) -> list[str]:
@@ -62,6 +69,8 @@ class LabelLines:
     def show(self, lines: Sequence[str], x: float, top: float) -> None:
         """Show `lines` from `top` down at `x` (window pixels), touching only the labels
         that change."""
+        if self.shadow is not None:
+            self.shadow.show(lines, x + 1, top - 1)
         labels = self.labels
         while len(labels) > len(lines):
             labels.pop().delete()
@@ -70,7 +79,7 @@ class LabelLines:
             if i == len(labels):
                 labels.append(pyglet.text.Label(
                     line, x=x, y=y, font_name=self.font, font_size=self.font_size,
-                    anchor_y="top", batch=self.batch,
+                    anchor_y="top", batch=self.batch, color=self.color,
                 ))  # fmt: skip
                 continue
             label = labels[i]
@@ -86,11 +95,19 @@ class LabelLines:
         for label, (_, (x, y)) in zip(self.labels, texts, strict=True):
             if (label.x, label.y) != (round(x), round(y)):
                 label.position = (round(x), round(y), 0)
+        if self.shadow is not None:
+            self.shadow.place([(text, (x + 1, y - 1)) for text, (x, y) in texts])
+
+    def placed_texts(self) -> list[tuple[str, tuple[float, float]]]:
+        """(text, (x, y) its top left) of each label shown."""
+        return [(label.text, (label.x, label.y)) for label in self.labels]
 
     def clear(self) -> None:
         self.show([], 0, 0)
 
     def draw(self) -> None:
+        if self.shadow is not None:
+            self.shadow.draw()
         self.batch.draw()
 
 

@@ -160,6 +160,25 @@ def placement(
     return center, frame(direction), size
 
 
+def in_view(center: np.ndarray, view: np.ndarray, projection: np.ndarray,
+            inset: float = 0.08) -> np.ndarray:
+    """`center` (world space) if the camera sees it, else the point at its depth moved in,
+    towards the middle of the view, to `inset` (of the half-width) inside the view's edge: a
+    light out of the picture still shows its marker, at the edge on its side. Behind the
+    camera, its depth is taken in front, mirrored."""
+    eye_space = view @ np.append(np.asarray(center, dtype=np.float64), 1.0)
+    x, y, z = eye_space[:3]
+    depth = max(abs(z), 1e-6)  # distance in front of the eye; behind: mirrored in front
+    reach = max(abs(projection[0, 0] * x), abs(projection[1, 1] * y)) / depth  # max |ndc|
+    if z < 0 and reach <= 1 - inset:
+        return np.asarray(center, dtype=np.float64)
+    if reach == 0:  # straight behind the eye: at the top edge
+        x, y, reach = 0.0, depth / projection[1, 1], 1.0
+    k = (1 - inset) / reach
+    moved = np.array([x * k, y * k, -depth, 1.0])
+    return (np.linalg.inv(view) @ moved)[:3]
+
+
 def marker_color(diffuse: tuple[float, float, float], enabled: bool) -> tuple[float, ...]:
     """The light's own colour, so that the marker says which light it is; a light with no
     diffuse colour gets grey, a disabled one a third of its colour."""

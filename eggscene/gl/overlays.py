@@ -37,6 +37,7 @@ from eggscene.gl.overlay_shapes import (
     fig5_angles,
     fig5_wireframe,
     frame,
+    in_view,
     marker_color,
     marker_scale,
     normal_step,
@@ -233,11 +234,14 @@ class Overlays:
         eye = np.linalg.inv(view)[:3, 3]  # world space
         scale = marker_scale(scene.camera.fov_y)  # per unit of depth
         program = self._markers
-        placed = [
-            (light, placement(light, light_positions.get(light.name), eye, scale,
-                              lambda: self._sphere(scene)))
-            for light in scene.lights
-        ]  # fmt: skip
+        placed = []
+        for light in scene.lights:
+            center, rotation, size = placement(light, light_positions.get(light.name), eye,
+                                               scale, lambda: self._sphere(scene))  # fmt: skip
+            seen = in_view(center, view, projection)  # out of the picture: at its edge
+            size *= float(np.linalg.norm(seen - eye)) / max(float(np.linalg.norm(center - eye)),
+                                                            1e-9)  # fmt: skip
+            placed.append((light, (seen, rotation, size)))
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))

@@ -561,11 +561,11 @@ def test_a_marker_under_the_hud_is_not_dimmed(start_app: Callable[..., App], sce
     under = app.wait_for(lambda image: _text_pixels(image) > 200, "the full HUD")
     box = (slice(point[0] - 14, point[0] + 14), slice(point[1] - 14, point[1] + 14))
     marker = _marker_mask(bare[box], "blue")
-    assert np.array_equal(under[box][marker], bare[box][marker]), "the marker was dimmed"
-    # ...and it is under the HUD's box: the egg or background beside it is darker there.
-    assert (under[box][~marker].sum() < bare[box][~marker].sum()) or (
-        under[box][~marker] != bare[box][~marker]
-    ).any(), "the marker is not under the HUD's box"
+    # The HUD has no band: only its letters (and their outline) cover the marker, which
+    # keeps its colour everywhere else (a band would have dimmed all of it).
+    same = (under[box][marker] == bare[box][marker]).all(axis=1)
+    assert same.mean() > 0.5, f"the marker was dimmed: {same.mean():.2f} of it as it was"
+    assert not same.all(), "the HUD's text is over the marker"
 
 
 def _marker_mask(image: np.ndarray, light: str) -> np.ndarray:
@@ -602,12 +602,16 @@ def test_a_marker_behind_the_egg_is_an_outline(start_app: Callable[..., App], sc
 def test_hud_and_markers_come_back(app: App, scene_copy: Path):
     app.key("h")
     app.key("l")
-    marker = _screen_point(scene_copy, "yellow")
-    image = app.wait_for(
-        lambda image: _text_pixels(image) > 200 and image[marker][0] > 200, "HUD and markers"
-    )
-    r, g, b = image[marker]
-    assert r > 200 and g > 200 and b < 60, "the yellow light's marker is yellow"
+    row, col = _screen_point(scene_copy, "yellow")
+    around = (slice(row - 3, row + 4), slice(col - 3, col + 4))  # a letter may cover one pixel
+
+    def yellow(image: np.ndarray) -> bool:
+        r, g, b = (image[around][..., k] for k in range(3))
+        return bool(((r > 200) & (g > 200) & (b < 60)).any())
+
+    image = app.wait_for(lambda image: _text_pixels(image) > 200 and yellow(image),
+                         "HUD and markers")  # fmt: skip
+    assert yellow(image), "the yellow light's marker is yellow"
 
 
 def test_wireframe_points_filled_and_normals(start_app: Callable[..., App]):

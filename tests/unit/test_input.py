@@ -11,7 +11,14 @@ import numpy as np
 import pytest
 
 from eggscene.app.controllers import SceneControls
-from eggscene.app.input import ACTIONS, CTRL_ACTIONS, KEYS, NO_LIGHT_BINDING, InputMap
+from eggscene.app.input import (
+    ACTIONS,
+    CTRL_ACTIONS,
+    KEYS,
+    NO_LIGHT_BINDING,
+    SHIFT_ACTIONS,
+    InputMap,
+)
 from eggscene.config.loader import load_scene, load_scene_text
 
 SCENES = Path(__file__).resolve().parents[2] / "scenes"
@@ -113,16 +120,35 @@ def test_scroll_zooms_within_near_and_far(two_lights):
     assert not inputs.scroll(0)
 
 
-def test_unbound_buttons_and_an_uncontrolled_camera_do_nothing():
+def test_a_scene_that_binds_no_camera_gets_one_on_the_middle_button():
+    """Every scene can be turned and zoomed: teapot.yaml binds nothing, so middle orbits the
+    camera and the wheel zooms; left and right stay unbound."""
     scene = load_scene(SCENES / "teapot.yaml")
     controls = SceneControls.from_scene(scene)
     inputs = InputMap(controls)
-    eye = controls.camera.eye()
-    assert inputs.bindings == {}
-    assert not inputs.drag(10, 10, ["left", "middle", "right"])
-    assert not inputs.scroll(3)
-    assert controls.camera.eye() == pytest.approx(eye)
-    assert inputs.describe() == [NO_LIGHT_BINDING]
+    angles = controls.camera.angles()
+    assert list(inputs.bindings) == ["middle"]
+    assert inputs.bindings["middle"].controller is controls.camera
+    assert not inputs.drag(10, 10, ["left", "right"])
+    assert controls.camera.angles() == pytest.approx(angles)
+    assert inputs.drag(20, 0, ["middle"])
+    assert controls.camera.angles()[0] == pytest.approx(angles[0] + math.radians(10))
+    assert inputs.scroll(3)
+    assert inputs.describe() == ["middle drag: camera", "Shift+middle drag: pan", "scroll: zoom",
+                                 NO_LIGHT_BINDING]  # fmt: skip
+
+
+def test_when_every_button_drags_a_light_alt_left_drags_the_camera():
+    scene = load_scene(SCENES / "three_light_types.yaml")
+    controls = SceneControls.from_scene(scene)
+    inputs = InputMap(controls)
+    assert {b.light for b in inputs.bindings.values()} == {"lamp", "sky", "spot"}
+    lamp, azimuth = controls.lights["lamp"].azimuth, controls.camera.angles()[0]
+    assert inputs.drag(20, 0, ["left"], alt=True)
+    assert controls.lights["lamp"].azimuth == lamp
+    assert controls.camera.angles()[0] == pytest.approx(azimuth + math.radians(10))
+    assert inputs.drag(20, 0, ["left"]) and controls.lights["lamp"].azimuth != lamp
+    assert "Alt+left drag: camera" in inputs.describe()
 
 
 def test_a_control_on_middle_for_a_light():
@@ -140,10 +166,12 @@ lights: [{name: key, orbit: {radius: 3}, control: {button: middle, degrees_per_p
 
 def test_the_issues_keys_are_all_bound():
     assert [k.shown for k in KEYS] == [
-        "R", "Home", "Space", "H", "L", "N", "W", "P", "F", "G", "M", "+", "-", "S", "Ctrl+S",
-        "E", "O", "Esc",
+        "R", "Home", "Space", "H", "L", "N", "X", "W", "P", "F", "G", "M", "+", "-", "S",
+        "Shift+S", "Ctrl+S", "E", "O", "Esc",
     ]  # fmt: skip
-    assert len(set(ACTIONS.values())) + len(set(CTRL_ACTIONS.values())) == len(KEYS)
+    assert len(set(ACTIONS.values())) + len(set(CTRL_ACTIONS.values())) + len(
+        set(SHIFT_ACTIONS.values())) == len(KEYS)
+    assert SHIFT_ACTIONS == {"S": "screenshot_hud"} and ACTIONS["S"] == "screenshot"
     assert ACTIONS["EQUAL"] == ACTIONS["PLUS"] == "finer" and CTRL_ACTIONS == {"S": "save"}
     assert {ACTIONS[k] for k in ("W", "P", "F")} == {"line", "point", "fill"}  # renderer's modes
 

@@ -52,3 +52,12 @@ def test_the_teapot_and_odd_halves():
     )
     odd = load_scene(SCENES / "two_lights.yaml", ["objects.egg.resolution=6"])
     assert _egg(Live().resolution(odd, -2).apply(odd)) % 2 == 0  # 3 -> an even egg
+
+
+def test_x_lights_every_shape_with_no_normals_and_back():
+    scene = load_scene(str(Path(__file__).resolve().parents[2] / "scenes" / "egg_parametric.yaml"))
+    off = Live().other_normals()
+    assert [i.node.shape.normals for i in off.apply(scene).draw_items()] == ["none"]
+    assert off.other_normals() == Live()
+    assert [i.node.shape.normals for i in off.other_normals().apply(scene).draw_items()] == [
+        "derived"]

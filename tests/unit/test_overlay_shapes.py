@@ -183,3 +183,26 @@ def test_fig5s_labels_say_the_angles_in_degrees():
     assert el == "el -160.0\N{DEGREE SIGN}"  # elevation signed
     assert np.linalg.norm(at_az) == pytest.approx(shapes.ANGLE_LABEL * 2.0)
     assert np.linalg.norm(at_el) == pytest.approx(shapes.ANGLE_LABEL * 2.0)
+
+
+def test_a_light_out_of_the_picture_has_its_marker_at_the_edge_on_its_side():
+    from eggscene.scene.camera import Camera
+
+    camera = Camera(eye=(0.0, 0.0, 17.0), target=(0.0, 0.0, 0.0), fov_y=math.radians(45.0))
+    view, projection = camera.view_matrix(), camera.projection_matrix(1.0)
+
+    def ndc(point):
+        clip = projection @ view @ np.append(point, 1.0)
+        return clip[:3] / clip[3]
+
+    inside = np.array([1.0, 1.0, 0.0])
+    assert np.array_equal(shapes.in_view(inside, view, projection), inside)
+    for light in ([-8.4, 2.6, 4.8], [6.5, 8.5, 5.5], [-4.3, -5.9, 11.9], [0.0, 3.0, 30.0]):
+        seen = shapes.in_view(np.array(light), view, projection)
+        x, y, _ = ndc(seen)
+        assert max(abs(x), abs(y)) == pytest.approx(0.92)  # just inside the edge
+        eye_z = (view @ np.append(light, 1.0))[2]
+        assert (view @ np.append(seen, 1.0))[2] == pytest.approx(-abs(eye_z))  # its depth
+        if eye_z < 0:  # in front: on its own side of the picture
+            lx, ly, _ = ndc(np.array(light))
+            assert np.sign(x) == np.sign(lx) and np.sign(y) == np.sign(ly)

@@ -43,6 +43,10 @@ def run(args: argparse.Namespace) -> int:
             status = 1
             continue
         warnings = print_warnings(scene)
+        if scene.window.samples:  # valid here; the driver's own limit needs a context
+            print(f"{shown(path)}: note: window.samples {scene.window.samples} is within the "
+                  "format's range; the GPU's limit (GL_MAX_SAMPLES, 4 on llvmpipe) is known "
+                  "only when drawing: render and run say so if it is lower", file=sys.stderr)
         if warnings and args.strict:
             status = 1
         elif warnings:

@@ -228,13 +228,15 @@ def guarded_gl(prog: str, draw: Callable[[], object], hint: str = "") -> tuple[i
     """(0, draw()), or (1, None) after one line on stderr saying why the GL could not draw
     (no EGL, a shader the driver refused, any other GL failure); `hint` ends the line where
     there is something else to try. pyglet's ShaderException is a BaseException."""
-    from eggscene.gl.headless import HeadlessUnavailable
+    from eggscene.gl.headless import HeadlessUnavailable, TooManySamples
     from eggscene.shading.program import ShaderError
 
     try:
         return 0, draw()
     except HeadlessUnavailable as error:
         print(f"{prog}: no offscreen OpenGL: {error}{hint}", file=sys.stderr)
+    except TooManySamples as error:
+        print(f"{prog}: {error}", file=sys.stderr)
     except ShaderError as error:
         print(f"{prog}: {error}", file=sys.stderr)
     except Exception as error:  # any other GL failure (no context, out of memory...)

@@ -48,8 +48,8 @@ def positive_float(text: str) -> float:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "scenes", nargs="+", metavar="scene",
-        help="a scene file (YAML, see docs/scene-format.md); several, with -o DIR/, each "
-        "into DIR/<stem>.png (.gif with --frames)",
+        help="a scene file (YAML, see docs/scene-format.md; - reads standard input); "
+        "several, with -o DIR/, each into DIR/<stem>.png (.gif with --frames)",
     )  # fmt: skip
     add_set_argument(parser)
     accept_negative_numbers(parser)  # --time -1e308
@@ -134,20 +134,60 @@ def run(args: argparse.Namespace) -> int:
     problem = check_output(args.output, frames)
     if problem is not None:
         args.usage_error(f"argument -o/--output: {problem}")  # exits with status 2
-    if same_file(args.output, args.scene):  # the picture would overwrite the scene file
+    if args.scene != "-" and same_file(args.output, args.scene):  # it would overwrite the scene
         print(f"{PROG}: the output {shown(args.output)} is the scene file "
               f"{shown(args.scene)}; write the image elsewhere", file=sys.stderr)  # fmt: skip
         return 2
-    scene = load_or_report(args.scene, args.overrides)
+    scene = _load_stdin(args.overrides) if args.scene == "-" else load_or_report(
+        args.scene, args.overrides)  # fmt: skip
     if scene is None:
         return 1
+    if not _make_folder(args.output):
+        return 1
     return render_scene(scene, args.output, args.size, args.time, frames, args.fps)
+
+
+def _load_stdin(overrides: list[str]) -> object | None:
+    """The scene on standard input (`render -`, as `check -`), its problems said as a file's."""
+    from eggscene.commands.common import print_warnings
+    from eggscene.config.loader import load_scene_bytes, read_stream_bytes
+    from eggscene.errors import SceneError
+
+    try:
+        scene = load_scene_bytes(read_stream_bytes(sys.stdin.buffer, "<stdin>"), "<stdin>",
+                                 overrides=overrides)  # fmt: skip
+    except SceneError as error:
+        print(error, file=sys.stderr)
+        return None
+    print_warnings(scene)
+    return scene
+
+
+def _make_folder(output: str) -> bool:
+    """Make the folder `output` goes in (`-o new/dir/x.png`); False after saying, in one line,
+    why it cannot be made."""
+    folder = os.path.dirname(output)
+    if not folder or os.path.isdir(folder):
+        return True
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as error:
+        print(f"{PROG}: cannot make the folder {shown(folder)} for {shown(output)}: "
+              f"{error.strerror or error}", file=sys.stderr)  # fmt: skip
+        return False
+    return True
 
 
 def run_batch(args: argparse.Namespace, frames: int | None) -> int:
     # Imported here: a still need not load multiprocessing and the process pool.
     from eggscene.commands import batch
 
+    if "-" in args.scenes:
+        args.usage_error("argument scene: standard input (-) is one scene; render it alone")
+    if (not os.path.isdir(args.output) and not args.output.endswith(("/", os.sep))
+            and os.path.splitext(args.output)[1]):  # fmt: skip
+        args.usage_error(f"argument -o/--output: {len(args.scenes)} scenes are written into a "
+                         f"folder, not one file {shown(args.output)}: give -o DIR/")
     outputs = [batch.output_path(args.output, scene, frames) for scene in args.scenes]
     clashes = sorted({shown(o) for o in outputs if outputs.count(o) > 1})
     if clashes:

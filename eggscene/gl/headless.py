@@ -43,6 +43,11 @@ MAX_OFFSCREENS = 4
 _offscreens: dict[tuple[tuple[int, int], bool, int], Offscreen] = {}
 
 
+class TooManySamples(ValueError):
+    """More multisampling asked for than this driver allows (GL_MAX_SAMPLES): known only
+    once a context exists, so `eggscene check` cannot tell."""
+
+
 class HeadlessUnavailable(RuntimeError):
     """No offscreen OpenGL 3.3 context can be made here (no EGL, no driver, or pyglet's
     windowing was set up without headless mode first)."""
@@ -170,9 +175,10 @@ class Offscreen:
         self.samples = samples
         limit = max_samples()
         if samples > limit:
-            raise ValueError(
+            raise TooManySamples(
                 f"{samples} samples a pixel asked for; this OpenGL "
-                f"({gl.gl_info.get_renderer()}) allows at most {limit} (GL_MAX_SAMPLES)"
+                f"({gl.gl_info.get_renderer()}) allows at most {limit} (GL_MAX_SAMPLES): "
+                f"use --samples {max(s for s in SAMPLES if s <= limit)}"
             )
         color_format = gl.GL_RGBA32F if float_target else gl.GL_RGBA8
         self.fbo = self._color = self._depth = 0

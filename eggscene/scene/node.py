@@ -24,6 +24,7 @@ from eggscene.scene.fields import (
 from eggscene.scene.material import MATERIAL, Material
 from eggscene.scene.shape import EXTENT_LIMIT, Shape
 from eggscene.scene.shapes import SHAPE_TABLES
+from eggscene.scene.shapes.egg import CENTRED, Egg
 
 if TYPE_CHECKING:
     import numpy as np
@@ -106,6 +107,8 @@ def _check_node(c: Checks) -> None:
         c.error("scale", f"a scale of {', '.join(f'{x:g}' for x in scale)} is out of range",
                 "each must be 1e-30 <= |s| <= 1e30: the GPU's float32 matrices and their "
                 "inverse (for the normals) hold no more")
+    if not c.given("position") and isinstance(c.values.get("shape"), Egg):
+        c.values["position"] = CENTRED  # a bare egg is centred, as the seed scenes place it
     lighting = c.section("lighting")
     if c.given("back_material") and not (lighting is not None and lighting.two_sided):
         c.warn("back_material", "back_material is used only with lighting.two_sided",
@@ -125,7 +128,9 @@ NODE = Table(
               "the back faces' material with lighting.two_sided (GL_BACK); default: "
               "material"),
         Field("position", Vector(3, Number(low=-EXTENT_LIMIT, high=EXTENT_LIMIT)),
-              "translation, parent space; within +-1e30, as float32 matrices can hold"),
+              "translation, parent space; within +-1e30, as float32 matrices can hold. An "
+              "egg's default is [0, -5, 0], which centres it at the origin (its formula spans "
+              "y 0..10), where the lights' orbits are; every other node's is [0, 0, 0]"),
         Field("rotation", Section(lambda: ROTATION), "a fixed rotation"),
         Field("scale", Scale(), "a number, or [x, y, z]; none zero (negative mirrors); each "
               "1e-30 <= |s| <= 1e30, as float32 matrices (and their inverse) can hold"),

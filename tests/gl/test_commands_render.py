@@ -121,3 +121,50 @@ def test_render_prints_the_scenes_warnings_and_still_draws(tmp_path, capsys, mon
         f"{SCENE}:7:3: camera.fov_y: warning: 0.7854 looks like radians (angles are degrees)\n"
     )
     assert captured.out == f"{out}: 32x32\n" and out.exists()
+
+
+_HERE = Path(__file__).resolve().parents[2] / "scenes"
+
+
+def test_several_scenes_into_one_file_is_a_usage_error_not_a_folder(tmp_path, capsys):
+    out = tmp_path / "x.png"
+    with pytest.raises(SystemExit) as exited:
+        cli.main(["render", str(_HERE / "teapot.yaml"), str(_HERE / "torus.yaml"), "-o", str(out)])
+    assert exited.value.code == 2 and not out.exists()
+    assert "2 scenes are written into a folder, not one file" in capsys.readouterr().err
+
+
+def test_an_output_in_a_missing_folder_makes_the_folder(gl_context, tmp_path, capsys):
+    out = tmp_path / "new" / "dir" / "x.png"
+    assert cli.main(["render", str(_HERE / "teapot.yaml"), "--size", "32x32", "-o", str(out)]) == 0
+    assert out.is_file()
+    blocked = tmp_path / "file"
+    blocked.write_text("")
+    assert cli.main(["render", str(_HERE / "teapot.yaml"), "-o", str(blocked / "x.png")]) == 1
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith(f"eggscene render: cannot make the folder {blocked}")
+
+
+def test_render_dash_reads_the_scene_from_standard_input(gl_context, tmp_path, monkeypatch):
+    import io
+    import sys
+
+    text = (_HERE / "teapot.yaml").read_bytes()
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(text)))
+    out = tmp_path / "stdin.png"
+    assert cli.main(["render", "-", "--size", "32x32", "-o", str(out)]) == 0
+    file_out = tmp_path / "file.png"
+    assert cli.main(["render", str(_HERE / "teapot.yaml"), "--size", "32x32", "-o",
+                     str(file_out)]) == 0  # fmt: skip
+    assert np.array_equal(np.asarray(Image.open(out)), np.asarray(Image.open(file_out)))
+
+
+def test_samples_over_the_drivers_limit_say_so_in_one_line(gl_context, tmp_path, capsys):
+    limit = headless.max_samples()
+    if limit >= 8:
+        pytest.skip(f"this driver allows {limit} samples: 8 is not over its limit")
+    out = tmp_path / "s.png"
+    assert cli.main(["render", str(_HERE / "teapot.yaml"), "--samples", "8", "-o", str(out)]) == 1
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith("eggscene render: 8 samples a pixel asked for")
+    assert line.endswith(f"allows at most {limit} (GL_MAX_SAMPLES): use --samples {limit}")

@@ -754,3 +754,19 @@ def test_override_to_a_missing_nested_name_lists_the_names_below():
         "--set #1: objects.eg: no item 'eg' in this list (it has 1 item, named spinner; "
         "below them arm, egg, pot)"
     )
+
+
+def test_a_bare_egg_is_centred_at_the_origin_where_the_orbits_are():
+    """The egg's formula spans y 0..10: with no position it is placed at [0, -5, 0], so its
+    middle is at the origin; a position given (as every seed scene gives) is kept."""
+    import numpy as np
+
+    bare = load("objects: [{shape: egg}]\nlights: [{orbit: {radius: 10}}]\n")
+    assert bare.objects[0].position == (0.0, -5.0, 0.0)
+    (item,) = bare.draw_items()
+    points = item.node.shape.build(np.float64).positions
+    world = (item.model_matrix @ np.c_[points, np.ones(len(points))].T).T[:, :3]
+    assert world[:, 1].min() == pytest.approx(-5) and world[:, 1].max() == pytest.approx(5)
+    given = load("objects: [{shape: egg, position: [0, 0, 0]}, {shape: teapot}]\n"
+                 "lights: [{position: [0, 0, 10]}]\n")  # fmt: skip
+    assert [o.position for o in given.objects] == [(0.0, 0.0, 0.0), (0.0, 0.0, 0.0)]

@@ -12,6 +12,12 @@ if TYPE_CHECKING:
     from eggscene.geometry.mesh import Mesh
 
 
+CENTRED = (0.0, -5.0, 0.0)
+"""An egg node's position when the file gives none: the exercise's formula spans y 0..10
+(x and z +-4.4 around the y axis), so this puts its middle at the origin, where the camera
+looks and the lights' orbits are centred by default."""
+
+
 @dataclass(frozen=True)
 class Egg(Shape):
     """The egg at `resolution` N (even) steps of u and v, with `normals` analytic, none or

@@ -94,7 +94,16 @@ def write_trimesh(meshes: list[WorldMesh], path: str, kind: str) -> None:
         data = trimesh.Scene({m.name: t for m, t in zip(meshes, parts, strict=True)}).export(
             file_type="glb")  # fmt: skip
     else:
-        data = trimesh.util.concatenate(parts).export(file_type=kind)
+        # Joined here, not by trimesh.util.concatenate, which drops the normals given (and
+        # PLY writes nx ny nz only when asked).
+        starts = np.cumsum([0] + [len(m.positions) for m in meshes[:-1]])
+        whole = trimesh.Trimesh(
+            np.vstack([m.positions for m in meshes]),
+            np.vstack([m.triangles + start for m, start in zip(meshes, starts, strict=True)]),
+            vertex_normals=np.vstack([m.normals for m in meshes]), process=False,
+        )  # fmt: skip
+        options = {"vertex_normal": True} if kind == "ply" else {}
+        data = whole.export(file_type=kind, **options)
     _write(path, lambda f: f.write(data if isinstance(data, bytes) else data.encode()))
 
 

@@ -108,3 +108,30 @@ def test_binary_formats_through_trimesh(tmp_path, kind):
     loaded = trimesh.load(out, force="mesh")
     assert len(loaded.faces) == 2 * 16 * 8
     assert loaded.is_watertight or kind == "stl"
+
+
+@pytest.mark.parametrize("kind", ["ply", "glb"])
+def test_ply_and_glb_keep_the_drawn_normals(tmp_path, kind):
+    """The torus's derived normals, not ones made up from the faces: PLY's nx ny nz (trimesh
+    writes them only when asked) and glTF's NORMAL, as OBJ's vn."""
+    trimesh = pytest.importorskip("trimesh")
+    out = tmp_path / f"t.{kind}"
+    assert main(["export", TORUS, "-o", str(out), "--set", "objects[0].resolution=[16, 8]"]) == 0
+    if kind == "ply":
+        header = out.read_bytes().split(b"end_header")[0].decode()
+        assert all(f"property float {n}" in header for n in ("nx", "ny", "nz"))
+    loaded = trimesh.load(out, process=False)
+    if isinstance(loaded, trimesh.Scene):  # a .glb: one geometry per object
+        (loaded,) = loaded.geometry.values()
+    obj = tmp_path / "t.obj"
+    assert main(["export", TORUS, "-o", str(obj), "--set", "objects[0].resolution=[16, 8]"]) == 0
+    lines = obj.read_text().splitlines()
+    drawn = np.array([[float(x) for x in line.split()[1:]] for line in lines
+                      if line.startswith("vn ")])  # fmt: skip
+    read = np.asarray(loaded.vertex_normals)
+    # each normal read back is one of the drawn ones (to float32): the faces' own average
+    # on this coarse torus is degrees away from the derived normals
+    nearest = np.abs(read[:, None, :] - drawn[None, :, :]).max(axis=2).min(axis=1)
+    assert len(read) == len(drawn) and nearest.max() < 1e-6
+    faces = trimesh.Trimesh(loaded.vertices, loaded.faces, process=False).vertex_normals
+    assert np.abs(faces - read).max() > 1e-2

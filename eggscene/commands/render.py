@@ -77,6 +77,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write an animation S seconds long (round(S * fps) frames)")
     parser.add_argument("--fps", type=positive_float, default=24.0, metavar="F",
                         help="frames per second of an animation (default 24)")  # fmt: skip
+    parser.add_argument(
+        "--turn", action="store_true",
+        help="an animation of exactly one full turn of what moves (the spins, the lights' "
+        "orbit speeds), so that it loops without a jump: --frames N of them (the fps then "
+        "N / the turn's seconds), or as many as --fps makes (default)",
+    )  # fmt: skip
     parser.add_argument("--jobs", type=positive_int, default=os.cpu_count() or 1, metavar="N",
                         help="processes drawing a batch of scenes (default: the CPU count)")
     parser.set_defaults(usage_error=parser.error)
@@ -110,7 +116,8 @@ def is_batch(args: argparse.Namespace) -> bool:
 
 
 # What `run` assumes for a Namespace made without the parser (older callers, tests).
-DEFAULTS = {"frames": None, "duration": None, "fps": 24.0, "jobs": 1, "samples": None}
+DEFAULTS = {"frames": None, "duration": None, "fps": 24.0, "jobs": 1, "samples": None,
+            "turn": False}
 
 
 def _usage_error(message: str) -> None:
@@ -128,7 +135,13 @@ def run(args: argparse.Namespace) -> int:
         args.usage_error = _usage_error
     args.overrides = with_samples(args.overrides, args.samples)
     frames = frame_count(args)
+    if args.turn and args.duration is not None:
+        args.usage_error("argument --turn: not with --duration: the turn says how long")
+    if args.turn and frames is None:
+        frames = 0  # an animation; how many frames, once the scene says how long a turn is
     if is_batch(args):
+        if args.turn:
+            args.usage_error("argument --turn: one scene at a time (each turns at its speed)")
         return run_batch(args, frames)
     args.scene = args.scenes[0]
     problem = check_output(args.output, frames)
@@ -142,9 +155,18 @@ def run(args: argparse.Namespace) -> int:
         args.scene, args.overrides)  # fmt: skip
     if scene is None:
         return 1
+    fps = args.fps
+    if args.turn:
+        seconds = scene.turn_seconds()
+        if seconds is None:
+            print(f"{PROG}: nothing in {shown(args.scene)} moves, so --turn has no turn to "
+                  "make: give an object a spin or a light an orbit speed", file=sys.stderr)
+            return 2
+        frames = args.frames or max(1, round(seconds * args.fps))
+        fps = frames / seconds  # frame k at k / fps: the frame after the last is the first
     if not _make_folder(args.output):
         return 1
-    return render_scene(scene, args.output, args.size, args.time, frames, args.fps)
+    return render_scene(scene, args.output, args.size, args.time, frames, fps)
 
 
 def _load_stdin(overrides: list[str]) -> object | None:

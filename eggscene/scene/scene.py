@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -64,12 +66,35 @@ class Scene:
             visit(node, np.eye(4))
         return items
 
+    def turn_seconds(self) -> float | None:
+        """The seconds after which everything that moves (each node's spin, each light's
+        orbit speed) is back where it started: 360 degrees over the greatest common divisor
+        of the speeds in degrees per second (as the file writes them, to a millionth); None
+        when nothing moves. An animation of exactly this long loops without a jump."""
+        speeds = [abs(node.spin.speed) for node in _nodes(self.objects) if node.spin]
+        for light in self.lights:
+            if light.orbit is not None and light.orbit.speed is not None:
+                speeds += [abs(light.orbit.speed.azimuth), abs(light.orbit.speed.elevation)]
+        degrees = [Fraction(math.degrees(s)).limit_denominator(10**6) for s in speeds if s]
+        if not degrees:
+            return None
+        common = degrees[0]
+        for d in degrees[1:]:  # gcd of fractions: of the numerators over the common denominator
+            lcd = common.denominator * d.denominator // math.gcd(common.denominator, d.denominator)
+            common = Fraction(math.gcd(int(common * lcd), int(d * lcd)), lcd)
+        return float(360 / common)
+
     def shapes(self) -> set[Shape]:
         """The distinct shapes the scene draws (what the renderer must build)."""
         return {item.node.shape for item in self.draw_items()}
 
 
 NEEDS = "a scene needs at least 'objects' and 'lights'; see docs/scene-format.md"
+
+
+def _nodes(nodes: tuple[Node, ...]) -> list[Node]:
+    """Every node of the graph, children included."""
+    return [n for node in nodes for n in (node, *_nodes(node.children))]
 
 
 def _check(c: Checks) -> None:

@@ -174,3 +174,35 @@ def test_progress_draws_a_bar_on_a_terminal():
         pass
     assert stream.text.endswith(f"\rx [{'#' * 30}] 4/4 frames\n")
     assert stream.text.count("\r") == 4
+
+
+def test_turn_makes_a_loop_of_exactly_one_full_turn(gl_context, tmp_path):
+    """--turn --frames 12 on a spin of 30 deg/s: 12 frames 1 s apart; the frame that would
+    follow the last (t = 12 s, the turn) is the first one again, so the GIF does not jump."""
+    from eggscene import cli
+
+    scene = str(Path(__file__).resolve().parents[2] / "scenes" / "egg_yellow.yaml")
+    pattern = str(tmp_path / "f%02d.png")
+    assert cli.main(["render", scene, "--turn", "--frames", "12", "--size", "48x48",
+                     "-o", pattern]) == 0  # fmt: skip
+    frames = sorted(tmp_path.glob("f*.png"))
+    assert len(frames) == 12
+    after = tmp_path / "after.png"
+    second = tmp_path / "second.png"
+    assert cli.main(["render", scene, "--time", "12", "--size", "48x48", "-o", str(after)]) == 0
+    assert cli.main(["render", scene, "--time", "1", "--size", "48x48", "-o", str(second)]) == 0
+
+    def pixels(path):
+        return np.asarray(Image.open(path).convert("RGB")).astype(int)
+
+    assert np.abs(pixels(after) - pixels(frames[0])).max() <= 1
+    assert np.array_equal(pixels(second), pixels(frames[1]))  # frames are 1 s apart
+    assert np.abs(pixels(frames[11]) - pixels(frames[0])).max() > 10  # it does turn
+
+
+def test_turn_without_anything_moving_says_so(tmp_path, capsys):
+    from eggscene import cli
+
+    scene = str(Path(__file__).resolve().parents[2] / "scenes" / "teapot.yaml")
+    assert cli.main(["render", scene, "--turn", "-o", str(tmp_path / "t.gif")]) == 2
+    assert "nothing in" in capsys.readouterr().err

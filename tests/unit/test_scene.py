@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -54,3 +55,16 @@ def test_light_world_position_and_enabled():
 def test_attenuation_factor_of_the_exercise():
     assert Attenuation(1, 0.05, 0.001).factor(10) == pytest.approx(1 / 1.6)
     assert Attenuation().is_none and not Attenuation(1, 0.05, 0).is_none
+
+
+def test_turn_seconds_is_when_every_spin_and_orbit_is_back_where_it_started():
+    from eggscene.config.loader import load_scene as _load
+    from eggscene.config.loader import load_scene_text
+
+    root = Path(__file__).resolve().parents[2] / "scenes"
+    assert _load(root / "egg_yellow.yaml").turn_seconds() == pytest.approx(12)  # 30 deg/s
+    assert _load(root / "teapot.yaml").turn_seconds() is None  # nothing moves
+    both = load_scene_text(
+        "objects: [{shape: egg, spin: {speed: 40}}]\n"
+        "lights: [{orbit: {radius: 10, speed: {azimuth: 60, elevation: -90}}}]\n")
+    assert both.turn_seconds() == pytest.approx(36)  # gcd(40, 60, 90) = 10 deg/s

@@ -15,10 +15,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scene_argument(parser)
     parser.add_argument(
         "--stage",
-        choices=("vertex", "geometry", "fragment", "all", "both"),
+        choices=("vertex", "geometry", "fragment", "all"),
         default="all",
         help="which stage to print (default all: vertex, fragment, and geometry for flat "
-        "shading; 'both' is an old name for all)",
+        "shading)",
     )
     parser.add_argument(
         "--preprocessed",
@@ -32,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     if scene is None:
         return 1
     key = ProgramKey.for_scene(scene)
-    stages = key.stages if args.stage in ("all", "both") else (args.stage,)
+    stages = key.stages if args.stage == "all" else (args.stage,)
     if stages[0] not in key.stages:
         print(
             f"the {key.shading} shading program has no {stages[0]} stage "

@@ -85,7 +85,12 @@ lighting formula is evaluated. Every key has a default, so a scene names only wh
   lists them all in one run.
 - Editors with the YAML language server complete keys and show these errors as you type when
   the file starts with `# yaml-language-server: $schema=../docs/eggscene.schema.json` (the
-  schema is `eggscene schema`'s output).
+  schema is `eggscene schema`'s output). A scene outside the repository needs its own path:
+  `eggscene scenes DIR` copies the examples with the schema beside them
+  (`$schema=eggscene.schema.json`), and `eggscene docs --schema` prints where the installed
+  copy is. The schema states each key's type, range and default and the rules between keys
+  that JSON Schema can say (listed under **Between keys** below); the others, such as `far`
+  > `near`, unique names, the budgets and the formulas, only `eggscene check` knows.
 
 This page is generated from the code's field tables by `eggscene schema --markdown`.
 """
@@ -191,7 +196,11 @@ def _section(path: str, table: Table, variant: str | None) -> str:
     lines.append("")
     rules = inspect.getdoc(table.check) if table.check else None
     if rules:
-        lines.append(textwrap.fill("**Between keys:** " + rules, 96) + "\n")
+        said = [what for what, _ in table.schema_rules]
+        knows = (f" The editor's schema says {'; '.join(said)}; the rest only `eggscene check` "
+                 "knows." if said else " Only `eggscene check` knows these (JSON Schema "
+                 "cannot say them).")  # fmt: skip
+        lines.append(textwrap.fill("**Between keys:** " + rules + knows, 96) + "\n")
     example = _defaults_yaml(path, table, variant)
     if example:
         lines += ["Its defaults, spelled out:\n", "```yaml", example, "```\n"]
@@ -209,9 +218,9 @@ def _type(f: Field) -> str:
     if isinstance(kind, Vector):
         if kind.colour:
             return "RGB [r, g, b]"
-        names = {2: "[w, h]", 3: "[x, y, z]"}
+        names = kind.names or {3: "[x, y, z]"}.get(kind.count, f"{kind.count}")
         item = "integers" if kind.item.integer else "numbers"
-        return f"{names.get(kind.count, f'{kind.count} numbers')} {item}"
+        return f"{names} {item}"
     if isinstance(kind, Flag):
         return "true or false"
     if isinstance(kind, Text):

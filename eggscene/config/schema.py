@@ -3,8 +3,10 @@
 Editors with the YAML language server read it (scenes start with
 `# yaml-language-server: $schema=../docs/eggscene.schema.json`) for completion, tooltips and
 inline errors. It says what one key at a time can say: types, ranges, options, defaults and
-unknown keys; the tables' cross-field checks (`far` > `near`, `position` or `orbit`) are the
-loader's alone, so `eggscene check` stays the final word.
+unknown keys, and those of the tables' cross-field checks that JSON Schema can state
+(`Table.schema_rules`: `position` or `orbit`, a directional light's keys, an even egg
+resolution); the rest (`far` > `near`, unique names, a spot's axis, the budgets, the
+formulas) are the loader's alone, so `eggscene check` stays the final word.
 """
 
 from __future__ import annotations
@@ -75,6 +77,7 @@ def _table(table: Table, defs: dict[str, Any]) -> dict[str, Any]:
     required = [f.key for f in table.fields if f.required]
     if required:
         out["required"] = required
+    branches += [rule for _, rule in table.schema_rules]
     if branches:
         out["allOf"] = branches
     return out
@@ -180,6 +183,8 @@ def _variant(f: Field, properties: dict[str, Any], defs: dict[str, Any]) -> list
                 **{key: False for key in own if key not in table.keys},
             }
         }
+        if table.schema_rules:
+            then["allOf"] = [rule for _, rule in table.schema_rules]
         branches.append(
             {"if": {"properties": {f.key: {"const": name}}, "required": [f.key]}, "then": then}
         )

@@ -40,6 +40,9 @@ CONTROL = Table(
     "pressed, from where the light is seen from the camera, so that dragging right moves it "
     "right on screen and dragging up moves it up, whether it is in front of the object or "
     "behind it (behind, dragging right increases the azimuth; in front, it decreases it). "
+    "The choice holds for the whole drag: carried over the sphere's edge (its outline as the "
+    "camera sees it), the light goes on round to the other side, and so turns back on "
+    "screen while the mouse keeps going; release and press again to follow the mouse anew. "
     "The camera's drag turns the scene as if grabbing it; Shift + its button pans, and its "
     "zoom stops before the near plane enters the sphere around the objects. "
     "One binding per button in a scene.",

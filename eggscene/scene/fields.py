@@ -50,6 +50,7 @@ class Vector:
     item: Number = Number()
     colour: bool = False
     nonzero: bool = False
+    names: str = ""  # what its items are, for the reference: "[from, to]", "[w, h]"
 
 
 @dataclass(frozen=True)
@@ -230,6 +231,9 @@ class Table:
     doc : a paragraph for the reference
     check : cross-field checks, run after every field is read
     auto_name : the name prefix for an item of an `Items` list that has no `name`
+    schema_rules : those of `check`'s rules that JSON Schema can say, each (what it says,
+        the schema fragment that says it), for an editor; the reference lists them, and
+        tests/unit/test_config_schema.py holds each to `check`
     """
 
     name: str
@@ -238,6 +242,7 @@ class Table:
     doc: str = ""
     check: Callable[[Checks], None] | None = None
     auto_name: Callable[[dict[str, Any]], str] | None = None
+    schema_rules: tuple[tuple[str, dict[str, Any]], ...] = ()
 
     def __post_init__(self) -> None:
         attrs = {f.name for f in dataclasses.fields(self.cls)}

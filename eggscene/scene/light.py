@@ -312,6 +312,26 @@ def _check_aim(c: Checks) -> None:
                 "give spot: {direction: [x, y, z]} or another target")
 
 
+
+_DIRECTIONAL = {"properties": {"type": {"const": "directional"}}, "required": ["type"]}
+_SPOT = {"properties": {"type": {"const": "spot"}}, "required": ["type"]}
+LIGHT_SCHEMA_RULES = (
+    ("color or diffuse, not both", {"not": {"required": ["color", "diffuse"]}}),
+    ("color or specular, not both", {"not": {"required": ["color", "specular"]}}),
+    ("position or orbit, not both", {"not": {"required": ["position", "orbit"]}}),
+    ("a control only with an orbit",
+     {"if": {"required": ["control"]}, "then": {"required": ["orbit"]}}),
+    ("a directional light has no position nor attenuation, and direction or orbit, not both",
+     {"if": _DIRECTIONAL, "then": {"properties": {"position": False, "attenuation": False},
+                                   "not": {"required": ["direction", "orbit"]}}}),
+    ("only a directional light has a direction",
+     {"if": {"not": _DIRECTIONAL}, "then": {"properties": {"direction": False}}}),
+    ("only a spot light has a spot",
+     {"if": {"not": _SPOT}, "then": {"properties": {"spot": False}}}),
+)
+"""The rules of `_check_light` that JSON Schema can say (`Table.schema_rules`)."""
+
+
 LIGHT = Table(
     "light",
     Light,
@@ -341,4 +361,5 @@ LIGHT = Table(
     "centre while it moves, and a directional light's direction follows its orbit point.",
     check=_check_light,
     auto_name=lambda values: "light",
+    schema_rules=LIGHT_SCHEMA_RULES,
 )

@@ -124,7 +124,7 @@ SCENE = Table(
         Field("materials", NamedMap(lambda: MATERIAL), "named materials for objects to use"),
         Field("objects", Items(lambda: NODE, scope="objects"), "the scene graph"),
         Field("lights", Items(lambda: LIGHT, scope="lights", max_items=MAX_LIGHTS),
-              "the point lights, at most 8"),
+              f"the lights (point, directional, spot), at most {MAX_LIGHTS}"),
     ),
     doc="A scene is one YAML file: a mapping with these keys.",
     check=_check,

@@ -21,7 +21,8 @@ WINDOW = Table(
     (
         Field(
             "size",
-            Vector(2, Number(low=WINDOW_SIZES[0], high=WINDOW_SIZES[1], integer=True)),
+            Vector(2, Number(low=WINDOW_SIZES[0], high=WINDOW_SIZES[1], integer=True),
+                   names="[w, h]"),
             "[width, height] in pixels, of the window and of `eggscene render`'s picture",
         ),
         Field("background", UNIT_COLOUR, "the clear colour, RGB in 0..1"),

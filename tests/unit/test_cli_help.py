@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from eggscene.cli import COMMANDS, main
@@ -25,3 +27,18 @@ def test_commands_stay_a_table_of_module_and_help():
         and isinstance(text, str)
         for module, text in COMMANDS.values()
     )
+
+
+def test_shader_help_offers_the_stages_there_are(capsys):
+    with pytest.raises(SystemExit):
+        main(["shader", "--help"])
+    out = capsys.readouterr().out
+    assert "{vertex,geometry,fragment,all}" in out and "both" not in out and "old name" not in out
+
+
+def test_the_reference_names_what_the_keys_hold():
+    text = (Path(__file__).resolve().parents[2] / "docs" / "scene-format.md").read_text()
+    assert "| `u` | [from, to] numbers |" in text and "| `v` | [from, to] numbers |" in text
+    assert "| `size` | [w, h] integers |" in text
+    assert "the lights (point, directional, spot), at most 8" in text
+    assert "(on `check`, `render`, `run`, `shader`, `export`, `explain` and" in text

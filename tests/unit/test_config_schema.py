@@ -94,3 +94,49 @@ def test_every_key_of_every_table_is_described():
         assert node["description"] and node["additionalProperties"] is False, table.name
         for f in table.fields:
             assert node["properties"][f.key]["description"], f"{table.name}.{f.key}"
+
+
+# Each rule between keys that the schema states, as a light (or an egg) that breaks it: the
+# schema and the loader must both refuse it, and both accept the same light mended.
+BETWEEN_KEYS = [
+    ({"color": [1, 1, 1], "diffuse": [1, 0, 0]}, {"diffuse": [1, 0, 0]}),
+    ({"color": [1, 1, 1], "specular": [1, 0, 0]}, {"specular": [1, 0, 0]}),
+    ({"position": [0, 0, 5], "orbit": {"radius": 5}}, {"orbit": {"radius": 5}}),
+    ({"position": [0, 0, 5], "control": {"button": "left"}},
+     {"orbit": {"radius": 5}, "control": {"button": "left"}}),
+    ({"type": "directional", "position": [0, 0, 5]}, {"type": "directional"}),
+    ({"type": "directional", "attenuation": {"linear": 0.1}}, {"type": "directional"}),
+    ({"type": "directional", "direction": [0, 0, -1], "orbit": {"radius": 5}},
+     {"type": "directional", "orbit": {"radius": 5}}),
+    ({"type": "point", "direction": [0, 0, -1]}, {"type": "point"}),
+    ({"type": "point", "spot": {"cutoff": 20}}, {"type": "spot", "spot": {"cutoff": 20}}),
+]
+
+
+def _scene(light: dict, egg: dict | None = None) -> dict:
+    return {"objects": [{"shape": "egg", **(egg or {})}], "lights": [light]}
+
+
+@pytest.mark.parametrize(("broken", "mended"), BETWEEN_KEYS)
+def test_each_rule_between_keys_the_schema_states_is_the_loaders_too(broken, mended):
+    assert errors(_scene(broken)), f"the schema lets {broken} through"
+    with pytest.raises(SceneError):
+        load_scene_text(yaml.safe_dump(_scene(broken)))
+    assert errors(_scene(mended)) == []
+    load_scene_text(yaml.safe_dump(_scene(mended)))
+
+
+def test_an_odd_egg_resolution_is_refused_by_the_schema_as_by_the_loader():
+    odd, even = _scene({}, {"resolution": 63}), _scene({}, {"resolution": 64})
+    assert errors(odd) and errors(even) == []
+    with pytest.raises(SceneError):
+        load_scene_text(yaml.safe_dump(odd))
+
+
+def test_the_reference_says_which_rules_only_check_knows():
+    text = (ROOT / "docs" / "scene-format.md").read_text(encoding="utf-8").replace("\n", " ")
+    said = text.split("The editor's schema says ")[1:]
+    assert any("position or orbit, not both" in part.split("the rest")[0] for part in said)
+    assert any("an even resolution" in part.split("the rest")[0] for part in said)
+    assert "the rest only `eggscene check` knows" in text
+    assert "Only `eggscene check` knows these (JSON Schema cannot say them)" in text  # far > near

@@ -71,4 +71,5 @@ EGG = Table(
     doc="The exercise's parametric egg, u, v in [0, 1], height 10 (y from 0 to 10). N is even "
     "so that the apex u = 1/2 is a grid line.",
     check=_check_egg,
+    schema_rules=(("an even resolution", {"properties": {"resolution": {"multipleOf": 2}}}),),
 )

@@ -88,8 +88,8 @@ PARAMETRIC = Table(
         Field("y", Expression(), "y(u, v), as x", required=True, example="sin(2*pi*v)"),
         Field("z", Expression(), "z(u, v), as x", required=True,
               example="(3 + cos(2*pi*v)) * sin(2*pi*u)"),
-        Field("u", Vector(2), "the range of u, [from, to]", attr="u_range"),
-        Field("v", Vector(2), "the range of v, [from, to]", attr="v_range"),
+        Field("u", Vector(2, names="[from, to]"), "the range of u", attr="u_range"),
+        Field("v", Vector(2, names="[from, to]"), "the range of v", attr="v_range"),
         Field("resolution", Grid(1, 2048), "steps N of both u and v, or [nu, nv]; two "
               "triangles per grid cell", attr="grid"),
         Field("normals", Choice(PARAMETRIC_NORMALS), "derived: exact (differentiated "

@@ -253,6 +253,7 @@ def test_pyglets_shader_exception_is_one_line(tmp_path: Path, monkeypatch, capsy
 
     fake = types.ModuleType("eggscene.gl.headless")
     fake.HeadlessUnavailable, fake.render = RuntimeError, failing
+    fake.TooManySamples = type("TooManySamples", (ValueError,), {})
     monkeypatch.setitem(sys.modules, "eggscene.gl.headless", fake)
     args = types.SimpleNamespace(scene=str(ROOT / "scenes" / "teapot.yaml"), overrides=[],
                                  output=str(tmp_path / "o.png"), size=None, time=0.0)  # fmt: skip

@@ -49,8 +49,8 @@ def positive_float(text: str) -> float:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "scenes", nargs="+", metavar="scene",
-        help="a scene file (YAML, see docs/scene-format.md); several, with -o DIR/, each "
-        "into DIR/<stem>.png (.gif with --frames)",
+        help="a scene file (YAML, see docs/scene-format.md; - reads standard input); "
+        "several, with -o DIR/, each into DIR/<stem>.png (.gif with --frames)",
     )  # fmt: skip
     add_set_argument(parser)
     accept_negative_numbers(parser)  # --time -1e308
@@ -78,6 +78,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write an animation S seconds long (round(S * fps) frames)")
     parser.add_argument("--fps", type=positive_float, default=24.0, metavar="F",
                         help="frames per second of an animation (default 24)")  # fmt: skip
+    parser.add_argument(
+        "--turn", action="store_true",
+        help="an animation of exactly one full turn of what moves (the spins, the lights' "
+        "orbit speeds), so that it loops without a jump: --frames N of them (the fps then "
+        "N / the turn's seconds), or as many as --fps makes (default)",
+    )  # fmt: skip
     parser.add_argument("--jobs", type=positive_int, default=os.cpu_count() or 1, metavar="N",
                         help="processes drawing a batch of scenes (default: the CPU count)")
     parser.set_defaults(usage_error=parser.error)
@@ -117,7 +123,8 @@ def is_batch(args: argparse.Namespace) -> bool:
 
 
 # What `run` assumes for a Namespace made without the parser (older callers, tests).
-DEFAULTS = {"frames": None, "duration": None, "fps": 24.0, "jobs": 1, "samples": None}
+DEFAULTS = {"frames": None, "duration": None, "fps": 24.0, "jobs": 1, "samples": None,
+            "turn": False}
 
 
 def _usage_error(message: str) -> None:
@@ -135,34 +142,89 @@ def run(args: argparse.Namespace) -> int:
         args.usage_error = _usage_error
     args.overrides = with_samples(args.overrides, args.samples)
     frames = frame_count(args)
+    if args.turn and args.duration is not None:
+        args.usage_error("argument --turn: not with --duration: the turn says how long")
+    if args.turn and frames is None:
+        frames = 0  # an animation; how many frames, once the scene says how long a turn is
     if is_batch(args):
+        if args.turn:
+            args.usage_error("argument --turn: one scene at a time (each turns at its speed)")
         return run_batch(args, frames)
     args.scene = args.scenes[0]
     problem = check_output(args.output, frames, args.fps, args.size)
     if problem is not None:
         args.usage_error(f"argument -o/--output: {problem}")  # exits with status 2
-    if same_file(args.output, args.scene):  # the picture would overwrite the scene file
+    if args.scene != "-" and same_file(args.output, args.scene):  # it would overwrite the scene
         print(f"{PROG}: the output {shown(args.output)} is the scene file "
               f"{shown(args.scene)}; write the image elsewhere", file=sys.stderr)  # fmt: skip
         return 2
-    scene = load_or_report(args.scene, args.overrides)
+    scene = _load_stdin(args.overrides) if args.scene == "-" else load_or_report(
+        args.scene, args.overrides)  # fmt: skip
     if scene is None:
+        return 1
+    fps = args.fps
+    if args.turn:
+        seconds = scene.turn_seconds()
+        if seconds is None:
+            print(f"{PROG}: nothing in {shown(args.scene)} moves, so --turn has no turn to "
+                  "make: give an object a spin or a light an orbit speed", file=sys.stderr)
+            return 2
+        frames = args.frames or max(1, round(seconds * args.fps))
+        fps = frames / seconds  # frame k at k / fps: the frame after the last is the first
+    if not _make_folder(args.output):
         return 1
     pattern = frames is not None and animation.is_pattern(args.output)
     first = args.output % 0 if pattern else args.output  # a pattern's folder is made
     if refuse_output(PROG, first, scene, args.scene, new_folder=pattern):  # a mesh file...
         return 2
-    problem = check_output(args.output, frames, args.fps, args.size or scene.window.size)
+    problem = check_output(args.output, frames, fps, args.size or scene.window.size)
     if problem is not None:  # the frames the scene's own size would hold
         print(f"{PROG}: {problem}", file=sys.stderr)
         return 2
-    return render_scene(scene, args.output, args.size, args.time, frames, args.fps)
+    return render_scene(scene, args.output, args.size, args.time, frames, fps)
+
+
+def _load_stdin(overrides: list[str]) -> object | None:
+    """The scene on standard input (`render -`, as `check -`), its problems said as a file's."""
+    from eggscene.commands.common import print_warnings
+    from eggscene.config.loader import load_scene_bytes, read_stream_bytes
+    from eggscene.errors import SceneError
+
+    try:
+        scene = load_scene_bytes(read_stream_bytes(sys.stdin.buffer, "<stdin>"), "<stdin>",
+                                 overrides=overrides)  # fmt: skip
+    except SceneError as error:
+        print(error, file=sys.stderr)
+        return None
+    print_warnings(scene)
+    return scene
+
+
+def _make_folder(output: str) -> bool:
+    """Make the folder `output` goes in (`-o new/dir/x.png`); False after saying, in one line,
+    why it cannot be made."""
+    folder = os.path.dirname(output)
+    if not folder or os.path.isdir(folder):
+        return True
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError as error:
+        print(f"{PROG}: cannot make the folder {shown(folder)} for {shown(output)}: "
+              f"{error.strerror or error}", file=sys.stderr)  # fmt: skip
+        return False
+    return True
 
 
 def run_batch(args: argparse.Namespace, frames: int | None) -> int:
     # Imported here: a still need not load multiprocessing and the process pool.
     from eggscene.commands import batch
 
+    if "-" in args.scenes:
+        args.usage_error("argument scene: standard input (-) is one scene; render it alone")
+    if (not os.path.isdir(args.output) and not args.output.endswith(("/", os.sep))
+            and os.path.splitext(args.output)[1]):  # fmt: skip
+        args.usage_error(f"argument -o/--output: {len(args.scenes)} scenes are written into a "
+                         f"folder, not one file {shown(args.output)}: give -o DIR/")
     outputs = [batch.output_path(args.output, scene, frames) for scene in args.scenes]
     problem = check_output(outputs[0], frames, args.fps, args.size)
     if problem is not None:

@@ -79,7 +79,12 @@ lighting formula is evaluated. Every key has a default, so a scene names only wh
   lists them all in one run.
 - Editors with the YAML language server complete keys and show these errors as you type when
   the file starts with `# yaml-language-server: $schema=../docs/eggscene.schema.json` (the
-  schema is `eggscene schema`'s output).
+  schema is `eggscene schema`'s output). A scene outside the repository needs its own path:
+  `eggscene scenes DIR` copies the examples with the schema beside them
+  (`$schema=eggscene.schema.json`), and `eggscene docs --schema` prints where the installed
+  copy is. The schema states each key's type, range and default and the rules between keys
+  that JSON Schema can say (listed under **Between keys** below); the others, such as `far`
+  > `near`, unique names, the budgets and the formulas, only `eggscene check` knows.
 
 This page is generated from the code's field tables by `eggscene schema --markdown`.
 """
@@ -91,14 +96,18 @@ Every problem in a file is reported in one run, each as
     bad.yaml:1:17: camera.fov_y: 0 is out of range (must be >= 0.112 and < 180)
     bad.yaml:2:11: lights[0].colour: unknown key (did you mean 'color'?)
 
-`--set KEY.PATH=VALUE` (on `check`, `render` and `run`) sets any key from the command line;
-list items are reached by name (`lights.blue.orbit.azimuth=90`) or index (`lights.0...`), and
-the value is read as YAML and checked like the file.
+`--set KEY.PATH=VALUE` (on `check`, `render`, `run`, `shader`, `export`, `explain` and
+`normals`) sets any key from the command line; list items are reached by name
+(`lights.blue.orbit.azimuth=90`, and, names being unique across the scene,
+`objects.egg.normals=none` for an object among another's `children`) or index
+(`lights.0...`), and the value is read as YAML and checked like the file. A problem in a
+value is placed at its option, counted in command-line order: `--set #2: lights[0].color: ...`.
 
 Warnings are printed the same way with `warning:` before the message; the scene still loads
-(`eggscene check --strict` refuses it): a colour of whole numbers above 1 ("looks like 0-255;
-colours are 0..1"), an angle that equals a common radian value (1.5708, 3.1416, 0.7854,
-6.2832: "angles are degrees"), a scene without lights or without objects.
+(`eggscene check --strict` refuses it): a colour of whole numbers that looks like 8-bit
+levels, one above 2 or most above 1 ("looks like 0-255; colours are 0..1"; `[0, 0, 2]`, an
+over-bright blue, is allowed as it is), an angle that equals a common radian value (1.5708,
+3.1416, 0.7854, 6.2832: "angles are degrees"), a scene without lights or without objects.
 """
 
 
@@ -184,7 +193,11 @@ def _section(path: str, table: Table, variant: str | None) -> str:
     lines.append("")
     rules = inspect.getdoc(table.check) if table.check else None
     if rules:
-        lines.append(textwrap.fill("**Between keys:** " + rules, 96) + "\n")
+        said = [what for what, _ in table.schema_rules]
+        knows = (f" The editor's schema says {'; '.join(said)}; the rest only `eggscene check` "
+                 "knows." if said else " Only `eggscene check` knows these (JSON Schema "
+                 "cannot say them).")  # fmt: skip
+        lines.append(textwrap.fill("**Between keys:** " + rules + knows, 96) + "\n")
     example = _defaults_yaml(path, table, variant)
     if example:
         lines += ["Its defaults, spelled out:\n", "```yaml", example, "```\n"]
@@ -202,9 +215,9 @@ def _type(f: Field) -> str:
     if isinstance(kind, Vector):
         if kind.colour:
             return "RGB [r, g, b]"
-        names = {2: "[w, h]", 3: "[x, y, z]"}
+        names = kind.names or {3: "[x, y, z]"}.get(kind.count, f"{kind.count}")
         item = "integers" if kind.item.integer else "numbers"
-        return f"{names.get(kind.count, f'{kind.count} numbers')} {item}"
+        return f"{names} {item}"
     if isinstance(kind, Flag):
         return "true or false"
     if isinstance(kind, Text):

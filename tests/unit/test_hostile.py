@@ -43,7 +43,7 @@ def problems(text: str, overrides: list[str] | tuple = ()) -> tuple:
 )  # fmt: skip
 def test_every_set_problem_is_a_located_message(override: str):
     found = problems(GOOD, [override])
-    assert len(found) == 1 and found[0].file == f"--set {override}"
+    assert len(found) == 1 and found[0].file == "--set #1"
 
 
 # 2. an empty document stays empty --------------------------------------------------------
@@ -253,6 +253,7 @@ def test_pyglets_shader_exception_is_one_line(tmp_path: Path, monkeypatch, capsy
 
     fake = types.ModuleType("eggscene.gl.headless")
     fake.HeadlessUnavailable, fake.render = RuntimeError, failing
+    fake.TooManySamples = type("TooManySamples", (ValueError,), {})
     monkeypatch.setitem(sys.modules, "eggscene.gl.headless", fake)
     args = types.SimpleNamespace(scene=str(ROOT / "scenes" / "teapot.yaml"), overrides=[],
                                  output=str(tmp_path / "o.png"), size=None, time=0.0)  # fmt: skip

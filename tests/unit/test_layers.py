@@ -19,8 +19,9 @@ TOOLS = ROOT / "tools"
 
 FACADE = "__init__"
 LAYERS = (
-    "errors", "options", "files", "expression", "geometry", "scene", "config", "shading",
-    "cpu", "export", "gl", "web", "app", "commands", FACADE, "cli", "__main__",
+    "errors", "options", "files", "resources", "expression", "geometry", "scene", "config",
+    "shading", "cpu", "normals", "export", "gl", "web", "app", "commands", FACADE, "cli",
+    "__main__",
 )  # fmt: skip
 """eggscene's layers, lowest first: a sub-package (`eggscene/scene/`) or a top-level module
 (`eggscene/errors.py`); each imports only those before it. The package's own `__init__` (the
@@ -28,7 +29,7 @@ facade: `load_scene`, `render`, `__version__`) is for users: only the command li
 imports it."""
 
 GL_MODULES = ("pyglet.gl", "pyglet.graphics")  # pyglet's OpenGL, in any form
-NO_GL_LAYERS = ("scene", "config", "geometry", "shading", "cpu", "export")
+NO_GL_LAYERS = ("scene", "config", "geometry", "shading", "cpu", "normals", "export")
 """Layers that run without a context: no pyglet at all, nor the layers that use it."""
 
 

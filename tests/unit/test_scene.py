@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -66,3 +67,16 @@ def test_a_field_of_view_too_narrow_for_float32_is_refused():
             load_scene_text(f"camera: {{fov_y: {fov}}}\nlights: []\n", "s.yaml")
     scene = load_scene_text(f"camera: {{fov_y: {MIN_FOV_Y}}}\nlights: []\n", "s.yaml")
     assert scene.camera.fov_y == pytest.approx(math.radians(MIN_FOV_Y))
+
+
+def test_turn_seconds_is_when_every_spin_and_orbit_is_back_where_it_started():
+    from eggscene.config.loader import load_scene as _load
+    from eggscene.config.loader import load_scene_text
+
+    root = Path(__file__).resolve().parents[2] / "scenes"
+    assert _load(root / "egg_yellow.yaml").turn_seconds() == pytest.approx(12)  # 30 deg/s
+    assert _load(root / "teapot.yaml").turn_seconds() is None  # nothing moves
+    both = load_scene_text(
+        "objects: [{shape: egg, spin: {speed: 40}}]\n"
+        "lights: [{orbit: {radius: 10, speed: {azimuth: 60, elevation: -90}}}]\n")
+    assert both.turn_seconds() == pytest.approx(36)  # gcd(40, 60, 90) = 10 deg/s

@@ -137,10 +137,10 @@ PARAMETRIC = Table(
         Field("y", Expression(), "y(u, v), as x", required=True, example="sin(2*pi*v)"),
         Field("z", Expression(), "z(u, v), as x", required=True,
               example="(3 + cos(2*pi*v)) * sin(2*pi*u)"),
-        Field("u", Vector(2, RANGE_END), "the range of u, [from, to], each within +-1e30",
-              attr="u_range"),
-        Field("v", Vector(2, RANGE_END), "the range of v, [from, to], each within +-1e30",
-              attr="v_range"),
+        Field("u", Vector(2, RANGE_END, names="[from, to]"), "the range of u, each within "
+              "+-1e30", attr="u_range"),
+        Field("v", Vector(2, RANGE_END, names="[from, to]"), "the range of v, each within "
+              "+-1e30", attr="v_range"),
         Field("resolution", Grid(1, 2048), "steps N of both u and v, or [nu, nv]; two "
               "triangles per grid cell", attr="grid"),
         Field("normals", Choice(PARAMETRIC_NORMALS), "derived: exact (differentiated "

@@ -132,7 +132,7 @@ def write_trimesh(meshes: list[WorldMesh], path: str, kind: str) -> None:
 def run(args: argparse.Namespace) -> int:
     prog = "eggscene export"
     kind = Path(args.output).suffix.lower().lstrip(".")
-    if kind == "html":  # the scene as a web page (issue 26)
+    if kind == "html":  # the scene as a web page
         from eggscene.commands.export_page import run as run_page
 
         return run_page(args)

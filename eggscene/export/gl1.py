@@ -219,6 +219,9 @@ _KNOWN = {
              "spin", "children"},
     "Control": {"button", "degrees_per_pixel"},
     "Orbit": {"radius", "azimuth", "elevation", "center", "speed"},
+    "OrbitSpeed": {"azimuth", "elevation"},
+    "Attenuation": {"constant", "linear", "quadratic"},
+    "Spot": {"direction", "target", "cutoff", "exponent"},
 }  # fmt: skip
 
 
@@ -243,9 +246,12 @@ def _check(scene: Scene) -> None:
                      (scene.lighting, "lighting")):  # fmt: skip
         _check_known(obj, key)
     for light in scene.lights:
-        _check_known(light, f"lights.{light.name}")
-        if light.orbit is not None:
-            _check_known(light.orbit, f"lights.{light.name}.orbit")
+        # the nested sections too: a new key there (attenuation.range) would be dropped
+        for section, obj in (("", light), (".attenuation", light.attenuation),
+                             (".orbit", light.orbit), (".spot", light.spot),
+                             (".orbit.speed", light.orbit.speed if light.orbit else None)):
+            if obj is not None:
+                _check_known(obj, f"lights.{light.name}{section}")
     for item in scene.draw_items():
         node = item.node
         _check_known(node, f"objects.{node.name}")

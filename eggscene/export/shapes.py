@@ -18,6 +18,7 @@ language's `Syntax`: the writers never see a tree.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -231,7 +232,11 @@ def describe(shape: Shape) -> str:
     if shape.kind == "parametric":
         nu, nv = shape.grid
         return f"parametric, resolution [{nu}, {nv}], normals {shape.normals}"
-    return f"mesh from {shape.file}, normals {shape.normals}"
+    if shape.kind == "mesh":
+        return f"mesh from {shape.file}, normals {shape.normals}"
+    # any other kind: its own keys, as the scene file gives them
+    keys = ", ".join(f"{f.name} {getattr(shape, f.name)}" for f in dataclasses.fields(shape))
+    return f"{shape.kind}, {keys}"
 
 
 def _egg(shape: Shape) -> GridShape:

@@ -86,9 +86,11 @@ def key_fields(key: ProgramKey) -> dict:
 
 
 def _material(m: Material) -> dict:
-    return {"name": m.name, "ambient": list(m.ambient), "diffuse": list(m.diffuse),
-            "specular": list(m.specular), "shininess": m.shininess,
-            "emission": list(m.emission)}  # fmt: skip
+    """The material's values the shader takes, under the scene's names, read off the
+    materials' table (a new member reaches the page without an edit here)."""
+    values = {member.source: member.scene_value(m) for member in materials.MEMBERS}
+    return {"name": m.name,
+            **{k: list(v) if isinstance(v, tuple) else v for k, v in values.items()}}
 
 
 def _light(light: Light) -> dict:

@@ -79,6 +79,28 @@ def test_a_key_the_export_does_not_know_is_refused():
     gl1._check_known(newer("blinn"), "lighting")  # at its default it draws nothing else
 
 
+def test_a_key_it_does_not_know_inside_a_lights_section_is_refused_too():
+    scene = load_scene(SCENES / "two_lights.yaml")
+    newer = dataclasses.make_dataclass(
+        "Attenuation", [("constant", float), ("range", float, dataclasses.field(default=-1.0))])
+    light = dataclasses.replace(scene.lights[0], attenuation=newer(1.0, 8.0))
+    with pytest.raises(gl1.Refused, match=rf"lights.{light.name}.attenuation.range"):
+        gl1.describe(dataclasses.replace(scene, lights=(light, *scene.lights[1:])))
+
+
+def test_a_shape_kind_it_has_no_loops_for_is_described_by_its_own_keys():
+    from eggscene.export import shapes
+    from eggscene.scene.shape import Shape
+
+    @dataclasses.dataclass(frozen=True)
+    class Sphere(Shape):
+        kind = "sphere"
+        radius: float = 2.0
+        resolution: int = 16
+
+    assert shapes.describe(Sphere()) == "sphere, radius 2.0, resolution 16"
+
+
 @pytest.mark.parametrize("suffix", ["c", "py"])
 def test_the_notes_go_to_stderr_once_and_into_the_program(tmp_path, capsys, suffix):
     out = tmp_path / f"lab.{suffix}"

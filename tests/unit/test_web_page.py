@@ -62,3 +62,15 @@ def test_the_script_cannot_be_ended_early_by_the_scenes_text():
     text = page_html(scene)
     assert text.count("</script>") == 2  # the data's and the page's own
     assert data_of(text)["scene"]["title"] == "</script><script>alert(1)</script>"
+
+
+def test_the_page_gets_every_material_value_of_the_materials_table():
+    from eggscene.scene import Material
+    from eggscene.shading import materials
+
+    m = Material(ambient=(0.1, 0.2, 0.3), shininess=7.0, name="m")
+    data = adapter._material(m)
+    for member in materials.MEMBERS:
+        value = member.scene_value(m)
+        assert data[member.source] == (list(value) if isinstance(value, tuple) else value)
+    assert dict(adapter.MATERIAL_UNIFORMS)["ka"] == "ambient"

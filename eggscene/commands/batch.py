@@ -85,8 +85,16 @@ def run_batch(jobs: list[Job], workers: int) -> int:
     context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context,
                                initializer=_worker_signals)  # fmt: skip
+    # The workers are started by map (spawn: a new interpreter each): with SIGINT ignored
+    # meanwhile they are born ignoring it, so an early Ctrl+C cannot reach one still in its
+    # bootstrap, before `_worker_signals` runs, and print its traceback.
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        status = _report(pool.map(run_job, jobs), len(jobs), PROG)
+        results = pool.map(run_job, jobs)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    try:
+        status = _report(results, len(jobs), PROG)
     except KeyboardInterrupt:
         _stop(pool)
         raise

@@ -36,7 +36,7 @@ def test_a_scene_object_shows_as_it_is_or_reloads_its_file_for_overrides():
 
 
 def test_a_broken_override_is_the_usual_located_error():
-    located = r"--set lights.blue.orbit.radius=-1:1:1: lights\[0\].orbit.radius"
+    located = r"--set #1: lights\[0\].orbit.radius"
     with pytest.raises(SceneError, match=located):
         show(TWO_LIGHTS, "lights.blue.orbit.radius=-1")
 

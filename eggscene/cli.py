@@ -21,6 +21,8 @@ COMMANDS = {
     "run": ("eggscene.commands.run", "open a window with the scene; the mouse moves the lights"),
     "export": ("eggscene.commands.export", "write the drawn meshes to .obj / .ply / .stl / .glb"),
     "explain": ("eggscene.commands.explain", "why a pixel has its colour, term by term"),
+    "grade": ("eggscene.commands.grade",
+              "grade students' light_term files (lighting.function), naming each mistake"),
     "schema": (
         "eggscene.commands.schema",
         "print the scene format as a JSON Schema, or (--markdown) its reference",

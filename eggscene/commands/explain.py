@@ -12,6 +12,7 @@ import argparse
 import json
 import sys
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
@@ -180,6 +181,7 @@ def to_json(e, scene, gpu_pixel) -> dict:
     out["color"] = _list(e.color)
     out["rgb8"] = [int(v) for v in e.rgb8]
     out["gpu_rgb8"] = None if gpu_pixel is None else [int(v) for v in gpu_pixel]
+    out["function"] = lighting.function  # the GPU drew the student's light_term, if given
     out["difference"] = (
         None if gpu_pixel is None else [int(g) - int(r) for g, r in zip(gpu_pixel, e.rgb8,
                                                                        strict=True)]
@@ -380,7 +382,14 @@ def to_text(e, scene, time: float, gpu_pixel) -> str:
     lines.append(f"  8-bit: round(255*I) = {tuple(e.rgb8.tolist())}")
     if gpu_pixel is not None:
         diff = tuple(int(g) - int(r) for g, r in zip(gpu_pixel, e.rgb8, strict=True))
-        lines.append(f"  {gpu}, GPU - formula = {diff} levels")
+        if lighting.function:
+            # the terms above are the reference's; the GPU drew the student's light_term
+            name = Path(lighting.function).name
+            lines.append(f"  student's light_term ({name}) on the GPU: "
+                         f"{tuple(int(v) for v in gpu_pixel)}, student - reference = {diff} "
+                         "levels")
+        else:
+            lines.append(f"  {gpu}, GPU - formula = {diff} levels")
     return "\n".join(lines)
 
 

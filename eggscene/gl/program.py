@@ -90,6 +90,8 @@ class Program:
     ----------
     sources : its stages, in pipeline order
     uniforms : the uniforms its GLSL must use, as glGetUniformLocation names them
+    optional : uniforms it is given when it has them (a student's function may leave any
+        member out, and the driver then drops its uniform)
 
     Raises
     ------
@@ -99,7 +101,10 @@ class Program:
         program does not have (not used where it should be, or optimised out)
     """
 
-    def __init__(self, sources: Sequence[ShaderSource], uniforms: Iterable[str]) -> None:
+    def __init__(
+        self, sources: Sequence[ShaderSource], uniforms: Iterable[str],
+        optional: Iterable[str] = (),
+    ) -> None:
         shaders = tuple(_compile_stage(source) for source in sources)
         try:
             self.program = ShaderProgram(*shaders)
@@ -112,6 +117,10 @@ class Program:
         # location -> the value last set through this object: a program keeps its uniforms,
         # so setting the same value again is skipped (set them through these setters only)
         self._set: dict[int, object] = {}
+        for name in optional:
+            location = gl.glGetUniformLocation(self.program.id, name.encode())
+            if location >= 0:
+                self.locations[name] = location
         missing = [name for name in names if self.locations[name] < 0]
         if missing:
             self.program.delete()
@@ -179,7 +188,7 @@ class LitProgram(Program):
 
     def __init__(self, key: ProgramKey, chunks: Mapping[str, str] | None = None) -> None:
         # vertex and fragment, and for flat shading a geometry stage between them
-        super().__init__(program_sources(key, chunks), key.uniforms())
+        super().__init__(program_sources(key, chunks), key.uniforms(), key.optional_uniforms())
         self.key = key
 
     @classmethod

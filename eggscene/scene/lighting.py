@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 from dataclasses import dataclass
+from pathlib import Path
 
-from eggscene.scene.fields import COLOUR, Checks, Choice, Field, Flag, Table
+from eggscene.files import Unreadable, read_regular
+from eggscene.scene.fields import COLOUR, Checks, Choice, Field, Flag, Table, Text
 from eggscene.scene.material import Material
 from eggscene.scene.options import MODELS, PRESETS, RGB, SHADINGS, VIEWERS
 
@@ -22,6 +25,12 @@ class Lighting:
     preset: str | None = None
     shininess_limit: float | None = None
     two_sided: bool = False  # GL_LIGHT_MODEL_TWO_SIDE
+    function: str | None = None  # the student's light_term file, absolute; None: built in
+    function_source: str = ""  # its text, read when the scene loads
+
+    def files(self) -> tuple[str, ...]:
+        """The files this section reads (the student's function), for live reload."""
+        return (self.function,) if self.function else ()
 
     def shininess(self, material: Material) -> float:
         if self.shininess_limit is None:
@@ -48,6 +57,10 @@ FIXED_FUNCTION = {
 }
 
 
+FUNCTION_BYTES = 64_000
+"""A student's light_term file's limit: a page of GLSL is 2 KB; past 64 KB it is not one."""
+
+
 def _check(c: Checks) -> None:
     """`preset: fixed-function` sets `model: blinn`, `shading: gouraud`, `viewer: infinite`,
     `global_ambient: [0.2, 0.2, 0.2]`, `attenuate_ambient: true` and limits the shininess to
@@ -56,6 +69,25 @@ def _check(c: Checks) -> None:
         for key, value in FIXED_FUNCTION.items():
             if not c.given(key):
                 c.values[key] = value
+    written = c.values.get("function")
+    if written:
+        _read_function(c, Path(os.path.abspath(c.directory / written)))
+
+
+def _read_function(c: Checks, path: Path) -> None:
+    """Read the student's file now (bounded, a regular file only), so that `check` reports a
+    missing or unreadable file at `function`; the text is compiled with the program."""
+    c.values["function"] = str(path)
+    try:
+        raw = read_regular(path, FUNCTION_BYTES, "GLSL", "one function fits in a few KB")
+    except Unreadable as error:
+        c.error("function", error.message,
+                error.hint or "the path is relative to the scene file's folder")
+        return
+    try:
+        c.values["function_source"] = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        c.error("function", f"not UTF-8 text (byte {error.start})", "save it as UTF-8")
 
 
 LIGHTING = Table(
@@ -75,6 +107,12 @@ LIGHTING = Table(
         Field("preset", Choice(PRESETS), "fixed-function: OpenGL 1.x semantics (blinn, gouraud, "
               "infinite viewer, global ambient 0.2, ambient attenuated, shininess at most 128); "
               "keys given beside it override it"),
+        Field("function", Text(), "FILE.glsl, relative to the scene file's folder: the "
+              "student's `vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)` in "
+              "place of the built-in per-light term, in every shading (GLSL 3.30, no #version, "
+              "no uniforms; every Light and Material member exists, zero where the scene has "
+              "none; `eggscene grade --template` prints a starter file)", default=None,
+              example="my_light.glsl"),
     ),
     doc="How the formula is evaluated.",
     check=_check,

@@ -25,7 +25,7 @@ from functools import cache
 from pathlib import Path
 
 from eggscene.shading import lights, materials
-from eggscene.shading.program import ProgramKey, ShaderError
+from eggscene.shading.program import FUNCTION_CHUNK, ProgramKey, ShaderError
 
 STAGES = {"vertex": "lit_vertex", "geometry": "lit_geometry", "fragment": "lit_fragment"}
 
@@ -64,6 +64,8 @@ class ShaderSource:
     origins : tuple, per line of `text`, (chunk name, line in that chunk) or None for the
         lines `assemble` wrote itself
     chunk_texts : the text of every chunk used, by name
+    labels : how messages name a chunk that is not one of ours, by chunk name (the student's
+        `light_function` is `my_light.glsl`); the others are `NAME.glsl`
     """
 
     stage: str
@@ -71,6 +73,11 @@ class ShaderSource:
     chunks: tuple[str, ...]
     origins: tuple[tuple[str, int] | None, ...]
     chunk_texts: Mapping[str, str] = field(repr=False)
+    labels: Mapping[str, str] = field(default_factory=dict, repr=False)
+
+    def label(self, chunk: str) -> str:
+        """The file name messages give `chunk`: the student's own, or `chunk.glsl`."""
+        return self.labels.get(chunk, f"{chunk}.glsl")
 
     @property
     def flat_text(self) -> str:
@@ -123,9 +130,17 @@ def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = Non
             f"{', '.join(key.stages)}"
         )
     overrides = dict(chunks or {})
+    labels: dict[str, str] = {}
+    if key.function is not None:
+        labels[FUNCTION_CHUNK], overrides[FUNCTION_CHUNK] = key.function
+    # the student's term replaces the built-in one in every stage that lights
+    aliases = {"lighting": "lighting_function"} if key.function is not None else {}
 
     def chunk_text(name: str) -> str | None:
         return overrides[name] if name in overrides else _chunk_file(name)
+
+    def label(name: str) -> str:
+        return labels.get(name, f"{name}.glsl")
 
     entry = STAGES[stage]
     entry_text = chunk_text(entry)
@@ -155,14 +170,18 @@ def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = Non
             match = _INCLUDE.match(text)
             if match is None:
                 if _VERSION.match(text):
-                    raise ShaderError(f"{name}.glsl:{i}: #version is only allowed in {entry}")
+                    raise ShaderError(f"{label(name)}:{i}: #version is only allowed in {entry}")
                 out.append(text)
                 origins.append((name, i))
                 continue
             child = match.group(1).strip()
+            if name == FUNCTION_CHUNK and key.function is not None:
+                raise ShaderError(f"{label(name)}:{i}: #include is not allowed in light_term's "
+                                  "file: it is one self-contained piece of GLSL")
+            child = aliases.get(child, child)
             if child in stack:
                 cycle = " -> ".join((*stack, child))
-                raise ShaderError(f"{name}.glsl:{i}: #include <{child}>: include cycle {cycle}")
+                raise ShaderError(f"{label(name)}:{i}: #include <{child}>: include cycle {cycle}")
             if child in names:  # included once per stage, like #pragma once
                 out.append(f"// #include <{child}>: already included")
                 origins.append((name, i))
@@ -179,7 +198,7 @@ def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = Non
             origins.append(None)
 
     emit(entry, entry_lines, 2, (entry,))
-    return ShaderSource(stage, "\n".join(out), tuple(names), tuple(origins), texts)
+    return ShaderSource(stage, "\n".join(out), tuple(names), tuple(origins), texts, labels)
 
 
 def program_sources(

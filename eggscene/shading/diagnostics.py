@@ -122,7 +122,7 @@ def format_compile_error(source: ShaderSource, log: str, context: int = 3) -> st
             blocks.append(entry)
             continue
         name, line = origin
-        blocks.append(f"{name}.glsl:{line}: {entry}")
+        blocks.append(f"{source.label(name)}:{line}: {entry}")
         lines = source.chunk_texts[name].split("\n")
         width = len(str(min(len(lines), line + context)))
         for i in range(max(1, line - context), min(len(lines), line + context) + 1):

@@ -10,11 +10,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 from eggscene.scene import MAX_LIGHTS, Scene
 from eggscene.scene.options import MODELS, SHADINGS, VIEWERS
 from eggscene.shading import constants, lights, materials
 from eggscene.shading.table import LIGHT_COUNT
+
+USER_FUNCTION = "USER_FUNCTION"
+"""The #define of a program that calls the student's `light_term` (`ProgramKey.function`)."""
+
+FUNCTION_CHUNK = "light_function"
+"""The chunk name the student's text is included under (`lighting_function.glsl` includes
+it); compile errors name the student's file instead (`ShaderSource.labels`)."""
 
 
 class ShaderError(Exception):
@@ -48,6 +56,11 @@ class ProgramKey:
         distances (`wide_range`): the program then caps every colour product and measures
         distances by their largest component (`lighting.glsl`, `safe_math.glsl`), which
         costs some 10 % of an 8-light frame, and without it needs neither
+    function : (file name, GLSL text) of the student's `light_term` (`lighting.function`),
+        or None: the built-in per-light term. A key with a function has every member of
+        `Light` and `Material` (specular, attenuation, emission, directional and spot all
+        on: zeros and defaults where the scene has none), so one file compiles for every
+        scene, and its program includes `lighting_function` in place of `lighting`
     """
 
     num_lights: int = 1
@@ -62,11 +75,24 @@ class ProgramKey:
     two_sided: bool = False
     clamp_output: bool = True
     wide_range: bool = False
+    function: tuple[str, str] | None = None
 
     def __post_init__(self) -> None:
         if not 0 <= self.num_lights <= MAX_LIGHTS:
             raise ValueError(f"{self.num_lights} lights; between 0 and {MAX_LIGHTS} allowed")
         _check_choice("shading", self.shading, SHADINGS)
+        if self.function is not None and self.num_lights == 0:
+            object.__setattr__(self, "function", None)  # no light: light_term is never called
+        if self.function is not None:
+            # the student's function may read any member, so all of them exist
+            if self.specular is None:
+                object.__setattr__(self, "specular", "phong")
+            _check_choice("specular", self.specular, MODELS)
+            _check_choice("viewer", self.viewer, VIEWERS)
+            for name in ("attenuation", "emission", "directional", "spot"):
+                object.__setattr__(self, name, True)
+            object.__setattr__(self, "attenuate_ambient", False)  # the function's to decide
+            return
         if self.specular is None or self.num_lights == 0:
             object.__setattr__(self, "specular", None)
             object.__setattr__(self, "viewer", None)
@@ -97,7 +123,7 @@ class ProgramKey:
         return cls(
             num_lights=len(lights),
             shading=lighting.shading,
-            specular=lighting.model if specular else None,
+            specular=lighting.model if specular or lighting.function else None,
             viewer=lighting.viewer,
             attenuation=any(not light.attenuation.is_none for light in lights),
             attenuate_ambient=lighting.attenuate_ambient,
@@ -107,6 +133,8 @@ class ProgramKey:
             two_sided=lighting.two_sided,
             clamp_output=clamp_output,
             wide_range=wide_range(scene) if wide is None else wide,
+            function=(Path(lighting.function).name, lighting.function_source)
+            if lighting.function else None,
         )
 
     @property
@@ -123,13 +151,26 @@ class ProgramKey:
         u_normal_matrix for flat shading, which lights with face normals); the material's and
         the lights' come from their tables (`materials`, `lights`). A linked program that
         lacks one is a `ShaderError` (`eggscene.gl.program`)."""
-        names = ["u_model_view", "u_projection", "u_global_ambient"]
+        names = ["u_model_view", "u_projection"]
+        if self.function is not None:
+            return tuple(names)  # the student's code may leave any other out
+        names.append("u_global_ambient")
         if self.num_lights > 0 and self.shading != "flat":
             # Without lights the normals light nothing, and the linker drops them; flat
             # shading lights with face normals.
             names.append("u_normal_matrix")
         defines = dict(self.defines())
         return (*names, *materials.uniform_names(defines),
+                *lights.uniform_names(self.num_lights, defines))  # fmt: skip
+
+    def optional_uniforms(self) -> tuple[str, ...]:
+        """The uniforms the program may have and is given if it has them: with the student's
+        function, every material's and light's member (and the normal matrix, the global
+        ambient), since a function that ignores one lets the driver drop it."""
+        if self.function is None:
+            return ()
+        defines = dict(self.defines())
+        return ("u_global_ambient", "u_normal_matrix", *materials.uniform_names(defines),
                 *lights.uniform_names(self.num_lights, defines))  # fmt: skip
 
     def defines(self) -> tuple[tuple[str, str], ...]:
@@ -155,6 +196,8 @@ class ProgramKey:
             out.append(("CLAMP_OUTPUT", ""))
         if self.wide_range:
             out.append(("WIDE_RANGE", ""))
+        if self.function is not None:
+            out.append((USER_FUNCTION, ""))
         return tuple((name.upper(), value) for name, value in out) + constants.defines()
 
 

@@ -20,7 +20,7 @@ TOOLS = ROOT / "tools"
 FACADE = "__init__"
 LAYERS = (
     "errors", "options", "files", "expression", "geometry", "scene", "config", "shading",
-    "cpu", "export", "gl", "web", "app", "commands", FACADE, "cli", "__main__",
+    "cpu", "export", "gl", "web", "grade", "app", "commands", FACADE, "cli", "__main__",
 )  # fmt: skip
 """eggscene's layers, lowest first: a sub-package (`eggscene/scene/`) or a top-level module
 (`eggscene/errors.py`); each imports only those before it. The package's own `__init__` (the

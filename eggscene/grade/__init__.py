@@ -1,0 +1,1 @@
+"""Grading a student's `light_term` (`lighting.function`) against the CPU reference."""

@@ -1,0 +1,101 @@
+"""The student's `light_term` in the program (`ProgramKey.function`), as plain strings: no GL."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from eggscene.config.loader import load_scene_text
+from eggscene.errors import SceneError
+from eggscene.scene import Egg, Light, Lighting, Material, Node, Scene
+from eggscene.shading import lights, materials
+from eggscene.shading.assemble import program_sources
+from eggscene.shading.diagnostics import format_compile_error
+from eggscene.shading.program import FUNCTION_CHUNK, USER_FUNCTION, ProgramKey, ShaderError
+
+TERM = "vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)\n{\n" \
+       "    return m.kd;\n}\n"
+
+
+def test_a_function_turns_every_member_on_whatever_the_scene_leaves_out() -> None:
+    key = ProgramKey(num_lights=1, specular=None, function=("my.glsl", TERM))
+    defines = dict(key.defines())
+    assert USER_FUNCTION in defines
+    assert lights.members(defines) == lights.MEMBERS
+    assert materials.members(defines) == materials.MEMBERS
+
+
+def test_without_a_function_the_key_and_its_text_are_todays() -> None:
+    plain = ProgramKey(num_lights=2, specular=None)
+    assert USER_FUNCTION not in dict(plain.defines())
+    for source in program_sources(plain):
+        assert "light_term" not in source.text
+        assert "shade(" in source.text or source.stage != "fragment"
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])
+def test_the_function_replaces_the_built_in_term_in_the_stage_that_lights(shading: str) -> None:
+    key = ProgramKey(num_lights=1, shading=shading, function=("my.glsl", TERM))
+    sources = program_sources(key)
+    stage = {"phong": "fragment", "gouraud": "vertex", "flat": "geometry"}[shading]
+    source = next(s for s in sources if s.stage == stage)  # the stage that lights
+    assert FUNCTION_CHUNK in source.chunks and "lighting_function" in source.chunks
+    assert all("lighting" not in s.chunks for s in sources)
+    number = source.chunks.index(FUNCTION_CHUNK) + 1
+    assert f"#line 1 {number}\n{TERM.splitlines()[0]}" in source.text  # numbered as the file
+
+
+def test_a_compile_error_is_located_in_the_students_file() -> None:
+    key = ProgramKey(num_lights=1, function=("my_light.glsl", TERM))
+    source = next(s for s in program_sources(key) if s.stage == "fragment")
+    physical = source.origins.index((FUNCTION_CHUNK, 3)) + 1
+    message = format_compile_error(source, f"0:{physical}(5): error: `x' undeclared")
+    assert f"my_light.glsl:3: 0:{physical}(5): error" in message
+    assert ">  3 |     return m.kd;" in message.replace("> 3", ">  3")
+
+
+@pytest.mark.parametrize("text", ["#version 330 core\n" + TERM, "#include <lighting>\n" + TERM])
+def test_version_and_include_are_refused_in_the_students_file(text: str) -> None:
+    key = ProgramKey(num_lights=1, function=("my_light.glsl", text))
+    with pytest.raises(ShaderError, match=r"my_light\.glsl:1: #"):
+        program_sources(key)
+
+
+def test_a_function_key_requires_only_the_matrices_and_offers_the_rest() -> None:
+    key = ProgramKey(num_lights=2, function=("my.glsl", TERM))
+    assert key.uniforms() == ("u_model_view", "u_projection")
+    assert "u_lights[1].exponent" in key.optional_uniforms()
+    assert "u_ke" in key.optional_uniforms()
+    assert ProgramKey(num_lights=2).optional_uniforms() == ()
+
+
+def test_for_scene_reads_the_scenes_function(tmp_path: Path) -> None:
+    (tmp_path / "mine.glsl").write_text(TERM)
+    scene = Scene("t", lighting=Lighting(function=str(tmp_path / "mine.glsl"),
+                                         function_source=TERM),
+                  objects=(Node("egg", shape=Egg(8), material=Material()),),
+                  lights=(Light("a"),))  # fmt: skip
+    assert ProgramKey.for_scene(scene).function == ("mine.glsl", TERM)
+
+
+YAML = """
+objects: [{name: egg, shape: egg}]
+lights: [{name: a}]
+lighting: {function: %s}
+"""
+
+
+def test_the_scene_reads_the_file_relative_to_its_folder(tmp_path: Path) -> None:
+    (tmp_path / "mine.glsl").write_text(TERM)
+    scene = load_scene_text(YAML % "mine.glsl", source=tmp_path / "s.yaml")
+    assert scene.lighting.function == str(tmp_path / "mine.glsl")
+    assert scene.lighting.function_source == TERM
+
+
+@pytest.mark.parametrize("make", ["missing", "directory"])
+def test_a_missing_or_unreadable_file_is_a_located_error(tmp_path: Path, make: str) -> None:
+    if make == "directory":
+        (tmp_path / "mine.glsl").mkdir()
+    with pytest.raises(SceneError, match=r"lighting\.function: (no such file|is a directory)"):
+        load_scene_text(YAML % "mine.glsl", source=tmp_path / "s.yaml")

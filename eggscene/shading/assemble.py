@@ -106,7 +106,10 @@ def _is_line_directive(text: str) -> bool:
     return text.lstrip().startswith("#line")
 
 
-def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = None) -> ShaderSource:
+def assemble(
+    key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = None,
+    entry: str | None = None,
+) -> ShaderSource:
     """The GLSL of one stage of the program for `key`.
 
     Parameters
@@ -115,6 +118,8 @@ def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = Non
     stage : one of `key.stages`: 'vertex', 'fragment', and 'geometry' for flat shading
     chunks : chunk texts by name that replace or add to those in `eggscene/shading/glsl/`
         (for tests and experiments); None uses the shipped chunks only
+    entry : the stage's entry chunk in place of the lit program's (`STAGES`): another
+        program built from the same chunks and defines (the grader's probe)
 
     Raises
     ------
@@ -124,7 +129,7 @@ def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = Non
         for an unknown chunk (naming the chunk that includes it, with its line), an include
         cycle, a missing `#version` in the entry chunk or a `#version` in an included one.
     """
-    if stage not in key.stages:
+    if entry is None and stage not in key.stages:
         raise ValueError(
             f"stage {stage!r}: the {key.shading} shading program's stages are "
             f"{', '.join(key.stages)}"
@@ -142,7 +147,7 @@ def assemble(key: ProgramKey, stage: str, chunks: Mapping[str, str] | None = Non
     def label(name: str) -> str:
         return labels.get(name, f"{name}.glsl")
 
-    entry = STAGES[stage]
+    entry = STAGES[stage] if entry is None else entry
     entry_text = chunk_text(entry)
     if entry_text is None:
         raise ShaderError(f"no chunk {entry}.glsl for the {stage} stage in {CHUNK_DIR}")

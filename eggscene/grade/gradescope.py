@@ -1,0 +1,85 @@
+"""Gradescope: its `results.json` from the grades (one test per mistake class), and a
+ready autograder (`setup.sh`, `run_autograder`) as its specification describes them
+(https://gradescope-autograders.readthedocs.io/en/latest/specs/): the submission in
+/autograder/submission, the results in /autograder/results/results.json."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from eggscene import __version__
+from eggscene.grade.mistakes import MISTAKES
+
+
+def results(graded: Sequence[dict]) -> dict:
+    """results.json for the grades of one submission's files: `score` (0..100, the files'
+    mean) and per file one test per mistake class, failed when it was found (its findings
+    as the output), and an `output` naming the files that do not compile."""
+    tests, outputs = [], []
+    for result in graded:
+        prefix = f"{result['file']}: " if len(graded) > 1 else ""
+        if result["error"]:
+            outputs.append(result["error"])
+        found: dict[str, list[str]] = {}
+        for f in result["findings"]:
+            found.setdefault(f["mistake"], []).append(
+                f"{f['message']} (scene {f['scene']}, light {f['light']}, pixel "
+                f"{f['pixel'][0]},{f['pixel'][1]}: expected {f['expected']}, got {f['got']})")
+        for mistake in MISTAKES:
+            failed = bool(result["error"]) or mistake.id in found
+            tests.append({
+                "name": f"{prefix}{mistake.id}",
+                "score": 0.0 if failed else 1.0,
+                "max_score": 1.0,
+                "status": "failed" if failed else "passed",
+                "output": "\n".join(found.get(mistake.id, [])) or
+                          ("does not compile" if result["error"] else mistake.covers),
+                "visibility": "visible",
+            })  # fmt: skip
+    score = sum(r["score"] for r in graded) / len(graded) if graded else 0.0
+    out = {"score": round(float(score), 2), "tests": tests, "visibility": "visible"}
+    if not graded:
+        out["output"] = "no .glsl file in the submission"
+    elif outputs:
+        out["output"] = "\n\n".join(outputs)
+    return out
+
+
+SETUP = """#!/usr/bin/env bash
+# Gradescope runs this once, as root, when it builds the autograder's image.
+set -euo pipefail
+apt-get update
+apt-get install -y --no-install-recommends python3 python3-venv python3-pip \\
+    libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libgl1
+python3 -m venv /autograder/venv
+/autograder/venv/bin/pip install --upgrade pip
+/autograder/venv/bin/pip install "eggscene=={version}"
+"""
+
+RUN = """#!/usr/bin/env bash
+# Gradescope runs this for each submission: every .glsl file the student handed in is
+# graded (Mesa's llvmpipe through EGL: no display needed) into results/results.json.
+# EGGSCENE_AUTOGRADER_ROOT replaces /autograder (for testing this script elsewhere).
+set -uo pipefail
+root="${{EGGSCENE_AUTOGRADER_ROOT:-/autograder}}"
+python="${{EGGSCENE_AUTOGRADER_PYTHON:-$root/venv/bin/python}}"
+mkdir -p "$root/results"
+shopt -s nullglob
+files=("$root"/submission/*.glsl)
+"$python" -m eggscene grade --model {model} --gradescope "$root/results/results.json" \\
+    "${{files[@]}}"
+status=$?
+if [ ${{#files[@]}} -eq 0 ]; then
+    printf '%s\\n' '{{"score": 0, "output": "no .glsl file in the submission", "tests": []}}' \\
+        > "$root/results/results.json"
+fi
+# 1 is a graded submission with mistakes; anything else is the grader's own failure
+[ $status -le 1 ] || exit $status
+exit 0
+"""
+
+
+def autograder_files(model: str) -> list[tuple[str, str, int]]:
+    """(file name, text, mode) of the autograder's two files."""
+    return [("setup.sh", SETUP.format(version=__version__), 0o755),
+            ("run_autograder", RUN.format(model=model), 0o755)]  # fmt: skip

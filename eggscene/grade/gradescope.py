@@ -6,8 +6,8 @@ ready autograder (`setup.sh`, `run_autograder`) as its specification describes t
 from __future__ import annotations
 
 from collections.abc import Sequence
+from importlib import metadata
 
-from eggscene import __version__
 from eggscene.grade.mistakes import MISTAKES
 
 
@@ -81,5 +81,5 @@ exit 0
 
 def autograder_files(model: str) -> list[tuple[str, str, int]]:
     """(file name, text, mode) of the autograder's two files."""
-    return [("setup.sh", SETUP.format(version=__version__), 0o755),
+    return [("setup.sh", SETUP.format(version=metadata.version("eggscene")), 0o755),
             ("run_autograder", RUN.format(model=model), 0o755)]  # fmt: skip

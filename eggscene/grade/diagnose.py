@@ -61,7 +61,7 @@ def diagnose(x: Inputs, got: np.ndarray, model: str, limit: int = 6) -> Diagnosi
         total = np.minimum(current, 1.0).sum()
         best, best_total, best_error = None, total, current
         for variant in VARIANTS:
-            if variant.mistake in {v.mistake for v, _ in chosen}:
+            if variant.name in names:
                 continue
             e = error(term(x, model, [*names, variant.name]), got)
             e[~finite] = 0.0
@@ -76,4 +76,9 @@ def diagnose(x: Inputs, got: np.ndarray, model: str, limit: int = 6) -> Diagnosi
         chosen.append((best, where))
         names.append(best.name)
         current = best_error
-    return Diagnosis(tuple(chosen), ~finite, current > TOLERANCE)
+    # two changes of one class (a directional light taken for a point and the reverse) are
+    # one mistake: its first, strongest, change names it
+    first = {}
+    for variant, where in chosen:
+        first.setdefault(variant.mistake, (variant, where))
+    return Diagnosis(tuple(first.values()), ~finite, current > TOLERANCE)

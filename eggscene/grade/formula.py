@@ -35,10 +35,16 @@ def term(x: Inputs, model: str = "phong", changes: Collection[str] = ()) -> np.n
     if on("directional:point-as-directional"):
         l_dir = _unit(x.position[:, :3])
         directional = np.ones_like(directional)
-    l_dir = np.where(directional[:, None], x.position[:, :3], l_dir)
-    d = np.where(directional, 0.0, d)
+    if on("directional:swapped"):  # the w test inverted: each type taken for the other
+        l_dir = np.where(directional[:, None], l_dir, x.position[:, :3])
+        d = np.where(directional, d, 0.0)
+    else:
+        l_dir = np.where(directional[:, None], x.position[:, :3], l_dir)
+        d = np.where(directional, 0.0, d)
     if on("light-vector:reversed"):
         l_dir = -l_dir
+    elif on("light-vector:reversed-point"):
+        l_dir = np.where(directional[:, None], l_dir, -l_dir)
 
     denominator = x.constant + x.linear * d + x.quadratic * d * d
     if on("attenuation:no-square"):

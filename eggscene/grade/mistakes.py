@@ -92,10 +92,15 @@ VARIANTS = (
             "- P)"),
     Variant("light-vector:reversed", "L points from the light to the point: it is "
             "light.position.xyz - P, towards the light"),
+    Variant("light-vector:reversed-point", "a point light's L points from the light to the "
+            "point: it is light.position.xyz - P, towards the light"),
     Variant("directional:as-point", "a directional light (position.w == 0) is taken for a "
             "point: its L is position.xyz itself, and it is not attenuated"),
     Variant("directional:point-as-directional", "point and spot lights are taken for "
             "directional ones: their L is normalize(position.xyz - P)"),
+    Variant("directional:swapped", "the test of position.w is inverted: w == 0 is a "
+            "directional light (L = position.xyz), w == 1 a point (L = normalize(position.xyz "
+            "- P))"),
     Variant("spot:missing", "no spot factor: 0 outside the cone (-L.D < cos_cutoff), "
             "(-L.D)^exponent inside"),
     Variant("spot:test-reversed", "the cone test is reversed: a point is inside where -L.D >= "

@@ -17,7 +17,7 @@ from eggscene.shading.program import ShaderError  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENE = ROOT / "scenes" / "three_light_types.yaml"  # a point, a directional and a spot light
-REFERENCE = ROOT / "tests" / "data" / "light_term" / "reference.glsl"
+REFERENCE = ROOT / "tests" / "data" / "light_term" / "correct" / "reference.glsl"
 SIZE = (96, 96)
 VARIANTS = [
     (),

@@ -25,6 +25,12 @@ def _unit(v: np.ndarray) -> np.ndarray:
 def term(x: Inputs, model: str = "phong", changes: Collection[str] = ()) -> np.ndarray:
     """light_term on each input, (N, 3) float64, unclamped; `changes` are variant names of
     `eggscene.grade.mistakes.VARIANTS` (the reference with those terms changed)."""
+    # a mistaken variant overflows or divides by zero where the student's code would too
+    with np.errstate(all="ignore"):
+        return _term(x, model, changes)
+
+
+def _term(x: Inputs, model: str, changes: Collection[str]) -> np.ndarray:
     on = set(changes).__contains__
     directional = x.position[:, 3] == 0
     if on("directional:as-point"):
@@ -126,5 +132,4 @@ def term(x: Inputs, model: str = "phong", changes: Collection[str] = ()) -> np.n
     if on("ambient-attenuation:attenuated"):
         ambient = ambient * att[:, None]
     scale = (att * spot)[:, None]
-    with np.errstate(invalid="ignore", over="ignore"):
-        return ambient + scale * (kd_id * facing[:, None] + ks_is * factor[:, None])
+    return ambient + scale * (kd_id * facing[:, None] + ks_is * factor[:, None])

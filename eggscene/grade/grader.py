@@ -135,9 +135,18 @@ def _scene_images(name: str, text: str, model: str, result: Result
     return out
 
 
+SHOWS = 16
+"""Levels of 255 by which a mistake shows in a picture."""
+
+
+def _difference(images: dict[str, np.ndarray]) -> np.ndarray:
+    """(H, W) the largest channel difference, student against reference, in levels."""
+    return np.abs(images["student"].astype(int) - images["reference"].astype(int)).max(axis=2)
+
+
 def _pixel_of(images: dict[str, np.ndarray]) -> tuple[list[int], list[int], list[int], int]:
     """The pixel where the student's picture differs most: (x, y), expected, got, levels."""
-    diff = np.abs(images["student"].astype(int) - images["reference"].astype(int)).max(axis=2)
+    diff = _difference(images)
     y, x = np.unravel_index(int(np.argmax(diff)), diff.shape)
     return ([int(x), int(y)], [int(v) for v in images["reference"][y, x]],
             [int(v) for v in images["student"][y, x]], int(diff[y, x]))  # fmt: skip
@@ -155,9 +164,13 @@ def _findings(d: Diagnosis, x: Inputs, got: np.ndarray, model: str,
 
     def located(mistake: str, message: str, index: int, variant: str = "") -> Finding:
         kind = TYPES[int(x.kind[index])]
-        pixel, expected, theirs, levels = _pixel_of(images[kind])
+        # the scene of the input's light type, unless another shows more of a difference
+        areas = {name: int((_difference(im) >= SHOWS).sum()) for name, im in images.items()}
+        best = max(areas, key=lambda name: (areas[name], name == kind))
+        scene = kind if areas[kind] > 0 or areas[best] == 0 else best
+        pixel, expected, theirs, levels = _pixel_of(images[scene])
         if levels >= 1:
-            return Finding(mistake, message, kind, scenes.light_name(kind), pixel,
+            return Finding(mistake, message, scene, scenes.light_name(scene), pixel,
                            expected, theirs, variant)  # fmt: skip
         return Finding(mistake, message, "probe", kind, [index % WIDTH, index // WIDTH],
                        [round(float(v), 4) for v in reference[index]],

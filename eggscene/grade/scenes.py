@@ -44,10 +44,17 @@ lights:
      attenuation: {constant: 0.5, linear: 0.02, quadratic: 0.002},
      spot: {target: [0, 0, 0], cutoff: 25, exponent: 6}}
 """,
+    # behind the egg, towards the eye: N.L < 0 on all the egg shows but its rim, where a
+    # highlight computed without the N.L > 0 test shows
+    "back": """
+lights:
+  - {name: rim, type: directional, direction: [0.15, 0.1, 1], ambient: [0.2, 0.3, 0.1],
+     diffuse: [0.6, 0.5, 0.9], specular: [1.0, 0.9, 0.6]}
+""",
 }
-"""The light of each scene, by the scene's name (the light's type)."""
+"""The light of each scene, by the scene's name (the first three: the light's type)."""
 
-SHININESS = {"point": 24, "directional": 60, "spot": 12}
+SHININESS = {"point": 24, "directional": 60, "spot": 12, "back": 3}
 
 
 def scene(name: str, model: str, function: tuple[str, str] | None) -> Scene:

@@ -38,14 +38,16 @@ def _reference_one(i: int, model: str) -> np.ndarray:
 def test_without_a_change_it_is_the_cpu_reference(model):
     ours = term(INPUTS, model)
     for i in range(0, len(INPUTS), 7):
-        np.testing.assert_allclose(ours[i], _reference_one(i, model), rtol=1e-5, atol=1e-9)  # N is float32: unit to 1e-7, raised to n
+        # N is float32, unit to 1e-7, and raised to n: rtol 1e-5
+        np.testing.assert_allclose(ours[i], _reference_one(i, model), rtol=1e-5, atol=1e-9)
 
 
 def test_the_inputs_cover_every_light_type_both_sides_grazing_and_cones():
     x = INPUTS
-    n_dot_l = np.einsum("ij,ij->i", x.normal, np.where(
-        (x.position[:, 3] == 0)[:, None], x.position[:, :3],
-        (x.position[:, :3] - x.point) / np.linalg.norm(x.position[:, :3] - x.point, axis=1)[:, None]))
+    to_light = x.position[:, :3] - x.point
+    unit = to_light / np.linalg.norm(to_light, axis=1)[:, None]
+    l_dir = np.where((x.position[:, 3] == 0)[:, None], x.position[:, :3], unit)
+    n_dot_l = np.einsum("ij,ij->i", x.normal, l_dir)
     assert set(np.unique(x.kind)) == {0, 1, 2}
     assert (n_dot_l < 0).mean() > 0.2 and (n_dot_l > 0).mean() > 0.2
     assert (np.abs(n_dot_l) < 0.03).mean() > 0.05  # grazing

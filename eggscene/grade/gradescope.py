@@ -66,13 +66,14 @@ python="${{EGGSCENE_AUTOGRADER_PYTHON:-$root/venv/bin/python}}"
 mkdir -p "$root/results"
 shopt -s nullglob
 files=("$root"/submission/*.glsl)
-"$python" -m eggscene grade --model {model} --gradescope "$root/results/results.json" \\
-    "${{files[@]}}"
-status=$?
 if [ ${{#files[@]}} -eq 0 ]; then
     printf '%s\\n' '{{"score": 0, "output": "no .glsl file in the submission", "tests": []}}' \\
         > "$root/results/results.json"
+    exit 0
 fi
+"$python" -m eggscene grade --model {model} --gradescope "$root/results/results.json" \\
+    "${{files[@]}}"
+status=$?
 # 1 is a graded submission with mistakes; anything else is the grader's own failure
 [ $status -le 1 ] || exit $status
 exit 0

@@ -126,3 +126,17 @@ def test_the_autograder_reports_an_empty_submission(tmp_path):
     assert done.returncode == 0, done.stderr
     results = json.loads((root / "results" / "results.json").read_text())
     assert results["score"] == 0 and "no .glsl" in results["output"]
+
+
+def test_report_writes_a_page_per_file_with_the_pictures_and_fig_2(tmp_path, capsys):
+    pytest.importorskip("matplotlib", reason="Fig. 2 is drawn with the optional matplotlib")
+    folder = tmp_path / "report"
+    assert main(["grade", "--report", str(folder), str(CORPUS / "mistakes" / "spot.plain.glsl"),
+                 str(GOOD)]) == 1
+    index = (folder / "index.html").read_text()
+    assert "001-spot.plain.html" in index and "002-plain.html" in index
+    page = (folder / "001-spot.plain.html").read_text()
+    for caption in ("the student's", "the reference's", "difference x4", "Fig. 2 at the pixel"):
+        assert caption in page
+    assert page.count("data:image/png;base64,") >= 4
+    assert "passed, score 100" in (folder / "002-plain.html").read_text()

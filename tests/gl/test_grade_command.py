@@ -4,6 +4,7 @@ graded, --gradescope and the autograder run on a fake /autograder tree."""
 
 from __future__ import annotations
 
+import html
 import json
 import os
 import shutil
@@ -135,7 +136,7 @@ def test_report_writes_a_page_per_file_with_the_pictures_and_fig_2(tmp_path, cap
                  str(GOOD)]) == 1
     index = (folder / "index.html").read_text()
     assert "001-spot.plain.html" in index and "002-plain.html" in index
-    page = (folder / "001-spot.plain.html").read_text()
+    page = html.unescape((folder / "001-spot.plain.html").read_text())
     for caption in ("the student's", "the reference's", "difference x4", "Fig. 2 at the pixel"):
         assert caption in page
     assert page.count("data:image/png;base64,") >= 4

@@ -206,3 +206,19 @@ def test_a_changed_mesh_file_reloads_the_scene(tmp_path: Path, clock: Clock):
     assert outcome.scene.objects[0].shape.digest != first.digest
     clock.tick()
     assert reloader.poll() is None
+
+
+def test_a_changed_lighting_function_reloads_the_scene(tmp_path: Path, clock: Clock):
+    term = "vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V) { return %s; }\n"
+    (tmp_path / "mine.glsl").write_text(term % "m.kd")
+    path = tmp_path / "f.yaml"
+    path.write_text("lighting: {function: mine.glsl}\nlights: [{name: a}]\n"
+                    "objects: [{name: egg, shape: egg}]\n")
+    reloader = SceneReloader(path, load_scene(path), watcher=FileWatcher(path, clock=clock))
+    clock.tick()
+    assert reloader.poll() is None
+    (tmp_path / "mine.glsl").write_text(term % "m.ka")  # the scene file unchanged
+    clock.tick()
+    outcome = reloader.poll()
+    assert isinstance(outcome, Reloaded)
+    assert "m.ka" in outcome.scene.lighting.function_source

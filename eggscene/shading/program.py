@@ -9,7 +9,7 @@ turns a key into GLSL; `eggscene.shading.diagnostics` reads what the driver says
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from eggscene.scene import MAX_LIGHTS, Scene
@@ -75,7 +75,8 @@ class ProgramKey:
     two_sided: bool = False
     clamp_output: bool = True
     wide_range: bool = False
-    function: tuple[str, str] | None = None
+    # compared and hashed (the text is the program), but not printed: the text is long
+    function: tuple[str, str] | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         if not 0 <= self.num_lights <= MAX_LIGHTS:

@@ -5,7 +5,6 @@ per file, with a time limit: the text is hostile input."""
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -17,13 +16,8 @@ from eggscene.grade.diagnose import Diagnosis, diagnose
 from eggscene.grade.formula import term
 from eggscene.grade.inputs import TYPES, Inputs, pack, random_inputs
 from eggscene.grade.mistakes import IDS
-from eggscene.scene.lighting import FUNCTION_BYTES
+from eggscene.scene.lighting import FUNCTION_BYTES, function_problem
 from eggscene.shading.program import ShaderError
-
-SIGNATURE = "vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)"
-_SIGNATURE = re.compile(r"\bvec3\s+light_term\s*\(\s*Light\s+\w+\s*,\s*Material\s+\w+\s*,"
-                        r"\s*vec3\s+\w+\s*,\s*vec3\s+\w+\s*,\s*vec3\s+\w+\s*\)")
-_FORBIDDEN = re.compile(r"^\s*(uniform|#\s*version|#\s*include)\b", re.MULTILINE)
 
 
 @dataclass
@@ -75,15 +69,9 @@ def read_function(path: str | Path) -> str:
 
 
 def check_text(name: str, text: str) -> str | None:
-    """A located message for a file that cannot be the function (no `light_term` of the
-    right signature, a uniform, #version or #include), else None."""
-    forbidden = _FORBIDDEN.search(text)
-    if forbidden is not None:
-        line = text.count("\n", 0, forbidden.start()) + 1
-        return f"{name}:{line}: {forbidden.group(1)} is not allowed: the file holds light_term only"
-    if _SIGNATURE.search(text) is None:
-        return f"{name}:1: no function {SIGNATURE}"
-    return None
+    """A located message for a file that cannot be the function, else None
+    (`scene.lighting.function_problem`)."""
+    return function_problem(name, text)
 
 
 def grade_text(name: str, text: str, model: str = "phong", pictures: bool = False,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -60,6 +61,26 @@ FIXED_FUNCTION = {
 FUNCTION_BYTES = 64_000
 """A student's light_term file's limit: a page of GLSL is 2 KB; past 64 KB it is not one."""
 
+SIGNATURE = "vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)"
+"""What the student's file defines (any parameter names)."""
+
+_SIGNATURE = re.compile(r"\bvec3\s+light_term\s*\(\s*Light\s+\w+\s*,\s*Material\s+\w+\s*,"
+                        r"\s*vec3\s+\w+\s*,\s*vec3\s+\w+\s*,\s*vec3\s+\w+\s*\)")
+_FORBIDDEN = re.compile(r"^\s*(uniform|#\s*version|#\s*include)\b", re.MULTILINE)
+
+
+def function_problem(name: str, text: str) -> str | None:
+    """Why `text` (the file `name`) cannot be the student's function, located
+    (`name:LINE: ...`): a uniform, #version or #include, or no light_term of the signature;
+    None when it may be (only the compiler can say it is). Needs no GL, so `check` says it."""
+    forbidden = _FORBIDDEN.search(text)
+    if forbidden is not None:
+        line = text.count("\n", 0, forbidden.start()) + 1
+        return f"{name}:{line}: {forbidden.group(1)} is not allowed: the file holds light_term only"
+    if _SIGNATURE.search(text) is None:
+        return f"{name}:1: no function {SIGNATURE}"
+    return None
+
 
 def _check(c: Checks) -> None:
     """`preset: fixed-function` sets `model: blinn`, `shading: gouraud`, `viewer: infinite`,
@@ -85,9 +106,13 @@ def _read_function(c: Checks, path: Path) -> None:
                 error.hint or "the path is relative to the scene file's folder")
         return
     try:
-        c.values["function_source"] = raw.decode("utf-8")
+        c.values["function_source"] = text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
         c.error("function", f"not UTF-8 text (byte {error.start})", "save it as UTF-8")
+        return
+    problem = function_problem(path.name, text)
+    if problem is not None:
+        c.error("function", problem, "`eggscene grade --template` prints a starter file")
 
 
 LIGHTING = Table(

@@ -99,3 +99,15 @@ def test_a_missing_or_unreadable_file_is_a_located_error(tmp_path: Path, make: s
         (tmp_path / "mine.glsl").mkdir()
     with pytest.raises(SceneError, match=r"lighting\.function: (no such file|is a directory)"):
         load_scene_text(YAML % "mine.glsl", source=tmp_path / "s.yaml")
+
+
+@pytest.mark.parametrize(("text", "says"), [
+    ("vec3 light_term(vec3 P, vec3 N)\n{\n    return N;\n}\n",
+     r"mine\.glsl:1: no function vec3 light_term\(Light light"),
+    ("uniform vec3 u_mine;\n" + TERM, r"mine\.glsl:1: uniform is not allowed"),
+    (TERM + "#version 330 core\n", r"mine\.glsl:5: #\s*version is not allowed"),
+])
+def test_check_reports_a_file_that_cannot_be_the_function(tmp_path: Path, text, says) -> None:
+    (tmp_path / "mine.glsl").write_text(text)
+    with pytest.raises(SceneError, match=says):
+        load_scene_text(YAML % "mine.glsl", source=tmp_path / "s.yaml")

@@ -26,6 +26,12 @@ def run(args: argparse.Namespace) -> int:
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
+    if scene.lighting.function:
+        # the page's WebGL2 program does not yet draw a student's light_term (it drew black):
+        # refused rather than a page that shows another formula or nothing
+        print(f"{PROG}: the web page cannot draw lighting.function yet; render it with "
+              "`eggscene render` or open it with `eggscene run`", file=sys.stderr)
+        return 1
     data = page_html(scene).encode("utf-8")
     try:
         write_atomically(args.output, lambda f: f.write(data))

@@ -26,6 +26,8 @@ COMMANDS = {
         "eggscene.commands.normals",
         "check the normals each object draws against the exact ones",
     ),
+    "grade": ("eggscene.commands.grade",
+              "grade students' light_term files (lighting.function), naming each mistake"),
     "schema": (
         "eggscene.commands.schema",
         "print the scene format as a JSON Schema, or (--markdown) its reference",

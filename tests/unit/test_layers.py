@@ -20,8 +20,8 @@ TOOLS = ROOT / "tools"
 FACADE = "__init__"
 LAYERS = (
     "errors", "options", "files", "resources", "expression", "geometry", "scene", "config",
-    "shading", "cpu", "normals", "export", "gl", "web", "app", "commands", FACADE, "cli",
-    "__main__",
+    "shading", "cpu", "normals", "export", "gl", "web", "grade", "app", "commands", FACADE,
+    "cli", "__main__",
 )  # fmt: skip
 """eggscene's layers, lowest first: a sub-package (`eggscene/scene/`) or a top-level module
 (`eggscene/errors.py`); each imports only those before it. The package's own `__init__` (the

@@ -20,4 +20,5 @@ MODELS = ("phong", "blinn")  # lighting.model: the specular term
 SHADINGS = ("phong", "gouraud", "flat")  # lighting.shading: where the formula is evaluated
 VIEWERS = ("local", "infinite")  # lighting.viewer
 PRESETS = ("fixed-function",)  # lighting.preset
+ENCODINGS = ("linear", "srgb")  # output.encoding and output.input_colors
 LIGHT_TYPES = ("point", "directional", "spot")  # lights[].type

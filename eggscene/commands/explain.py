@@ -199,6 +199,8 @@ def to_json(e, scene, gpu_pixel) -> dict:
                 {"weight": v.weight, **_sample_json(v, lighting.model)} for v in e.vertices
             ]
     out["color"] = _list(e.color)
+    out["encoding"] = scene.output.encoding
+    out["encoded"] = _list(e.encoded)
     out["rgb8"] = [int(v) for v in e.rgb8]
     out["gpu_rgb8"] = None if gpu_pixel is None else [int(v) for v in gpu_pixel]
     out["difference"] = (
@@ -339,7 +341,8 @@ def _sum(lighting) -> str:
     return " + ".join([*(t.symbol for t in UNLIT), f"sum over lights [{colours}]"])
 
 
-def _sample_text(sample, material, lighting, normal_says: str) -> list[str]:
+def _sample_text(sample, material, lighting, normal_says: str, exposure: float = 0.0
+                 ) -> list[str]:  # fmt: skip
     lines = [
         f"  P = {_v(sample.point)}  "
         + ("the triangle's centroid" if lighting.shading == "flat" else "the surface point")
@@ -355,7 +358,8 @@ def _sample_text(sample, material, lighting, normal_says: str) -> list[str]:
     lines += _unlit_text(sample, material, lighting)
     unlit = " + ".join(t.symbol for t in UNLIT)
     lines.append(f"  I = {unlit} + sum of the lights' terms = {_v(sample.unclamped)}")
-    lines.append(f"  clamped to [0, 1]: {_v(sample.clamped)}")
+    exposed = f"times 2^{_n(exposure)} (exposure), " if exposure else ""
+    lines.append(f"  {exposed}clamped to [0, 1]: {_v(sample.clamped)}")
     return lines
 
 
@@ -373,7 +377,7 @@ def to_text(e, scene, time: float, gpu_pixel) -> str:
     head = f"pixel {x},{y} of {width}x{height} at t = {_n(time)}"
     gpu = "" if gpu_pixel is None else f"GPU pixel: {tuple(int(v) for v in gpu_pixel)}"
     if e.sample is None:
-        lines = [f"{head}: the background {_v(e.background)}, 8-bit {tuple(e.rgb8.tolist())}"]
+        lines = [f"{head}: the background {_v(e.background)}", _stored(e, scene)]
         return "\n".join(lines + ([f"  {gpu}"] if gpu else []))
     lighting = scene.lighting
     m = e.material
@@ -391,18 +395,28 @@ def to_text(e, scene, time: float, gpu_pixel) -> str:
     if e.vertices:
         for i, vertex in enumerate(e.vertices):
             lines.append(f" vertex {i + 1} of the triangle, weight {_n(vertex.weight)}:")
-            lines += ["  " + line for line in _sample_text(vertex, m, lighting,
-                                                           "unit vertex normal")]  # fmt: skip
+            lines += ["  " + line for line in _sample_text(
+                vertex, m, lighting, "unit vertex normal", scene.output.exposure)]
         mix = " + ".join(f"{_n(v.weight)}*{_v(v.clamped)}" for v in e.vertices)
         lines.append(f"  gouraud: the clamped vertex colours interpolated at the pixel, "
                      f"I = {mix} = {_v(e.color)}")  # fmt: skip
     else:
-        lines += _sample_text(e.sample, m, lighting, NORMAL_SAYS[lighting.shading])
-    lines.append(f"  8-bit: round(255*I) = {tuple(e.rgb8.tolist())}")
+        lines += _sample_text(e.sample, m, lighting, NORMAL_SAYS[lighting.shading],
+                              scene.output.exposure)  # fmt: skip
+    lines.append(_stored(e, scene))
     if gpu_pixel is not None:
         diff = tuple(int(g) - int(r) for g, r in zip(gpu_pixel, e.rgb8, strict=True))
         lines.append(f"  {gpu}, GPU - formula = {diff} levels")
     return "\n".join(lines)
+
+
+def _stored(e, scene) -> str:
+    """The line saying what the picture stores: the linear value, encoded, in 8 bits."""
+    rgb8 = tuple(e.rgb8.tolist())
+    if scene.output.encoding == "srgb":
+        return (f"  linear I = {_v(e.color)}, sRGB-encoded (IEC 61966-2-1) {_v(e.encoded)}; "
+                f"8-bit: round(255*encoded) = {rgb8}")
+    return f"  8-bit: round(255*I) = {rgb8}"
 
 
 def _value_of(member, obj) -> str:

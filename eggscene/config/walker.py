@@ -39,6 +39,7 @@ from eggscene.scene.fields import (
     Variant,
     Vector,
 )
+from eggscene.scene.output import Output, srgb_decode
 from eggscene.scene.scene import NEEDS, SCENE
 from eggscene.scene.shape import Shape
 
@@ -296,6 +297,9 @@ class Walker:
         if kind.colour and _looks_0_255([self.r.value(n) for n in node.value]):
             self.r.warn(node, path, f"{_list(values)} looks like 0-255; colours are 0..1",
                             f"e.g. {_list(tuple(round(x / 255, 3) for x in values))}")
+        output = self.top.get("output")
+        if kind.colour and isinstance(output, Output) and output.input_colors == "srgb":
+            values = tuple(srgb_decode(x) for x in values)
         return values
 
     def _colour_hint(self, node: SequenceNode, path: str) -> None:

@@ -43,7 +43,8 @@ class Sample(formula.UnlitTerms):
     normal : (3,) N as lit (unit; -N on a back face with two-sided lighting), world space
     view : (3,) V, unit, towards the eye, world space
     lights : one part per enabled light
-    unclamped, clamped : (3,) the sum, before and after clamping to [0, 1]
+    unclamped, clamped : (3,) the sum, before and after exposure (2^output.exposure) and the
+        clamp to [0, 1]
     weight : the barycentric weight of this vertex (gouraud), else 1
     emission, global_ambient : (3,) ke and ka*Ga (`formula.UNLIT`)
     """
@@ -67,8 +68,9 @@ class PixelExplanation:
     size : (width, height) of the image
     object : the name of the node drawn there; None: the background
     background : (3,) the clear colour
-    color : (3,) the pixel's colour in [0, 1] (the background where nothing is drawn)
-    rgb8 : (3,) int, round(255 * color), what an 8-bit framebuffer stores
+    color : (3,) the pixel's colour in [0, 1], linear (the background where nothing is drawn)
+    rgb8 : (3,) int, round(255 * encoded), what an 8-bit framebuffer stores
+    encoded : (3,) `color` as `output.encoding` writes it (`color` itself under linear)
     front : a front face (False: a back face, lit with -N and the back material)
     interior : away from silhouettes and depth jumps (where rasterisers agree)
     edge_distance : pixels from the centre to its triangle's nearest edge
@@ -94,6 +96,11 @@ class PixelExplanation:
     weights: np.ndarray | None = None
     sample: Sample | None = None
     vertices: tuple[Sample, ...] = ()
+    encoded: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.encoded is None:
+            object.__setattr__(self, "encoded", self.color)
 
 
 def explain(
@@ -207,8 +214,9 @@ def _explain_one(
     flat_index = (height - 1 - y) * width + x  # window rows count up from the bottom
     k = int(np.searchsorted(frags.pixel, flat_index))
     if k >= len(frags.pixel) or frags.pixel[k] != flat_index:
+        encoded = formula.encode(scene.output, background)
         return PixelExplanation((x, y), (width, height), None, background, background,
-                                _rgb8(background))  # fmt: skip
+                                _rgb8(encoded), encoded=encoded)  # fmt: skip
 
     lighting = scene.lighting
     triangle = int(frags.triangle[k])
@@ -224,6 +232,7 @@ def _explain_one(
     weights = frags.weights[k]
     point = weights @ drawn.positions[corners]  # eye space
     lights = [li for li in scene.lights if li.enabled]
+    scale = scene.output.scale
 
     def evaluate(points: np.ndarray, normals: np.ndarray) -> formula.Terms:
         return formula.shade_terms(points, sign * normals, material, drawn.lights, lighting)
@@ -232,17 +241,20 @@ def _explain_one(
     if lighting.shading == "gouraud":
         terms = evaluate(drawn.positions[corners], drawn.normals[corners])
         vertices = tuple(
-            dataclasses.replace(_sample(terms, i, drawn.view, lights), weight=float(weights[i]))
+            dataclasses.replace(_sample(terms, i, drawn.view, lights, scale),
+                                weight=float(weights[i]))
             for i in range(3)
         )
         sample = _mix(vertices, point, weights @ drawn.normals[corners] * sign, drawn.view)
     elif lighting.shading == "phong":
         sample = _sample(evaluate(point[None], (weights @ drawn.normals[corners])[None]), 0,
-                         drawn.view, lights)  # fmt: skip
+                         drawn.view, lights, scale)  # fmt: skip
     else:
-        sample = _sample(evaluate(drawn.centroids(tri), face), 0, drawn.view, lights)
+        sample = _sample(evaluate(drawn.centroids(tri), face), 0, drawn.view, lights, scale)
+    encoded = formula.encode(scene.output, sample.clamped)
     return PixelExplanation(
-        (x, y), (width, height), node.name, background, sample.clamped, _rgb8(sample.clamped),
+        (x, y), (width, height), node.name, background, sample.clamped, _rgb8(encoded),
+        encoded=encoded,
         front=front, interior=bool(interior[y, x]),
         edge_distance=float(frags.edge_distance[k]), material=material, weights=weights,
         sample=sample, vertices=vertices,
@@ -279,8 +291,9 @@ def _at(term: formula.Term, values: np.ndarray, i: int, rotation: np.ndarray) ->
     return np.array(values[i])
 
 
-def _sample(terms: formula.Terms, i: int, view: np.ndarray, lights: list[Light]) -> Sample:
-    """Point `i` of `terms`, moved into world space."""
+def _sample(terms: formula.Terms, i: int, view: np.ndarray, lights: list[Light],
+            scale: float = 1.0) -> Sample:  # fmt: skip
+    """Point `i` of `terms`, moved into world space; `scale` is 2^output.exposure."""
     rotation, translation = _world(view)
     parts = []
     for light, t in zip(lights, terms.lights, strict=True):
@@ -295,7 +308,7 @@ def _sample(terms: formula.Terms, i: int, view: np.ndarray, lights: list[Light])
         view=rotation @ terms.view[i],
         lights=tuple(parts),
         unclamped=np.array(terms.unclamped[i]),
-        clamped=np.array(terms.clamped[i]),
+        clamped=np.clip(terms.unclamped[i] * scale, 0.0, 1.0),
         **{term.name: _at(term, getattr(terms, term.name), i, rotation)
            for term in formula.UNLIT},
     )  # fmt: skip

@@ -34,7 +34,8 @@ from typing import Any
 
 import numpy as np
 
-from eggscene.scene import MAX_LIGHTS, RGB, Attenuation, Light, Lighting, Material
+from eggscene.scene import MAX_LIGHTS, RGB, Attenuation, Light, Lighting, Material, Output
+from eggscene.scene.output import SRGB_LINEAR_LIMIT, SRGB_SLOPE
 from eggscene.shading import lights as light_table
 from eggscene.shading import materials
 from eggscene.shading.constants import MIN_ATTENUATION_DENOMINATOR
@@ -244,6 +245,7 @@ def shade(
     lights_eye: Sequence[EyeLight],
     lighting: Lighting,
     clamp: bool = True,
+    scale: float = 1.0,
 ) -> np.ndarray:
     """Evaluate the lighting formula at points on a surface.
 
@@ -256,13 +258,15 @@ def shade(
     lights_eye : the enabled lights, eye space (see `eye_lights`)
     lighting : model, viewer, global ambient, attenuate_ambient, shininess limit
     clamp : clip the result to [0, 1], as the framebuffer (and OpenGL per vertex) does
+    scale : 2^output.exposure, what the sum is multiplied by before the clamp
 
     Returns
     -------
     (N, 3) float64 RGB
     """
     terms = shade_terms(points_eye, normals_eye, material, lights_eye, lighting)
-    return terms.clamped if clamp else terms.unclamped
+    exposed = terms.unclamped * scale if scale != 1.0 else terms.unclamped
+    return np.clip(exposed, 0.0, 1.0) if clamp else exposed
 
 
 def reflectances(material: Material, lighting: Lighting) -> SimpleNamespace:
@@ -382,3 +386,15 @@ def _direction_and_length(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _normalize(v: np.ndarray) -> np.ndarray:
     length = np.linalg.norm(v, axis=-1, keepdims=True)
     return v / np.where(length > 0, length, 1.0)
+
+
+def encode(output: Output, color: np.ndarray) -> np.ndarray:
+    """`color` (..., 3) float, linear in [0, 1], as the picture stores it under
+    `output.encoding`: itself, or IEC 61966-2-1 sRGB (`scene.output.srgb_encode`,
+    elementwise), as `output_encoding.glsl` writes it."""
+    c = np.asarray(color, dtype=np.float64)
+    if output.encoding != "srgb":
+        return c
+    line = SRGB_SLOPE * c
+    curve = 1.055 * np.power(np.maximum(c, 0.0), 1 / 2.4) - 0.055
+    return np.where(c <= SRGB_LINEAR_LIMIT, line, curve)

@@ -28,6 +28,7 @@ from eggscene.cpu.formula import (
     LightTerms,
     Terms,
     attenuation,
+    encode,
     eye_lights,
     shade,
     shade_terms,
@@ -51,7 +52,7 @@ class Frame:
     Attributes
     ----------
     color : (H, W, 3) float64 RGB in [0, 1] (unclamped with ``render_frame(clamp=False)``);
-        the background where nothing is drawn
+        the background where nothing is drawn; encoded as `output.encoding` says when clamped
     covered : (H, W) bool, a triangle was drawn there
     interior : (H, W) bool, covered, its 3x3 neighbourhood covered by the same object, and
         no depth discontinuity (silhouette, self-occlusion) in that neighbourhood: the pixels a
@@ -263,6 +264,7 @@ def render_frame(
     positions, normals, triangles = drawn.positions, drawn.normals, drawn.triangles
     offsets = drawn.offsets
 
+    scale = scene.output.scale
     background = np.asarray(scene.window.background, dtype=np.float64)
     color = np.broadcast_to(background, (height * width, 3)).copy()
     item_img = np.full(height * width, -1, dtype=np.int64)
@@ -287,9 +289,9 @@ def render_frame(
             def lit(points, normals_, front, _f=front_material, _b=back_material):
                 """The colour at `points` of each side: the front's where `front`, else
                 the back's (-N, the back material) with two_sided."""
-                out = shade(points, normals_, _f, lights, lighting, clamp)
+                out = shade(points, normals_, _f, lights, lighting, clamp, scale)
                 if lighting.two_sided and not np.all(front):
-                    back = shade(points, -normals_, _b, lights, lighting, clamp)
+                    back = shade(points, -normals_, _b, lights, lighting, clamp, scale)
                     out = np.where(np.asarray(front)[:, None], out, back)
                 return out
 
@@ -303,12 +305,13 @@ def render_frame(
                 # GL_SMOOTH does; with two_sided both sides' colours, the face choosing.
                 lo, hi = offsets[index], offsets[index + 1]
                 vertex_front = shade(
-                    positions[lo:hi], normals[lo:hi], front_material, lights, lighting, clamp
+                    positions[lo:hi], normals[lo:hi], front_material, lights, lighting, clamp,
+                    scale,
                 )
                 rgb = np.sum(w[sel] * vertex_front[corners[sel] - lo], axis=1)
                 if lighting.two_sided and not np.all(front):
                     vertex_back = shade(positions[lo:hi], -normals[lo:hi], back_material,
-                                        lights, lighting, clamp)  # fmt: skip
+                                        lights, lighting, clamp, scale)  # fmt: skip
                     back_rgb = np.sum(w[sel] * vertex_back[corners[sel] - lo], axis=1)
                     rgb = np.where(front[:, None], rgb, back_rgb)
             elif lighting.shading == "phong":
@@ -331,6 +334,8 @@ def render_frame(
 
     item_2d, depth_2d = image(item_img), image(depth_img)
     footprint = 2 * np.tan(scene.camera.fov_y / 2) / height  # eye units per pixel per unit depth
+    if clamp and scene.output.encoding == "srgb":
+        color = encode(scene.output, color)  # the whole picture, background too, as the GPU
     return Frame(
         color=image(color),
         covered=item_2d >= 0,

@@ -258,7 +258,10 @@ class Renderer:
         self._frame_cache: tuple[object, _Frame] | None = None
         self._lights_cache: tuple[object, list] | None = None
         self._objects_cache: tuple[object, list[_Object]] | None = None
-        self._background = tuple(self._uploaded.window.background)
+        # the clear colour is a colour of the picture too: encoded as the lit ones are
+        output = scene.output if self._clamp_output else dataclasses.replace(
+            scene.output, encoding="linear")
+        self._background = tuple(output.encode(c) for c in self._uploaded.window.background)
         self._global_ambient = _values(self._uploaded.lighting.global_ambient)
         self._lights_move = any(
             light.orbit is not None and light.orbit.speed is not None

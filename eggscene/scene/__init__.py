@@ -12,6 +12,7 @@ from eggscene.scene.light import Attenuation, Light, Orbit
 from eggscene.scene.lighting import Lighting
 from eggscene.scene.material import Material
 from eggscene.scene.node import Node, Rotation, Spin
+from eggscene.scene.output import Output
 from eggscene.scene.scene import DrawItem, Scene
 from eggscene.scene.shape import Shape
 from eggscene.scene.shapes import SHAPES
@@ -24,6 +25,6 @@ from eggscene.scene.window import Window
 __all__ = [
     "BUTTONS", "MAX_LIGHTS", "NORMAL_MODES", "RGB", "SAMPLES", "SHAPES", "WINDOW_SIZES", "Vec3",
     "Attenuation", "Camera", "Control", "DrawItem", "Egg", "Lighting", "Light", "Material",
-    "MeshFile", "Node", "Orbit", "Parametric", "Rotation", "Scene", "Shape", "Spin", "Teapot",
-    "Window",
+    "MeshFile", "Node", "Orbit", "Output", "Parametric", "Rotation", "Scene", "Shape", "Spin",
+    "Teapot", "Window",
 ]

@@ -3,6 +3,7 @@ home is `eggscene.options`, below the geometry that shares them."""
 
 from eggscene.options import (
     BUTTONS,
+    ENCODINGS,
     LIGHT_TYPES,
     MAX_LIGHTS,
     MESH_FORMATS,
@@ -20,7 +21,7 @@ from eggscene.options import (
 )
 
 __all__ = [
-    "BUTTONS", "LIGHT_TYPES", "MAX_LIGHTS", "MESH_FORMATS", "MESH_NORMALS", "MODELS",
+    "BUTTONS", "ENCODINGS", "LIGHT_TYPES", "MAX_LIGHTS", "MESH_FORMATS", "MESH_NORMALS", "MODELS",
     "NORMAL_MODES", "PARAMETRIC_NORMALS", "PRESETS", "RGB", "SAMPLES", "SHADINGS", "VIEWERS",
     "WINDOW_SIZES", "Vec3",
 ]

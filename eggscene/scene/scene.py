@@ -16,6 +16,7 @@ from eggscene.scene.light import LIGHT, Light
 from eggscene.scene.lighting import LIGHTING, Lighting
 from eggscene.scene.material import MATERIAL, Material
 from eggscene.scene.node import NODE, Node
+from eggscene.scene.output import OUTPUT, Output
 from eggscene.scene.shape import Shape
 from eggscene.scene.window import WINDOW, Window
 
@@ -37,6 +38,7 @@ class Scene:
     window: Window = field(default_factory=Window)
     camera: Camera = field(default_factory=Camera)
     lighting: Lighting = field(default_factory=Lighting)
+    output: Output = field(default_factory=Output)
     materials: tuple[Material, ...] = ()
     objects: tuple[Node, ...] = ()
     lights: tuple[Light, ...] = ()
@@ -118,6 +120,9 @@ SCENE = Table(
     (
         Field("title", Text(), "the window's title and the HUD's heading (default: the file "
               "name)"),
+        # before every section with colours: `input_colors` says how the walker reads them
+        Field("output", Section(lambda: OUTPUT), "how the formula's colour becomes the "
+              "picture's: exposure, encoding, and how the file's colours read"),
         Field("window", Section(lambda: WINDOW), "the window's size and background"),
         Field("camera", Section(lambda: CAMERA), "the camera"),
         Field("lighting", Section(lambda: LIGHTING), "how the formula is evaluated"),

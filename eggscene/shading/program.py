@@ -12,7 +12,8 @@ import math
 from dataclasses import dataclass
 
 from eggscene.scene import MAX_LIGHTS, Scene
-from eggscene.scene.options import MODELS, SHADINGS, VIEWERS
+from eggscene.scene.options import ENCODINGS, MODELS, SHADINGS, VIEWERS
+from eggscene.scene.output import SRGB_LINEAR_LIMIT, SRGB_SLOPE
 from eggscene.shading import constants, lights, materials
 from eggscene.shading.table import LIGHT_COUNT
 
@@ -48,6 +49,11 @@ class ProgramKey:
         distances (`wide_range`): the program then caps every colour product and measures
         distances by their largest component (`lighting.glsl`, `safe_math.glsl`), which
         costs some 10 % of an 8-light frame, and without it needs neither
+    encoding : 'linear' or 'srgb' (`output.encoding`): the clamped colour IEC-encoded in the
+        fragment stage, after interpolation, where an sRGB framebuffer would encode it;
+        'linear' without `clamp_output`, since the float target holds linear values
+    exposure : float, stops (`output.exposure`): the colour times 2^exposure before the clamp,
+        in the stage that clamps it
     """
 
     num_lights: int = 1
@@ -62,6 +68,8 @@ class ProgramKey:
     two_sided: bool = False
     clamp_output: bool = True
     wide_range: bool = False
+    encoding: str = "linear"
+    exposure: float = 0.0
 
     def __post_init__(self) -> None:
         if not 0 <= self.num_lights <= MAX_LIGHTS:
@@ -78,6 +86,9 @@ class ProgramKey:
                 object.__setattr__(self, name, False)  # without lights both sides look alike
         if not self.attenuation:
             object.__setattr__(self, "attenuate_ambient", False)
+        _check_choice("encoding", self.encoding, ENCODINGS)
+        if not self.clamp_output:
+            object.__setattr__(self, "encoding", "linear")
 
     @classmethod
     def for_scene(
@@ -107,6 +118,8 @@ class ProgramKey:
             two_sided=lighting.two_sided,
             clamp_output=clamp_output,
             wide_range=wide_range(scene) if wide is None else wide,
+            encoding=scene.output.encoding,
+            exposure=scene.output.exposure,
         )
 
     @property
@@ -155,6 +168,11 @@ class ProgramKey:
             out.append(("CLAMP_OUTPUT", ""))
         if self.wide_range:
             out.append(("WIDE_RANGE", ""))
+        if self.exposure != 0:
+            out.append(("EXPOSURE", constants.glsl_float(2.0**self.exposure)))
+        if self.encoding == "srgb":
+            out += [("OUTPUT_SRGB", ""), ("SRGB_LINEAR_LIMIT", constants.glsl_float(
+                SRGB_LINEAR_LIMIT)), ("SRGB_SLOPE", constants.glsl_float(SRGB_SLOPE))]
         return tuple((name.upper(), value) for name, value in out) + constants.defines()
 
 

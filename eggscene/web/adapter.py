@@ -22,6 +22,7 @@ from eggscene.cpu.explain import INTERIOR_REACH
 from eggscene.geometry.bounds import scene_sphere
 from eggscene.geometry.transform import MAX_FOCAL
 from eggscene.scene import Light, Material, Node, Scene, Shape
+from eggscene.scene.output import SRGB_LINEAR_LIMIT, SRGB_SLOPE
 from eggscene.shading import constants, lights, materials
 from eggscene.shading.assemble import assemble
 from eggscene.shading.program import ProgramKey
@@ -145,6 +146,7 @@ def scene_document(scene: Scene) -> dict:
                    "samples": scene.window.samples},  # fmt: skip
         "camera": camera,
         "lighting": dataclasses.asdict(scene.lighting),
+        "output": dataclasses.asdict(scene.output),
         "materials": {m.name: _material(m) for m in scene.materials if m.name},
         "objects": [_node(node, order) for node in scene.objects],
         "lights": [_light(light) for light in scene.lights],
@@ -168,4 +170,6 @@ def numbers() -> dict:
         "MIN_ATTENUATION_DENOMINATOR": constants.MIN_ATTENUATION_DENOMINATOR,
         "INTERIOR_REACH": INTERIOR_REACH,
         "MAX_FOCAL": MAX_FOCAL,
+        "SRGB_LINEAR_LIMIT": SRGB_LINEAR_LIMIT,
+        "SRGB_SLOPE": SRGB_SLOPE,
     }

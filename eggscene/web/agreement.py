@@ -54,6 +54,8 @@ CASES: dict[str, tuple[str, tuple[str, ...]]] = {
     "mirrored node": ("two_lights", ("objects.egg.scale=[-1, 1, 1]",)),
     "faceted normals": ("egg_yellow", ("objects.spinner.children.egg.normals=faceted",)),
     "4 samples": ("two_lights", ("window.samples=4",)),
+    "srgb output, exposure": ("two_lights", ("output.encoding=srgb", "output.exposure=0.5",
+                                             "window.background=[0.1, 0.1, 0.2]")),
 }
 """Name: (shipped scene, overrides); the first eight are the shipped scenes as they are."""
 

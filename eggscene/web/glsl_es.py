@@ -64,6 +64,12 @@ void main()
 #if defined(TWO_SIDED)
     g_back_color = shade((a + b + c) / 3.0, -n, back_material());
 #endif
+#if defined(EXPOSURE)
+    g_color *= EXPOSURE;  // 2^output.exposure, before the clamp (as lit_geometry)
+#if defined(TWO_SIDED)
+    g_back_color *= EXPOSURE;
+#endif
+#endif
 #if defined(CLAMP_OUTPUT)
     g_color = clamp(g_color, 0.0, 1.0);
 #if defined(TWO_SIDED)

@@ -125,6 +125,10 @@
 
   // ---- the scene: live state the mouse and ?set= change ------------------------------------
   const scene = DATA.scene;
+  // output.encoding: srgb, IEC 61966-2-1 (scene.output.srgb_encode), for what the page draws
+  // outside the program (the clear colour) and what its explained pixel stores
+  const encode = (c) => scene.output.encoding !== "srgb" ? c : c.map((x) =>
+    x <= NUM.SRGB_LINEAR_LIMIT ? NUM.SRGB_SLOPE * x : 1.055 * Math.max(x, 0) ** (1 / 2.4) - 0.055);
   let initial = null;  // the lights and camera `R` and Home go back to: the link's
   const state = { time: 0, paused: false, hud: "full", markers: true, pickMode: false,
                   picked: null, cameraMoved: false, error: [] };
@@ -566,7 +570,7 @@
     const [w, h] = size();
     const view = viewMatrix();
     gl.viewport(0, 0, w, h);
-    const bg = scene.window.background;
+    const bg = encode(scene.window.background);  // a colour of the picture: encoded too
     gl.clearColor(bg[0], bg[1], bg[2], 1);
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
     gl.enable(gl.DEPTH_TEST);
@@ -731,11 +735,14 @@
     return { point: p, normal: n, view: v, emission: ke.slice(), globalAmbient, parts, sum: color };
   }
   const clamp01 = (c) => c.map((x) => Math.min(Math.max(x, 0), 1));
+  // output.exposure before the clamp; output.encoding after it (scene.output, cpu.formula.encode)
+  const exposed = (c) => c.map((x) => x * 2 ** scene.output.exposure);
   function toSample(t, view) {  // explain._sample: into world space
     const [r, eye] = worldOf(view);
     return {
       point: add(apply3(r, t.point), eye), normal: apply3(r, t.normal), view: apply3(r, t.view),
-      emission: t.emission, global_ambient: t.globalAmbient, sum: t.sum, clamped: clamp01(t.sum),
+      emission: t.emission, global_ambient: t.globalAmbient, sum: t.sum,
+      clamped: clamp01(exposed(t.sum)),
       parts: t.parts.map((q) => ({ ...q, toLight: apply3(r, q.toLight), reflected: apply3(r, q.reflected),
                                    distance: q.light.type === "directional" ? null : q.distance })),
     };
@@ -833,7 +840,7 @@
     const r = Math.round(x);
     return Math.abs(x % 1) === 0.5 ? 2 * Math.round(x / 2) : r;
   };
-  const rgb8 = (c) => clamp01(c).map((x) => roundHalfEven(x * 255));
+  const rgb8 = (c) => clamp01(encode(c)).map((x) => roundHalfEven(x * 255));
   // explain.explain for one pixel (x, y: image pixels, top-left origin) of the live scene
   function explain(x, y) {
     const [width, height] = size();
@@ -927,6 +934,8 @@
   function finish(out) {  // the page's own pixel, as `explain` gives the GPU's beside it
     const px = new Uint8Array(4);
     gl.readPixels(out.pixel[0], size()[1] - 1 - out.pixel[1], 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    out.encoding = scene.output.encoding;
+    out.encoded = encode(out.color);
     out.gpu_rgb8 = [px[0], px[1], px[2]];
     out.difference = out.gpu_rgb8.map((g, i) => g - out.rgb8[i]);
     return out;

@@ -124,7 +124,8 @@ def _numbers_agree(expected, got, where=""):
 
 @pytest.mark.parametrize("case", ["two_lights", "teapot", "three_light_types", "torus",
                                   "gouraud shading", "flat shading", "blinn model",
-                                  "two-sided, inside the egg", "mirrored node"])
+                                  "two-sided, inside the egg", "mirrored node",
+                                  "srgb output, exposure"])
 def test_pick_gives_explain_json_numbers(tmp_path, opened, case):
     name, sets = agreement.CASES[case]
     scene, path = export(tmp_path, name, sets)

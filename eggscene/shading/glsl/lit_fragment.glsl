@@ -23,6 +23,9 @@ flat in vec3 g_back_color;
 in vec3 v_position;  // eye space
 in vec3 v_normal;    // eye space, interpolated, not unit
 #endif
+#if defined(OUTPUT_SRGB)
+#include <output_encoding>
+#endif
 
 layout(location = 0) out vec4 frag_color;
 
@@ -44,9 +47,15 @@ void main()
 #else
     vec3 color = shade(v_position, n, front_material());
 #endif
+#if defined(EXPOSURE)
+    color *= EXPOSURE;  // 2^output.exposure, before the clamp
+#endif
 #endif
 #if defined(CLAMP_OUTPUT)
     color = clamp(color, 0.0, 1.0);
+#endif
+#if defined(OUTPUT_SRGB)
+    color = srgb_encode(color);  // after interpolation, as an sRGB framebuffer encodes
 #endif
     frag_color = vec4(color, 1.0);
 }

@@ -33,6 +33,12 @@ void main()
 #if defined(TWO_SIDED)
     vec3 back_color = shade((a + b + c) / 3.0, -n, back_material());
 #endif
+#if defined(EXPOSURE)
+    color *= EXPOSURE;  // 2^output.exposure, before the clamp
+#if defined(TWO_SIDED)
+    back_color *= EXPOSURE;
+#endif
+#endif
 #if defined(CLAMP_OUTPUT)
     color = clamp(color, 0.0, 1.0);
 #if defined(TWO_SIDED)

@@ -38,6 +38,12 @@ void main()
 #if defined(TWO_SIDED)
     v_back_color = shade(p.xyz, -n, back_material());
 #endif
+#if defined(EXPOSURE)
+    v_color *= EXPOSURE;  // 2^output.exposure, before the clamp
+#if defined(TWO_SIDED)
+    v_back_color *= EXPOSURE;
+#endif
+#endif
 #if defined(CLAMP_OUTPUT)
     v_color = clamp(v_color, 0.0, 1.0);  // per vertex, before interpolation, as OpenGL does
 #if defined(TWO_SIDED)

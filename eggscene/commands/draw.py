@@ -8,6 +8,7 @@ import importlib
 
 from eggscene.commands import animation
 from eggscene.commands.common import guarded_gl, save_image, shown
+from eggscene.commands.compare import side_by_side
 
 PROG = "eggscene render"
 
@@ -20,20 +21,29 @@ def render_scene(
     frames: int | None,
     fps: float,
     progress: bool = True,
+    right: object | None = None,
 ) -> int:
     """Draw `scene` into `output`: a still at `start`, or `frames` frames at `fps`; the exit
-    status (GL failures and write failures said on stderr)."""
+    status (GL failures and write failures said on stderr). With `right` (`--compare`) each
+    picture is `scene`'s and `right`'s side by side, each exactly its own render."""
     # Imported here: loading pyglet is only worth it once the scene is known to be good.
     headless = importlib.import_module("eggscene.gl.headless")  # the one in sys.modules
 
+    def still(time: float) -> object:
+        image = headless.render(scene, size=size, time=time)
+        if right is None:
+            return image
+        return side_by_side(image, headless.render(right, size=size, time=time))
+
     if frames is None:
-        status, image = guarded_gl(PROG, lambda: headless.render(scene, size=size, time=start))
+        status, image = guarded_gl(PROG, lambda: still(start))
         return status if image is None else save_image(image, output, PROG)
     times = animation.frame_times(start, frames, fps)
     meter = animation.Progress(frames, f"{PROG} {shown(output)}") if progress else None
 
     def write() -> tuple[int, int]:
-        drawn = headless.render_frames(scene, times, size=size)
+        drawn = headless.render_frames(scene, times, size=size) if right is None else (
+            still(t) for t in times)
         return animation.write_animation(drawn, frames, output, fps, meter)
 
     status, written = guarded_gl(PROG, lambda: animation.render_status(write, output, frames, PROG))

@@ -27,6 +27,7 @@ from eggscene.commands.common import (
     parse_size,
     refuse_output,
 )
+from eggscene.commands.compare import add_compare_argument, differing, load_sides
 from eggscene.commands.explain_plot import plot_available
 from eggscene.cpu.explain import explain, number, vector
 from eggscene.cpu.formula import TERMS, UNLIT
@@ -55,6 +56,7 @@ def parse_pixel(text: str) -> tuple[int, int]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scene_argument(parser)
+    add_compare_argument(parser)
     accept_negative_numbers(parser)  # --time -1e308
     parser.add_argument(
         "--pixel", dest="pixels", action="append", required=True, type=parse_pixel,
@@ -90,7 +92,13 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
     """Explain the pixels; `gpu` replaces `gpu_image` (tests without GL)."""
     if args.plot and not plot_available(PROG):  # before any work, not a traceback after it
         return 2
-    scene = load_or_report(args.scene, args.overrides)
+    compare = getattr(args, "compare", [])
+    if compare and args.plot:
+        print(f"{PROG}: --plot draws one side; leave out --compare or --plot", file=sys.stderr)
+        return 2
+    sides = load_sides(args.scene, args.overrides, compare) if compare else None
+    scene = load_or_report(args.scene, args.overrides) if not compare else (
+        None if sides is None else sides[0])  # fmt: skip
     if scene is None:
         return 1
     if args.plot and refuse_output(PROG, args.plot, scene, args.scene):
@@ -102,6 +110,8 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
             print(f"{PROG}: pixel {x},{y} is outside the {width}x{height} image (x 0..{width - 1}"
                   f", y 0..{height - 1}, from the top-left corner)", file=sys.stderr)  # fmt: skip
             return 2
+    if sides is not None:
+        return _compared(args, sides, size, gpu or gpu_image)
     explanations = explain(scene, list(args.pixels), size, args.time)
     image = None
     if not args.no_gpu or args.plot:
@@ -125,6 +135,37 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
             return 1
         print(f"{args.plot}: {width}x{height}, {len(explanations)} pixel(s) marked",
               file=sys.stderr)  # fmt: skip
+    return 0
+
+
+def _compared(args: argparse.Namespace, sides: tuple, size: tuple[int, int],
+              draw: GpuImage) -> int:  # fmt: skip
+    """`--compare`: each pixel explained on both sides, and the terms that differ."""
+    documents, texts = [], []
+    for x, y in args.pixels:
+        out, text = {}, []
+        for name, scene in zip(("left", "right"), sides, strict=True):
+            e = explain(scene, [(x, y)], size, args.time)[0]
+            pixel = None
+            if not args.no_gpu:
+                image = _gpu(draw, scene, size, args.time)
+                if image is None:
+                    return 1
+                pixel = image[y, x]
+            out[name] = to_json(e, scene, pixel)
+            text.append(to_text(e, scene, args.time, pixel))
+        gpu_only = {"gpu_rgb8", "difference"}
+        differ = differing({k: v for k, v in out["left"].items() if k not in gpu_only},
+                           {k: v for k, v in out["right"].items() if k not in gpu_only})
+        documents.append({"pixel": [x, y], "compare": list(args.compare), **out,
+                          "differ": differ})  # fmt: skip
+        with_ = ", ".join(args.compare)
+        texts.append(f"left, the scene:\n{text[0]}\n\nright, with {with_}:\n{text[1]}\n\n"
+                     f"differ: {', '.join(differ) if differ else 'nothing'}")
+    if args.json:
+        print(json.dumps(strict_json(documents), indent=2, allow_nan=False))
+    else:
+        print("\n\n".join(texts))
     return 0
 
 

@@ -25,6 +25,7 @@ from eggscene.commands.common import (
     shown,
     with_samples,
 )
+from eggscene.commands.compare import add_compare_argument, load_sides
 from eggscene.commands.draw import PROG, render_scene
 from eggscene.files import same_file
 
@@ -53,6 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "several, with -o DIR/, each into DIR/<stem>.png (.gif with --frames)",
     )  # fmt: skip
     add_set_argument(parser)
+    add_compare_argument(parser)
     accept_negative_numbers(parser)  # --time -1e308
     parser.add_argument(
         "-o",
@@ -124,7 +126,7 @@ def is_batch(args: argparse.Namespace) -> bool:
 
 # What `run` assumes for a Namespace made without the parser (older callers, tests).
 DEFAULTS = {"frames": None, "duration": None, "fps": 24.0, "jobs": 1, "samples": None,
-            "turn": False}
+            "turn": False, "compare": []}
 
 
 def _usage_error(message: str) -> None:
@@ -146,6 +148,8 @@ def run(args: argparse.Namespace) -> int:
         args.usage_error("argument --turn: not with --duration: the turn says how long")
     if args.turn and frames is None:
         frames = 0  # an animation; how many frames, once the scene says how long a turn is
+    if args.compare and (is_batch(args) or "-" in args.scenes):
+        args.usage_error("argument --compare: one scene file at a time (its two sides)")
     if is_batch(args):
         if args.turn:
             args.usage_error("argument --turn: one scene at a time (each turns at its speed)")
@@ -158,8 +162,15 @@ def run(args: argparse.Namespace) -> int:
         print(f"{PROG}: the output {shown(args.output)} is the scene file "
               f"{shown(args.scene)}; write the image elsewhere", file=sys.stderr)  # fmt: skip
         return 2
-    scene = _load_stdin(args.overrides) if args.scene == "-" else load_or_report(
-        args.scene, args.overrides)  # fmt: skip
+    right = None
+    if args.compare:
+        sides = load_sides(args.scene, args.overrides, args.compare)
+        if sides is None:
+            return 1
+        scene, right = sides
+    else:
+        scene = _load_stdin(args.overrides) if args.scene == "-" else load_or_report(
+            args.scene, args.overrides)  # fmt: skip
     if scene is None:
         return 1
     fps = args.fps
@@ -177,11 +188,12 @@ def run(args: argparse.Namespace) -> int:
     first = args.output % 0 if pattern else args.output  # a pattern's folder is made
     if refuse_output(PROG, first, scene, args.scene, new_folder=pattern):  # a mesh file...
         return 2
-    problem = check_output(args.output, frames, fps, args.size or scene.window.size)
+    width, height = args.size or scene.window.size
+    problem = check_output(args.output, frames, fps, (width * (2 if right else 1), height))
     if problem is not None:  # the frames the scene's own size would hold
         print(f"{PROG}: {problem}", file=sys.stderr)
         return 2
-    return render_scene(scene, args.output, args.size, args.time, frames, fps)
+    return render_scene(scene, args.output, args.size, args.time, frames, fps, right=right)
 
 
 def _load_stdin(overrides: list[str]) -> object | None:

@@ -199,7 +199,8 @@ def test_unknown_key_says_where_and_suggests():
 
 def test_unknown_top_level_key_lists_known_keys_when_nothing_is_close():
     message = only_problem("zzz: 1\n")
-    assert message.startswith("s.yaml:1:1: zzz: unknown key (known keys here: title, output, window")
+    assert message.startswith(
+        "s.yaml:1:1: zzz: unknown key (known keys here: title, output, window")
 
 
 def test_duplicate_keys_are_reported_with_the_first_place():

@@ -53,6 +53,7 @@ def shoot(
     pause: bool = False,
     timeout: float = 30,
     pick: tuple[int, int] | None = None,
+    compare: list[str] | None = None,
 ) -> np.ndarray:
     """Run the app on `path` (its window titled `title`) under Xvfb; its window as the X server
     shows it, (H, W, 3) uint8.
@@ -74,7 +75,7 @@ def shoot(
         out = cleanup.enter_context(tempfile.TemporaryFile()) if pick else subprocess.DEVNULL
         app = subprocess.Popen(
             [sys.executable, "-m", "eggscene", "run", str(path),
-             *(f"--set={o}" for o in overrides)],
+             *(f"--set={o}" for o in overrides), *(f"--compare={c}" for c in compare or ())],
             env=xscreen.display_env(display), stdout=out, stderr=log,
         )  # fmt: skip
         cleanup.callback(xscreen.stop, app)
@@ -188,6 +189,10 @@ def main(argv: list[str] | None = None) -> int:
         help="Ctrl+click window point X,Y (top-left origin) once the first frame shows and "
         "shoot once the pick's panel is up (Fig. 2's arrows, the terms)",
     )  # fmt: skip
+    parser.add_argument(
+        "--compare", action="append", default=[], metavar="KEY.PATH=VALUE",
+        help="as eggscene run's: the window split, the right side with these overrides",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     overrides = list(args.set)
     if args.size:
@@ -199,7 +204,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.pick and not all(p < s for p, s in zip(args.pick, scene.window.size, strict=True)):
             parser.error(f"argument --pick: {args.pick[0]},{args.pick[1]} is outside the "
                          f"{scene.window.size[0]}x{scene.window.size[1]} window")  # fmt: skip
-        image = shoot(args.scene, scene.title, overrides, pause=args.pause, pick=args.pick)
+        image = shoot(args.scene, scene.title, overrides, pause=args.pause, pick=args.pick,
+                      compare=args.compare)  # fmt: skip
     except XScreenError as error:
         print(f"window_shot: {error}", file=sys.stderr)
         return 1

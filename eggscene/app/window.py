@@ -13,6 +13,7 @@ one first.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 import sys
@@ -29,11 +30,14 @@ from PIL import Image
 from pyglet.window import key, mouse
 
 from eggscene.app import hud, layout, panel, save
+from eggscene.app.compare import TOGGLE_KEY, CompareView, Viewport, right_live, two_columns
 from eggscene.app.controllers import SceneControls, live_scene
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, SHIFT_ACTIONS, InputMap
 from eggscene.app.live import Live
 from eggscene.app.pick_session import PickSession
 from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader, build_meshes
+from eggscene.config.loader import load_scene
+from eggscene.cpu.explain import explain_kept
 from eggscene.geometry.mesh import Mesh
 from eggscene.geometry.transform import angle_at
 from eggscene.gl import pick as gl_pick
@@ -58,6 +62,7 @@ MESSAGE_SECONDS = 4.0  # how long a message (the screenshot's path, a save) stay
 PANEL_BACK, BOX_BACK = (0, 0, 0, 170), (0, 0, 0, 190)
 SHADOW = (0, 0, 0, 255)  # the HUD's and the labels' text outline: no band over the picture
 PANEL_MORE = "... (the whole panel is on stdout)"
+STDOUT_COLUMNS = 160  # the two-column panel on stdout: a terminal's width, not the window's
 
 
 def screenshot_path(scene_path: Path, now: datetime | None = None) -> Path:
@@ -82,7 +87,11 @@ class SceneWindow(pyglet.window.Window):
         out: TextIO = sys.stdout,
         err: TextIO = sys.stderr,
         watcher: FileWatcher | None = None,
+        compare: Sequence[str] = (),
+        right: Scene | None = None,
     ) -> None:
+        """`compare`: the `--compare` overrides, and `right` the scene with them (loaded by
+        the command, which reported its problems): the window then shows both sides."""
         samples = scene.window.samples  # fixed for the window's life: a reload keeps it
         config = screen.window_config(samples)
         width, height = layout.fit_screen(scene.window.size, _screen_size())
@@ -103,6 +112,11 @@ class SceneWindow(pyglet.window.Window):
         self.font_size, self.margin = FONT_SIZE * k, round(MARGIN * k)
         self.live = Live()  # the keys' changes to the file's scene (shading, model, resolution)
         self.renderer = Renderer(scene)
+        # --compare: the right side, drawn with the same controls (camera, lights) as the left
+        self._overrides = tuple(overrides)
+        self.compare = CompareView(compare) if compare else None
+        self.right = right if compare else None
+        self.right_renderer = Renderer(right) if self.compare and right is not None else None
         self._loaded_text = _read_text(path)  # what Ctrl+S checks the file against
         self.overlays = Overlays()
         # Watched, loaded and its meshes built in a thread: neither a huge file nor a costly
@@ -186,6 +200,7 @@ class SceneWindow(pyglet.window.Window):
             return
         self._previous, self._fresh = self.controls, True
         self._set_controls(self.controls.reloaded(scene))
+        self._reload_right()
         if scene.title != old.title:
             self.set_caption(scene.title)
         if scene.window.size != old.window.size:
@@ -195,6 +210,21 @@ class SceneWindow(pyglet.window.Window):
         print(f"{self.path}: reloaded", file=self.out, flush=True)
         for warning in scene.warnings:  # as check, render and run print them
             print(warning.as_warning(), file=self.err, flush=True)
+
+    def _reload_right(self) -> None:
+        """The right side loaded again with the file (`--compare`); a right side that does not
+        load or draw keeps the last good one, and says why."""
+        if self.compare is None or self.right_renderer is None:
+            return
+        try:
+            right = load_scene(self.path, [*self._overrides, *self.compare.overrides])
+            self.right_renderer.set_scene(right)
+        except Exception as error:  # a SceneError, a shader or a mesh: the last good right
+            self.right_renderer.set_scene(self.right)
+            print(f"{self.path}: the compared side did not reload; still showing the last "
+                  f"good one:\n{error}", file=self.err, flush=True)  # fmt: skip
+            return
+        self.right = right
 
     def _failed(self, failure: Failed, what: str) -> None:
         print(f"{self.path} {what}; still showing the last good scene:\n{failure}",
@@ -264,6 +294,10 @@ class SceneWindow(pyglet.window.Window):
             alt=bool(modifiers & key.MOD_ALT),
         )  # fmt: skip
 
+    def on_mouse_motion(self, x: int, y: int, dx: int, dy: int) -> None:
+        if self.compare is not None and self.compare.mode == "wipe":
+            self.compare.move_divider(x, self.width)  # the wipe's divider follows the mouse
+
     def on_mouse_scroll(self, x: int, y: int, scroll_x: float, scroll_y: float) -> None:
         self.input.scroll(scroll_y)
 
@@ -274,6 +308,11 @@ class SceneWindow(pyglet.window.Window):
             action = SHIFT_KEY_ACTIONS[symbol]
         else:
             action = KEY_ACTIONS.get(symbol)
+        if self.compare is not None and symbol == getattr(key, TOGGLE_KEY) and not (
+                modifiers & (key.MOD_CTRL | key.MOD_SHIFT | key.MOD_ALT)):  # fmt: skip
+            self.compare.toggle()
+            self.say(f"compare: {self.compare.mode}")
+            return pyglet.event.EVENT_HANDLED
         file_scene = self.reloader.scene
         if action == "quit":
             if self.picked.kept is not None:
@@ -333,6 +372,10 @@ class SceneWindow(pyglet.window.Window):
         fy = min(int(y * height / max(self.height, 1)), height - 1)
         depth = gl_pick.read_depth(fx, fy)
         pixel = (fx, height - 1 - fy)  # top-left origin, as explain's --pixel
+        if self.compare is not None:  # the point in its side's picture, of that side's size
+            port, pixel = self.compare.at(fx, fy, width, height)
+            fx, fy, width, height = fx - port.x, fy - port.y, port.width, port.height
+            view, projection = self._side_camera(port)
         if depth >= gl_pick.BACKGROUND_DEPTH:
             self.clear_pick()
             self.say(f"pixel {pixel[0]},{pixel[1]}: the background; nothing picked")
@@ -370,14 +413,30 @@ class SceneWindow(pyglet.window.Window):
         # (and a line kept free above it for the message that a pick says)
         room = (self.height - 7 * m - self._line_height
                 - (self._hud_box[3] if self.show_hud else 0))  # fmt: skip
-        lines = layout.fit_lines(panel.panel_lines(self.picked.explanation, self.picked.scene),
-                                 self._columns() - 2, int(room // self._line_height),
-                                 PANEL_MORE)  # fmt: skip
+        lines = layout.fit_lines(self._panel_lines(), self._columns() - 2,
+                                 int(room // self._line_height), PANEL_MORE)  # fmt: skip
         columns = max((len(line) for line in lines), default=0)
         x = max(self.width - m - columns * self._char_width, m)
         h = len(lines) * self._line_height
         self.panel_text.show(lines, x, h + 3 * m)
         self._panel_back.place((x - m, 2 * m, columns * self._char_width + 2 * m, h + 2 * m))
+
+    def _panel_lines(self, columns: int | None = None) -> list[str]:
+        """The panel: the picked point explained; with `--compare` on both sides, in two
+        columns (the right explained at the same surface point, with the same lights), each
+        wrapped to half of `columns` characters (default: the window's)."""
+        lines = panel.panel_lines(self.picked.explanation, self.picked.scene)
+        if self.compare is None or self.right is None or self.picked.kept is None:
+            return lines
+        right = right_live(self.controls, self.right)
+        try:
+            e = explain_kept(right, self.picked.kept, self.time)
+            right_lines = panel.panel_lines(e, right)
+        except Exception as error:  # another shape on the right: no such point there
+            right_lines = [f"not explained here: {type(error).__name__}: {error}"]
+        heads = ("left: the scene", f"right: {', '.join(self.compare.overrides)}")
+        return two_columns(lines, right_lines, heads,
+                           self._columns() - 6 if columns is None else columns)  # fmt: skip
 
     def _print_panel_text(self) -> None:
         """The panel's text on stdout, one block (for a script or a screen test): a header
@@ -386,7 +445,7 @@ class SceneWindow(pyglet.window.Window):
         if self.picked.kept is None or not self.panel_text.labels:
             return
         # whole, as the window would show it given the room (it may show it wrapped and cut)
-        lines = panel.panel_lines(self.picked.explanation, self.picked.scene)
+        lines = self._panel_lines(STDOUT_COLUMNS)
         orbits = ", ".join(
             f"{name} azimuth {math.degrees(c.azimuth):.9g} elevation "
             f"{math.degrees(c.elevation):.9g}" for name, c in self.controls.lights.items()
@@ -403,7 +462,7 @@ class SceneWindow(pyglet.window.Window):
         self.overlays.draw_fig2(sample.point, arrows, fov, view, projection)
         eye = np.linalg.inv(view)[:3, 3]
         length = fig2_length(sample.point, eye, fov)
-        size = (self.width, self.height)
+        size = self._overlay_size()
         tips = [panel.window_point(sample.point + 1.08 * length * d, view, projection, size)
                 for _, d, _ in arrows]  # fmt: skip
         self.tips.place(self._placed([(label, tip) for (label, _, _), tip
@@ -441,7 +500,7 @@ class SceneWindow(pyglet.window.Window):
         if not orbits and not self.angles.labels:
             return
         self.overlays.draw_fig5(orbits, view, projection)
-        size = (self.width, self.height)
+        size = self._overlay_size()
         placed = [(t, panel.window_point(p, view, projection, size)) for t, p in texts]
         tips = [(*p, len(t) * self._char_width, self._line_height)
                 for t, p in self.tips.placed_texts()] if self.picked.arrows else []
@@ -501,15 +560,13 @@ class SceneWindow(pyglet.window.Window):
             self.picked.print_pending = False
             self._layout_panel(force=True)
             self._print_panel_text()
-        self._draw_fig2(*self._camera)
-        self._draw_fig5(*self._camera)
-        if self.state.markers:  # under the HUD's text, which has no backing to dim them
-            camera = self.controls.camera
-            view = camera.view_matrix()
-            width, height = self.get_framebuffer_size()
-            projection = camera.projection_matrix(width / max(height, 1))
-            positions = self.controls.light_positions(self.time)
-            self.overlays.draw_markers(self.scene, positions, view, projection)
+        with self._left_viewport():
+            self._draw_fig2(*self._camera)
+            self._draw_fig5(*self._camera)
+            if self.state.markers:  # under the HUD's text, which has no backing to dim them
+                view, projection = self._camera
+                positions = self.controls.light_positions(self.time)
+                self.overlays.draw_markers(self.scene, positions, view, projection)
         if self.show_hud:
             self._draw_hud(now)
         if self.panel_text.labels:
@@ -525,7 +582,34 @@ class SceneWindow(pyglet.window.Window):
             self._screenshot = None
             self._save_screenshot()
 
+    def _side_camera(self, port: Viewport) -> tuple[np.ndarray, np.ndarray]:
+        """(view, projection) of one side: the window's camera, at that side's aspect."""
+        camera = self.controls.camera
+        aspect = port.width / max(port.height, 1)
+        return camera.view_matrix(), camera.projection_matrix(aspect)
+
+    def _draw_sides(self) -> None:
+        """`--compare`: the left side and the right, each in its viewport (split) or each
+        beyond the divider (wipe), with one camera and the same light positions."""
+        width, height = self.get_framebuffer_size()
+        ports = self.compare.viewports(width, height)
+        positions = self.controls.light_positions(self.time)
+        self.controls.camera.aspect = ports[0].width / max(ports[0].height, 1)
+        for port, renderer in zip(ports, (self.renderer, self.right_renderer), strict=True):
+            view, projection = self._side_camera(port)
+            with screen.Scissor(port.shown):
+                renderer.draw(size=(port.width, port.height), time=self.time,
+                              light_positions=positions, camera=(view, projection),
+                              polygon_mode=self.state.polygon_mode,
+                              origin=(port.x, port.y))  # fmt: skip
+        self._camera, self._positions = self._side_camera(ports[0]), positions
+        if self.compare.mode == "wipe":
+            screen.draw_divider(ports[1].shown[0], height)
+
     def _draw_scene(self) -> None:
+        if self.compare is not None and self.right_renderer is not None:
+            self._draw_sides()
+            return
         width, height = self.get_framebuffer_size()
         camera = self.controls.camera
         camera.aspect = width / max(height, 1)  # the zoom keeps the near plane's corners out
@@ -542,6 +626,22 @@ class SceneWindow(pyglet.window.Window):
         if self.state.normals:
             self.overlays.draw_normals(self.renderer, self.time, view, projection)
 
+    def _overlay_size(self) -> tuple[int, int]:
+        """The size, in window units, of the picture the overlays' labels are placed on: the
+        window, or its left side when split (which starts at the window's left edge)."""
+        if self.compare is None or self.compare.mode != "split":
+            return self.width, self.height
+        width, height = self.get_framebuffer_size()
+        left = self.compare.viewports(width, height)[0]
+        return round(left.width * self.width / max(width, 1)), self.height
+
+    def _left_viewport(self) -> screen.Viewport | contextlib.nullcontext:
+        """The overlays' viewport: the whole window, or the left side's when split."""
+        if self.compare is None or self.compare.mode != "split":
+            return contextlib.nullcontext()
+        left = self.compare.viewports(*self.get_framebuffer_size())[0]
+        return screen.Viewport((left.x, left.y, left.width, left.height))
+
     def _draw_hud(self, now: float) -> None:
         shown = self.frame_seconds
         if now - self._hud_updated < HUD_REFRESH and self.hud_lines.labels:
@@ -550,6 +650,8 @@ class SceneWindow(pyglet.window.Window):
             self._hud_updated, self._hud_frame = now, shown
         lines = hud.hud_lines(self.controls, shown, self.state, self.input.describe(),
                               self._columns(), self.input.dragging())  # fmt: skip
+        if self.compare is not None and lines:
+            lines = [*lines, self.compare.hud_line()]  # what the right side changes
         m = self.margin
         self.hud_lines.show(lines, m, self.height - m)
         width = self.hud_lines.content_width
@@ -610,12 +712,14 @@ def refresh_interval(window: pyglet.window.Window) -> float:
 
 
 def run(
-    path: Path, scene: Scene, overrides: Sequence[str] = (), watcher: FileWatcher | None = None
+    path: Path, scene: Scene, overrides: Sequence[str] = (), watcher: FileWatcher | None = None,
+    compare: Sequence[str] = (), right: Scene | None = None,
 ) -> int:
-    """Open the window on `scene` (loaded from `path`) and run until it is closed.
+    """Open the window on `scene` (loaded from `path`) and run until it is closed; with
+    `compare` (and `right`, the scene with those overrides) on both sides.
 
     `watcher`, made before `scene` was loaded, sees an edit saved while the window opens.
     """
-    window = SceneWindow(path, scene, overrides, watcher=watcher)
+    window = SceneWindow(path, scene, overrides, watcher=watcher, compare=compare, right=right)
     pyglet.app.run(window.frame_interval)
     return 0

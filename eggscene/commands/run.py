@@ -22,12 +22,14 @@ from eggscene.commands.common import (
     one_line,
     with_samples,
 )
+from eggscene.commands.compare import add_compare_argument, load_sides
 
 EXIT_NO_DISPLAY = 2
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scene_argument(parser)
+    add_compare_argument(parser)
     add_samples_argument(parser)
 
 
@@ -68,13 +70,22 @@ def run(args: argparse.Namespace) -> int:
     args.overrides = with_samples(args.overrides, getattr(args, "samples", None))
 
     watcher = FileWatcher(args.scene)  # before loading: an edit from now on is seen
-    scene = load_or_report(args.scene, args.overrides)
+    compare = getattr(args, "compare", [])
+    right = None
+    if compare:
+        sides = load_sides(args.scene, args.overrides, compare)
+        if sides is None:
+            return 1
+        scene, right = sides
+    else:
+        scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
     try:
         from eggscene.app import window as app
 
-        return app.run(Path(args.scene), scene, args.overrides, watcher=watcher)
+        return app.run(Path(args.scene), scene, args.overrides, watcher=watcher,
+                       compare=compare, right=right)  # fmt: skip
     except (KeyboardInterrupt, SystemExit):
         raise
     except BaseException as error:  # pyglet's ShaderException is a BaseException

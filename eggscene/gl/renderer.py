@@ -303,6 +303,7 @@ class Renderer:
         camera: tuple[np.ndarray, np.ndarray] | None = None,
         polygon_mode: str = "fill",
         clear: bool = True,
+        origin: tuple[int, int] = (0, 0),
     ) -> None:
         """Draw the scene into the bound framebuffer.
 
@@ -315,6 +316,9 @@ class Renderer:
             scene's camera
         polygon_mode : 'fill', 'line' or 'point'
         clear : clear colour (to the scene's background) and depth first
+        origin : the viewport's lower left corner in the framebuffer (`--compare`'s right
+            side); glClear ignores the viewport, so a caller drawing part of a framebuffer
+            sets a scissor
 
         A closed mesh (the egg) is drawn with its back faces culled when the eye is outside
         its box, where that changes no pixel; otherwise nothing is culled.
@@ -336,7 +340,7 @@ class Renderer:
         self.drawn_key = key
         lit = self.program_for(key)
         with SavedState():
-            _VIEWPORT(0, 0, width, height)
+            _VIEWPORT(*origin, width, height)
             if clear:
                 _CLEAR_COLOR(*self._background, 1.0)
                 _CLEAR(gl.GL_COLOR_BUFFER_BIT | gl.GL_DEPTH_BUFFER_BIT)

@@ -9,7 +9,7 @@ import pyglet
 from pyglet import gl
 from pyglet.graphics import Batch
 
-__all__ = ["Batch", "read_framebuffer", "window_config"]
+__all__ = ["Batch", "Scissor", "Viewport", "draw_divider", "read_framebuffer", "window_config"]
 
 
 def window_config(samples: int = 0) -> gl.Config | None:
@@ -37,3 +37,47 @@ def read_framebuffer(width: int, height: int) -> np.ndarray:
     gl.glPixelStorei(gl.GL_PACK_ALIGNMENT, 1)
     gl.glReadPixels(0, 0, width, height, gl.GL_RGB, gl.GL_UNSIGNED_BYTE, pixels.ctypes.data)
     return pixels[::-1]
+
+
+class Scissor:
+    """`with Scissor((x, y, width, height)):` drawing (and clearing: glClear ignores the
+    viewport) only inside that box of the framebuffer, bottom-left origin; off again after."""
+
+    def __init__(self, box: tuple[int, int, int, int]) -> None:
+        self.box = box
+
+    def __enter__(self) -> Scissor:
+        gl.glEnable(gl.GL_SCISSOR_TEST)
+        gl.glScissor(*self.box)
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        gl.glDisable(gl.GL_SCISSOR_TEST)
+
+
+class Viewport:
+    """`with Viewport((x, y, width, height)):` drawing (an overlay) into that part of the
+    framebuffer, bottom-left origin; the viewport before it back after."""
+
+    def __init__(self, box: tuple[int, int, int, int]) -> None:
+        self.box = box
+        self._saved = (gl.GLint * 4)()
+
+    def __enter__(self) -> Viewport:
+        gl.glGetIntegerv(gl.GL_VIEWPORT, self._saved)
+        gl.glViewport(*self.box)
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        gl.glViewport(*self._saved)
+
+
+def draw_divider(x: int, height: int, width: int = 2) -> None:
+    """A white vertical line `width` pixels wide left of framebuffer column `x` (the wipe's
+    divider), drawn by clearing that strip: no program, no vertices."""
+    color = (gl.GLfloat * 4)()
+    gl.glGetFloatv(gl.GL_COLOR_CLEAR_VALUE, color)
+    with Scissor((max(x - width // 2, 0), 0, width, height)):
+        gl.glClearColor(1.0, 1.0, 1.0, 1.0)
+        gl.glClear(gl.GL_COLOR_BUFFER_BIT)
+    gl.glClearColor(*color)

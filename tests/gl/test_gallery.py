@@ -53,3 +53,26 @@ def test_gallery_picture_is_what_the_renderer_draws(gl_context, name):
     on_object = difference[drawn]
     assert on_object.mean() < 0.5, f"mean difference {on_object.mean():.3f} levels on the object"
     assert (on_object > 4).mean() < 0.01, f"{(on_object > 4).sum()} object pixels off by > 4"
+
+
+# side-by-side pictures: name -> (scene file, size, the right side's --compare overrides)
+COMPARED = {
+    "teapot_linear_srgb": ("teapot", (400, 400), ("output.encoding=srgb",)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(COMPARED))
+def test_compared_gallery_picture_is_both_sides_as_rendered(gl_context, name):
+    expected = np.asarray(Image.open(ROOT / "docs" / "gallery" / f"{name}.png").convert("RGB"))
+    scene_name, (width, height), compare = COMPARED[name]
+    size = (f"window.size=[{width}, {height}]",)
+    path = ROOT / "scenes" / f"{scene_name}.yaml"
+    left = headless.render(load_scene(path, overrides=size))
+    right = headless.render(load_scene(path, overrides=(*size, *compare)))
+    assert expected.shape == (height, 2 * width, 3)
+    for half, got in ((expected[:, :width], left), (expected[:, width:], right)):
+        difference = np.abs(got.astype(np.int16) - half.astype(np.int16)).max(axis=2)
+        drawn = (half.sum(axis=2) > 0) | (got.sum(axis=2) > 0)
+        assert drawn.mean() > 0.05
+        assert difference[drawn].mean() < 0.5 and (difference[drawn] > 4).mean() < 0.01
+    assert not np.array_equal(expected[:, :width], expected[:, width:])  # srgb differs

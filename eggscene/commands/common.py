@@ -181,11 +181,13 @@ def output_image(text: str) -> str:
     return text
 
 
-def save_image(image: object, path: str, prog: str) -> int:
+def save_image(image: object, path: str, prog: str, srgb: bool = False) -> int:
     """Write `image` ((H, W, 3) uint8) to `path` in the format of its extension and say so on
     stdout; on failure say why on stderr. The exit status: 0; 2 for an extension that names no
-    format we write; 1 when the file could not be written."""
-    from PIL import Image
+    format we write; 1 when the file could not be written. `srgb`: the values are sRGB-encoded
+    (`output.encoding: srgb`), which a PNG says with its sRGB chunk (rendering intent 0,
+    perceptual), so that a viewer that manages colour shows them as they are."""
+    from PIL import Image, PngImagePlugin
 
     try:
         image_format(path)
@@ -193,6 +195,10 @@ def save_image(image: object, path: str, prog: str) -> int:
         print(f"{prog}: {error}", file=sys.stderr)
         return 2
     format_, options = IMAGE_FORMATS[os.path.splitext(path)[1].lower()]
+    if srgb and format_ == "PNG":
+        info = PngImagePlugin.PngInfo()
+        info.add(b"sRGB", b"\x00")
+        options = {**options, "pnginfo": info}
     try:
         write_atomically(path, lambda f: Image.fromarray(image).save(f, format=format_,
                                                                      **options))  # fmt: skip

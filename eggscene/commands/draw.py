@@ -37,7 +37,9 @@ def render_scene(
 
     if frames is None:
         status, image = guarded_gl(PROG, lambda: still(start))
-        return status if image is None else save_image(image, output, PROG)
+        # tagged sRGB only when every pixel is: a linear side beside an srgb one is not
+        srgb = all(s.output.encoding == "srgb" for s in (scene, right) if s is not None)
+        return status if image is None else save_image(image, output, PROG, srgb)
     times = animation.frame_times(start, frames, fps)
     meter = animation.Progress(frames, f"{PROG} {shown(output)}") if progress else None
 

@@ -109,3 +109,20 @@ def test_explain_gives_the_gpu_pixel_with_srgb_and_exposure(gl_context):
         e = explain.explain(scene, [(x, y)])[0]
         assert np.array_equal(e.encoded, formula.encode(SRGB, e.color))
         assert np.abs(image[y, x].astype(int) - e.rgb8).max() <= 1
+
+
+@pytest.mark.parametrize(("args", "tagged"), [
+    (["--set", "output.encoding=srgb"], True), ([], False),
+    (["--compare", "output.encoding=srgb"], False),  # a linear left half: not all sRGB
+    (["--set", "output.encoding=srgb", "--compare", "lighting.model=blinn"], True),
+])  # fmt: skip
+def test_a_png_written_with_srgb_carries_the_srgb_chunk(gl_context, tmp_path, args, tagged):
+    from PIL import Image
+
+    from eggscene import cli
+
+    out = tmp_path / "out.png"
+    assert cli.main(["render", "scenes/teapot.yaml", "--size", "32x32", *args,
+                     "-o", str(out)]) == 0  # fmt: skip
+    assert (Image.open(out).info.get("srgb") == 0) is tagged
+    assert (b"sRGB" in out.read_bytes()) is tagged

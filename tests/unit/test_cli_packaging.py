@@ -57,6 +57,7 @@ def _git(*args: str) -> subprocess.CompletedProcess[str]:
 OUTPUTS = [
     "teapot.png",
     "teapot.jpg",
+    "both.png",
     "out.png",
     "scenes/two_lights-20260714-093012.png",
     "scenes/two_lights-20260714-093012-2.png",

@@ -28,6 +28,7 @@ from eggscene.commands.common import (
     parse_size,
     refuse_output,
 )
+from eggscene.commands.compare import add_compare_argument, differing, load_sides
 from eggscene.commands.explain_plot import plot_available
 from eggscene.cpu.explain import explain, number, vector
 from eggscene.cpu.formula import TERMS, UNLIT
@@ -56,6 +57,7 @@ def parse_pixel(text: str) -> tuple[int, int]:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scene_argument(parser)
+    add_compare_argument(parser)
     accept_negative_numbers(parser)  # --time -1e308
     parser.add_argument(
         "--pixel", dest="pixels", action="append", required=True, type=parse_pixel,
@@ -91,7 +93,13 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
     """Explain the pixels; `gpu` replaces `gpu_image` (tests without GL)."""
     if args.plot and not plot_available(PROG):  # before any work, not a traceback after it
         return 2
-    scene = load_or_report(args.scene, args.overrides)
+    compare = getattr(args, "compare", [])
+    if compare and args.plot:
+        print(f"{PROG}: --plot draws one side; leave out --compare or --plot", file=sys.stderr)
+        return 2
+    sides = load_sides(args.scene, args.overrides, compare) if compare else None
+    scene = load_or_report(args.scene, args.overrides) if not compare else (
+        None if sides is None else sides[0])  # fmt: skip
     if scene is None:
         return 1
     if args.plot and refuse_output(PROG, args.plot, scene, args.scene):
@@ -103,6 +111,8 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
             print(f"{PROG}: pixel {x},{y} is outside the {width}x{height} image (x 0..{width - 1}"
                   f", y 0..{height - 1}, from the top-left corner)", file=sys.stderr)  # fmt: skip
             return 2
+    if sides is not None:
+        return _compared(args, sides, size, gpu or gpu_image)
     explanations = explain(scene, list(args.pixels), size, args.time)
     image = None
     if not args.no_gpu or args.plot:
@@ -126,6 +136,37 @@ def run(args: argparse.Namespace, gpu: GpuImage | None = None) -> int:
             return 1
         print(f"{args.plot}: {width}x{height}, {len(explanations)} pixel(s) marked",
               file=sys.stderr)  # fmt: skip
+    return 0
+
+
+def _compared(args: argparse.Namespace, sides: tuple, size: tuple[int, int],
+              draw: GpuImage) -> int:  # fmt: skip
+    """`--compare`: each pixel explained on both sides, and the terms that differ."""
+    documents, texts = [], []
+    for x, y in args.pixels:
+        out, text = {}, []
+        for name, scene in zip(("left", "right"), sides, strict=True):
+            e = explain(scene, [(x, y)], size, args.time)[0]
+            pixel = None
+            if not args.no_gpu:
+                image = _gpu(draw, scene, size, args.time)
+                if image is None:
+                    return 1
+                pixel = image[y, x]
+            out[name] = to_json(e, scene, pixel)
+            text.append(to_text(e, scene, args.time, pixel))
+        gpu_only = {"gpu_rgb8", "difference"}
+        differ = differing({k: v for k, v in out["left"].items() if k not in gpu_only},
+                           {k: v for k, v in out["right"].items() if k not in gpu_only})
+        documents.append({"pixel": [x, y], "compare": list(args.compare), **out,
+                          "differ": differ})  # fmt: skip
+        with_ = ", ".join(args.compare)
+        texts.append(f"left, the scene:\n{text[0]}\n\nright, with {with_}:\n{text[1]}\n\n"
+                     f"differ: {', '.join(differ) if differ else 'nothing'}")
+    if args.json:
+        print(json.dumps(strict_json(documents), indent=2, allow_nan=False))
+    else:
+        print("\n\n".join(texts))
     return 0
 
 
@@ -200,6 +241,8 @@ def to_json(e, scene, gpu_pixel) -> dict:
                 {"weight": v.weight, **_sample_json(v, lighting.model)} for v in e.vertices
             ]
     out["color"] = _list(e.color)
+    out["encoding"] = scene.output.encoding
+    out["encoded"] = _list(e.encoded)
     out["rgb8"] = [int(v) for v in e.rgb8]
     out["gpu_rgb8"] = None if gpu_pixel is None else [int(v) for v in gpu_pixel]
     out["function"] = lighting.function  # the GPU drew the student's light_term, if given
@@ -341,7 +384,8 @@ def _sum(lighting) -> str:
     return " + ".join([*(t.symbol for t in UNLIT), f"sum over lights [{colours}]"])
 
 
-def _sample_text(sample, material, lighting, normal_says: str) -> list[str]:
+def _sample_text(sample, material, lighting, normal_says: str, exposure: float = 0.0
+                 ) -> list[str]:  # fmt: skip
     lines = [
         f"  P = {_v(sample.point)}  "
         + ("the triangle's centroid" if lighting.shading == "flat" else "the surface point")
@@ -357,7 +401,8 @@ def _sample_text(sample, material, lighting, normal_says: str) -> list[str]:
     lines += _unlit_text(sample, material, lighting)
     unlit = " + ".join(t.symbol for t in UNLIT)
     lines.append(f"  I = {unlit} + sum of the lights' terms = {_v(sample.unclamped)}")
-    lines.append(f"  clamped to [0, 1]: {_v(sample.clamped)}")
+    exposed = f"times 2^{_n(exposure)} (exposure), " if exposure else ""
+    lines.append(f"  {exposed}clamped to [0, 1]: {_v(sample.clamped)}")
     return lines
 
 
@@ -375,7 +420,7 @@ def to_text(e, scene, time: float, gpu_pixel) -> str:
     head = f"pixel {x},{y} of {width}x{height} at t = {_n(time)}"
     gpu = "" if gpu_pixel is None else f"GPU pixel: {tuple(int(v) for v in gpu_pixel)}"
     if e.sample is None:
-        lines = [f"{head}: the background {_v(e.background)}, 8-bit {tuple(e.rgb8.tolist())}"]
+        lines = [f"{head}: the background {_v(e.background)}", _stored(e, scene)]
         return "\n".join(lines + ([f"  {gpu}"] if gpu else []))
     lighting = scene.lighting
     m = e.material
@@ -393,14 +438,15 @@ def to_text(e, scene, time: float, gpu_pixel) -> str:
     if e.vertices:
         for i, vertex in enumerate(e.vertices):
             lines.append(f" vertex {i + 1} of the triangle, weight {_n(vertex.weight)}:")
-            lines += ["  " + line for line in _sample_text(vertex, m, lighting,
-                                                           "unit vertex normal")]  # fmt: skip
+            lines += ["  " + line for line in _sample_text(
+                vertex, m, lighting, "unit vertex normal", scene.output.exposure)]
         mix = " + ".join(f"{_n(v.weight)}*{_v(v.clamped)}" for v in e.vertices)
         lines.append(f"  gouraud: the clamped vertex colours interpolated at the pixel, "
                      f"I = {mix} = {_v(e.color)}")  # fmt: skip
     else:
-        lines += _sample_text(e.sample, m, lighting, NORMAL_SAYS[lighting.shading])
-    lines.append(f"  8-bit: round(255*I) = {tuple(e.rgb8.tolist())}")
+        lines += _sample_text(e.sample, m, lighting, NORMAL_SAYS[lighting.shading],
+                              scene.output.exposure)  # fmt: skip
+    lines.append(_stored(e, scene))
     if gpu_pixel is not None:
         diff = tuple(int(g) - int(r) for g, r in zip(gpu_pixel, e.rgb8, strict=True))
         if lighting.function:
@@ -412,6 +458,15 @@ def to_text(e, scene, time: float, gpu_pixel) -> str:
         else:
             lines.append(f"  {gpu}, GPU - formula = {diff} levels")
     return "\n".join(lines)
+
+
+def _stored(e, scene) -> str:
+    """The line saying what the picture stores: the linear value, encoded, in 8 bits."""
+    rgb8 = tuple(e.rgb8.tolist())
+    if scene.output.encoding == "srgb":
+        return (f"  linear I = {_v(e.color)}, sRGB-encoded (IEC 61966-2-1) {_v(e.encoded)}; "
+                f"8-bit: round(255*encoded) = {rgb8}")
+    return f"  8-bit: round(255*I) = {rgb8}"
 
 
 def _value_of(member, obj) -> str:

@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from eggscene.scene import MAX_LIGHTS, Scene
-from eggscene.scene.options import MODELS, SHADINGS, VIEWERS
+from eggscene.scene.options import ENCODINGS, MODELS, SHADINGS, VIEWERS
+from eggscene.scene.output import SRGB_LINEAR_LIMIT, SRGB_SLOPE
 from eggscene.shading import constants, lights, materials
 from eggscene.shading.table import LIGHT_COUNT
 
@@ -61,6 +62,11 @@ class ProgramKey:
         `Light` and `Material` (specular, attenuation, emission, directional and spot all
         on: zeros and defaults where the scene has none), so one file compiles for every
         scene, and its program includes `lighting_function` in place of `lighting`
+    encoding : 'linear' or 'srgb' (`output.encoding`): the clamped colour IEC-encoded in the
+        fragment stage, after interpolation, where an sRGB framebuffer would encode it;
+        'linear' without `clamp_output`, since the float target holds linear values
+    exposure : float, stops (`output.exposure`): the colour times 2^exposure before the clamp,
+        in the stage that clamps it
     """
 
     num_lights: int = 1
@@ -77,6 +83,8 @@ class ProgramKey:
     wide_range: bool = False
     # compared and hashed (the text is the program), but not printed: the text is long
     function: tuple[str, str] | None = field(default=None, repr=False)
+    encoding: str = "linear"
+    exposure: float = 0.0
 
     def __post_init__(self) -> None:
         if not 0 <= self.num_lights <= MAX_LIGHTS:
@@ -105,6 +113,9 @@ class ProgramKey:
                 object.__setattr__(self, name, False)  # without lights both sides look alike
         if not self.attenuation:
             object.__setattr__(self, "attenuate_ambient", False)
+        _check_choice("encoding", self.encoding, ENCODINGS)
+        if not self.clamp_output:
+            object.__setattr__(self, "encoding", "linear")
 
     @classmethod
     def for_scene(
@@ -136,6 +147,8 @@ class ProgramKey:
             wide_range=wide_range(scene) if wide is None else wide,
             function=(Path(lighting.function).name, lighting.function_source)
             if lighting.function else None,
+            encoding=scene.output.encoding,
+            exposure=scene.output.exposure,
         )
 
     @property
@@ -199,6 +212,11 @@ class ProgramKey:
             out.append(("WIDE_RANGE", ""))
         if self.function is not None:
             out.append((USER_FUNCTION, ""))
+        if self.exposure != 0:
+            out.append(("EXPOSURE", constants.glsl_float(2.0**self.exposure)))
+        if self.encoding == "srgb":
+            out += [("OUTPUT_SRGB", ""), ("SRGB_LINEAR_LIMIT", constants.glsl_float(
+                SRGB_LINEAR_LIMIT)), ("SRGB_SLOPE", constants.glsl_float(SRGB_SLOPE))]
         return tuple((name.upper(), value) for name, value in out) + constants.defines()
 
 

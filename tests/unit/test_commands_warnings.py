@@ -91,7 +91,7 @@ def test_shader_prints_warnings_on_stderr_only(warned, capsys):
 def test_run_prints_warnings_then_opens_the_window(warned, capsys, monkeypatch):
     opened = []
 
-    def fake_run(path, scene, overrides, watcher):
+    def fake_run(path, scene, overrides, watcher, **sides):  # compare, right: one side here
         opened.append(scene)
         return 0
 

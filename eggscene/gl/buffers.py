@@ -56,12 +56,19 @@ class GpuMesh:
         gl.glBufferData(
             gl.GL_ELEMENT_ARRAY_BUFFER, indices.nbytes, indices.ctypes.data, gl.GL_STATIC_DRAW
         )
+        self.bind_attributes()
+        gl.glBindVertexArray(0)
+        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, 0)
+
+    def bind_attributes(self) -> None:
+        """Point the bound vertex array's `POSITION` and `NORMAL` and its index buffer at
+        this mesh's buffers (another vertex array may draw the same vertices: instancing)."""
+        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, self.vbo)
+        gl.glBindBuffer(gl.GL_ELEMENT_ARRAY_BUFFER, self.ibo)
         stride = 6 * 4
         for location, offset in ((POSITION, 0), (NORMAL, 12)):
             gl.glEnableVertexAttribArray(location)
             gl.glVertexAttribPointer(location, 3, gl.GL_FLOAT, gl.GL_FALSE, stride, offset)
-        gl.glBindVertexArray(0)
-        gl.glBindBuffer(gl.GL_ARRAY_BUFFER, 0)
 
     def draw(self) -> None:
         """Draw its triangles (with the program in use)."""

@@ -2,9 +2,13 @@
 
 `Renderer(scene)` compiles the scene's program (cached by `ProgramKey`) and uploads each
 distinct shape's mesh once (cached by `Shape`). `draw` then only sets uniforms and issues
-one draw call per object: moving a light or the camera, or spinning an object, uploads no
-vertex data. `upload_count` counts the buffer uploads (glBufferData calls) so that a
-benchmark can assert it.
+one draw call per run of consecutive objects that share a mesh, a material, a winding and
+culling: a run of one with uniforms, a longer one instanced (`eggscene.gl.instances`, the
+program's `ProgramKey.instanced` twin), which draws the same pixels in one call. Runs, not
+groups: the draws keep the objects' order, so a depth tie resolves as before. Moving a
+light or the camera, or spinning an object, uploads no vertex data (only, for a run, its
+instances' matrices). `upload_count` counts the mesh uploads (glBufferData calls) so that
+a benchmark can assert it; `draw_calls` the last frame's draw calls.
 
 The lights' and the materials' uniforms are packed by walking `shading.lights.MEMBERS` and
 `shading.materials.MEMBERS`, the tables their GLSL structs are generated from. Light
@@ -40,6 +44,7 @@ from eggscene.geometry import transform
 from eggscene.geometry.bounds import box_corners
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl.buffers import GpuMesh
+from eggscene.gl.instances import Instances, instance_data
 from eggscene.gl.program import LitProgram
 from eggscene.gl.raw import check, raw
 from eggscene.gl.state import SavedState
@@ -85,6 +90,20 @@ class _Object:
     model_view: np.ndarray
     normal_matrix: np.ndarray
     material: tuple[tuple[str, str, np.ndarray], ...]  # (uniform, GLSL type, value), both sides
+
+    def batch_key(self) -> tuple:
+        """What an instanced draw shares: equal keys may be drawn in one call (equal
+        materials share one uniforms tuple, `Renderer._items`)."""
+        return (id(self.mesh), self.front_face, self.cull, id(self.material))
+
+
+@dataclass(frozen=True, eq=False)
+class _Batch:
+    """A run of consecutive objects drawn together: `instances` is None for a run of one
+    (drawn with uniforms), else the buffer its matrices are in."""
+
+    objects: tuple[_Object, ...]
+    instances: Instances | None
 
 
 def _spins(node: Node) -> bool:
@@ -141,22 +160,23 @@ def _plane_reach(
     return float(abs(distance) * np.sqrt(1.0 + 1.0 / p[1, 1] ** 2 + 1.0 / p[0, 0] ** 2))
 
 
+def _world_box(bounds: np.ndarray, model: np.ndarray) -> np.ndarray:
+    """(2, 3) float64, the world-space box around the object-space `bounds` moved by `model`."""
+    world = box_corners(bounds) @ model[:3, :3].T + model[:3, 3]
+    return np.stack([world.min(axis=0), world.max(axis=0)])
+
+
 def _eye_outside(bounds: np.ndarray, model: np.ndarray, eye: np.ndarray, margin: float) -> bool:
     """Whether the world-space `eye` is more than `margin` outside the world-space box around
     the object-space `bounds` moved by `model`: then nothing the near plane cuts off can
     open a closed mesh to the eye, and its back faces are all hidden."""
-    corners = box_corners(bounds)
-    world = corners @ model[:3, :3].T + model[:3, 3]
-    low, high = world.min(axis=0) - margin, world.max(axis=0) + margin
-    return bool(np.any(eye < low) or np.any(eye > high))
+    return bool(_eyes_outside(_world_box(bounds, model)[None], eye, margin)[0])
 
 
-def _box_reach(bounds: np.ndarray, model_view: np.ndarray) -> float:
-    """How far from the eye the object-space box `bounds` (2, 3) reaches once moved by
-    `model_view`: its farthest corner, eye space."""
-    corners = box_corners(bounds)
-    eye = corners @ model_view[:3, :3].T + model_view[:3, 3]
-    return float(np.linalg.norm(eye, axis=1).max())
+def _eyes_outside(boxes: np.ndarray, eye: np.ndarray, margin: float) -> np.ndarray:
+    """(N,) bool, `_eye_outside` for (N, 2, 3) world boxes at once."""
+    low, high = boxes[:, 0] - margin, boxes[:, 1] + margin
+    return np.any(eye < low, axis=1) | np.any(eye > high, axis=1)
 
 
 def _normal_matrix(model_view: np.ndarray) -> np.ndarray:
@@ -165,6 +185,40 @@ def _normal_matrix(model_view: np.ndarray) -> np.ndarray:
         return transform.normal_matrix(model_view).astype(np.float32)
     except np.linalg.LinAlgError:
         return np.zeros((3, 3), dtype=np.float32)
+
+
+def _normal_matrices(model_views: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) float32, `_normal_matrix` of each of (N, 4, 4) model-views at once (LAPACK
+    inverts each one as it does alone: the same floats)."""
+    try:
+        inverse = np.linalg.inv(model_views[:, :3, :3])
+    except np.linalg.LinAlgError:  # one singular among them: each on its own
+        return np.array([_normal_matrix(m) for m in model_views]).reshape(-1, 3, 3)
+    # C order: `Program.matrix` hands OpenGL the memory as rows
+    return np.ascontiguousarray(inverse.transpose(0, 2, 1), dtype=np.float32)
+
+
+@dataclass(frozen=True, eq=False)
+class _Items:
+    """What of the objects does not depend on the view, at one time: stacked, so that a
+    moving camera costs array operations, not Python per node.
+
+    Attributes
+    ----------
+    meshes : per object, its GpuMesh
+    materials : per object, its uniforms (one tuple per distinct material: compared by id)
+    models : (N, 4, 4) float64, object -> world
+    boxes : (N, 2, 3) float64, world-space boxes (`_world_box`)
+    corners : (N, 8, 3) float64, object-space box corners
+    closed : (N,) bool
+    """
+
+    meshes: tuple[GpuMesh, ...]
+    materials: tuple[tuple[tuple[str, str, np.ndarray], ...], ...]
+    models: np.ndarray
+    boxes: np.ndarray
+    corners: np.ndarray
+    closed: np.ndarray
 
 
 class Renderer:
@@ -178,10 +232,12 @@ class Renderer:
     clamp_output : False leaves out the final clamp to [0, 1] (NaN diagnostics only)
     wide : force the scene's program to have WIDE_RANGE (True) or not (False), whatever its
         values say (tests, benchmarks); a frame beyond the distance limit is still drawn wide
+    instancing : False draws every object with its own call (tests, benchmarks)
 
     Attributes
     ----------
-    upload_count : int, buffer uploads (glBufferData calls) so far; two per distinct shape
+    upload_count : int, mesh uploads (glBufferData calls) so far; two per distinct shape
+    draw_calls : int, draw calls in the last frame: one per run of equal objects
     scene : the scene being drawn
     key : its `ProgramKey`
     drawn_key : the key of the program the last frame was drawn with: `key`, or `key` with
@@ -195,12 +251,16 @@ class Renderer:
         clamp_output: bool = True,
         meshes: Mapping[Shape, Mesh] | None = None,
         wide: bool | None = None,
+        instancing: bool = True,
     ) -> None:
         if pyglet.gl.current_context is None:
             raise RuntimeError("Renderer needs a current OpenGL context (a window or headless)")
         self.context = pyglet.gl.current_context
         self.upload_count = 0
         self.culled_draws = 0  # objects drawn with back faces culled in the last frame
+        self.draw_calls = 0
+        self._instancing = instancing
+        self._instances: list[Instances] = []  # reused by the runs, in order
         self._chunks = dict(chunks) if chunks else None
         self._clamp_output = clamp_output
         self._wide = wide
@@ -248,6 +308,9 @@ class Renderer:
             self.upload_count += GpuMesh.uploads
         for shape in self._meshes.keys() - shapes:
             self._meshes.pop(shape).delete()
+        for instances in self._instances:  # they may read a mesh just freed
+            instances.delete()
+        self._instances = []
         self.scene, self.key = scene, key
         self._wide_key = dataclasses.replace(key, wide_range=True)  # for a far frame
         self.drawn_key = key
@@ -257,7 +320,8 @@ class Renderer:
         # what `draw` keeps from one frame to the next while nothing it depends on changed
         self._frame_cache: tuple[object, _Frame] | None = None
         self._lights_cache: tuple[object, list] | None = None
-        self._objects_cache: tuple[object, list[_Object]] | None = None
+        self._objects_cache: tuple[object, list[_Batch]] | None = None
+        self._items_cache: tuple[object, _Items] | None = None
         self._background = tuple(self._uploaded.window.background)
         self._global_ambient = _values(self._uploaded.lighting.global_ambient)
         self._lights_move = any(
@@ -325,13 +389,14 @@ class Renderer:
         objects = self._objects(frame, time, polygon_mode)
         # The points lit are fragments inside the view (phong) or vertices and centroids
         # anywhere in the objects' boxes (gouraud, flat)
-        points = max((obj.reach for obj in objects), default=0.0)
+        points = max((obj.reach for batch in objects for obj in batch.objects), default=0.0)
         if self.key.shading == "phong":
             points = min(points, frame.far_reach)
         far = farthest_light + points > LIGHT_DISTANCE_LIMIT
         key = self._wide_key if far and not self.key.wide_range else self.key
         self.drawn_key = key
-        lit = self.program_for(key)
+        per_node = self.program_for(key)
+        instanced = None  # compiled on first use: most scenes have no run of equal objects
         with SavedState():
             _VIEWPORT(0, 0, width, height)
             if clear:
@@ -340,27 +405,53 @@ class Renderer:
             _ENABLE(gl.GL_DEPTH_TEST)
             _DEPTH_FUNC(gl.GL_LESS)
             _POLYGON_MODE(gl.GL_FRONT_AND_BACK, POLYGON_MODES[polygon_mode])
-            lit.use()
-            lit.matrix("u_projection", frame.projection)
-            lit.vec3("u_global_ambient", self._global_ambient)
-            for name, glsl_type, value in per_frame:
-                lit.set(name, glsl_type, value)
-            if self._holds.get(key) is not self._lights:  # a program keeps its uniforms
-                for name, glsl_type, value in self._lights.values:
-                    lit.set(name, glsl_type, value)
-                self._holds[key] = self._lights
+            self._prepare(per_node, key, frame, per_frame)
+            using = per_node
             _CULL_FACE(gl.GL_BACK)
-            self.culled_draws = 0
-            for obj in objects:
-                _FRONT_FACE(obj.front_face)
-                (_ENABLE if obj.cull else _DISABLE)(gl.GL_CULL_FACE)
-                self.culled_draws += obj.cull
-                lit.matrix("u_model_view", obj.model_view)
-                lit.matrix("u_normal_matrix", obj.normal_matrix)
-                for name, glsl_type, value in obj.material:
+            self.culled_draws = self.draw_calls = 0
+            for batch in objects:
+                first = batch.objects[0]
+                if batch.instances is None:
+                    lit = per_node
+                else:
+                    if instanced is None:
+                        instanced_key = dataclasses.replace(key, instanced=True)
+                        instanced = self.program_for(instanced_key)
+                        self._prepare(instanced, instanced_key, frame, per_frame)
+                    lit = instanced
+                if lit is not using:
+                    lit.use()
+                    using = lit
+                _FRONT_FACE(first.front_face)
+                (_ENABLE if first.cull else _DISABLE)(gl.GL_CULL_FACE)
+                self.culled_draws += first.cull * len(batch.objects)
+                # flat's geometry stage reads the determinant's sign, which a run shares
+                lit.matrix("u_model_view", first.model_view)
+                if batch.instances is None:
+                    lit.matrix("u_normal_matrix", first.normal_matrix)
+                for name, glsl_type, value in first.material:
                     lit.set(name, glsl_type, value)
-                obj.mesh.draw()
+                (first.mesh if batch.instances is None else batch.instances).draw()
+                self.draw_calls += 1
         check("Renderer.draw")
+
+    def _prepare(
+        self,
+        lit: LitProgram,
+        key: ProgramKey,
+        frame: _Frame,
+        per_frame: list[tuple[str, str, np.ndarray]],
+    ) -> None:
+        """Use `lit` (the program of `key`) and give it the frame's uniforms."""
+        lit.use()
+        lit.matrix("u_projection", frame.projection)
+        lit.vec3("u_global_ambient", self._global_ambient)
+        for name, glsl_type, value in per_frame:
+            lit.set(name, glsl_type, value)
+        if self._holds.get(key) is not self._lights:  # a program keeps its uniforms
+            for name, glsl_type, value in self._lights.values:
+                lit.set(name, glsl_type, value)
+            self._holds[key] = self._lights
 
     def _frame(self, size: tuple[int, int], camera: object) -> _Frame:
         """The view and projection of this frame, and what follows from them, cached while
@@ -413,40 +504,102 @@ class Renderer:
             self._lights_cache = (key, (values, farthest))
         return values, farthest
 
-    def _objects(self, frame: _Frame, time: float, polygon_mode: str) -> list[_Object]:
-        """What each object is drawn with, cached while the view, the polygon mode and (when
-        a node spins) the time are the same."""
+    def _objects(self, frame: _Frame, time: float, polygon_mode: str) -> list[_Batch]:
+        """What each object is drawn with, in runs (`_batches`), cached while the view, the
+        polygon mode and (when a node spins) the time are the same: a still frame does no
+        per-object work."""
         key = (frame, polygon_mode, time if self._spins else None)
         if self._objects_cache is not None and self._objects_cache[0] == key:
             return self._objects_cache[1]
-        view, eye, reach = frame.view, frame.eye, frame.reach
-        objects = []
-        for item in self._uploaded.draw_items(time):
-            model_view = view @ item.model_matrix  # object -> eye space
-            mesh = self._meshes[item.node.shape]
-            # A mirroring transform (negative scale) turns the triangles' counter-clockwise
-            # winding clockwise on screen: the front faces (for culling) are then the
-            # clockwise ones. Flat shading's face normal checks the same sign itself.
-            mirrored = np.linalg.det(model_view[:3, :3]) < 0
-            # Culling a closed mesh seen from outside changes no pixel and halves
-            # llvmpipe's frame (the back faces are never shaded); wireframe and points
-            # show every edge, as in the earlier labs.
-            cull = bool(
-                mesh.closed
-                and polygon_mode == "fill"
-                and _eye_outside(mesh.bounds, item.model_matrix, eye, reach)
-            )
-            material = self._material(item.node.material)
-            if self.key.two_sided:
-                material += self._material(item.node.back_material or item.node.material,
-                                           back=True)  # fmt: skip
-            objects.append(_Object(
-                mesh, gl.GL_CW if mirrored else gl.GL_CCW, cull,
-                _box_reach(mesh.bounds, model_view), model_view.astype(np.float32),
-                _normal_matrix(model_view), material,
-            ))  # fmt: skip
-        self._objects_cache = (key, objects)
-        return objects
+        items = self._items(time)
+        if not items.meshes:
+            self._objects_cache = (key, [])
+            return []
+        model_views = frame.view @ items.models  # (N, 4, 4) object -> eye space
+        # A mirroring transform (negative scale) turns the triangles' counter-clockwise
+        # winding clockwise on screen: the front faces (for culling) are then the clockwise
+        # ones. Flat shading's face normal checks the same sign itself.
+        mirrored = np.linalg.det(model_views[:, :3, :3]) < 0
+        # Culling a closed mesh seen from outside changes no pixel and halves llvmpipe's
+        # frame (the back faces are never shaded); wireframe and points show every edge, as
+        # in the earlier labs.
+        cull = items.closed & (polygon_mode == "fill")
+        if cull.any():
+            cull &= _eyes_outside(items.boxes, frame.eye, frame.reach)
+        # how far from the eye each box reaches: its farthest corner, eye space
+        eye_corners = items.corners @ model_views[:, :3, :3].transpose(0, 2, 1)
+        eye_corners += model_views[:, None, :3, 3]
+        reaches = np.linalg.norm(eye_corners, axis=2).max(axis=1)
+        normal_matrices = _normal_matrices(model_views)
+        model_views32 = model_views.astype(np.float32)
+        objects = [
+            _Object(mesh, gl.GL_CW if m else gl.GL_CCW, bool(c), float(r), mv, n, material)
+            for mesh, m, c, r, mv, n, material in zip(
+                items.meshes, mirrored, cull, reaches, model_views32, normal_matrices,
+                items.materials, strict=True)
+        ]  # fmt: skip
+        batches = self._batches(objects)
+        self._objects_cache = (key, batches)
+        return batches
+
+    def _items(self, time: float) -> _Items:
+        """The objects at `time` as `_Items`, cached while no node spins or the time is the
+        same."""
+        key = time if self._spins else None
+        if self._items_cache is not None and self._items_cache[0] == key:
+            return self._items_cache[1]
+        materials: dict[tuple, tuple] = {}
+
+        def uniforms(node: Node) -> tuple:
+            sides = (node.material, node.back_material if self.key.two_sided else None)
+            if sides not in materials:
+                material = self._material(node.material)
+                if self.key.two_sided:
+                    material += self._material(node.back_material or node.material, back=True)
+                materials[sides] = material
+            return materials[sides]
+
+        drawn = self._uploaded.draw_items(time)
+        meshes = tuple(self._meshes[item.node.shape] for item in drawn)
+        items = _Items(
+            meshes,
+            tuple(uniforms(item.node) for item in drawn),
+            np.array([item.model_matrix for item in drawn]).reshape(-1, 4, 4),
+            np.array([_world_box(mesh.bounds, item.model_matrix)
+                      for mesh, item in zip(meshes, drawn, strict=True)]).reshape(-1, 2, 3),
+            np.array([box_corners(mesh.bounds) for mesh in meshes]).reshape(-1, 8, 3),
+            np.array([mesh.closed for mesh in meshes], dtype=bool),
+        )  # fmt: skip
+        self._items_cache = (key, items)
+        return items
+
+    def _batches(self, objects: list[_Object]) -> list[_Batch]:
+        """`objects` in runs of consecutive equal `batch_key`s, each run longer than one with
+        its instance buffer (reused from the last frame's runs where the mesh is the same)."""
+        runs: list[list[_Object]] = []
+        for obj in objects:
+            if self._instancing and runs and runs[-1][0].batch_key() == obj.batch_key():
+                runs[-1].append(obj)
+            else:
+                runs.append([obj])
+        spare, self._instances = self._instances, []
+        batches = []
+        for run in runs:
+            instances = None
+            if len(run) > 1:
+                mesh = run[0].mesh
+                instances = next((i for i in spare if i.mesh is mesh), None)
+                if instances is None:
+                    instances = Instances(mesh)
+                else:
+                    spare.remove(instances)
+                instances.set(instance_data(np.array([o.model_view for o in run]),
+                                            np.array([o.normal_matrix for o in run])))
+                self._instances.append(instances)
+            batches.append(_Batch(tuple(run), instances))
+        for instances in spare:
+            instances.delete()
+        return batches
 
     def _material(
         self, material: Material, back: bool = False
@@ -462,6 +615,9 @@ class Renderer:
 
     def delete(self) -> None:
         """Free the programs and buffers (in this renderer's context)."""
+        for instances in self._instances:
+            instances.delete()
+        self._instances = []
         for mesh in self._meshes.values():
             mesh.delete()
         for program in self._programs.values():

@@ -48,6 +48,8 @@ class ProgramKey:
         distances (`wide_range`): the program then caps every colour product and measures
         distances by their largest component (`lighting.glsl`, `safe_math.glsl`), which
         costs some 10 % of an 8-light frame, and without it needs neither
+    instanced : bool, the model-view and normal matrices are per-instance attributes (one
+        draw for many nodes of one mesh and material) instead of uniforms
     """
 
     num_lights: int = 1
@@ -62,6 +64,7 @@ class ProgramKey:
     two_sided: bool = False
     clamp_output: bool = True
     wide_range: bool = False
+    instanced: bool = False
 
     def __post_init__(self) -> None:
         if not 0 <= self.num_lights <= MAX_LIGHTS:
@@ -123,8 +126,11 @@ class ProgramKey:
         u_normal_matrix for flat shading, which lights with face normals); the material's and
         the lights' come from their tables (`materials`, `lights`). A linked program that
         lacks one is a `ShaderError` (`eggscene.gl.program`)."""
-        names = ["u_model_view", "u_projection", "u_global_ambient"]
-        if self.num_lights > 0 and self.shading != "flat":
+        # an instanced program's matrices are attributes, but flat's geometry stage reads
+        # u_model_view's determinant
+        per_draw = not self.instanced or self.shading == "flat"
+        names = [*(["u_model_view"] if per_draw else []), "u_projection", "u_global_ambient"]
+        if self.num_lights > 0 and self.shading != "flat" and not self.instanced:
             # Without lights the normals light nothing, and the linker drops them; flat
             # shading lights with face normals.
             names.append("u_normal_matrix")
@@ -155,6 +161,8 @@ class ProgramKey:
             out.append(("CLAMP_OUTPUT", ""))
         if self.wide_range:
             out.append(("WIDE_RANGE", ""))
+        if self.instanced:
+            out.append(("INSTANCED", ""))
         return tuple((name.upper(), value) for name, value in out) + constants.defines()
 
 

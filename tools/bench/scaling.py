@@ -1,5 +1,5 @@
 """Scaling (only with --scaling): frame time against egg resolution, lights and image size,
-for eggscene and the installed peers."""
+for eggscene and the installed peers; and against the number of nodes (`tools.bench.nodes`)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import sys
 
 from tools.bench.figures import SCENES, Result, sample_runs, timing_of
 from tools.bench.frames import our_frame
+from tools.bench.nodes import bench_nodes, format_nodes
 
 SCALING = {  # axis -> (the values, the quick run's values)
     "egg resolution": ((32, 64, 128, 256, 512, 1024), (32, 128)),
@@ -50,14 +51,14 @@ def bench_scaling(
                 extra[f"{peer}_ms"] = (statistics.median(got.samples) * 1e3
                                        if not isinstance(got, str) else got)  # fmt: skip
             results.append(Result("scaling", f"{axis} {value}", ours, extra=extra))
-    return results
+    return results + bench_nodes(quick)
 
 
 def format_scaling(results: list[Result]) -> str:
     """One table per axis (ms per frame; a peer's column when it ran), then the finding:
     how much the frame grows when the triangles grow 4x (resolution 128 -> 256) against when
     the pixels grow 4x (image 512 -> 1024), from these numbers."""
-    rows = [r for r in results if r.section == "scaling"]
+    rows = [r for r in results if r.section == "scaling" and r.extra.get("axis") in SCALING]
     peer_names = sorted({k[: -len("_ms")] for r in rows for k in r.extra if k.endswith("_ms")})
     lines = []
     by = {}
@@ -88,4 +89,4 @@ def format_scaling(results: list[Result]) -> str:
         lines += ["", f"finding: 4x the triangles costs {triangles:.2f}x the frame, 4x the pixels "
                   f"{pixels:.2f}x (16x for the quick run's 256 -> 1024): the default scene is "
                   f"{verdict}-limited"]  # fmt: skip
-    return "\n".join(lines)
+    return "\n".join(lines) + format_nodes(results)

@@ -12,7 +12,9 @@ layout(triangle_strip, max_vertices = 3) out;
 #include <lighting>
 #include <face_normal>
 
-uniform mat4 u_model_view;  // object -> eye space
+// object -> eye space; in an instanced draw any instance's, only its determinant's sign is
+// read here and the renderer batches only instances that agree on it
+uniform mat4 u_model_view;
 
 in vec3 v_position[];   // eye space, the corners in the mesh's winding order
 flat out vec3 g_color;  // the triangle's lit colour, clamped as the framebuffer would

@@ -6,10 +6,25 @@
 layout(location = 0) in vec3 a_position;  // object space
 layout(location = 1) in vec3 a_normal;    // object space, unit (or zero: see safe_math)
 
-uniform mat4 u_model_view;     // object -> eye space
 uniform mat4 u_projection;     // eye -> clip space
+#if defined(INSTANCED)
+// One draw for many nodes of one mesh and material: each instance's matrices arrive as
+// attributes (by columns: pyglet cannot introspect matrix attributes), under the uniforms'
+// names so that main() is the same text either way.
+layout(location = 2) in vec4 a_model_view_0;     // per instance, object -> eye space
+layout(location = 3) in vec4 a_model_view_1;
+layout(location = 4) in vec4 a_model_view_2;
+layout(location = 5) in vec4 a_model_view_3;
+layout(location = 6) in vec3 a_normal_matrix_0;  // per instance, as u_normal_matrix
+layout(location = 7) in vec3 a_normal_matrix_1;
+layout(location = 8) in vec3 a_normal_matrix_2;
+#define u_model_view mat4(a_model_view_0, a_model_view_1, a_model_view_2, a_model_view_3)
+#define u_normal_matrix mat3(a_normal_matrix_0, a_normal_matrix_1, a_normal_matrix_2)
+#else
+uniform mat4 u_model_view;     // object -> eye space
 #if !defined(SHADING_FLAT)
 uniform mat3 u_normal_matrix;  // inverse transpose of u_model_view's 3x3: normals to eye space
+#endif
 #endif
 
 #if defined(SHADING_GOURAUD)

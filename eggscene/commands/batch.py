@@ -1,6 +1,11 @@
 """`eggscene render A.yaml B.yaml ... -o DIR/`: each scene into `DIR/<stem>.png` (or `.gif`
 with --frames), in `--jobs` processes started with the spawn method, so that each has an EGL
-context of its own (a forked child would share the parent's). A scene's problems, printed
+context of its own (a forked child would share the parent's). By default (`auto_workers`)
+only a batch large enough to repay starting the workers gets them: llvmpipe already
+rasterises with every core in one process, and a worker's start (Python, numpy, pyglet, an
+EGL context) costs about as much as drawing several small scenes. Each worker then
+rasterises with one thread (`LP_NUM_THREADS`), so that the workers share the cores instead of
+fighting for them. A scene's problems, printed
 with their places, do not stop the others; each job's output is printed whole, in the
 scenes' order."""
 
@@ -17,6 +22,14 @@ from dataclasses import dataclass
 
 from eggscene.commands.common import load_or_report, one_line
 from eggscene.commands.draw import PROG, render_scene
+from eggscene.scene.window import Window
+
+WORKER_WORK = 40_000_000
+"""Pixels (width x height x frames) a batch needs per worker for the workers to pay for
+their start, set high on purpose: on 2 cores of llvmpipe (`python -m tools.bench --only
+batch`, README) 2 workers were slower than one process for 16 stills of 200 x 200 (0.6 M
+pixels) and for 4 animations of 400 x 400 x 8 frames (5 M), and no faster, within the shared
+machine's noise, at 30 M; a batch that is not clearly large stays in one process."""
 
 
 @dataclass(frozen=True)
@@ -60,6 +73,27 @@ def run_job(job: Job) -> Done:
     return Done(status, out.getvalue(), err.getvalue())
 
 
+def auto_workers(jobs: list[Job], cpus: int | None = None) -> int:
+    """The processes that draw `jobs` fastest, by the pixels they draw: one per WORKER_WORK,
+    at most one per core and per job; 1 (this process) for a batch smaller than that. A job
+    without --size is counted at the default window size (its file is not read here)."""
+    cpus = cpus or os.cpu_count() or 1
+    work = sum(_pixels(job) for job in jobs)
+    return max(1, min(cpus, len(jobs), work // WORKER_WORK))
+
+
+def _pixels(job: Job) -> int:
+    width, height = job.size or Window().size
+    return width * height * (job.frames or 1)
+
+
+def _worker_start() -> None:
+    """In each worker, before its first context: one llvmpipe thread (the workers are the
+    parallelism), then the signals (`_worker_signals`)."""
+    os.environ["LP_NUM_THREADS"] = "1"
+    _worker_signals()
+
+
 def _worker_signals() -> None:
     """In each worker: Ctrl+C is the parent's to handle (the terminal sends it to the whole
     process group, and a worker's KeyboardInterrupt would print a traceback); the parent's
@@ -73,18 +107,21 @@ def _exit_now(signum: int, frame: object) -> None:
     raise SystemExit(128 + signum)
 
 
-def run_batch(jobs: list[Job], workers: int) -> int:
-    """Draw every job with `workers` processes (1: in this one); 0, or 1 if any failed.
+def run_batch(jobs: list[Job], workers: int | None) -> int:
+    """Draw every job with `workers` processes (1: in this one; None: `auto_workers`); 0, or
+    1 if any failed.
 
     Ctrl+C stops at once: no job is started after it, the workers are ended (what they were
     writing is removed, never left half-written) and nothing more is printed; then
     KeyboardInterrupt goes on to the command line (status 130)."""
+    if workers is None:
+        workers = auto_workers(jobs)
     if workers <= 1 or len(jobs) == 1:
         results = map(run_job, jobs)
         return _report(results, len(jobs), PROG)
     context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context,
-                               initializer=_worker_signals)  # fmt: skip
+                               initializer=_worker_start)  # fmt: skip
     try:
         status = _report(pool.map(run_job, jobs), len(jobs), PROG)
     except KeyboardInterrupt:

@@ -84,8 +84,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "orbit speeds), so that it loops without a jump: --frames N of them (the fps then "
         "N / the turn's seconds), or as many as --fps makes (default)",
     )  # fmt: skip
-    parser.add_argument("--jobs", type=positive_int, default=os.cpu_count() or 1, metavar="N",
-                        help="processes drawing a batch of scenes (default: the CPU count)")
+    parser.add_argument("--jobs", type=positive_int, default=None, metavar="N",
+                        help="processes drawing a batch of scenes (default: as many as the "
+                        "batch's pixels repay, at most the CPU count; one for a small batch)")
     parser.set_defaults(usage_error=parser.error)
 
 

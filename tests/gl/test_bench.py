@@ -54,7 +54,9 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         "file written -> new scene drawn (0.25 s polling)",
         "two_lights 800x800, one pixel: vs GPU frame",
         "two_lights 800x800, one pixel: vs CPU reference frame",
-        "batch of 8 scenes 200x200: --jobs 2",
+        "16 small scenes 200x200: default --jobs",
+        "16 small scenes 200x200: --jobs 2",
+        "4 animations 400x400 x 8 frames: default --jobs",
     }
     assert expected <= names, expected - names
     for row in data["results"]:

@@ -67,6 +67,8 @@ class ProgramKey:
         'linear' without `clamp_output`, since the float target holds linear values
     exposure : float, stops (`output.exposure`): the colour times 2^exposure before the clamp,
         in the stage that clamps it
+    instanced : bool, the model-view and normal matrices are per-instance attributes (one
+        draw for many nodes of one mesh and material) instead of uniforms
     """
 
     num_lights: int = 1
@@ -85,6 +87,7 @@ class ProgramKey:
     function: tuple[str, str] | None = field(default=None, repr=False)
     encoding: str = "linear"
     exposure: float = 0.0
+    instanced: bool = False
 
     def __post_init__(self) -> None:
         if not 0 <= self.num_lights <= MAX_LIGHTS:
@@ -165,11 +168,14 @@ class ProgramKey:
         u_normal_matrix for flat shading, which lights with face normals); the material's and
         the lights' come from their tables (`materials`, `lights`). A linked program that
         lacks one is a `ShaderError` (`eggscene.gl.program`)."""
-        names = ["u_model_view", "u_projection"]
+        # an instanced program's matrices are attributes, but flat's geometry stage reads
+        # u_model_view's determinant
+        per_draw = not self.instanced or self.shading == "flat"
+        names = [*(["u_model_view"] if per_draw else []), "u_projection"]
         if self.function is not None:
             return tuple(names)  # the student's code may leave any other out
         names.append("u_global_ambient")
-        if self.num_lights > 0 and self.shading != "flat":
+        if self.num_lights > 0 and self.shading != "flat" and not self.instanced:
             # Without lights the normals light nothing, and the linker drops them; flat
             # shading lights with face normals.
             names.append("u_normal_matrix")
@@ -217,6 +223,8 @@ class ProgramKey:
         if self.encoding == "srgb":
             out += [("OUTPUT_SRGB", ""), ("SRGB_LINEAR_LIMIT", constants.glsl_float(
                 SRGB_LINEAR_LIMIT)), ("SRGB_SLOPE", constants.glsl_float(SRGB_SLOPE))]
+        if self.instanced:
+            out.append(("INSTANCED", ""))
         return tuple((name.upper(), value) for name, value in out) + constants.defines()
 
 

@@ -94,5 +94,9 @@ def test_derivatives_stay_linear_in_the_formula(source):
     if node is None:
         return
     size = ex.program([node]).size
-    d = ex.derivative(node, "u")
-    assert ex.program([d, ex.derivative(d, "v")]).size <= 40 * size + 10
+    try:
+        d = ex.derivative(node, "u")
+        dv = ex.derivative(d, "v")
+    except ex.ExpressionError:
+        return  # a constant of the derivative overflows: check refuses it, located there
+    assert ex.program([d, dv]).size <= 40 * size + 10

@@ -181,7 +181,8 @@ def to_json(e, scene, gpu_pixel) -> dict:
     out["color"] = _list(e.color)
     out["rgb8"] = [int(v) for v in e.rgb8]
     out["gpu_rgb8"] = None if gpu_pixel is None else [int(v) for v in gpu_pixel]
-    out["function"] = lighting.function  # the GPU drew the student's light_term, if given
+    if lighting.function:
+        out["function"] = lighting.function  # the GPU pixel is the student's light_term's
     out["difference"] = (
         None if gpu_pixel is None else [int(g) - int(r) for g, r in zip(gpu_pixel, e.rgb8,
                                                                        strict=True)]

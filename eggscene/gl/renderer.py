@@ -8,7 +8,9 @@ program's `ProgramKey.instanced` twin), which draws the same pixels in one call.
 groups: the draws keep the objects' order, so a depth tie resolves as before. Moving a
 light or the camera, or spinning an object, uploads no vertex data (only, for a run, its
 instances' matrices). `upload_count` counts the mesh uploads (glBufferData calls) so that
-a benchmark can assert it; `draw_calls` the last frame's draw calls.
+a benchmark can assert it; `draw_calls` the last frame's draw calls. The objects as drawn and
+their runs are `eggscene.gl.runs`; the frame's reach from the eye (culling, the distance
+limit) is `eggscene.gl.view_bounds`.
 
 The lights' and the materials' uniforms are packed by walking `shading.lights.MEMBERS` and
 `shading.materials.MEMBERS`, the tables their GLSL structs are generated from. Light
@@ -31,7 +33,6 @@ headless use call `eggscene.gl.headless.select_headless()` (or `ensure_context()
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -40,14 +41,24 @@ import pyglet
 from pyglet import gl
 
 from eggscene import geometry
-from eggscene.geometry import transform
 from eggscene.geometry.bounds import box_corners
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl.buffers import GpuMesh
-from eggscene.gl.instances import Instances, instance_data
+from eggscene.gl.instances import Instances
 from eggscene.gl.program import LitProgram
 from eggscene.gl.raw import check, raw
+from eggscene.gl.runs import Batch, DrawnObject, Items, Uniforms, batches, normal_matrices
 from eggscene.gl.state import SavedState
+from eggscene.gl.view_bounds import (
+    Frame,
+    box_reaches,
+    eyes_outside,
+    farthest_light,
+    plane_reach,
+    world_box,
+)
+from eggscene.gl.view_bounds import eye_outside as _eye_outside  # noqa: F401 - tests' old name
+from eggscene.gl.view_bounds import plane_reach as _plane_reach  # noqa: F401 - tests' old name
 from eggscene.scene import Material, Node, Scene, Shape
 from eggscene.shading import lights, materials, uploads
 from eggscene.shading.program import LIGHT_DISTANCE_LIMIT, ProgramKey
@@ -64,46 +75,6 @@ _DEPTH_FUNC = raw(gl.glDepthFunc)
 _POLYGON_MODE = raw(gl.glPolygonMode)
 _CULL_FACE = raw(gl.glCullFace)
 _FRONT_FACE = raw(gl.glFrontFace)
-
-
-@dataclass(frozen=True, eq=False)
-class _Frame:
-    """A frame's camera: view (4, 4) float64, projection (4, 4) float32, the eye (3,) world
-    space and how far from the eye the near and the far plane reach (`_plane_reach`)."""
-
-    view: np.ndarray
-    projection: np.ndarray
-    eye: np.ndarray
-    reach: float
-    far_reach: float
-
-
-@dataclass(frozen=True, eq=False)
-class _Object:
-    """One object as drawn: its mesh, winding, culling and float32 uniforms, and how far from
-    the eye its box reaches (eye space: the farthest point it can light)."""
-
-    mesh: GpuMesh
-    front_face: int
-    cull: bool
-    reach: float
-    model_view: np.ndarray
-    normal_matrix: np.ndarray
-    material: tuple[tuple[str, str, np.ndarray], ...]  # (uniform, GLSL type, value), both sides
-
-    def batch_key(self) -> tuple:
-        """What an instanced draw shares: equal keys may be drawn in one call (equal
-        materials share one uniforms tuple, `Renderer._items`)."""
-        return (id(self.mesh), self.front_face, self.cull, id(self.material))
-
-
-@dataclass(frozen=True, eq=False)
-class _Batch:
-    """A run of consecutive objects drawn together: `instances` is None for a run of one
-    (drawn with uniforms), else the buffer its matrices are in."""
-
-    objects: tuple[_Object, ...]
-    instances: Instances | None
 
 
 def _spins(node: Node) -> bool:
@@ -128,7 +99,7 @@ class _LightUniforms:
     """
 
     per_frame: tuple[lights.Member, ...]
-    values: tuple[tuple[str, str, np.ndarray], ...]
+    values: Uniforms
 
     @classmethod
     def of(cls, scene: Scene, key: ProgramKey) -> _LightUniforms:
@@ -142,83 +113,6 @@ class _LightUniforms:
                 if m not in lights.PER_FRAME
             ),
         )
-
-
-def _plane_reach(
-    projection: np.ndarray, far: bool = False, distance: float | None = None
-) -> float:
-    """How far from the eye the near (or far) plane's rectangle reaches (its corner
-    distance), read off a perspective projection: near = P23 / (P22 - 1), far = P23 /
-    (P22 + 1), tan(fov / 2) = 1 / P11; or from the plane's `distance` when it is known (P22
-    + 1 cancels badly once far / near passes about 1e15)."""
-    p = projection
-    if distance is None:
-        denominator = p[2, 2] + (1.0 if far else -1.0)
-        if denominator == 0.0:  # a far plane so far that float64's P22 is -1: beyond any limit
-            return math.inf
-        distance = p[2, 3] / denominator
-    return float(abs(distance) * np.sqrt(1.0 + 1.0 / p[1, 1] ** 2 + 1.0 / p[0, 0] ** 2))
-
-
-def _world_box(bounds: np.ndarray, model: np.ndarray) -> np.ndarray:
-    """(2, 3) float64, the world-space box around the object-space `bounds` moved by `model`."""
-    world = box_corners(bounds) @ model[:3, :3].T + model[:3, 3]
-    return np.stack([world.min(axis=0), world.max(axis=0)])
-
-
-def _eye_outside(bounds: np.ndarray, model: np.ndarray, eye: np.ndarray, margin: float) -> bool:
-    """Whether the world-space `eye` is more than `margin` outside the world-space box around
-    the object-space `bounds` moved by `model`: then nothing the near plane cuts off can
-    open a closed mesh to the eye, and its back faces are all hidden."""
-    return bool(_eyes_outside(_world_box(bounds, model)[None], eye, margin)[0])
-
-
-def _eyes_outside(boxes: np.ndarray, eye: np.ndarray, margin: float) -> np.ndarray:
-    """(N,) bool, `_eye_outside` for (N, 2, 3) world boxes at once."""
-    low, high = boxes[:, 0] - margin, boxes[:, 1] + margin
-    return np.any(eye < low, axis=1) | np.any(eye > high, axis=1)
-
-
-def _normal_matrix(model_view: np.ndarray) -> np.ndarray:
-    """(3, 3) float32; zero for a singular model-view (its normals light nothing)."""
-    try:
-        return transform.normal_matrix(model_view).astype(np.float32)
-    except np.linalg.LinAlgError:
-        return np.zeros((3, 3), dtype=np.float32)
-
-
-def _normal_matrices(model_views: np.ndarray) -> np.ndarray:
-    """(N, 3, 3) float32, `_normal_matrix` of each of (N, 4, 4) model-views at once (LAPACK
-    inverts each one as it does alone: the same floats)."""
-    try:
-        inverse = np.linalg.inv(model_views[:, :3, :3])
-    except np.linalg.LinAlgError:  # one singular among them: each on its own
-        return np.array([_normal_matrix(m) for m in model_views]).reshape(-1, 3, 3)
-    # C order: `Program.matrix` hands OpenGL the memory as rows
-    return np.ascontiguousarray(inverse.transpose(0, 2, 1), dtype=np.float32)
-
-
-@dataclass(frozen=True, eq=False)
-class _Items:
-    """What of the objects does not depend on the view, at one time: stacked, so that a
-    moving camera costs array operations, not Python per node.
-
-    Attributes
-    ----------
-    meshes : per object, its GpuMesh
-    materials : per object, its uniforms (one tuple per distinct material: compared by id)
-    models : (N, 4, 4) float64, object -> world
-    boxes : (N, 2, 3) float64, world-space boxes (`_world_box`)
-    corners : (N, 8, 3) float64, object-space box corners
-    closed : (N,) bool
-    """
-
-    meshes: tuple[GpuMesh, ...]
-    materials: tuple[tuple[tuple[str, str, np.ndarray], ...], ...]
-    models: np.ndarray
-    boxes: np.ndarray
-    corners: np.ndarray
-    closed: np.ndarray
 
 
 class Renderer:
@@ -318,10 +212,10 @@ class Renderer:
         self._lights = _LightUniforms.of(self._uploaded, key)
         self._material_members = materials.members(dict(key.defines()))
         # what `draw` keeps from one frame to the next while nothing it depends on changed
-        self._frame_cache: tuple[object, _Frame] | None = None
+        self._frame_cache: tuple[object, Frame] | None = None
         self._lights_cache: tuple[object, list] | None = None
-        self._objects_cache: tuple[object, list[_Batch]] | None = None
-        self._items_cache: tuple[object, _Items] | None = None
+        self._objects_cache: tuple[object, list[Batch]] | None = None
+        self._items_cache: tuple[object, Items] | None = None
         # the clear colour is a colour of the picture too: encoded as the lit ones are
         output = scene.output if self._clamp_output else dataclasses.replace(
             scene.output, encoding="linear")
@@ -446,7 +340,7 @@ class Renderer:
         self,
         lit: LitProgram,
         key: ProgramKey,
-        frame: _Frame,
+        frame: Frame,
         per_frame: list[tuple[str, str, np.ndarray]],
     ) -> None:
         """Use `lit` (the program of `key`) and give it the frame's uniforms."""
@@ -460,7 +354,7 @@ class Renderer:
                 lit.set(name, glsl_type, value)
             self._holds[key] = self._lights
 
-    def _frame(self, size: tuple[int, int], camera: object) -> _Frame:
+    def _frame(self, size: tuple[int, int], camera: object) -> Frame:
         """The view and projection of this frame, and what follows from them, cached while
         the camera (the scene's, or the given matrices) and the size stay the same."""
         if camera is None:
@@ -474,19 +368,19 @@ class Renderer:
             width, height = size
             view = self._uploaded.camera.view_matrix()
             projection = self._uploaded.camera.projection_matrix(width / height)
-        frame = _Frame(
+        frame = Frame(
             view,
             projection.astype(np.float32),
             np.linalg.inv(view)[:3, 3],  # the eye, world space
-            _plane_reach(projection),
-            _plane_reach(projection, far=True,
-                         distance=self._uploaded.camera.far if camera is None else None),
+            plane_reach(projection),
+            plane_reach(projection, far=True,
+                        distance=self._uploaded.camera.far if camera is None else None),
         )
         self._frame_cache = (key, frame)
         return frame
 
     def _per_frame_lights(
-        self, frame: _Frame, light_positions: Mapping[str, object] | None, time: float
+        self, frame: Frame, light_positions: Mapping[str, object] | None, time: float
     ) -> tuple[list[tuple[str, str, np.ndarray]], float]:
         """(uniform, GLSL type, float32 value) of the lights' eye-space members, and the
         farthest positioned light's distance from the eye (with the points lit, it bounds
@@ -505,14 +399,13 @@ class Renderer:
             for member in self._lights.per_frame
             for i, value in enumerate(geometry_eye[member])
         ]
-        located = positions[positions[:, 3] != 0, :3].astype(np.float64)  # not directional
-        farthest = float(np.linalg.norm(located, axis=1).max()) if len(located) else 0.0
+        farthest = farthest_light(positions)
         if key is not None:
             self._lights_cache = (key, (values, farthest))
         return values, farthest
 
-    def _objects(self, frame: _Frame, time: float, polygon_mode: str) -> list[_Batch]:
-        """What each object is drawn with, in runs (`_batches`), cached while the view, the
+    def _objects(self, frame: Frame, time: float, polygon_mode: str) -> list[Batch]:
+        """What each object is drawn with, in runs (`runs.batches`), cached while the view, the
         polygon mode and (when a node spins) the time are the same: a still frame does no
         per-object work."""
         key = (frame, polygon_mode, time if self._spins else None)
@@ -532,25 +425,21 @@ class Renderer:
         # in the earlier labs.
         cull = items.closed & (polygon_mode == "fill")
         if cull.any():
-            cull &= _eyes_outside(items.boxes, frame.eye, frame.reach)
-        # how far from the eye each box reaches: its farthest corner, eye space
-        eye_corners = items.corners @ model_views[:, :3, :3].transpose(0, 2, 1)
-        eye_corners += model_views[:, None, :3, 3]
-        reaches = np.linalg.norm(eye_corners, axis=2).max(axis=1)
-        normal_matrices = _normal_matrices(model_views)
+            cull &= eyes_outside(items.boxes, frame.eye, frame.reach)
+        reaches = box_reaches(items.corners, model_views)
         model_views32 = model_views.astype(np.float32)
         objects = [
-            _Object(mesh, gl.GL_CW if m else gl.GL_CCW, bool(c), float(r), mv, n, material)
+            DrawnObject(mesh, gl.GL_CW if m else gl.GL_CCW, bool(c), float(r), mv, n, material)
             for mesh, m, c, r, mv, n, material in zip(
-                items.meshes, mirrored, cull, reaches, model_views32, normal_matrices,
+                items.meshes, mirrored, cull, reaches, model_views32, normal_matrices(model_views),
                 items.materials, strict=True)
         ]  # fmt: skip
-        batches = self._batches(objects)
-        self._objects_cache = (key, batches)
-        return batches
+        runs, self._instances = batches(objects, self._instancing, self._instances)
+        self._objects_cache = (key, runs)
+        return runs
 
-    def _items(self, time: float) -> _Items:
-        """The objects at `time` as `_Items`, cached while no node spins or the time is the
+    def _items(self, time: float) -> Items:
+        """The objects at `time` as `Items`, cached while no node spins or the time is the
         same."""
         key = time if self._spins else None
         if self._items_cache is not None and self._items_cache[0] == key:
@@ -568,11 +457,11 @@ class Renderer:
 
         drawn = self._uploaded.draw_items(time)
         meshes = tuple(self._meshes[item.node.shape] for item in drawn)
-        items = _Items(
+        items = Items(
             meshes,
             tuple(uniforms(item.node) for item in drawn),
             np.array([item.model_matrix for item in drawn]).reshape(-1, 4, 4),
-            np.array([_world_box(mesh.bounds, item.model_matrix)
+            np.array([world_box(mesh.bounds, item.model_matrix)
                       for mesh, item in zip(meshes, drawn, strict=True)]).reshape(-1, 2, 3),
             np.array([box_corners(mesh.bounds) for mesh in meshes]).reshape(-1, 8, 3),
             np.array([mesh.closed for mesh in meshes], dtype=bool),
@@ -580,37 +469,7 @@ class Renderer:
         self._items_cache = (key, items)
         return items
 
-    def _batches(self, objects: list[_Object]) -> list[_Batch]:
-        """`objects` in runs of consecutive equal `batch_key`s, each run longer than one with
-        its instance buffer (reused from the last frame's runs where the mesh is the same)."""
-        runs: list[list[_Object]] = []
-        for obj in objects:
-            if self._instancing and runs and runs[-1][0].batch_key() == obj.batch_key():
-                runs[-1].append(obj)
-            else:
-                runs.append([obj])
-        spare, self._instances = self._instances, []
-        batches = []
-        for run in runs:
-            instances = None
-            if len(run) > 1:
-                mesh = run[0].mesh
-                instances = next((i for i in spare if i.mesh is mesh), None)
-                if instances is None:
-                    instances = Instances(mesh)
-                else:
-                    spare.remove(instances)
-                instances.set(instance_data(np.array([o.model_view for o in run]),
-                                            np.array([o.normal_matrix for o in run])))
-                self._instances.append(instances)
-            batches.append(_Batch(tuple(run), instances))
-        for instances in spare:
-            instances.delete()
-        return batches
-
-    def _material(
-        self, material: Material, back: bool = False
-    ) -> tuple[tuple[str, str, np.ndarray], ...]:
+    def _material(self, material: Material, back: bool = False) -> Uniforms:
         """(uniform, GLSL type, float32 value) of each member of `shading.materials.MEMBERS`
         the program has, for one side, as uploaded: the shininess limited by the preset and
         at most float32's largest (inf would make pow(1, n) NaN)."""

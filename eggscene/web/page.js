@@ -545,7 +545,7 @@
   }
   const path = (obj, dotted) => dotted.split(".").reduce((v, k) => (v === null || v === undefined) ? null : v[k], obj);
 
-  function eyeOutside(mesh, model, eye, margin) {  // renderer._eye_outside
+  function eyeOutside(mesh, model, eye, margin) {  // view_bounds.eye_outside
     if (!mesh.box) {
       const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
       for (let v = 0; v < mesh.vertices; v++)
@@ -577,7 +577,7 @@
     gl.depthFunc(gl.LESS);
     gl.cullFace(gl.BACK);
     const p = projection();
-    // renderer._plane_reach: how far the near plane's corners are from the eye
+    // view_bounds.plane_reach: how far the near plane's corners are from the eye
     const reach = scene.camera.near * Math.sqrt(1 + 1 / p[5] ** 2 + 1 / p[0] ** 2);
     const [, eye] = worldOf(view);
     gl.useProgram(lit.program);

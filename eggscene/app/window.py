@@ -7,43 +7,40 @@ reloads the scene file when it changes (`reload.SceneReloader`). A file that doe
 not load, or loads but cannot be drawn, leaves the last good scene on screen and shows its
 problems, in the window and on stderr, until the file is fixed.
 
+Its steps live beside it, as functions of the window: what each key does (`actions`), the
+picked point and its panel (`picking`), Fig. 2 and Fig. 5 over the picture (`figures`), the
+`--compare` sides (`compare_sides`) and the screenshots (`screenshot`); only this module
+imports pyglet (the rest of the GL is in `eggscene.gl`).
+
 Importing this module opens the display (pyglet.window does), so `commands.run` checks for
 one first.
 """
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
-import math
 import sys
 import time
 from collections.abc import Mapping, Sequence
-from datetime import datetime
 from pathlib import Path
 from typing import TextIO
 
-import numpy as np
 import pyglet
 import pyglet.text
-from PIL import Image
 from pyglet.window import key, mouse
 
-from eggscene.app import hud, layout, panel, save
-from eggscene.app.compare import TOGGLE_KEY, CompareView, Viewport, right_live, two_columns
-from eggscene.app.controllers import SceneControls, live_scene
+from eggscene.app import actions, compare_sides, figures, hud, layout, picking, save
+from eggscene.app.compare import TOGGLE_KEY, CompareView
+from eggscene.app.controllers import SceneControls
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, SHIFT_ACTIONS, InputMap
 from eggscene.app.live import Live
 from eggscene.app.pick_session import PickSession
 from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader, build_meshes
-from eggscene.config.loader import load_scene
-from eggscene.cpu.explain import explain_kept
+from eggscene.app.screenshot import save_screenshot
+from eggscene.app.screenshot import screenshot_path as screenshot_path  # the old name, kept
 from eggscene.geometry.mesh import Mesh
-from eggscene.geometry.transform import angle_at
-from eggscene.gl import pick as gl_pick
 from eggscene.gl import screen
 from eggscene.gl.labels import Backing, LabelLines, TextBox
-from eggscene.gl.overlay_shapes import fig2_length, fig5_labels, marker_color
 from eggscene.gl.overlays import Overlays
 from eggscene.gl.renderer import Renderer
 from eggscene.scene import Scene, Shape
@@ -61,19 +58,6 @@ MESSAGE_COLOR = (255, 255, 255, 255)
 MESSAGE_SECONDS = 4.0  # how long a message (the screenshot's path, a save) stays
 PANEL_BACK, BOX_BACK = (0, 0, 0, 170), (0, 0, 0, 190)
 SHADOW = (0, 0, 0, 255)  # the HUD's and the labels' text outline: no band over the picture
-PANEL_MORE = "... (the whole panel is on stdout)"
-STDOUT_COLUMNS = 160  # the two-column panel on stdout: a terminal's width, not the window's
-
-
-def screenshot_path(scene_path: Path, now: datetime | None = None) -> Path:
-    """`<scene stem>-<date>-<time>.png` beside the scene, never overwriting an earlier one."""
-    stamp = (now or datetime.now()).strftime("%Y%m%d-%H%M%S")
-    path = scene_path.with_name(f"{scene_path.stem}-{stamp}.png")
-    n = 1
-    while path.exists():
-        path = scene_path.with_name(f"{scene_path.stem}-{stamp}-{n}.png")
-        n += 1
-    return path
 
 
 class SceneWindow(pyglet.window.Window):
@@ -200,7 +184,7 @@ class SceneWindow(pyglet.window.Window):
             return
         self._previous, self._fresh = self.controls, True
         self._set_controls(self.controls.reloaded(scene))
-        self._reload_right()
+        compare_sides.reload_right(self)
         if scene.title != old.title:
             self.set_caption(scene.title)
         if scene.window.size != old.window.size:
@@ -210,21 +194,6 @@ class SceneWindow(pyglet.window.Window):
         print(f"{self.path}: reloaded", file=self.out, flush=True)
         for warning in scene.warnings:  # as check, render and run print them
             print(warning.as_warning(), file=self.err, flush=True)
-
-    def _reload_right(self) -> None:
-        """The right side loaded again with the file (`--compare`); a right side that does not
-        load or draw keeps the last good one, and says why."""
-        if self.compare is None or self.right_renderer is None:
-            return
-        try:
-            right = load_scene(self.path, [*self._overrides, *self.compare.overrides])
-            self.right_renderer.set_scene(right)
-        except Exception as error:  # a SceneError, a shader or a mesh: the last good right
-            self.right_renderer.set_scene(self.right)
-            print(f"{self.path}: the compared side did not reload; still showing the last "
-                  f"good one:\n{error}", file=self.err, flush=True)  # fmt: skip
-            return
-        self.right = right
 
     def _failed(self, failure: Failed, what: str) -> None:
         print(f"{self.path} {what}; still showing the last good scene:\n{failure}",
@@ -313,47 +282,7 @@ class SceneWindow(pyglet.window.Window):
             self.compare.toggle()
             self.say(f"compare: {self.compare.mode}")
             return pyglet.event.EVENT_HANDLED
-        file_scene = self.reloader.scene
-        if action == "quit":
-            if self.picked.kept is not None:
-                self.clear_pick()
-            else:
-                self.close()
-        elif action == "pick":
-            self.picked.arm()
-            self.say("click a point to explain it (Esc clears it)")
-        elif action == "orbits":
-            self._set_view(orbits=not self.state.orbits)
-        elif action == "reset":
-            self.controls.reset()
-        elif action == "pause":
-            self._set_view(paused=not self.state.paused)
-        elif action == "home":
-            self.controls.camera.reset()
-        elif action == "hud":
-            self._set_view(hud=hud.next_hud(self.state.hud))
-        elif action == "shading":
-            self._set_live(self.live.next_shading(file_scene))
-        elif action == "model":
-            self._set_live(self.live.other_model(file_scene))
-        elif action in ("finer", "coarser"):
-            self._set_live(self.live.resolution(file_scene, 2 if action == "finer" else -2))
-        elif action == "save":
-            self._save_file()
-        elif action == "markers":
-            self._set_view(markers=not self.state.markers)
-        elif action == "normals":
-            self._set_view(normals=not self.state.normals)
-        elif action == "no_normals":
-            self._set_live(self.live.other_normals())
-            self.say("lit with normals: none (Fig. 3)" if self.live.no_normals
-                     else "lit with the scene's normals")  # fmt: skip
-        elif action in ("line", "point", "fill"):
-            self._set_view(polygon_mode=action)
-        elif action == "screenshot":
-            self._screenshot = "bare"  # the picture alone, as `eggscene render` draws it
-        elif action == "screenshot_hud":
-            self._screenshot = "hud"  # what the window shows
+        actions.act(self, action)
         return pyglet.event.EVENT_HANDLED
 
     # -- the picked point ----------------------------------------------------------------------
@@ -362,151 +291,6 @@ class SceneWindow(pyglet.window.Window):
         self.picked.clear()
         self.panel_text.clear()
         self.tips.clear()
-
-    def _pick(self, x: int, y: int, view: np.ndarray, projection: np.ndarray) -> None:
-        """Pick what is drawn at window point (x, y) (bottom-left origin, pyglet's): the
-        depth buffer says whether anything is and where (unprojected, world space); the CPU
-        reference, on the scene as drawn, says what and why, as `eggscene explain` does."""
-        width, height = self.get_framebuffer_size()
-        fx = min(int(x * width / max(self.width, 1)), width - 1)  # HiDPI: framebuffer pixels
-        fy = min(int(y * height / max(self.height, 1)), height - 1)
-        depth = gl_pick.read_depth(fx, fy)
-        pixel = (fx, height - 1 - fy)  # top-left origin, as explain's --pixel
-        if self.compare is not None:  # the point in its side's picture, of that side's size
-            port, pixel = self.compare.at(fx, fy, width, height)
-            fx, fy, width, height = fx - port.x, fy - port.y, port.width, port.height
-            view, projection = self._side_camera(port)
-        if depth >= gl_pick.BACKGROUND_DEPTH:
-            self.clear_pick()
-            self.say(f"pixel {pixel[0]},{pixel[1]}: the background; nothing picked")
-            return
-        world = gl_pick.unproject(fx, fy, depth, (width, height), view, projection)
-        e = self.picked.explain_at(live_scene(self.controls), pixel, (width, height), self.time)
-        if e is None:
-            self.clear_pick()
-            self.say(f"pixel {pixel[0]},{pixel[1]}: the background for the CPU reference")
-            return
-        apart = float(np.linalg.norm(world - e.sample.point))
-        picked = f"picked {e.object} at pixel {pixel[0]},{pixel[1]}"
-        self.say(f"{picked} of {width}x{height}: P = {panel.vector(e.sample.point)}; the depth "
-                 f"buffer's point is {apart:.2g} from it", picked)  # the panel says the rest
-
-    def _update_pick(self, view: np.ndarray, positions: dict) -> None:
-        """Explain the kept point again if a light, the camera or the object moved."""
-        if self.picked.kept is None:
-            return
-        moved = self.picked.follow(self.scene, lambda: live_scene(self.controls), view,
-                                   positions, self.time)  # fmt: skip
-        if self.picked.kept is None:  # a reload took the object away
-            self.clear_pick()
-        elif moved:
-            self._layout_panel()
-
-    def _layout_panel(self, force: bool = False) -> None:
-        """Lay out the panel's text from the latest explanation: during a drag at most every
-        PANEL_REFRESH seconds (unless `force`), else at once."""
-        if not self.picked.layout_due(self.input.dragging(), time.perf_counter(), force):
-            return
-        m = self.margin
-        # Bottom right, growing upwards, within the window and below the HUD: wrapped to the
-        # window's width and cut to the height left (the whole of it is printed on stdout).
-        # (and a line kept free above it for the message that a pick says)
-        room = (self.height - 7 * m - self._line_height
-                - (self._hud_box[3] if self.show_hud else 0))  # fmt: skip
-        lines = layout.fit_lines(self._panel_lines(), self._columns() - 2,
-                                 int(room // self._line_height), PANEL_MORE)  # fmt: skip
-        columns = max((len(line) for line in lines), default=0)
-        x = max(self.width - m - columns * self._char_width, m)
-        h = len(lines) * self._line_height
-        self.panel_text.show(lines, x, h + 3 * m)
-        self._panel_back.place((x - m, 2 * m, columns * self._char_width + 2 * m, h + 2 * m))
-
-    def _panel_lines(self, columns: int | None = None) -> list[str]:
-        """The panel: the picked point explained; with `--compare` on both sides, in two
-        columns (the right explained at the same surface point, with the same lights), each
-        wrapped to half of `columns` characters (default: the window's)."""
-        lines = panel.panel_lines(self.picked.explanation, self.picked.scene)
-        if self.compare is None or self.right is None or self.picked.kept is None:
-            return lines
-        right = right_live(self.controls, self.right)
-        try:
-            e = explain_kept(right, self.picked.kept, self.time)
-            right_lines = panel.panel_lines(e, right)
-        except Exception as error:  # another shape on the right: no such point there
-            right_lines = [f"not explained here: {type(error).__name__}: {error}"]
-        heads = ("left: the scene", f"right: {', '.join(self.compare.overrides)}")
-        return two_columns(lines, right_lines, heads,
-                           self._columns() - 6 if columns is None else columns)  # fmt: skip
-
-    def _print_panel_text(self) -> None:
-        """The panel's text on stdout, one block (for a script or a screen test): a header
-        with each orbit light's live angles in degrees (as `--set lights[i].orbit.azimuth=`
-        takes them), the panel's lines, an end line."""
-        if self.picked.kept is None or not self.panel_text.labels:
-            return
-        # whole, as the window would show it given the room (it may show it wrapped and cut)
-        lines = self._panel_lines(STDOUT_COLUMNS)
-        orbits = ", ".join(
-            f"{name} azimuth {math.degrees(c.azimuth):.9g} elevation "
-            f"{math.degrees(c.elevation):.9g}" for name, c in self.controls.lights.items()
-        )  # fmt: skip
-        print("\n".join([f"panel: {orbits}", *lines, "end of panel"]), file=self.out, flush=True)
-
-    def _draw_fig2(self, view: np.ndarray, projection: np.ndarray) -> None:
-        """Fig. 2's arrows at the picked point and their names beside their tips."""
-        explanation, arrows = self.picked.explanation, self.picked.arrows
-        sample = explanation.sample if explanation is not None else None
-        if sample is None or not arrows:
-            return
-        fov = self.scene.camera.fov_y
-        self.overlays.draw_fig2(sample.point, arrows, fov, view, projection)
-        eye = np.linalg.inv(view)[:3, 3]
-        length = fig2_length(sample.point, eye, fov)
-        size = self._overlay_size()
-        tips = [panel.window_point(sample.point + 1.08 * length * d, view, projection, size)
-                for _, d, _ in arrows]  # fmt: skip
-        self.tips.place(self._placed([(label, tip) for (label, _, _), tip
-                                      in zip(arrows, tips, strict=True) if tip is not None]))
-        self.tips.draw()
-
-    def _taken(self) -> list[layout.Box]:
-        """The boxes of the HUD and the panel, which no other label may cover."""
-        boxes = [self._hud_box] if self.show_hud else []
-        return boxes + ([self._panel_back.box] if self.panel_text.labels else [])
-
-    def _placed(self, texts: list[tuple[str, tuple[float, float]]],
-                taken: list[layout.Box] | None = None) -> list[tuple[str, tuple[float, float]]]:
-        """`texts` at their points (top left), moved into the window and off the HUD, the
-        panel and each other (names at one arrow tip spread apart)."""
-        wanted = [(t, p, len(t) * self._char_width, self._line_height) for t, p in texts]
-        return layout.place_labels(wanted, (self.width, self.height),
-                                   self._taken() if taken is None else taken, self.margin)
-
-    def _draw_fig5(self, view: np.ndarray, projection: np.ndarray) -> None:
-        """Fig. 5 for the lights being dragged (every orbit light with `O`)."""
-        dragged = set(self.input.dragging())
-        orbits, texts = [], []
-        for light in self.scene.lights:
-            c = self.controls.lights.get(light.name)
-            if c is None or not (self.state.orbits or light.name in dragged):
-                continue
-            # The live angles, plus the speed times the time for a moving light (as `position`).
-            azimuth = c.azimuth + angle_at(c.speeds[0], self.time)
-            elevation = c.elevation + angle_at(c.speeds[1], self.time)
-            color = marker_color(light.diffuse, light.enabled)
-            orbits.append((c.center, c.radius, azimuth, elevation, color))
-            if self.show_hud:  # text, as the HUD's: none with the HUD off (H), arcs only
-                texts += fig5_labels(c.center, c.radius, azimuth, elevation)
-        if not orbits and not self.angles.labels:
-            return
-        self.overlays.draw_fig5(orbits, view, projection)
-        size = self._overlay_size()
-        placed = [(t, panel.window_point(p, view, projection, size)) for t, p in texts]
-        tips = [(*p, len(t) * self._char_width, self._line_height)
-                for t, p in self.tips.placed_texts()] if self.picked.arrows else []
-        taken = self._taken() + [(x, y - h, w, h) for x, y, w, h in tips]
-        self.angles.place(self._placed([(t, p) for t, p in placed if p is not None], taken))
-        self.angles.draw()
 
     def _set_view(self, **changes: object) -> None:
         self.state = dataclasses.replace(self.state, **changes)
@@ -553,16 +337,16 @@ class SceneWindow(pyglet.window.Window):
             self._save_screenshot()
         request = self.picked.take_request()
         if request is not None:  # the scene's depth is in the buffer now
-            self._pick(*request, *self._camera)
-        self._update_pick(self._camera[0], self._positions)
-        self._layout_panel(force=not self.input.dragging())  # catch up once the drag stops
+            picking.pick(self, *request, *self._camera)
+        picking.update_pick(self, self._camera[0], self._positions)
+        picking.layout_panel(self, force=not self.input.dragging())  # catch up once the drag stops
         if self.picked.print_pending:
             self.picked.print_pending = False
-            self._layout_panel(force=True)
-            self._print_panel_text()
-        with self._left_viewport():
-            self._draw_fig2(*self._camera)
-            self._draw_fig5(*self._camera)
+            picking.layout_panel(self, force=True)
+            picking.print_panel_text(self)
+        with compare_sides.left_viewport(self):
+            figures.draw_fig2(self, *self._camera)
+            figures.draw_fig5(self, *self._camera)
             if self.state.markers:  # under the HUD's text, which has no backing to dim them
                 view, projection = self._camera
                 positions = self.controls.light_positions(self.time)
@@ -582,33 +366,9 @@ class SceneWindow(pyglet.window.Window):
             self._screenshot = None
             self._save_screenshot()
 
-    def _side_camera(self, port: Viewport) -> tuple[np.ndarray, np.ndarray]:
-        """(view, projection) of one side: the window's camera, at that side's aspect."""
-        camera = self.controls.camera
-        aspect = port.width / max(port.height, 1)
-        return camera.view_matrix(), camera.projection_matrix(aspect)
-
-    def _draw_sides(self) -> None:
-        """`--compare`: the left side and the right, each in its viewport (split) or each
-        beyond the divider (wipe), with one camera and the same light positions."""
-        width, height = self.get_framebuffer_size()
-        ports = self.compare.viewports(width, height)
-        positions = self.controls.light_positions(self.time)
-        self.controls.camera.aspect = ports[0].width / max(ports[0].height, 1)
-        for port, renderer in zip(ports, (self.renderer, self.right_renderer), strict=True):
-            view, projection = self._side_camera(port)
-            with screen.Scissor(port.shown):
-                renderer.draw(size=(port.width, port.height), time=self.time,
-                              light_positions=positions, camera=(view, projection),
-                              polygon_mode=self.state.polygon_mode,
-                              origin=(port.x, port.y))  # fmt: skip
-        self._camera, self._positions = self._side_camera(ports[0]), positions
-        if self.compare.mode == "wipe":
-            screen.draw_divider(ports[1].shown[0], height)
-
     def _draw_scene(self) -> None:
         if self.compare is not None and self.right_renderer is not None:
-            self._draw_sides()
+            compare_sides.draw_sides(self)
             return
         width, height = self.get_framebuffer_size()
         camera = self.controls.camera
@@ -625,22 +385,6 @@ class SceneWindow(pyglet.window.Window):
         )
         if self.state.normals:
             self.overlays.draw_normals(self.renderer, self.time, view, projection)
-
-    def _overlay_size(self) -> tuple[int, int]:
-        """The size, in window units, of the picture the overlays' labels are placed on: the
-        window, or its left side when split (which starts at the window's left edge)."""
-        if self.compare is None or self.compare.mode != "split":
-            return self.width, self.height
-        width, height = self.get_framebuffer_size()
-        left = self.compare.viewports(width, height)[0]
-        return round(left.width * self.width / max(width, 1)), self.height
-
-    def _left_viewport(self) -> screen.Viewport | contextlib.nullcontext:
-        """The overlays' viewport: the whole window, or the left side's when split."""
-        if self.compare is None or self.compare.mode != "split":
-            return contextlib.nullcontext()
-        left = self.compare.viewports(*self.get_framebuffer_size())[0]
-        return screen.Viewport((left.x, left.y, left.width, left.height))
 
     def _draw_hud(self, now: float) -> None:
         shown = self.frame_seconds
@@ -678,14 +422,10 @@ class SceneWindow(pyglet.window.Window):
         self.say(saved.message)
 
     def _save_screenshot(self) -> None:
-        width, height = self.get_framebuffer_size()
-        path = screenshot_path(self.path)
-        try:
-            Image.fromarray(screen.read_framebuffer(width, height)).save(path)
-        except OSError as error:
-            print(f"screenshot not saved: {error}", file=self.err, flush=True)
-            return
-        self.say(f"screenshot saved: {path}")
+        pixels = screen.read_framebuffer(*self.get_framebuffer_size())
+        path = save_screenshot(pixels, self.path, self.err)
+        if path is not None:
+            self.say(f"screenshot saved: {path}")
 
 
 def _screen_size() -> tuple[int, int] | None:

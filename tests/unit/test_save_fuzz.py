@@ -74,6 +74,8 @@ def test_a_save_changes_exactly_the_dragged_numbers_or_nothing(text, moves):
         again = SceneControls.from_scene(load_scene(path))
         for name, live in controls.lights.items():
             assert again.lights[name].azimuth == live.azimuth
-            assert again.lights[name].elevation == live.elevation
+            # one angle: the file writes it signed (-10), a drag may leave it as 350 degrees
+            turn = math.remainder(again.lights[name].elevation - live.elevation, 2 * math.pi)
+            assert math.isclose(turn, 0.0, abs_tol=1e-12), (again.lights[name], live)
         assert all(math.isclose(a, b, abs_tol=1e-9)
                    for a, b in zip(again.camera.eye(), controls.camera.eye(), strict=True))

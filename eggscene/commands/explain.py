@@ -9,6 +9,7 @@ and time) is printed beside it, with the difference in levels.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
@@ -33,7 +34,7 @@ from eggscene.commands.explain_plot import plot_available
 from eggscene.cpu.explain import explain, number, vector
 from eggscene.cpu.formula import TERMS, UNLIT
 from eggscene.files import Unwritable
-from eggscene.scene.formula import attenuation
+from eggscene.scene.light import attenuation
 from eggscene.shading import lights as light_table
 from eggscene.shading import materials as material_table
 
@@ -200,12 +201,18 @@ def _json(term, value) -> object:
     return value if term.kind == "scalar" else _list(value)
 
 
+def _coefficients(light, show: Callable[[float], object]) -> dict:
+    """The light's attenuation coefficients by their field names, each through `show`."""
+    a = light.attenuation
+    return {f.name: show(getattr(a, f.name)) for f in dataclasses.fields(a)}
+
+
 def _light_json(part, model: str) -> dict:
-    light, a = part.light, part.light.attenuation
+    light = part.light
     return {
         "name": light.name,
         "type": light.type,
-        "attenuation_coefficients": [a.constant, a.linear, a.quadratic],
+        "attenuation_coefficients": _coefficients(light, float),
         **{t.key_for(model): _json(t, getattr(part, t.name)) for t in TERMS},
     }
 
@@ -281,8 +288,7 @@ def _to_light(part, material, lighting) -> str:
 def _attenuation(part, material, lighting) -> str:
     if part.distance is None:
         return "att = 1  (a directional light is not attenuated)"
-    a = part.light.attenuation
-    text = attenuation(_n(a.constant), _n(a.linear), _n(a.quadratic), _n(part.distance))
+    text = attenuation(_coefficients(part.light, _n), _n(part.distance))
     return f"att = {text} = {_n(part.attenuation)}"
 
 

@@ -4,14 +4,7 @@ Pure numpy, no GL. `shade` is the single source of truth that tests and tools co
 `eggscene.cpu.reference` rasterises scenes with it. The formula (`eggscene.scene.formula`),
 per channel, with every vector a unit vector in eye space::
 
-    I = ke + ka*Ga + sum over enabled lights [ ka*Ia*spot*(att if attenuate_ambient else 1)
-                     + att*spot * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
-    att = 1 / (constant + linear*d + quadratic*d^2),  d = |position - p|   (directional: att = 1)
-    L = normalize(position - p), or a directional light's -direction   (GL's w = 0)
-    spot = 1 (point, directional, cutoff 180); 0 where -L.D < cos(cutoff); else (-L.D)^exponent
-    S = R.V, R = reflect(-L, N)   (model phong)      S = N.H, H = normalize(L + V)   (blinn)
-    V = normalize(-p)             (viewer local)     V = (0, 0, 1)                (infinite)
-
+{FORMULA}
 clamped to [0, 1]. The spot factor multiplies the light's ambient term too, always, as the
 OpenGL 1.x specification (2.14.1: att * spot * (acm*acli + ...)); the attenuation only with
 attenuate_ambient (lighting.glsl says the same). Lighting is one-sided: normals are used as
@@ -27,6 +20,7 @@ here and its line of the sum.
 from __future__ import annotations
 
 import dataclasses
+import textwrap
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import SimpleNamespace
@@ -35,10 +29,14 @@ from typing import Any
 import numpy as np
 
 from eggscene.scene import MAX_LIGHTS, RGB, Attenuation, Light, Lighting, Material, Output
+from eggscene.scene.formula import FORMULA
 from eggscene.scene.output import SRGB_LINEAR_LIMIT, SRGB_SLOPE
 from eggscene.shading import lights as light_table
 from eggscene.shading import materials
 from eggscene.shading.constants import MIN_ATTENUATION_DENOMINATOR
+
+if __doc__:  # None under python -OO
+    __doc__ = __doc__.replace("{FORMULA}\n", textwrap.indent(FORMULA, "    "))
 
 
 @dataclass(frozen=True, eq=False)

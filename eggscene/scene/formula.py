@@ -1,4 +1,4 @@
-"""The lighting formula's text, written once. No imports.
+"""The lighting formula's text, written once (att's right-hand side: `scene.light.attenuation`).
 
 docs/scene-format.md is generated with it (`eggscene.config.markdown`); the CPU reference's
 docstring (`eggscene.cpu.formula`), the GLSL's header (`shading/glsl/lighting.glsl`) and the
@@ -7,15 +7,7 @@ README show it too, and tests/unit/test_formula.py fails when one of them differ
 
 from __future__ import annotations
 
-
-def attenuation(
-    constant: str = "constant", linear: str = "linear", quadratic: str = "quadratic",
-    d: str = "d",
-) -> str:  # fmt: skip
-    """att's right-hand side, under the coefficients' names or with numbers put in
-    (`eggscene explain`): ``1 / (constant + linear*d + quadratic*d^2)``."""
-    return f"1 / ({constant} + {linear}*{d} + {quadratic}*{d}^2)"
-
+from eggscene.scene.light import attenuation
 
 FORMULA = f"""\
 I = ke + ka*Ga + sum over enabled lights [ ka*Ia*spot*(att if attenuate_ambient else 1)

@@ -13,13 +13,14 @@ the CPU reference alike. No GL here.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Mapping
 
 import numpy as np
 
-from eggscene.scene import Light
-from eggscene.scene.formula import attenuation
+from eggscene.scene import Attenuation, Light
+from eggscene.scene.light import attenuation
 from eggscene.shading import table
 from eggscene.shading.table import LIGHT_COUNT, Member
 
@@ -40,6 +41,13 @@ SPOT_DIRECTION = Member("spot_direction", "vec3", None, "USE_SPOT",
                         "D, the cone's axis, eye space, unit; set each frame")
 """A spot's axis in eye space (moved by the view's rotation); zero for other lights."""
 
+ATTENUATION = tuple(
+    Member(f.name, "float", f"attenuation.{f.name}", "USE_ATTENUATION",
+           f"att = {attenuation()}" if i == 0 else "")
+    for i, f in enumerate(dataclasses.fields(Attenuation))
+)
+"""One float member per coefficient of `scene.Attenuation`, under its name."""
+
 PER_FRAME = (POSITION, SPOT_DIRECTION)
 """The members the renderer computes each frame (`eye_geometry`), not read off the light."""
 
@@ -49,10 +57,7 @@ MEMBERS = (
            symbol="Ia"),
     Member("diffuse",   "vec3",  "diffuse",               None,              "Id", symbol="Id"),
     Member("specular",  "vec3",  "specular",              "USE_SPECULAR",    "Is", symbol="Is"),
-    Member("constant",  "float", "attenuation.constant",  "USE_ATTENUATION",
-           f"att = {attenuation()}"),
-    Member("linear",    "float", "attenuation.linear",    "USE_ATTENUATION", ""),
-    Member("quadratic", "float", "attenuation.quadratic", "USE_ATTENUATION", ""),
+    *ATTENUATION,
     SPOT_DIRECTION,
     Member("cos_cutoff", "float", "spot.cutoff",          "USE_SPOT",        "cos(cutoff)",
            default=math.pi, convert=math.cos),

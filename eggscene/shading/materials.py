@@ -7,8 +7,9 @@ faces with TWO_SIDED, the struct and its accessors `front_material()` and `back_
 included by `material_pars.glsl`), the uniforms a program must have
 (`ProgramKey.uniforms`), what the upload policy clips (`uploads`), what the renderer packs,
 the colours the range decision looks at (`program.wide_range`) and what the CPU reference
-reads (`cpu.formula`). A new material key touches `scene/material.py`, this table, the GLSL
-that uses it and the CPU reference's term. No GL here.
+reads (`cpu.formula`). A new material key is a field of `scene/material.py`'s table: its
+member follows, under the key's name (a row of `NAMED` gives it another name or a #define);
+then the GLSL that uses it and the CPU reference's term. No GL here.
 """
 
 from __future__ import annotations
@@ -16,6 +17,8 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 
 from eggscene.scene import Material
+from eggscene.scene.fields import COLOUR
+from eggscene.scene.material import MATERIAL
 from eggscene.shading import table
 from eggscene.shading.table import LIGHT_COUNT, Member
 
@@ -29,7 +32,7 @@ TWO_SIDED = "TWO_SIDED"
 """The #define under which the back faces have a material of their own."""
 
 # fmt: off
-MEMBERS = (
+NAMED = (
     Member("ka",        "vec3",  "ambient",   None,           "ambient reflectance",
            symbol="ka"),
     Member("kd",        "vec3",  "diffuse",   LIGHT_COUNT,    "diffuse reflectance",
@@ -41,6 +44,23 @@ MEMBERS = (
     Member("ke",        "vec3",  "emission",  "USE_EMISSION", "emission", symbol="ke"),
 )
 # fmt: on
+"""The members with a name, a #define or a symbol of their own (the formula calls the scene's
+`ambient` ka)."""
+
+
+def _plain(named: tuple[Member, ...]) -> tuple[Member, ...]:
+    """A member for each other field of the scene's material table: under the field's name,
+    always declared, a vec3 for a colour and a float for a number."""
+    taken = {m.source for m in named}
+    return tuple(
+        Member(f.name, "vec3" if f.kind is COLOUR else "float", f.name, None, f.doc,
+               symbol=f.name)
+        for f in MATERIAL.fields
+        if f.name is not None and f.name not in taken
+    )  # fmt: skip
+
+
+MEMBERS = NAMED + _plain(NAMED)
 """The struct's fields in declaration order; every vec3 is a colour."""
 
 

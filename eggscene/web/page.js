@@ -8,7 +8,10 @@
 // Numbers are float64 (JavaScript's own) wherever the Python is, float32 where it uploads.
 "use strict";
 (() => {
-  const DATA = JSON.parse(document.getElementById("eggscene-data").textContent);
+  // page.py writes a number JSON cannot hold (an infinite default) as a marked string
+  const DATA = JSON.parse(document.getElementById("eggscene-data").textContent,
+                          (_, v) => (typeof v === "string" && v.startsWith("\u0000")
+                                     ? Number(v.slice(1)) : v));
   const NUM = DATA.numbers;
   const TAU = 2 * Math.PI;
   const BUTTONS = ["left", "middle", "right"];  // DOM MouseEvent.button 0, 1, 2
@@ -913,8 +916,7 @@
       lights: s.parts.map((q) => ({
         name: q.light.name, type: q.light.type, L: q.toLight, distance: q.distance,
         attenuation: q.attenuation,
-        attenuation_coefficients: [q.light.attenuation.constant, q.light.attenuation.linear,
-                                   q.light.attenuation.quadratic],
+        attenuation_coefficients: { ...q.light.attenuation },
         spot: q.spot, n_dot_l: q.nDotL, [model === "phong" ? "R" : "H"]: q.reflected,
         [model === "phong" ? "r_dot_v" : "n_dot_h"]: q.s, specular_factor: q.specularFactor,
         ambient: q.ambient, diffuse: q.diffuse, specular: q.specular,

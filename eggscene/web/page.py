@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import html
 import json
+import math
 from functools import cache
 from pathlib import Path
 
@@ -69,9 +70,22 @@ def document(scene: Scene) -> dict:
     }
 
 
+def _finite(value: object) -> object:
+    """`value` with every infinite or NaN float as a string JSON can hold: a NUL, then
+    "Infinity", "-Infinity" or "NaN", which the page's reader turns back into the number (no
+    text of a scene can start with a NUL: names refuse control characters)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return "\0" + repr(value).replace("inf", "Infinity").replace("nan", "NaN")
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    return value
+
+
 def _json_in_script(data: dict) -> str:
     """JSON that cannot end its <script> element early nor open a comment in it."""
-    text = json.dumps(data, separators=(",", ":"), allow_nan=False)
+    text = json.dumps(_finite(data), separators=(",", ":"), allow_nan=False)
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 

@@ -92,7 +92,9 @@ def test_the_terms_add_up_to_the_sum_and_the_json_has_every_key(capsys, fake_gpu
         else:
             a = li["attenuation_coefficients"]
             d = li["distance"]
-            assert np.isclose(li["attenuation"], 1 / (a[0] + a[1] * d + a[2] * d * d))
+            assert set(a) == {"constant", "linear", "quadratic"}
+            att = 1 / (a["constant"] + a["linear"] * d + a["quadratic"] * d * d)
+            assert np.isclose(li["attenuation"], att)
         assert np.isclose(li["n_dot_l"], np.dot(lit["normal"], li["L"]))
     np.testing.assert_allclose(total, lit["sum"], atol=1e-12)
     np.testing.assert_allclose(np.clip(total, 0, 1), lit["color"], atol=1e-12)

@@ -257,6 +257,7 @@ def test_includes_resolved_with_line_directives():
         "lights_pars",
         "light_uniforms",  # generated (eggscene.shading.lights)
         "lighting",
+        "formula",  # generated (the formula's text, eggscene.scene.formula)
         "output_encoding",  # inside #if defined(OUTPUT_SRGB)
     }
     lines = source.text.split("\n")

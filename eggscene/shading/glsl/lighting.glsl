@@ -1,14 +1,5 @@
-// The lighting formula (eggscene/scene/formula.py, docs/scene-format.md), per channel, for
-// one surface point p, every vector unit and in eye space (the eye at the origin looking
-// down -z):
-//
-//   I = ke + ka*Ga + sum over enabled lights [ ka*Ia*spot*(att if attenuate_ambient else 1)
-//                    + att*spot * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
-//   att = 1 / (constant + linear*d + quadratic*d^2),  d = |position - p|   (directional: att = 1)
-//   L = normalize(position - p), or a directional light's -direction   (GL's w = 0)
-//   spot = 1 (point, directional, cutoff 180); 0 where -L.D < cos(cutoff); else (-L.D)^exponent
-//   S = R.V, R = reflect(-L, N)   (model phong)      S = N.H, H = normalize(L + V)   (blinn)
-//   V = normalize(-p)             (viewer local)     V = (0, 0, 1)                (infinite)
+// shade(): the lighting formula at one point, whose text the generated chunk gives:
+#include <formula>
 //
 // A directional light (w = 0) has the unit vector towards it, position.xyz, as L; the spot
 // factor is lights_pars' spot_factor, the attenuation its attenuation().

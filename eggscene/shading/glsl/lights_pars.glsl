@@ -8,7 +8,7 @@
 #include <light_uniforms>
 
 #if defined(USE_ATTENUATION)
-// att = 1 / (constant + linear*d + quadratic*d^2) (eggscene/scene/formula.py), as the CPU
+// att, the formula's attenuation (its text: eggscene/scene/light.py attenuation), as the CPU
 // reference's attenuation() (eggscene/cpu/formula.py) evaluates it. The smallest denominator
 // used is MIN_ATTENUATION_DENOMINATOR (1e-6, #defined from eggscene.shading.constants): with
 // constant = 0 and the light at the surface (d = 0) the formula's att is infinite; it is

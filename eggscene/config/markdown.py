@@ -303,6 +303,8 @@ def _yaml(value: object) -> str:
 
 
 def _num(x: float) -> str:
+    if isinstance(x, float) and math.isinf(x):
+        return ".inf" if x > 0 else "-.inf"  # YAML's spelling
     return f"{x:g}" if isinstance(x, float) else str(x)
 
 

@@ -52,7 +52,14 @@ def schema() -> dict[str, Any]:
 
 def schema_text() -> str:
     """`schema()` as the text of docs/eggscene.schema.json."""
-    return json.dumps(schema(), indent=2, ensure_ascii=False) + "\n"
+    return json.dumps(schema(), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+
+
+def _json_number(value: object) -> bool:
+    """Whether JSON can hold `value`: no infinity nor NaN in it."""
+    if isinstance(value, float):
+        return math.isfinite(value)
+    return all(map(_json_number, value)) if isinstance(value, list) else True
 
 
 def _ref(table: Table, defs: dict[str, Any]) -> dict[str, Any]:
@@ -90,6 +97,8 @@ def _property(table: Table, f: Field, defs: dict[str, Any]) -> dict[str, Any]:
     default = table.file_default(f)
     if default is not None and isinstance(f.kind, Number | Vector | Flag | Choice | Grid):
         out["default"] = list(default) if isinstance(default, tuple) else default
+        if not _json_number(out["default"]):
+            del out["default"]  # JSON has no infinity: the description and reference say it
     return out
 
 

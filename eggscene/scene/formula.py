@@ -12,7 +12,8 @@ from eggscene.scene.light import attenuation
 FORMULA = f"""\
 I = ke + ka*Ga + sum over enabled lights [ ka*Ia*spot*(att if attenuate_ambient else 1)
                  + att*spot * (kd*Id*max(N.L, 0) + ks*Is*max(S, 0)^n * [N.L > 0]) ]
-att = {attenuation()},  d = |position - p|   (directional: att = 1)
+att = {attenuation()}
+d = |position - p|   (a directional light: att = 1)
 L = normalize(position - p), or a directional light's -direction   (GL's w = 0)
 spot = 1 (point, directional, cutoff 180); 0 where -L.D < cos(cutoff); else (-L.D)^exponent
 S = R.V, R = reflect(-L, N)   (model phong)      S = N.H, H = normalize(L + V)   (blinn)

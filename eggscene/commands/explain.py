@@ -34,7 +34,7 @@ from eggscene.commands.explain_plot import plot_available
 from eggscene.cpu.explain import explain, number, vector
 from eggscene.cpu.formula import TERMS, UNLIT
 from eggscene.files import Unwritable
-from eggscene.scene.light import attenuation
+from eggscene.scene.formula import attenuation
 from eggscene.shading import lights as light_table
 from eggscene.shading import materials as material_table
 

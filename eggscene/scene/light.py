@@ -5,8 +5,7 @@ infinity (GL position (-direction, 0)), a spot is a point light with a cone."""
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from eggscene.scene.control import CONTROL, Control
@@ -24,6 +23,7 @@ from eggscene.scene.fields import (
     Text,
     Vector,
 )
+from eggscene.scene.formula import attenuation
 from eggscene.scene.options import LIGHT_TYPES, RGB, Vec3
 
 if TYPE_CHECKING:
@@ -33,7 +33,7 @@ if TYPE_CHECKING:
 @dataclass(frozen=True)
 class Attenuation:
     """The coefficients of att = 1 / (constant + linear d + quadratic d^2), d the
-    light-to-point distance (its text: `attenuation`), which the CPU reference
+    light-to-point distance (its text: `scene.formula.attenuation`), which the CPU reference
     (`cpu.formula.attenuation`) and the shader (`lights_pars.glsl`) evaluate. Every field is
     a float: the shader's `struct Light` has one member per field (`shading.lights`), and
     `eggscene explain` prints them all."""
@@ -46,15 +46,6 @@ class Attenuation:
     def is_none(self) -> bool:
         """Whether att is 1 at every distance (the defaults), so a program needs no code."""
         return self == Attenuation()
-
-
-def attenuation(values: Mapping[str, str] | None = None, d: str = "d") -> str:
-    """att's right-hand side, with the coefficients under their field names, or `values`
-    (field name to text, e.g. numbers for `eggscene explain`) put in their place:
-    ``1 / (constant + linear*d + quadratic*d^2)``. The formula's text
-    (`scene.formula.FORMULA`) and the format reference use it."""
-    names = {f.name: f.name for f in fields(Attenuation)} | dict(values or {})
-    return f"1 / ({names['constant']} + {names['linear']}*{d} + {names['quadratic']}*{d}^2)"
 
 
 @dataclass(frozen=True)

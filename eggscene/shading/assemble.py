@@ -24,7 +24,6 @@ from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
-from eggscene.scene.formula import FORMULA
 from eggscene.shading import lights, materials
 from eggscene.shading.program import FUNCTION_CHUNK, ProgramKey, ShaderError
 
@@ -34,30 +33,9 @@ CHUNK_DIR = Path(__file__).parent / "glsl"
 _INCLUDE = re.compile(r"^\s*#\s*include\s*<([^>]*)>\s*(//.*)?$")
 _VERSION = re.compile(r"^\s*#\s*version\b")
 
-FORMULA_CHUNK = "formula"
-"""The generated comment that shows the formula's text atop `lighting.glsl`."""
-
-
-def formula_comment() -> str:
-    """The formula's text (`scene.formula.FORMULA`) as the GLSL comment `lighting.glsl`
-    starts with."""
-    return "\n".join([
-        "// The lighting formula (eggscene/scene/formula.py, docs/scene-format.md), per channel,",
-        "// for one surface point p, every vector unit and in eye space (the eye at the origin",
-        "// looking down -z):",
-        "//",
-        *(f"//   {line}".rstrip() for line in FORMULA.splitlines()),
-        "",
-    ])  # fmt: skip
-
-
-GENERATED = {
-    lights.CHUNK: lights.declaration,
-    materials.CHUNK: materials.declaration,
-    FORMULA_CHUNK: formula_comment,
-}
-"""Chunks written by Python, by name: included like the files, so that the declarations
-cannot drift from the tables that fill them, nor the comment from the formula's text."""
+GENERATED = {lights.CHUNK: lights.declaration, materials.CHUNK: materials.declaration}
+"""Chunks written by Python from a table, by name: included like the files, so that their
+declarations cannot drift from the code that fills them."""
 
 
 @cache

@@ -20,7 +20,7 @@ from collections.abc import Callable, Mapping
 import numpy as np
 
 from eggscene.scene import Attenuation, Light
-from eggscene.scene.light import attenuation
+from eggscene.scene.formula import attenuation
 from eggscene.shading import table
 from eggscene.shading.table import LIGHT_COUNT, Member
 

@@ -43,9 +43,9 @@ def test_the_program_has_exactly_the_keys_uniforms(gl_context, key):
 @pytest.mark.parametrize(
     ("key", "chunk", "old", "new", "uniform"),
     [
-        (ProgramKey(), "lighting", "vec3 color = m.ka * u_global_ambient;",
+        (ProgramKey(), "formula", "vec3 color = m.ka * u_global_ambient;",
          "vec3 color = u_ka;", "u_global_ambient"),
-        (ProgramKey(emission=True), "lighting", "color += m.ke;", "", "u_ke"),
+        (ProgramKey(emission=True), "formula", "color += m.ke;", "", "u_ke"),
         (ProgramKey(shading="gouraud"), "lit_vertex",
          "vec3 n = safe_normalize(u_normal_matrix * a_normal);", "vec3 n = a_normal;",
          "u_normal_matrix"),

@@ -3,6 +3,7 @@ and the argument errors; no GL (the GPU image is injected, or --no-gpu)."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 from pathlib import Path
@@ -16,6 +17,7 @@ from eggscene.config.loader import load_scene
 from eggscene.cpu import reference
 from eggscene.cpu.explain import explain
 from eggscene.cpu.formula import TERMS, UNLIT
+from eggscene.scene import Attenuation
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENE = str(ROOT / "scenes" / "two_lights.yaml")
@@ -92,7 +94,7 @@ def test_the_terms_add_up_to_the_sum_and_the_json_has_every_key(capsys, fake_gpu
         else:
             a = li["attenuation_coefficients"]
             d = li["distance"]
-            assert set(a) == {"constant", "linear", "quadratic"}
+            assert set(a) == {f.name for f in dataclasses.fields(Attenuation)}
             att = 1 / (a["constant"] + a["linear"] * d + a["quadratic"] * d * d)
             assert np.isclose(li["attenuation"], att)
         assert np.isclose(li["n_dot_l"], np.dot(lit["normal"], li["L"]))

@@ -1,6 +1,7 @@
-"""The lighting formula written once (`eggscene.scene.formula`): the format reference, the
-CPU reference's docstring, the GLSL's header and the README's block are generated from it,
-and no other copy exists. No GL here."""
+"""The lighting formula written once, atop `shading/glsl/formula.glsl` (read by
+`eggscene.scene.formula`): the format reference, the CPU reference's docstring and the
+README's block are generated from it, every program's source carries it, and no other copy
+exists. No GL here."""
 
 from __future__ import annotations
 
@@ -9,9 +10,9 @@ from pathlib import Path
 
 from eggscene.config.markdown import markdown
 from eggscene.cpu import formula as cpu_formula
-from eggscene.scene.formula import FORMULA
-from eggscene.scene.light import attenuation
-from eggscene.shading.assemble import CHUNK_DIR, FORMULA_CHUNK, formula_comment, program_sources
+from eggscene.scene import formula
+from eggscene.scene.formula import FORMULA, attenuation
+from eggscene.shading.assemble import CHUNK_DIR, program_sources
 from eggscene.shading.program import ProgramKey
 from tools import docs
 
@@ -28,18 +29,18 @@ def test_the_cpu_references_docstring_has_the_formula():
     assert INDENTED in cpu_formula.__doc__
 
 
-def test_the_glsl_header_is_generated_from_the_formula():
+def test_the_text_is_the_comment_atop_the_chunk_that_computes_it():
     header = "\n".join(f"//   {line}" for line in FORMULA.splitlines())
-    assert header in formula_comment()
-    text = (CHUNK_DIR / "lighting.glsl").read_text(encoding="utf-8")
-    assert f"\n#include <{FORMULA_CHUNK}>\n" in text
-    assert any(header in source.text for source in program_sources(ProgramKey()))
+    assert formula.CHUNK == CHUNK_DIR / "formula.glsl"
+    assert f"// FORMULA\n{header}\n// FORMULA\n" in formula.CHUNK.read_text(encoding="utf-8")
+    for key in (ProgramKey(), ProgramKey(function=("my_light.glsl", "vec3 light_term();"))):
+        assert any(header in source.text for source in program_sources(key))
 
 
-def test_no_chunk_holds_a_copy_of_the_formula():
+def test_no_other_chunk_holds_a_copy_of_the_formula():
     att_line = f"att = {attenuation()}"
-    for path in CHUNK_DIR.glob("*.glsl"):
-        assert att_line not in path.read_text(encoding="utf-8"), path.name
+    holders = [p.name for p in CHUNK_DIR.glob("*.glsl") if att_line in p.read_text("utf-8")]
+    assert holders == ["formula.glsl"]
 
 
 def test_the_readmes_block_is_the_formula():

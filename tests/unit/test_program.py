@@ -257,7 +257,7 @@ def test_includes_resolved_with_line_directives():
         "lights_pars",
         "light_uniforms",  # generated (eggscene.shading.lights)
         "lighting",
-        "formula",  # generated (the formula's text, eggscene.scene.formula)
+        "formula",  # the formula's text, att and the unlit terms
         "output_encoding",  # inside #if defined(OUTPUT_SRGB)
     }
     lines = source.text.split("\n")
@@ -314,10 +314,8 @@ def test_shipped_chunks():
 
 
 def broken_lighting() -> tuple[dict[str, str], int]:
-    text = _chunk_file("lighting").replace("vec3 color = m.ka", "vec3 color = u_nope", 1)
-    return {"lighting": text}, text.split("\n").index(
-        "    vec3 color = u_nope * u_global_ambient;"
-    ) + 1
+    text = _chunk_file("lighting").replace("vec3 color = unlit(", "vec3 color = u_nope(", 1)
+    return {"lighting": text}, text.split("\n").index("    vec3 color = u_nope(m, p, n);") + 1
 
 
 def test_compile_error_from_a_physical_line_number():
@@ -327,7 +325,7 @@ def test_compile_error_from_a_physical_line_number():
     log = f"0:{physical}(18): error: `u_nope' undeclared\n"  # Mesa, for flat_text
     message = format_compile_error(source, log)
     assert f"lighting.glsl:{fault}: 0:{physical}(18): error: `u_nope' undeclared" in message
-    assert f"> {fault} |     vec3 color = u_nope * u_global_ambient;" in message
+    assert f"> {fault} |     vec3 color = u_nope(m, p, n);" in message
     for i in range(fault - 3, fault + 4):
         assert re.search(rf"^\s+[> ] {i} \| ", message, re.M), i
 

@@ -1,8 +1,8 @@
-// shade(): the lighting formula at one point, whose text the generated chunk gives:
+// shade(): the lighting formula at one point (its text and parts: formula.glsl).
 #include <formula>
 //
 // A directional light (w = 0) has the unit vector towards it, position.xyz, as L; the spot
-// factor is lights_pars' spot_factor, the attenuation its attenuation().
+// factor is lights_pars' spot_factor, the attenuation formula.glsl's attenuation().
 //
 // The spot factor multiplies the light's ambient term too, always, as the OpenGL 1.x
 // specification writes it (section 2.14.1: att_i * spot_i * (acm*acli + ...)): a spot's own
@@ -46,10 +46,7 @@
 
 vec3 shade(vec3 p, vec3 n, Material m)  // p: eye space point; n: eye space unit normal, or 0
 {
-    vec3 color = m.ka * u_global_ambient;
-#if defined(USE_EMISSION)
-    color += m.ke;
-#endif
+    vec3 color = unlit(m, p, n);
 #if NUM_LIGHTS > 0
 #if defined(USE_SPECULAR)
 #if defined(VIEWER_INFINITE)

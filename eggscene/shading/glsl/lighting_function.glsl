@@ -9,11 +9,12 @@
 // none: a point light has cos_cutoff = -1, attenuation (1, 0, 0); a material without
 // emission has ke = 0. The student's file follows, its lines numbered as in the file.
 
+#include <formula>
 #include <light_function>
 
 vec3 shade(vec3 p, vec3 n, Material m)  // p: eye space point; n: eye space unit normal, or 0
 {
-    vec3 color = m.ke + m.ka * u_global_ambient;
+    vec3 color = unlit(m, p, n);
 #if defined(VIEWER_INFINITE)
     const vec3 v = vec3(0.0, 0.0, 1.0);  // eye space: towards a viewer at infinity
 #else

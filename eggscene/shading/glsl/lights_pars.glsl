@@ -7,21 +7,6 @@
 #if NUM_LIGHTS > 0
 #include <light_uniforms>
 
-#if defined(USE_ATTENUATION)
-// att, the formula's attenuation (its text: eggscene/scene/light.py attenuation), as the CPU
-// reference's attenuation() (eggscene/cpu/formula.py) evaluates it. The smallest denominator
-// used is MIN_ATTENUATION_DENOMINATOR (1e-6, #defined from eggscene.shading.constants): with
-// constant = 0 and the light at the surface (d = 0) the formula's att is infinite; it is
-// capped at 1e6 instead, which saturates to white. A directional light has attenuation
-// (1, 0, 0) and d = 0: att = 1, as OpenGL's w = 0.
-float attenuation(Light light, float d)  // d: the light-to-point distance, eye space
-{
-    // d * d overflows to +inf for d > ~1.8e19: the denominator is then +inf and att 0.
-    float denominator = light.constant + light.linear * d + light.quadratic * d * d;
-    return 1.0 / max(denominator, MIN_ATTENUATION_DENOMINATOR);
-}
-#endif
-
 #if defined(USE_SPOT)
 // OpenGL 1.x's spot factor: 1 for cutoff 180 (uploaded as cos = -1; the other cutoffs are
 // 0..90, cos >= 0), 0 outside the cone (-L.D < cos(cutoff)), else (-L.D)^exponent, with

@@ -68,6 +68,12 @@ class StandIn(Shape):
     name: str = ""
     resolution: int = 0
 
+    def vertex_count(self) -> int:
+        return 0  # its mesh is the test's, not budgeted
+
+    def build(self, dtype: type) -> Mesh:
+        raise AssertionError("a stand-in is drawn with the mesh its test gives, never built")
+
 
 def uv_sphere(radius: float = 5.0, stacks: int = 64, slices: int = 128) -> Mesh:
     """A UV sphere around the origin with its poles on the z axis, so that the pole (0, 0, r)

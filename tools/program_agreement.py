@@ -43,7 +43,7 @@ class Agreement:
 
     @property
     def meets_goal(self) -> bool:
-        """The issue's goal: 99 % within 1 level, none over 3."""
+        """The goal: 99 % within 1 level, none over 3."""
         return self.within_one >= 0.99 and self.worst <= 3
 
 

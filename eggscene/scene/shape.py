@@ -3,6 +3,7 @@ share. Each kind is a module of `eggscene.scene.shapes`, and its registry is tha
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, ClassVar
 
@@ -19,7 +20,7 @@ EXTENT_LIMIT = 1e30
 
 
 @dataclass(frozen=True)
-class Shape:
+class Shape(ABC):
     """What a node draws: one frozen dataclass per kind (`kind`, the name a file gives it),
     with that kind's keys as its attributes. Equal shapes share one mesh (the renderer's cache
     key), so every attribute is hashable: strings, numbers and tuples."""
@@ -28,15 +29,15 @@ class Shape:
     resizable: ClassVar[bool] = False
     """Whether the window's `+` / `-` double and halve its `resolution` (`resized`)."""
 
+    @abstractmethod
     def vertex_count(self) -> int:
         """The vertices `build` gives, at most, from the fields alone (no numpy: `check`
         budgets the scene's meshes with it, `eggscene.config.budget`)."""
-        raise NotImplementedError
 
+    @abstractmethod
     def build(self, dtype: type) -> Mesh:
         """The mesh in object space, positions and normals in `dtype` (numpy is imported
         here, not where the shape is read)."""
-        raise NotImplementedError
 
     def files(self) -> tuple[str, ...]:
         """The files it is built from, which live reload watches as it watches the scene's."""

@@ -528,14 +528,14 @@ def test_a_shared_program_gets_each_scenes_light_values(gl_context, sphere, targ
 def test_compile_error_names_the_chunk_with_numbered_lines(gl_context, sphere):
     from eggscene.shading.assemble import _chunk_file
 
-    broken = _chunk_file("lighting").replace(
+    broken = _chunk_file("formula").replace(
         "vec3 color = m.ka * u_global_ambient;", "vec3 color = m.ka * u_no_such_uniform;"
     )
     fault = broken.split("\n").index("    vec3 color = m.ka * u_no_such_uniform;") + 1
     with pytest.raises(ShaderError) as error:
-        Renderer(make_scene(), chunks={"lighting": broken}, meshes={SPHERE: sphere})
+        Renderer(make_scene(), chunks={"formula": broken}, meshes={SPHERE: sphere})
     message = str(error.value)
-    assert f"lighting.glsl:{fault}:" in message
+    assert f"formula.glsl:{fault}:" in message
     assert "u_no_such_uniform" in message
     assert f"> {fault} |     vec3 color = m.ka * u_no_such_uniform;" in message
     assert f"  {fault - 1} | " in message and f"  {fault + 1} | " in message

@@ -98,6 +98,12 @@ def test_a_shape_kind_it_has_no_loops_for_is_described_by_its_own_keys():
         radius: float = 2.0
         resolution: int = 16
 
+        def vertex_count(self) -> int:
+            return 0
+
+        def build(self, dtype: type):  # noqa: ANN202
+            raise AssertionError("only described, never built")
+
     assert shapes.describe(Sphere()) == "sphere, radius 2.0, resolution 16"
 
 

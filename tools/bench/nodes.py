@@ -71,6 +71,12 @@ def merged_scene(scene: object) -> tuple[object, dict]:
         kind: ClassVar[str] = "merged"
         count: int = 0
 
+        def vertex_count(self) -> int:
+            return 0  # drawn from the mesh given to the renderer
+
+        def build(self, dtype: type) -> Mesh:
+            raise AssertionError("the merged mesh is given to the renderer, never built")
+
     items = scene.draw_items()
     parts = []
     for item in items:

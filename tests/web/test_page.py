@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import eggscene
-from eggscene.commands.explain import to_json
+from eggscene.commands.explain import strict_json, to_json
 from eggscene.cpu import reference
 from eggscene.cpu.explain import explain
 from eggscene.web import agreement
@@ -136,7 +136,8 @@ def test_pick_gives_explain_json_numbers(tmp_path, opened, case):
     rows = [*inside[[len(inside) // 5, len(inside) // 2, -len(inside) // 5]], rim[len(rim) // 2],
             *background[:1]]  # three interior points, one near a silhouette, the background
     pixels = [(int(x), int(y)) for y, x in rows]
-    expected = [to_json(e, scene, None) for e in explain(scene, pixels, None, TIME)]
+    # as `explain --json` prints them: strict JSON, a number it cannot hold is null
+    expected = [strict_json(to_json(e, scene, None)) for e in explain(scene, pixels, None, TIME)]
     assert [e["interior"] for e in expected[:4]] == [True, True, True, False]
     for (x, y), want in zip(pixels, expected, strict=True):
         page = opened(web_browser.url(path, hud=0, t=TIME, pick=f"{x},{y}"))

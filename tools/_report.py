@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from eggscene.commands.table import fmt, table  # noqa: F401  (every tool prints with them)
+from eggscene.plotting import pyplot  # noqa: F401  (the tools' plots: _report.pyplot)
 
 PLOT_HINT = "pip install matplotlib (an eggscene dependency: reinstall it)"
 
@@ -52,16 +53,6 @@ def check_plot_available(args: argparse.Namespace, parser: argparse.ArgumentPars
     """Fail early, with the fix, when --plot is asked for without matplotlib."""
     if args.plot is not None and not have_matplotlib():
         parser.error(f"--plot needs matplotlib, which is not installed: {PLOT_HINT}")
-
-
-def pyplot() -> Any:
-    """matplotlib.pyplot on the Agg backend (no display needed)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def save_figure(fig: Any, path: str, top: float = 1.0) -> None:

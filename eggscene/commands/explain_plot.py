@@ -17,6 +17,7 @@ import numpy as np
 
 from eggscene.cpu.formula import TERMS
 from eggscene.files import write_atomically
+from eggscene.plotting import pyplot
 
 ARROW = 0.18  # world length of an arrow, per unit of distance from the eye to the point
 
@@ -55,11 +56,7 @@ def plot(image: np.ndarray, scene, explanations: Sequence, path: str,
          inputs: Sequence[str] = ()) -> None:  # fmt: skip
     """Write `image` ((H, W, 3) uint8) with each explanation's arrows to `path` (atomically,
     never over one of `inputs`)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     height, width = image.shape[:2]
     dpi = 100
     scale = max(1.0, 640 / max(width, height))  # small renders are enlarged for legibility

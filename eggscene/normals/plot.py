@@ -4,22 +4,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any, BinaryIO
+from typing import BinaryIO
 
 import numpy as np
 
 from eggscene.normals.check import Check
-
-
-def pyplot() -> Any:
-    """matplotlib.pyplot on the Agg backend (no display needed)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
+from eggscene.plotting import pyplot
 
 ERROR_RANGE = (1e-17, math.pi)
 UNDEFINED_COLOUR = "cyan"  # a NaN or zero normal

@@ -1,11 +1,16 @@
-"""`eggscene check FILE... [--strict]`: validate scenes without any GL (pyglet is never
-imported); --strict makes warnings errors."""
+"""`eggscene check FILE... [--strict]`: validate scenes without any GL in this process (pyglet
+is never imported); --strict makes warnings errors. A scene with `lighting.function` has its
+program compiled in a worker process (`eggscene.commands.check_compile`), where an offscreen
+OpenGL can be made: the student's compile errors are located in their file, as `render` says
+them."""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
+from eggscene.commands.check_compile import compile_function
 from eggscene.commands.common import add_set_argument, print_warnings, shown
 from eggscene.config.loader import load_scene, load_scene_bytes, read_stream_bytes
 from eggscene.errors import SceneError
@@ -32,6 +37,7 @@ def run(args: argparse.Namespace) -> int:
     warnings go to stderr, each file found ok to stdout."""
     status = 0
     for path in args.files:
+        raw = None
         try:
             if path == "-":  # asked for: standard input, read to its end (bounded)
                 raw = read_stream_bytes(sys.stdin.buffer, "<stdin>")
@@ -43,6 +49,9 @@ def run(args: argparse.Namespace) -> int:
             status = 1
             continue
         warnings = print_warnings(scene)
+        if scene.lighting.function and not _compiles(path, scene.lighting.function, raw, args):
+            status = 1
+            continue
         if scene.window.samples:  # valid here; the driver's own limit needs a context
             print(f"{shown(path)}: note: window.samples {scene.window.samples} is within the "
                   "format's range; the GPU's limit (GL_MAX_SAMPLES, 4 on llvmpipe) is known "
@@ -54,3 +63,16 @@ def run(args: argparse.Namespace) -> int:
         else:
             print(f"{shown(path)}: ok")
     return status
+
+
+def _compiles(path: str, function: str, raw: bytes | None, args: argparse.Namespace) -> bool:
+    """Whether the scene's program compiles with the student's function (True, after a note,
+    when it could not be compiled here); its located error on stderr when not."""
+    compiled = compile_function(path, args.overrides, None if raw is None else raw.decode())
+    if compiled.status == "error":
+        print(compiled.message, file=sys.stderr)
+        return False
+    if compiled.status != "ok":
+        print(f"{shown(path)}: note: lighting.function {os.path.basename(function)} was not "
+              f"compiled: {compiled.message}", file=sys.stderr)
+    return True

@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from eggscene.limits import child_limits
+
 TIME_LIMIT = 60.0
 """Seconds a file may take, compile and draw included (a correct one takes about 2)."""
 
@@ -34,13 +36,6 @@ class Graded:
 
     result: dict
     pictures: dict[str, dict[str, np.ndarray]]
-
-
-def _limits() -> None:  # in the child, before exec
-    import resource
-
-    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_LIMIT, MEMORY_LIMIT))
-    resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
 
 
 def grade_files(files: Sequence[str], model: str = "phong", pictures: bool = False,
@@ -63,7 +58,8 @@ def _grade_one(file: str, model: str, folder: Path | None, time_limit: float) ->
     env = {**os.environ, "PYTHONDONTWRITEBYTECODE": "1"}
     try:
         done = subprocess.run(command, capture_output=True, timeout=time_limit, env=env,
-                              preexec_fn=_limits, stdin=subprocess.DEVNULL, check=False)
+                              preexec_fn=child_limits(MEMORY_LIMIT), stdin=subprocess.DEVNULL,
+                              check=False)  # fmt: skip
     except subprocess.TimeoutExpired:
         return _failed(file, f"{file}: stopped after {time_limit:g} s (the function loops for "
                        "ever, or takes too long to compile or draw)")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -71,3 +72,20 @@ def test_python_m_eggscene_is_the_same_command():
         text=True,
     )
     assert result.returncode == 0 and result.stdout.strip().endswith("teapot.yaml: ok")
+
+
+def test_without_opengl_a_function_is_not_compiled_and_says_so_in_one_line(tmp_path: Path):
+    """No EGL vendor at all (glvnd finds none): the scene is valid, the function could not be
+    compiled here, one line says so and the status stays 0."""
+    good = ROOT / "tests" / "data" / "light_term" / "correct" / "plain.glsl"
+    env = {**os.environ, "__EGL_VENDOR_LIBRARY_FILENAMES": str(tmp_path / "none.json")}
+    result = subprocess.run(
+        [sys.executable, "-m", "eggscene", "check", "scenes/three_light_types.yaml",
+         "--set", f"lighting.function={good}"],
+        cwd=ROOT, env=env, capture_output=True, text=True, timeout=120, check=False,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    (line,) = result.stderr.splitlines()
+    assert line.startswith("scenes/three_light_types.yaml: note: lighting.function plain.glsl "
+                           "was not compiled: no offscreen OpenGL here (")
+    assert result.stdout == "scenes/three_light_types.yaml: ok\n"

@@ -69,10 +69,12 @@ def _compiles(path: str, function: str, raw: bytes | None, args: argparse.Namesp
     """Whether the scene's program compiles with the student's function (True, after a note,
     when it could not be compiled here); its located error on stderr when not."""
     compiled = compile_function(path, args.overrides, None if raw is None else raw.decode())
+    name = os.path.basename(function)
     if compiled.status == "error":
         print(compiled.message, file=sys.stderr)
-        return False
-    if compiled.status != "ok":
-        print(f"{shown(path)}: note: lighting.function {os.path.basename(function)} was not "
-              f"compiled: {compiled.message}", file=sys.stderr)
-    return True
+    elif compiled.status == "failed":
+        print(f"{shown(path)}: lighting.function {name}: {compiled.message}", file=sys.stderr)
+    elif compiled.status == "no-gl":
+        print(f"{shown(path)}: note: lighting.function {name} was not compiled: "
+              f"{compiled.message}", file=sys.stderr)
+    return compiled.status in ("ok", "no-gl")

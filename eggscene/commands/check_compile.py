@@ -27,8 +27,10 @@ OUTPUT_LIMIT = 1 << 20
 
 @dataclass(frozen=True)
 class Compiled:
-    """What compiling said: `status` is "ok", "error" (`message` the located error, as
-    `render` reports it) or "not compiled" (`message` why: no OpenGL here, stopped, crashed)."""
+    """What compiling said: `status` is "ok"; "error" (`message` the located error, as
+    `render` reports it); "failed" (`message` why the compiler did not finish: stopped at
+    the time limit, crashed or out of memory: the file cannot be drawn either); or "no-gl"
+    (`message` why no offscreen OpenGL could be made here: not compiled)."""
 
     status: str
     message: str = ""
@@ -45,15 +47,16 @@ def compile_function(path: str, overrides: Sequence[str], text: str | None = Non
                               timeout=time_limit, preexec_fn=child_limits(MEMORY_LIMIT),
                               check=False)  # fmt: skip
     except subprocess.TimeoutExpired:
-        return Compiled("not compiled", f"stopped after {time_limit:g} s (the file takes too "
-                        "long to compile)")
+        return Compiled("failed", f"stopped after {time_limit:g} s (the file takes too long to "
+                        "compile)")
     try:
         answer = json.loads(done.stdout[:OUTPUT_LIMIT])
         return Compiled(str(answer["status"]), str(answer["message"]))
     except (ValueError, KeyError, TypeError):
         last = done.stderr.decode("utf-8", "replace").strip().splitlines()[-1:] or [""]
-        return Compiled("not compiled", f"the compiling process failed (status "
-                        f"{done.returncode}; the driver crashed on it?) {last[0]}".strip())
+        return Compiled("failed", f"the compiling process failed (status {done.returncode}: "
+                        f"the driver crashed on it, or it needed more than {MEMORY_LIMIT >> 30} "
+                        f"GB) {last[0]}".strip())
 
 
 def _compile(request: dict) -> Compiled:
@@ -75,7 +78,7 @@ def _compile(request: dict) -> Compiled:
     try:
         headless.ensure_context()
     except headless.HeadlessUnavailable as error:
-        return Compiled("not compiled", f"no offscreen OpenGL here ({error})")
+        return Compiled("no-gl", f"no offscreen OpenGL here ({error})")
     from eggscene.gl.program import LitProgram
     from eggscene.shading.program import ProgramKey, ShaderError
 

@@ -36,6 +36,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--autograder", metavar="DIR",
                         help="write a Gradescope autograder (setup.sh, run_autograder) into "
                         "DIR and exit")
+    parser.add_argument("--inside", metavar="DIR",
+                        help="grade only files that are in DIR once links are followed (the "
+                        "autograder's submission folder); any other is reported, not read")
     parser.add_argument("--time-limit", type=float, default=TIME_LIMIT, metavar="S",
                         help=f"seconds each file may take (default {TIME_LIMIT:g})")
 
@@ -69,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     results, pictures = [], {}
     for graded in grade_files(args.files, args.model, pictures=bool(args.report),
-                              time_limit=args.time_limit):
+                              time_limit=args.time_limit, inside=args.inside):
         results.append(graded.result)
         pictures[graded.result["file"]] = graded.pictures
         if not args.json:

@@ -71,8 +71,9 @@ if [ ${{#files[@]}} -eq 0 ]; then
         > "$root/results/results.json"
     exit 0
 fi
+# --inside: a .glsl that is a link to a file outside the submission is not graded
 "$python" -m eggscene grade --model {model} --gradescope "$root/results/results.json" \\
-    "${{files[@]}}"
+    --inside "$root/submission" "${{files[@]}}"
 status=$?
 # 1 is a graded submission with mistakes; anything else is the grader's own failure
 [ $status -le 1 ] || exit $status

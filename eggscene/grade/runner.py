@@ -39,11 +39,26 @@ class Graded:
 
 
 def grade_files(files: Sequence[str], model: str = "phong", pictures: bool = False,
-                time_limit: float = TIME_LIMIT) -> Iterator[Graded]:
-    """Grade each of `files` in a worker of its own; yields as each one ends."""
+                time_limit: float = TIME_LIMIT, inside: str | None = None) -> Iterator[Graded]:
+    """Grade each of `files` in a worker of its own; yields as each one ends. With `inside`
+    (a folder: the submission), a file that is not in it once its links are followed is not
+    read: a student's symlink to a file of the autograder's (a model answer) grades nothing."""
     for file in files:
+        outside = _outside(file, inside) if inside is not None else None
+        if outside is not None:
+            yield _failed(file, outside)
+            continue
         with tempfile.TemporaryDirectory(prefix="eggscene-grade-") as folder:
             yield _grade_one(file, model, Path(folder) if pictures else None, time_limit)
+
+
+def _outside(file: str, folder: str) -> str | None:
+    """Why `file` is not a file of `folder` itself (its real path elsewhere), else None."""
+    real, within = os.path.realpath(file), os.path.realpath(folder)
+    if os.path.dirname(real) == within:
+        return None
+    return (f"{file}: not graded: it is {real}, outside the submission's folder {within} (a "
+            "link to another file)")
 
 
 def _failed(file: str, reason: str) -> Graded:
@@ -69,7 +84,9 @@ def _grade_one(file: str, model: str, folder: Path | None, time_limit: float) ->
         else:
             reason = f"the grader's process failed (status {done.returncode})"
         last = done.stderr.decode("utf-8", "replace").strip().splitlines()[-1:] or [""]
-        return _failed(file, f"{file}: {reason} (the driver crashed on it?) {last[0]}".strip())
+        # past RLIMIT_AS, malloc fails in the driver, which then segfaults or aborts
+        why = f"the driver crashed on it, or it needed more than {MEMORY_LIMIT >> 30} GB"
+        return _failed(file, f"{file}: {reason} ({why}) {last[0]}".strip())
     try:
         result = json.loads(done.stdout[:OUTPUT_LIMIT])
     except ValueError:

@@ -85,5 +85,5 @@ def test_flat_shading_compiles_the_geometry_stage_with_the_function(gl_context, 
 def test_a_compile_over_the_time_limit_is_not_compiled_and_says_so(folder):
     compiled = compile_function(str(folder / "scene.yaml"),
                                 ["lighting.function=good.glsl"], time_limit=0.01)
-    assert compiled.status == "not compiled"
+    assert compiled.status == "failed"
     assert compiled.message.startswith("stopped after 0.01 s")

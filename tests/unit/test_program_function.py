@@ -121,3 +121,25 @@ def test_the_web_page_refuses_a_scene_with_a_function(tmp_path: Path, capsys) ->
     assert main(["export", str(tmp_path / "s.yaml"), "-o", str(tmp_path / "p.html")]) == 1
     assert "cannot draw lighting.function" in capsys.readouterr().err
     assert not (tmp_path / "p.html").exists()
+
+
+def test_a_path_out_of_the_scenes_folder_is_read_as_any_other(tmp_path: Path) -> None:
+    """`../shared/mine.glsl` and an absolute path are the author's own files (a scene is not a
+    student's input: `grade` takes the .glsl files alone); each is read through the one
+    bounded, regular-file-only reader."""
+    (tmp_path / "shared").mkdir()
+    (tmp_path / "shared" / "mine.glsl").write_text(TERM)
+    (tmp_path / "scene").mkdir()
+    scene = load_scene_text(YAML % "../shared/mine.glsl", source=tmp_path / "scene" / "s.yaml")
+    assert scene.lighting.function == str(tmp_path / "shared" / "mine.glsl")
+    assert scene.lighting.function_source == TERM
+
+
+@pytest.mark.parametrize(("path", "says"), [
+    ("/dev/zero", r"lighting\.function: is a character device, not a GLSL file"),
+    ("/proc/self/environ", r"lighting\.function: environ:1: no function vec3 light_term"),
+])
+def test_a_device_or_a_system_file_is_a_located_error(tmp_path: Path, path: str, says) -> None:
+    with pytest.raises(SceneError, match=says) as raised:
+        load_scene_text(YAML % path, source=tmp_path / "s.yaml")
+    assert "PATH=" not in str(raised.value)  # nothing of the file's text is shown

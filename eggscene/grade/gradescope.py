@@ -5,6 +5,7 @@ ready autograder (`setup.sh`, `run_autograder`) as its specification describes t
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from importlib import metadata
 
@@ -17,7 +18,8 @@ def results(graded: Sequence[dict]) -> dict:
     as the output), and an `output` naming the files that do not compile."""
     tests, outputs = [], []
     for result in graded:
-        prefix = f"{result['file']}: " if len(graded) > 1 else ""
+        # the file's name, not its path: the student sees /autograder/submission/ as noise
+        prefix = f"{os.path.basename(result['file'])}: " if len(graded) > 1 else ""
         if result["error"]:
             outputs.append(result["error"])
         found: dict[str, list[str]] = {}
@@ -46,14 +48,36 @@ def results(graded: Sequence[dict]) -> dict:
 
 
 SETUP = """#!/usr/bin/env bash
-# Gradescope runs this once, as root, when it builds the autograder's image.
+# Gradescope runs this once, as root, when it builds the autograder's image (Ubuntu 22.04 or
+# later; the zip's files are in /autograder/source). EGGSCENE_AUTOGRADER_ROOT replaces
+# /autograder (for testing this script elsewhere).
 set -euo pipefail
+root="${{EGGSCENE_AUTOGRADER_ROOT:-/autograder}}"
+export DEBIAN_FRONTEND=noninteractive
 apt-get update
+# Mesa's EGL and llvmpipe: OpenGL 3.3 with no GPU and no display
 apt-get install -y --no-install-recommends python3 python3-venv python3-pip \\
     libegl1 libegl-mesa0 libgl1-mesa-dri libgles2 libgl1
-python3 -m venv /autograder/venv
-/autograder/venv/bin/pip install --upgrade pip
-/autograder/venv/bin/pip install "eggscene=={version}"
+# eggscene needs Python 3.11: Ubuntu 24.04's python3 is 3.12, 22.04's is 3.10 beside python3.11
+python=python3
+if ! python3 -c 'import sys; sys.exit(sys.version_info < (3, 11))'; then
+    python=python3.11
+    apt-get install -y --no-install-recommends python3.11 python3.11-venv || {{
+        echo "setup.sh: eggscene needs Python 3.11 or later: choose Ubuntu 22.04 or later" \\
+            "as the autograder's base image" >&2
+        exit 1
+    }}
+fi
+"$python" -m venv "$root/venv"
+"$root/venv/bin/pip" install --upgrade pip
+# a wheel put in the zip beside this script (before a release on PyPI) wins
+shopt -s nullglob
+wheels=("$root"/source/eggscene-*.whl)
+if [ ${{#wheels[@]}} -gt 0 ]; then
+    "$root/venv/bin/pip" install "${{wheels[-1]}}"
+else
+    "$root/venv/bin/pip" install "eggscene=={version}"
+fi
 """
 
 RUN = """#!/usr/bin/env bash

@@ -99,8 +99,7 @@ def test_the_autograder_grades_a_fake_autograder_tree(tmp_path, capsys):
     source = tmp_path / "source"
     assert main(["grade", "--autograder", str(source)]) == 0
     assert os.access(source / "run_autograder", os.X_OK)
-    setup = (source / "setup.sh").read_text()
-    assert "apt-get install" in setup and "libegl-mesa0" in setup and "pip install" in setup
+    # what setup.sh installs: tests/gl/test_grade_autograder.py runs it on stubs
     root = tmp_path / "autograder"
     (root / "submission").mkdir(parents=True)
     shutil.copy(AMBIENT, root / "submission" / "light.glsl")

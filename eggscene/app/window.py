@@ -44,6 +44,15 @@ from eggscene.gl.labels import Backing, LabelLines, TextBox
 from eggscene.gl.overlays import Overlays
 from eggscene.gl.renderer import Renderer
 from eggscene.scene import Scene, Shape
+from eggscene.shading.diagnostics import brief_compile_error
+from eggscene.shading.program import ShaderError
+
+
+def _why(error: Exception) -> str:
+    """Why a reloaded scene cannot draw, for its message: a shader's error says it already
+    (`my_light.glsl:4: ...`); any other with its type, which is part of what it says."""
+    return str(error) if isinstance(error, ShaderError) else f"{type(error).__name__}: {error}"
+
 
 MOUSE_BUTTONS = ((mouse.LEFT, "left"), (mouse.MIDDLE, "middle"), (mouse.RIGHT, "right"))
 KEY_ACTIONS = {getattr(key, name): action for name, action in ACTIONS.items()}
@@ -180,7 +189,7 @@ class SceneWindow(pyglet.window.Window):
             self.renderer.set_scene(scene, built)
         except Exception as error:  # a shader or a mesh that fails must not end the app
             self.renderer.set_scene(old)
-            self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")
+            self._failed(self.reloader.reject(_why(error)), "cannot draw")
             return
         self._previous, self._fresh = self.controls, True
         self._set_controls(self.controls.reloaded(scene))
@@ -198,7 +207,9 @@ class SceneWindow(pyglet.window.Window):
     def _failed(self, failure: Failed, what: str) -> None:
         print(f"{self.path} {what}; still showing the last good scene:\n{failure}",
               file=self.err, flush=True)  # fmt: skip
-        self._set_errors(f"The scene {what}; showing the last good one:\n{failure}")
+        # the box shows the compiler's first messages only: all of them would fill the window
+        self._set_errors(f"The scene {what}; showing the last good one:\n"
+                         f"{brief_compile_error(str(failure), errors=1)}")
 
     def _set_live(self, live: Live) -> None:
         """Draw the file's scene with the keys' changes `live` from now on; a change that does
@@ -329,7 +340,7 @@ class SceneWindow(pyglet.window.Window):
             # The reloaded scene loaded but does not draw: back to the last one that did.
             self.renderer.set_scene(self._previous.scene)
             self._set_controls(self._previous)
-            self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")
+            self._failed(self.reloader.reject(_why(error)), "cannot draw")
             self._draw_scene()
         self._fresh = False
         if self._screenshot == "bare":  # before any overlay or text: the picture alone

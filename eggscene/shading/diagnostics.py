@@ -129,3 +129,34 @@ def format_compile_error(source: ShaderSource, log: str, context: int = 3) -> st
             mark = ">" if i == line else " "
             blocks.append(f"  {mark} {i:>{width}} | {lines[i - 1]}")
     return "\n".join(blocks)
+
+
+_CONTEXT_LINE = re.compile(r"^  [> ] +\d+ \| ")
+# Mesa's `0:294(23): ` after the chunk's line: a place in the assembled stage, not in the file
+_DRIVER_PLACE = re.compile(r"^(\S+:\d+: )\d+:\d+\(\d+\): ")
+
+
+def brief_compile_error(text: str, errors: int = 2) -> str:
+    """`format_compile_error`'s text (or a text holding it) cut to what a window's box can
+    show: the lines before the log, its first `errors` messages each with its marked line
+    only, then how many more there are. The driver repeats one mistake in many messages
+    (`dot(vec3, error)`, each candidate...), which would fill the window."""
+    out, shown, more = [], 0, 0
+    in_log = keep_mark = False
+    for line in text.split("\n"):
+        if not in_log:
+            out.append(line)
+            in_log = "GLSL compile error in the " in line
+        elif _CONTEXT_LINE.match(line):
+            if keep_mark and line.startswith("  >"):
+                out.append(line)
+        elif shown < errors:
+            shown += 1
+            keep_mark = True
+            out.append(_DRIVER_PLACE.sub(r"\1", line))
+        else:
+            more += 1
+            keep_mark = False
+    if more:
+        out.append(f"({more} more from the compiler: see the terminal)")
+    return "\n".join(out)

@@ -11,7 +11,7 @@ from eggscene.errors import SceneError
 from eggscene.scene import Egg, Light, Lighting, Material, Node, Scene
 from eggscene.shading import lights, materials
 from eggscene.shading.assemble import program_sources
-from eggscene.shading.diagnostics import format_compile_error
+from eggscene.shading.diagnostics import brief_compile_error, format_compile_error
 from eggscene.shading.program import FUNCTION_CHUNK, USER_FUNCTION, ProgramKey, ShaderError
 
 TERM = "vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)\n{\n" \
@@ -53,6 +53,23 @@ def test_a_compile_error_is_located_in_the_students_file() -> None:
     message = format_compile_error(source, f"0:{physical}(5): error: `x' undeclared")
     assert f"my_light.glsl:3: 0:{physical}(5): error" in message
     assert ">  3 |     return m.kd;" in message.replace("> 3", ">  3")
+
+
+def test_the_windows_brief_error_keeps_the_first_messages_with_their_marked_line() -> None:
+    key = ProgramKey(num_lights=1, function=("my_light.glsl", TERM))
+    source = next(s for s in program_sources(key) if s.stage == "fragment")
+    physical = source.origins.index((FUNCTION_CHUNK, 3)) + 1
+    log = "\n".join(f"0:{physical}({c}): error: message {c}" for c in (5, 9, 12))
+    full = "scene.yaml: " + format_compile_error(source, log)
+    assert brief_compile_error(full, errors=1).split("\n") == [
+        "scene.yaml: GLSL compile error in the fragment stage:",
+        "my_light.glsl:3: error: message 5",  # the assembled stage's 0:N(5) left out
+        "  > 3 |     return m.kd;",
+        "(2 more from the compiler: see the terminal)",
+    ]
+    assert brief_compile_error(full, errors=3).count("  > 3 |") == 3
+    assert brief_compile_error("scene.yaml:3:5: lights[0].colr: unknown key") == \
+        "scene.yaml:3:5: lights[0].colr: unknown key"  # not a compile error: as it is
 
 
 @pytest.mark.parametrize("text", ["#version 330 core\n" + TERM, "#include <lighting>\n" + TERM])

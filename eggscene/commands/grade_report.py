@@ -1,7 +1,8 @@
 """`eggscene grade --report DIR`: one self-contained HTML page per graded file (its pictures
 inlined as PNG), for each finding the student's picture of the scene where it shows, the
-reference's, their difference (x4) and the exercise's Fig. 2 at the finding's pixel
-(`explain_plot`, with the optional matplotlib); and an index page."""
+reference's, their difference (x4), NVIDIA's FLIP error map of the two (with the optional
+`flip-evaluator`, the `flip` extra) and the exercise's Fig. 2 at the finding's pixel
+(`explain_plot`); and an index page."""
 
 from __future__ import annotations
 
@@ -49,6 +50,21 @@ def _figure_2(student: np.ndarray, scene_name: str, model: str, pixel: Sequence[
     return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
 
 
+def _flip(student: np.ndarray, reference: np.ndarray) -> tuple[np.ndarray, float] | None:
+    """NVIDIA's FLIP of the student's picture against the reference's: its error map in the
+    magma colours, (H, W, 3) uint8, and its mean (0: alike, 1: as different as can be seen);
+    None without flip-evaluator. What a viewer sees differ, where `difference` shows levels."""
+    try:
+        import flip_evaluator
+    except ImportError:
+        return None
+    # the pictures are display values, as the exercise writes them: FLIP's sRGB LDR input
+    error_map, mean, _ = flip_evaluator.evaluate(
+        reference[..., :3].astype(np.float32) / 255, student[..., :3].astype(np.float32) / 255,
+        "LDR")  # fmt: skip
+    return np.clip(np.asarray(error_map) * 255 + 0.5, 0, 255).astype(np.uint8), float(mean)
+
+
 _STYLE = """body{font:15px/1.4 system-ui,sans-serif;margin:2em;background:#fafafa;color:#222}
 h1{font-size:1.4em}.finding{margin:1.5em 0;padding:1em;background:#fff;border:1px solid #ddd}
 .pictures{display:flex;gap:1em;flex-wrap:wrap}figure{margin:0;text-align:center}
@@ -83,15 +99,21 @@ def page(result: dict, pictures: Mapping[str, Mapping[str, np.ndarray]], model: 
             figures = [("the student's", marked[0]), ("the reference's", marked[1]),
                        (f"difference x{DIFFERENCE_GAIN}", _mark(np.clip(diff, 0, 255)
                                                                .astype(np.uint8), x, y))]
+            flip = _flip(student, reference)
+            if flip is not None:
+                figures.append((f"FLIP {flip[1]:.3f} (NVIDIA; 0 alike)", _mark(flip[0], x, y)))
             out.append("<div class=pictures>")
             out += [f"<figure><img src='{_png(im)}' alt='{html.escape(what)}'><figcaption>"
                     f"{html.escape(what)}</figcaption></figure>" for what, im in figures]
+            if flip is None:
+                out.append("<p>(FLIP's error map needs NVIDIA's flip-evaluator: pip install "
+                           "'eggscene[flip]')</p>")
             fig2 = _figure_2(student, f["scene"], model, (x, y))
             if fig2 is not None:
                 out.append(f"<figure class=fig2><img src='{fig2}' alt='Fig. 2'><figcaption>"
                            "Fig. 2 at the pixel: N, V, L and R (or H)</figcaption></figure>")
             else:
-                out.append("<p>(Fig. 2 needs matplotlib: pip install 'eggscene[plot]')</p>")
+                out.append("<p>(Fig. 2 needs matplotlib: pip install matplotlib)</p>")
             out.append("</div>")
         out.append("</div>")
     return "\n".join(out)

@@ -100,6 +100,11 @@ def mesh_files(scene: Scene) -> list[str]:
     return sorted({file for s in shapes for file in s.files()} | {*scene.lighting.files()})
 
 
+class Refused(Exception):
+    """Raised by a reloader's `prepare`: the scene is not to be drawn, for the reason given
+    (the file's problem, shown as it is)."""
+
+
 @dataclass(frozen=True)
 class Reloaded:
     """The file loaded: draw `scene` from now on; `meshes`, built in the thread by `prepare`,
@@ -195,6 +200,8 @@ class SceneReloader:
             return Reloaded(scene)
         try:
             return Reloaded(scene, self._prepare(scene))
+        except Refused as error:  # `prepare` says why itself (a function that cannot compile)
+            return (Problem(str(self.path), None, None, "", str(error)),)
         except Exception as error:  # a mesh that cannot be built: the file's problem
             return (Problem(str(self.path), None, None, "", f"cannot build its meshes: "
                             f"{type(error).__name__}: {error}"),)  # fmt: skip

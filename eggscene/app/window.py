@@ -35,11 +35,19 @@ from eggscene.app.controllers import SceneControls
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, SHIFT_ACTIONS, InputMap
 from eggscene.app.live import Live
 from eggscene.app.pick_session import PickSession
-from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader, build_meshes
+from eggscene.app.reload import (
+    Failed,
+    FileWatcher,
+    Refused,
+    Reloaded,
+    SceneReloader,
+    build_meshes,
+)
 from eggscene.app.screenshot import save_screenshot
 from eggscene.app.screenshot import screenshot_path as screenshot_path  # the old name, kept
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl import screen
+from eggscene.gl.compile_check import compile_function
 from eggscene.gl.labels import Backing, LabelLines, TextBox
 from eggscene.gl.overlays import Overlays
 from eggscene.gl.renderer import Renderer
@@ -114,8 +122,9 @@ class SceneWindow(pyglet.window.Window):
         self.overlays = Overlays()
         # Watched, loaded and its meshes built in a thread: neither a huge file nor a costly
         # formula may stop the frames (the keys' resolution included, read when it builds).
+        self._vetted = scene.lighting.function_source  # the student's text known to compile
         self.reloader = SceneReloader(path, scene, overrides, watcher=watcher, background=True,
-                                      prepare=lambda s: build_meshes(self.live.apply(s)))
+                                      prepare=self._prepare)
 
         self._set_controls(SceneControls.from_scene(scene))
         self.time = 0.0  # animation clock, seconds; stands still while paused
@@ -167,6 +176,22 @@ class SceneWindow(pyglet.window.Window):
     @show_hud.setter
     def show_hud(self, shown: bool) -> None:
         self._set_view(hud="full" if shown else "off")
+
+    def _prepare(self, scene: Scene) -> dict[Shape, Mesh]:
+        """In the reload thread: a student's function whose text changed is compiled first in
+        a worker process (`check`'s, with its time and memory limits), so that a file that
+        does not compile, or would take minutes or all the memory to, never reaches the UI
+        thread's compiler and the frames keep coming meanwhile; then the meshes are built."""
+        source = scene.lighting.function_source
+        if scene.lighting.function and source != self._vetted:
+            compiled = compile_function(str(self.path), self._overrides)
+            if compiled.status == "error":
+                raise Refused(compiled.message)
+            if compiled.status == "failed":
+                raise Refused(f"lighting.function {Path(scene.lighting.function).name}: "
+                              f"{compiled.message}")
+            self._vetted = source  # "no-gl": no EGL beside this display, compiled here
+        return build_meshes(self.live.apply(scene))
 
     def _set_controls(self, controls: SceneControls) -> None:
         self.controls = controls

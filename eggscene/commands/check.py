@@ -1,6 +1,6 @@
 """`eggscene check FILE... [--strict]`: validate scenes without any GL in this process (pyglet
 is never imported); --strict makes warnings errors. A scene with `lighting.function` has its
-program compiled in a worker process (`eggscene.commands.check_compile`), where an offscreen
+program compiled in a worker process (`eggscene.gl.compile_check`), where an offscreen
 OpenGL can be made: the student's compile errors are located in their file, as `render` says
 them."""
 
@@ -10,10 +10,10 @@ import argparse
 import os
 import sys
 
-from eggscene.commands.check_compile import compile_function
 from eggscene.commands.common import add_set_argument, print_warnings, shown
 from eggscene.config.loader import load_scene, load_scene_bytes, read_stream_bytes
 from eggscene.errors import SceneError
+from eggscene.gl.compile_check import compile_function
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from eggscene.commands.check_compile import compile_function
+from eggscene.gl.compile_check import compile_function
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENE = ROOT / "scenes" / "three_light_types.yaml"

@@ -1,8 +1,9 @@
 """The window's live reload of the student's function (`lighting.function`), on Xvfb: the
 .glsl file is watched beside the scene; a broken one keeps the last good program drawing (a
 drag still moves the light on screen) and shows its compile error located in the student's
-file; the fixed file's program takes effect. The window, its fixtures and the picture helpers
-are test_app_xvfb's."""
+file; the fixed file's program takes effect; a macro bomb is refused by the reload thread's
+compiling worker while the frames keep coming. The window, its fixtures and the picture
+helpers are test_app_xvfb's."""
 
 from __future__ import annotations
 
@@ -88,3 +89,38 @@ def test_a_broken_function_keeps_the_last_good_program_until_fixed(
     assert (green[lit][:, [0, 2]] == 0).all(), "no red or blue anywhere: the new program draws"
     assert app.stderr().count(FAILED) == 1
     app.alive()
+
+
+# each level doubles the text: 2^27 copies of (x + x) from 800 bytes; compiled in this
+# process it takes more than 12 GB (measured), in the reload thread's worker 3 GB at most
+BOMB = "#define A0(x) (x + x)\n" + "".join(
+    f"#define A{k}(x) A{k - 1}(A{k - 1}(x))\n" for k in range(1, 27)
+) + HEAD + "    return m.kd * A26(1.0);\n}\n"
+
+
+def test_a_function_that_would_take_all_the_memory_is_refused_by_the_worker(
+    start_app: Callable[..., App], scene_copy: Path
+):
+    """The reload thread compiles a changed function in a worker with check's limits first:
+    the window never compiles the macro bomb, keeps drawing, and says why it refused it."""
+    function = scene_copy.with_name("my_light.glsl")
+    shutil.copy(REFERENCE, function)
+    app = start_app("lighting.function=my_light.glsl")
+    before = app.wait_for(lambda image: True, "a steady picture")
+    _put(function, BOMB)
+    app.drag(1, 120, 0)  # while the worker compiles: the frames keep coming
+    app.wait_for(lambda image: not np.array_equal(image[..., BLUE], before[..., BLUE]),
+                 "the drag while the function is vetted", timeout=10, settled=False)
+    app.wait_for(lambda image: app.stderr().count(FAILED) == 1 and _error_pixels(image) > 50,
+                 "the refused function's message", timeout=60)  # fmt: skip
+    app.alive()
+    err = app.stderr()
+    assert "lighting.function my_light.glsl: the compiling process failed" in err, err
+    assert "or it needed more than 3 GB" in err
+    # the last good program still draws, the blue light where the drag left it: above the
+    # message's box the red channel (the yellow light's picture) is as it was
+    shown = app.grab()
+    box = _error_top(shown) - BOX_ABOVE_TEXT
+    assert box > SIZE // 3, "the message covers most of the window"
+    assert np.array_equal(shown[:box, ..., 0], before[:box, ..., 0])
+    assert not np.array_equal(shown[:box, ..., BLUE], before[:box, ..., BLUE])

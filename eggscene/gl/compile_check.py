@@ -1,9 +1,13 @@
-"""`eggscene check` compiling a scene's student function (`lighting.function`): the scene's lit
-program, as `render` builds it, compiled in a process of its own
-(`python -m eggscene.commands.check_compile`), so that `check` itself never loads pyglet or
-numpy, and a file that takes minutes to compile (a macro that expands exponentially) is
-stopped after `COMPILE_LIMIT` seconds. Without an offscreen OpenGL (no EGL) the file is not
-compiled, and `check` says so in one line."""
+"""A scene's student function (`lighting.function`) compiled before it is trusted: the scene's
+lit program, as `render` builds it, compiled in a process of its own
+(`python -m eggscene.gl.compile_check`), so that a file that takes minutes to compile, or all
+the memory (a macro that expands exponentially), is stopped at `COMPILE_LIMIT` seconds or
+`MEMORY_LIMIT` bytes and the caller goes on. `eggscene check` uses it (and so never loads
+pyglet or numpy itself), and so does the window's reload thread, before the UI thread compiles
+a changed function. Without an offscreen OpenGL (no EGL) nothing is compiled, and the caller
+is told so.
+
+This module imports no GL at module level (the worker does, when it runs)."""
 
 from __future__ import annotations
 
@@ -41,7 +45,7 @@ def compile_function(path: str, overrides: Sequence[str], text: str | None = Non
     """Compile the lit program of the scene at `path` (with `--set` `overrides`; `text`: the
     scene's YAML when it came on standard input) in a worker process."""
     request = json.dumps({"path": path, "overrides": list(overrides), "text": text})
-    command = [sys.executable, "-m", "eggscene.commands.check_compile"]
+    command = [sys.executable, "-m", "eggscene.gl.compile_check"]
     try:
         done = subprocess.run(command, input=request.encode("utf-8"), capture_output=True,
                               timeout=time_limit, preexec_fn=child_limits(MEMORY_LIMIT),
@@ -72,13 +76,14 @@ def _compile(request: dict) -> Compiled:
             scene = load_scene(request["path"], request["overrides"])
     except SceneError as error:  # the file changed since check loaded it
         return Compiled("error", str(error))
-    from eggscene.commands.common import is_shader_exception, one_line
     from eggscene.gl import headless
 
     try:
         headless.ensure_context()
     except headless.HeadlessUnavailable as error:
         return Compiled("no-gl", f"no offscreen OpenGL here ({error})")
+    from pyglet.graphics.shader import ShaderException
+
     from eggscene.gl.program import LitProgram
     from eggscene.shading.program import ProgramKey, ShaderError
 
@@ -86,10 +91,8 @@ def _compile(request: dict) -> Compiled:
         LitProgram.compile(ProgramKey.for_scene(scene)).delete()
     except ShaderError as error:
         return Compiled("error", str(error))
-    except BaseException as error:  # pyglet's ShaderException is a BaseException
-        if not is_shader_exception(error):
-            raise
-        return Compiled("error", f"the driver refused the shader: {one_line(error)}")
+    except ShaderException as error:  # a BaseException: LitProgram turns the known ones
+        return Compiled("error", f"the driver refused the shader: {error}")
     return Compiled("ok")
 
 

@@ -19,9 +19,9 @@ TOOLS = ROOT / "tools"
 
 FACADE = "__init__"
 LAYERS = (
-    "errors", "options", "files", "resources", "expression", "geometry", "scene", "config",
-    "shading", "cpu", "normals", "export", "gl", "web", "grade", "app", "commands", FACADE,
-    "cli", "__main__",
+    "errors", "options", "files", "limits", "resources", "expression", "geometry", "scene",
+    "config", "shading", "cpu", "normals", "export", "gl", "web", "grade", "app", "commands",
+    FACADE, "cli", "__main__",
 )  # fmt: skip
 """eggscene's layers, lowest first: a sub-package (`eggscene/scene/`) or a top-level module
 (`eggscene/errors.py`); each imports only those before it. The package's own `__init__` (the

@@ -76,7 +76,8 @@ def function_problem(name: str, text: str) -> str | None:
     forbidden = _FORBIDDEN.search(text)
     if forbidden is not None:
         line = text.count("\n", 0, forbidden.start()) + 1
-        return f"{name}:{line}: {forbidden.group(1)} is not allowed: the file holds light_term only"
+        directive = re.sub(r"#\s+", "#", forbidden.group(1))  # `#  include` named `#include`
+        return f"{name}:{line}: {directive} is not allowed: the file holds light_term only"
     if _SIGNATURE.search(text) is None:
         return f"{name}:1: no function {SIGNATURE}"
     return None

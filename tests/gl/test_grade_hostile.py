@@ -88,7 +88,7 @@ def test_hostile_files_are_stopped_with_their_reason_and_the_others_graded(tmp_p
 @pytest.mark.parametrize(("lines", "says"), [
     # the only directive that could read a file: refused before any GL, at its line
     (["#include \"/etc/passwd\""], r"^x\.glsl:3: #include is not allowed"),
-    (["  #  include </etc/passwd>"], r"^x\.glsl:3: #  include is not allowed"),
+    (["  #  include </etc/passwd>"], r"^x\.glsl:3: #include is not allowed"),
     # ARB_shading_language_include would bring #include back: the compiler refuses it after
     # the first declaration, which a function's file always is
     (["#extension GL_ARB_shading_language_include : require"],

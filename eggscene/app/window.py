@@ -35,15 +35,32 @@ from eggscene.app.controllers import SceneControls
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, SHIFT_ACTIONS, InputMap
 from eggscene.app.live import Live
 from eggscene.app.pick_session import PickSession
-from eggscene.app.reload import Failed, FileWatcher, Reloaded, SceneReloader, build_meshes
+from eggscene.app.reload import (
+    Failed,
+    FileWatcher,
+    Refused,
+    Reloaded,
+    SceneReloader,
+    build_meshes,
+)
 from eggscene.app.screenshot import save_screenshot
 from eggscene.app.screenshot import screenshot_path as screenshot_path  # the old name, kept
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl import screen
+from eggscene.gl.compile_check import compile_function
 from eggscene.gl.labels import Backing, LabelLines, TextBox
 from eggscene.gl.overlays import Overlays
 from eggscene.gl.renderer import Renderer
 from eggscene.scene import Scene, Shape
+from eggscene.shading.diagnostics import brief_compile_error
+from eggscene.shading.program import ShaderError
+
+
+def _why(error: Exception) -> str:
+    """Why a reloaded scene cannot draw, for its message: a shader's error says it already
+    (`my_light.glsl:4: ...`); any other with its type, which is part of what it says."""
+    return str(error) if isinstance(error, ShaderError) else f"{type(error).__name__}: {error}"
+
 
 MOUSE_BUTTONS = ((mouse.LEFT, "left"), (mouse.MIDDLE, "middle"), (mouse.RIGHT, "right"))
 KEY_ACTIONS = {getattr(key, name): action for name, action in ACTIONS.items()}
@@ -105,8 +122,9 @@ class SceneWindow(pyglet.window.Window):
         self.overlays = Overlays()
         # Watched, loaded and its meshes built in a thread: neither a huge file nor a costly
         # formula may stop the frames (the keys' resolution included, read when it builds).
+        self._vetted = scene.lighting.function_source  # the student's text known to compile
         self.reloader = SceneReloader(path, scene, overrides, watcher=watcher, background=True,
-                                      prepare=lambda s: build_meshes(self.live.apply(s)))
+                                      prepare=self._prepare)
 
         self._set_controls(SceneControls.from_scene(scene))
         self.time = 0.0  # animation clock, seconds; stands still while paused
@@ -159,6 +177,22 @@ class SceneWindow(pyglet.window.Window):
     def show_hud(self, shown: bool) -> None:
         self._set_view(hud="full" if shown else "off")
 
+    def _prepare(self, scene: Scene) -> dict[Shape, Mesh]:
+        """In the reload thread: a student's function whose text changed is compiled first in
+        a worker process (`check`'s, with its time and memory limits), so that a file that
+        does not compile, or would take minutes or all the memory to, never reaches the UI
+        thread's compiler and the frames keep coming meanwhile; then the meshes are built."""
+        source = scene.lighting.function_source
+        if scene.lighting.function and source != self._vetted:
+            compiled = compile_function(str(self.path), self._overrides)
+            if compiled.status == "error":
+                raise Refused(compiled.message)
+            if compiled.status == "failed":
+                raise Refused(f"lighting.function {Path(scene.lighting.function).name}: "
+                              f"{compiled.message}")
+            self._vetted = source  # "no-gl": no EGL beside this display, compiled here
+        return build_meshes(self.live.apply(scene))
+
     def _set_controls(self, controls: SceneControls) -> None:
         self.controls = controls
         self.input = InputMap(controls)
@@ -180,7 +214,7 @@ class SceneWindow(pyglet.window.Window):
             self.renderer.set_scene(scene, built)
         except Exception as error:  # a shader or a mesh that fails must not end the app
             self.renderer.set_scene(old)
-            self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")
+            self._failed(self.reloader.reject(_why(error)), "cannot draw")
             return
         self._previous, self._fresh = self.controls, True
         self._set_controls(self.controls.reloaded(scene))
@@ -198,7 +232,9 @@ class SceneWindow(pyglet.window.Window):
     def _failed(self, failure: Failed, what: str) -> None:
         print(f"{self.path} {what}; still showing the last good scene:\n{failure}",
               file=self.err, flush=True)  # fmt: skip
-        self._set_errors(f"The scene {what}; showing the last good one:\n{failure}")
+        # the box shows the compiler's first messages only: all of them would fill the window
+        self._set_errors(f"The scene {what}; showing the last good one:\n"
+                         f"{brief_compile_error(str(failure), errors=1)}")
 
     def _set_live(self, live: Live) -> None:
         """Draw the file's scene with the keys' changes `live` from now on; a change that does
@@ -329,7 +365,7 @@ class SceneWindow(pyglet.window.Window):
             # The reloaded scene loaded but does not draw: back to the last one that did.
             self.renderer.set_scene(self._previous.scene)
             self._set_controls(self._previous)
-            self._failed(self.reloader.reject(f"{type(error).__name__}: {error}"), "cannot draw")
+            self._failed(self.reloader.reject(_why(error)), "cannot draw")
             self._draw_scene()
         self._fresh = False
         if self._screenshot == "bare":  # before any overlay or text: the picture alone

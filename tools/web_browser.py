@@ -80,6 +80,10 @@ class Opened:
     def state(self) -> dict:
         return self.page.evaluate("window.eggscene.state()")
 
+    def subpixel_bits(self) -> int:
+        """The page's GL_SUBPIXEL_BITS: its rasteriser's vertex grid is 1 / 2^bits pixel."""
+        return int(self.state()["subpixel_bits"])
+
 
 def url(path: str | Path, sets: tuple[str, ...] = (), **params: object) -> str:
     """The file's URL with its parameters: each of `sets` as ?set=, then `params`."""

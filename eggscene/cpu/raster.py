@@ -69,6 +69,7 @@ def rasterize(
     triangles: np.ndarray,
     size: tuple[int, int],
     window: tuple[int, int, int, int] | None = None,
+    subpixel_bits: int | None = None,
 ) -> Fragments:
     """Rasterise indexed triangles with a depth test and return the visible fragments.
 
@@ -81,6 +82,9 @@ def rasterize(
         bottom row 0): only these are rasterised, each exactly as in the whole viewport (a
         pixel's fragment depends on no other pixel), at a cost that follows the window's
         size, not the viewport's (`explain`'s one pixel)
+    subpixel_bits : round each vertex's window x and y to 1 / 2^bits of a pixel first, as a
+        GPU rasteriser holds vertices in fixed point (GL_SUBPIXEL_BITS: SwiftShader has 4);
+        None: exact, in float64
 
     Returns
     -------
@@ -105,6 +109,9 @@ def rasterize(
     tris = triangles[keep]
 
     win = to_window(np.where(w[:, None] > 0, clip, 1.0), size)  # w <= 0 rows are unused
+    if subpixel_bits is not None:
+        grid = float(2**subpixel_bits)
+        win[:, :2] = np.round(win[:, :2] * grid) / grid
     x, y, z = (win[tris, i] for i in range(3))  # (T', 3) each: per corner
     inv_w = 1.0 / w[tris]  # (T', 3)
 

@@ -182,10 +182,12 @@ def draw(
     meshes: Mapping[Shape, Mesh] | None = None,
     mesh_dtype: type = np.float32,
     window: tuple[int, int, int, int] | None = None,
+    subpixel_bits: int | None = None,
 ) -> Drawn:
     """Build the scene's meshes (as the GPU renderer uploads them), move them into eye space
     and rasterise them (see `render_frame`); only the pixels of `window` (`raster.rasterize`)
-    when given."""
+    when given, with the vertices on a grid of 1 / 2^`subpixel_bits` pixels when given (a
+    rasteriser's sub-pixel precision: `raster.rasterize`)."""
     width, height = size if size is not None else scene.window.size
     view = scene.camera.view_matrix()
     proj = scene.camera.projection_matrix(width / height)
@@ -229,7 +231,7 @@ def draw(
         triangle_item=triangle_item,
         offsets=np.asarray(offsets),
         triangle_offsets=np.asarray(tri_offsets),
-        fragments=raster.rasterize(clip, triangles, (width, height), window),
+        fragments=raster.rasterize(clip, triangles, (width, height), window, subpixel_bits),
     )
 
 

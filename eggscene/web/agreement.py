@@ -5,8 +5,10 @@ The pixels compared are the CPU reference's interior ones (`reference.render_fra
 smooth piece of one object around them, where two rasterisers agree on what covers a
 pixel), less the two places where the formula itself jumps and two float32 pipelines may
 fall on either side: a triangle's edge under flat shading or faceted normals, and a spot's
-cone edge. The option cases are shipped scenes with `--set` overrides, one per option of
-the `lighting` section and of the objects and lights the program specialises on.
+cone edge; and, given the page's GL_SUBPIXEL_BITS, less the pixels that the rasterisers'
+different sub-pixel precision alone moves by more than a level (`snap_sensitive`).
+The option cases are shipped scenes with `--set` overrides, one per option of the
+`lighting` section and of the objects and lights the program specialises on.
 """
 
 from __future__ import annotations
@@ -59,17 +61,10 @@ CASES: dict[str, tuple[str, tuple[str, ...]]] = {
 }
 """Name: (shipped scene, overrides); the first eight are the shipped scenes as they are."""
 
-TEAPOT_CROSSINGS = ("GLUT's teapot's spout and handle run into its body: along the lines "
-                    "where its patches cross, the visible surface changes with no jump in "
-                    "depth, and each rasteriser's depth interpolation picks its own")
-JUMPS: dict[str, str] = {
-    **{case: TEAPOT_CROSSINGS for case, (name, _) in CASES.items() if name == "teapot"},
-    "shininess 0": "with n = 0 the specular factor jumps from 0 to 1 where N.L crosses 0",
-}
-"""Cases with a line where the picture jumps that the interior mask does not see, and why:
-held to 99 % within 1 level and at most JUMP_SHARE of the pixels over 3, not none."""
-
-JUMP_SHARE = 0.002
+SNAP_LEVELS = 1
+"""Levels of 255 by which the rasterisers' sub-pixel precision alone may move a compared
+pixel: where the reference with the page's vertex grid and the exact one differ by more,
+the pixel tests the rasteriser, not the program (`snap_sensitive`)."""
 
 
 @dataclass(frozen=True)
@@ -94,23 +89,47 @@ class Agreement:
         """The goal: 99 % within 1 level, none over 3."""
         return self.within_1 >= 0.99 and self.over_3 == 0
 
-    def met_for(self, case: str) -> bool:
-        """The goal, or for a case in JUMPS at most JUMP_SHARE of the pixels over 3."""
-        if case not in JUMPS:
-            return self.met
-        return self.within_1 >= 0.99 and self.over_3 <= JUMP_SHARE * self.pixels
 
-
-def compared(scene: Scene, size: tuple[int, int] | None = None, time: float = 0.0) -> np.ndarray:
-    """(H, W) bool, top row first: the pixels to compare (see the module's docstring)."""
+def compared(scene: Scene, size: tuple[int, int] | None = None, time: float = 0.0,
+             subpixel_bits: int | None = None) -> np.ndarray:  # fmt: skip
+    """(H, W) bool, top row first: the pixels to compare (see the module's docstring);
+    `subpixel_bits`, the page's GL_SUBPIXEL_BITS, drops the `snap_sensitive` ones too."""
     frame = reference.render_frame(scene, size, time)
     mask = frame.interior.copy()
+    if subpixel_bits is not None:
+        mask &= ~snap_sensitive(scene, size, time, subpixel_bits, frame)
     faceted = any(item.node.shape.normals == "faceted" for item in scene.draw_items(time))
     if scene.lighting.shading == "flat" or faceted:
         mask &= frame.edge_distance > FLAT_EDGE_MARGIN
     if any(light.type == "spot" and light.enabled for light in scene.lights):
         mask &= ~_cone_edges(scene, size, time)
     return mask
+
+
+def snap_sensitive(scene: Scene, size: tuple[int, int] | None, time: float, subpixel_bits: int,
+                   exact: reference.Frame | None = None) -> np.ndarray:  # fmt: skip
+    """(H, W) bool: pixels whose 8-bit value moves by more than SNAP_LEVELS when the
+    reference's vertices are put on the grid of `subpixel_bits` (a rasteriser's fixed-point
+    vertices: SwiftShader's 1/16 pixel against llvmpipe's 1/256). `exact`: the unsnapped
+    `render_frame`, when the caller has it.
+
+    Why: moving a vertex by up to half a grid step moves where in its triangle a pixel's
+    centre falls, so the page samples the surface up to 1/32 pixel from where `render` does.
+    That is a level or two where the picture is smooth, but more where it changes fast across
+    a pixel (the highlight on the teapot's thin spout at 160 x 160) or jumps (with shininess
+    0 the specular term switches on where N.L crosses 0). With the vertices snapped as
+    SwiftShader's, the reference gives the page's picture on every compared pixel of those
+    cases (max 0 levels), the exact reference `render`'s (max 0)."""
+    if exact is None:
+        exact = reference.render_frame(scene, size, time)
+    drawn = reference.draw(scene, size, time, subpixel_bits=subpixel_bits)
+    snapped = reference.render_frame(scene, time=time, drawn=drawn)
+
+    def levels(color: np.ndarray) -> np.ndarray:
+        return np.round(np.clip(color, 0.0, 1.0) * 255).astype(np.int64)
+
+    moved = np.abs(levels(snapped.color) - levels(exact.color)).max(axis=2)
+    return moved > SNAP_LEVELS
 
 
 def _cone_edges(scene: Scene, size: tuple[int, int] | None, time: float) -> np.ndarray:

@@ -1091,7 +1091,9 @@
                                         radius: l.orbit.radius };
       }
       return { time: state.time, paused: state.paused, lights, program: valuesProgram ? "values" : "scene",
-               camera: { eye: scene.camera.eye, target: scene.camera.target }, errors: state.error.slice() };
+               camera: { eye: scene.camera.eye, target: scene.camera.target }, errors: state.error.slice(),
+               // the rasteriser's vertex grid (1 / 2^bits pixel): web/agreement.snap_sensitive
+               subpixel_bits: gl.getParameter(gl.SUBPIXEL_BITS) };
     },
     pixels() {  // the frame as base64 RGB, top row first (what `eggscene render` writes)
       const [w, h] = size();

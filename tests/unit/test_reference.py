@@ -245,6 +245,21 @@ def test_aligned_square_covers_exactly_its_pixels():
     np.testing.assert_allclose(frags.weights.sum(axis=1), 1.0)
 
 
+def test_subpixel_bits_put_the_vertices_on_the_rasteriser_s_grid():
+    # window x 16.03 .. 47.97: exact, the centre 16.5 is 0.47 px inside; on a 1/16 grid the
+    # edges move to 16.0 and 48.0, and the weights at a centre follow the snapped corners
+    x0, x1 = 16.03 / 32 - 1, 47.97 / 32 - 1
+    clip = clip_square(x0, x1, x0, x1)
+    exact = raster.rasterize(*clip, (64, 64))
+    snapped = raster.rasterize(*clip, (64, 64), subpixel_bits=4)
+    assert exact.pixel.size == snapped.pixel.size == 32 * 32
+    bottom = np.flatnonzero(exact.pixel == 16 * 64 + 17)[0]  # pixel (17, 16): nearest the bottom
+    assert exact.edge_distance[bottom] == pytest.approx(0.47)
+    assert snapped.edge_distance[bottom] == pytest.approx(0.5)
+    coarse = raster.rasterize(*clip, (64, 64), subpixel_bits=1)  # 16.03 -> 16.0, 47.97 -> 48.0
+    assert coarse.edge_distance[bottom] == pytest.approx(0.5)
+
+
 @pytest.mark.parametrize("angle", [0.1, 0.5, 1.0])
 def test_rotated_square_area_within_a_perimeter_of_pixels(angle):
     size, side = 80, 0.9  # side in NDC

@@ -67,11 +67,33 @@ def test_the_page_draws_what_render_draws(tmp_path, opened, case):
     page = opened(web_browser.url(path, hud=0, t=TIME))
     assert page.state()["errors"] == []
     shown = page.pixels()
-    a = agreement.agreement(shown, eggscene.render(scene, time=TIME),
-                            agreement.compared(scene, time=TIME))
+    mask = agreement.compared(scene, time=TIME, subpixel_bits=page.subpixel_bits())
+    a = agreement.agreement(shown, eggscene.render(scene, time=TIME), mask)
     print(f"\n{case}: {a}")
     assert a.pixels > 500, f"{case}: only {a.pixels} pixels compared"
-    assert a.met_for(case), f"{a}: {agreement.JUMPS.get(case, 'the goal')}"
+    assert a.met, a
+
+
+@pytest.mark.parametrize("case", ["teapot", "shininess 0"])
+def test_the_reference_on_the_page_s_vertex_grid_draws_the_page(tmp_path, opened, case):
+    """Why `agreement.snap_sensitive` leaves pixels out: the pages that once missed "none
+    over 3" (the teapot's spout at 160 x 160, shininess 0's terminator) are the CPU
+    reference with its vertices on the page's 1/2^SUBPIXEL_BITS grid, and `render` is the
+    exact reference, on every interior pixel."""
+    name, sets = agreement.CASES[case]
+    scene, path = export(tmp_path, name, sets)
+    page = opened(web_browser.url(path, hud=0, t=TIME))
+    bits = page.subpixel_bits()
+    drawn = reference.draw(scene, time=TIME, subpixel_bits=bits)
+    snapped = np.round(reference.render_frame(scene, time=TIME, drawn=drawn).color * 255)
+    exact = reference.render_frame(scene, time=TIME)
+    interior = agreement.compared(scene, time=TIME)  # without the snap-sensitive pixels' cut
+    on_grid = agreement.agreement(page.pixels(), snapped.astype(np.uint8), interior)
+    assert on_grid.worst <= 1, on_grid
+    assert agreement.agreement(eggscene.render(scene, time=TIME),
+                               np.round(exact.color * 255).astype(np.uint8), interior).worst <= 1
+    # not vacuous: the grid moves pixels, and the page with them
+    assert agreement.agreement(page.pixels(), eggscene.render(scene, time=TIME), interior).worst > 3
 
 
 def test_a_drag_moves_the_bound_light_and_render_set_draws_the_same(tmp_path, opened):
@@ -98,7 +120,9 @@ def test_a_drag_moves_the_bound_light_and_render_set_draws_the_same(tmp_path, op
     moved = load(SCENES / "two_lights.yaml", (
         f"window.size=[{SIZE}, {SIZE}]", f"lights.blue.orbit.azimuth={blue['azimuth']!r}",
         f"lights.blue.orbit.elevation={blue['elevation']!r}"))
-    a = agreement.agreement(page.pixels(), eggscene.render(moved), agreement.compared(moved))
+    bits = page.subpixel_bits()
+    a = agreement.agreement(page.pixels(), eggscene.render(moved),
+                            agreement.compared(moved, subpixel_bits=bits))
     assert a.met, a
     # not vacuous: the file's picture differs from the dragged one
     unmoved = agreement.agreement(page.pixels(), eggscene.render(scene), agreement.compared(moved))
@@ -156,15 +180,16 @@ def test_url_set_takes_angles_camera_colours_and_numbers(tmp_path, opened):
     assert page.state()["errors"] == []
     assert page.state()["program"] == "values"
     expected = load(SCENES / "two_lights.yaml", (f"window.size=[{SIZE}, {SIZE}]", *sets))
-    a = agreement.agreement(page.pixels(), eggscene.render(expected), agreement.compared(expected))
+    a = agreement.agreement(page.pixels(), eggscene.render(expected),
+                            agreement.compared(expected, subpixel_bits=page.subpixel_bits()))
     assert a.met, a
     bad = opened(web_browser.url(path, ("lighting.shading=flat", "lights.blue.orbit.radius=-2"),
                                  hud=0))
     errors = bad.state()["errors"]
     assert len(errors) == 2 and "does not take this key" in errors[0] and "radius" in errors[1]
     # ... and the scene is drawn as the file has it
-    assert agreement.agreement(bad.pixels(), eggscene.render(scene),
-                               agreement.compared(scene)).met
+    assert agreement.agreement(bad.pixels(), eggscene.render(scene), agreement.compared(
+        scene, subpixel_bits=bad.subpixel_bits())).met
 
 
 def test_canvas_is_the_window_size_in_device_pixels_and_frames_are_counted(tmp_path, opened):

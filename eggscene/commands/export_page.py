@@ -1,7 +1,8 @@
 """`eggscene export SCENE -o page.html [--set ...]`: the scene as one self-contained page.
 
 The scene is loaded and validated as for every command, so a broken scene is refused with
-its located errors and no page is written; the page is written through the one atomic
+its located errors and no page is written (so is a `lighting.function` that the page's
+GLSL ES 3.00 cannot compile: `eggscene.web.function`); the page is written through the one atomic
 writer, never over the scene file itself.
 """
 
@@ -9,11 +10,31 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 
 from eggscene.commands.common import load_or_report
 from eggscene.files import Unwritable, same_file, write_atomically
+from eggscene.shading.assemble import ShaderSource
+from eggscene.shading.program import ShaderError
 
 PROG = "eggscene export"
+
+
+def _es_compiler() -> Callable[[ShaderSource], None] | None:
+    """The headless context's compiler of the page's GLSL ES stages (the student's function
+    is checked at export, its errors located in their file); None, said on stderr, where
+    there is no offscreen OpenGL: the page then shows the browser's compile error, if any."""
+    from eggscene.gl import headless
+
+    try:
+        headless.ensure_context()
+    except headless.HeadlessUnavailable as error:
+        print(f"{PROG}: warning: lighting.function not compiled here (no offscreen OpenGL: "
+              f"{error}); the page shows the browser's compile error, if any", file=sys.stderr)
+        return None
+    from eggscene.gl.program import check_compiles
+
+    return check_compiles
 
 
 def run(args: argparse.Namespace) -> int:
@@ -27,13 +48,12 @@ def run(args: argparse.Namespace) -> int:
     scene = load_or_report(args.scene, args.overrides)
     if scene is None:
         return 1
-    if scene.lighting.function:
-        # the page's WebGL2 program does not yet draw a student's light_term (it drew black):
-        # refused rather than a page that shows another formula or nothing
-        print(f"{PROG}: the web page cannot draw lighting.function yet; render it with "
-              "`eggscene render` or open it with `eggscene run`", file=sys.stderr)
+    check = _es_compiler() if scene.lighting.function else None
+    try:
+        data = page_html(scene, check).encode("utf-8")
+    except ShaderError as error:
+        print(f"{PROG}: {error}", file=sys.stderr)
         return 1
-    data = page_html(scene).encode("utf-8")
     try:
         write_atomically(args.output, lambda f: f.write(data))
     except Unwritable as error:

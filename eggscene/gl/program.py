@@ -60,6 +60,13 @@ def _compile_stage(source: ShaderSource) -> Shader:
     raise ShaderError(f"the {source.stage} stage failed to compile only with #line directives")
 
 
+def check_compiles(source: ShaderSource) -> None:
+    """Compile `source` and throw the shader away: a located `ShaderError` when the driver
+    refuses it. Mesa compiles `#version 300 es` here too (ARB_ES3_compatibility), as the
+    page exporter checks the student's function in WebGL2's language."""
+    _compile_stage(source).delete()
+
+
 def inline_source(name: str, stage: str, text: str) -> ShaderSource:
     """A stage given as one text (no chunks, no includes), named `name` in its errors."""
     lines = text.split("\n")

@@ -24,8 +24,8 @@ from eggscene.geometry.transform import MAX_FOCAL
 from eggscene.scene import Light, Material, Node, Scene, Shape
 from eggscene.scene.output import SRGB_LINEAR_LIMIT, SRGB_SLOPE
 from eggscene.shading import constants, lights, materials
-from eggscene.shading.assemble import assemble
-from eggscene.shading.program import ProgramKey
+from eggscene.shading.assemble import FUNCTION_CHUNK, ShaderSource, assemble, program_sources
+from eggscene.shading.program import ProgramKey, ShaderError  # noqa: F401 (web.function's)
 
 MATERIAL_UNIFORMS = tuple((m.name, m.source) for m in materials.MEMBERS if m.glsl_type == "vec3")
 """The material's vec3 uniforms (`u_` + name, `u_back_` + name with two-sided lighting) and
@@ -68,6 +68,15 @@ def stage_sources(key: ProgramKey, flat_vertex_chunk: str) -> dict[str, str]:
     return {"vertex": vertex.text, "fragment": assemble(key, "fragment").text}
 
 
+def function_stages(key: ProgramKey, flat_vertex_chunk: str) -> list[ShaderSource]:
+    """The stages of the page's program for `key` that include the student's
+    `light_term` (`key.function`), as the assembler gives them (GLSL 3.30): with flat
+    shading the vertex stage is `flat_vertex_chunk` (see `stage_sources`)."""
+    chunks = {"lit_vertex": flat_vertex_chunk} if key.shading == "flat" else None
+    return [s for s in program_sources(key, chunks)
+            if s.stage != "geometry" and FUNCTION_CHUNK in s.chunks]  # fmt: skip
+
+
 def light_table(key: ProgramKey) -> list[dict]:
     """The members of GLSL's `struct Light` the key's program has, for the page to upload
     each light by walking it: name, GLSL type, the light's attribute path (None: set each
@@ -92,6 +101,16 @@ def _material(m: Material) -> dict:
     values = {member.source: member.scene_value(m) for member in materials.MEMBERS}
     return {"name": m.name,
             **{k: list(v) if isinstance(v, tuple) else v for k, v in values.items()}}
+
+
+def _lighting(scene: Scene) -> dict:
+    """The lighting section; the student's function by its file name only (the page, sent
+    on, should not carry the exporter's folders; its text is in the program)."""
+    out = dataclasses.asdict(scene.lighting)
+    out.pop("function_source", None)
+    if out["function"] is not None:
+        out["function"] = Path(out["function"]).name
+    return out
 
 
 def _light(light: Light) -> dict:
@@ -147,7 +166,7 @@ def scene_document(scene: Scene) -> dict:
         "window": {"size": list(scene.window.size), "background": list(scene.window.background),
                    "samples": scene.window.samples},  # fmt: skip
         "camera": camera,
-        "lighting": dataclasses.asdict(scene.lighting),
+        "lighting": _lighting(scene),
         "output": dataclasses.asdict(scene.output),
         "materials": {m.name: _material(m) for m in scene.materials if m.name},
         "objects": [_node(node, order) for node in scene.objects],

@@ -475,7 +475,10 @@
       if (loc === null) throw new Error(`the program lacks the uniform ${name}`);
       locations[name] = loc;
     }
-    for (const name of ["u_back_shininess"]) locations[name] = gl.getUniformLocation(p, name);
+    // the student's function may leave any of these unread, and the driver drop it
+    for (const name of ["u_back_shininess", ...program.optional_uniforms]) {
+      if (!(name in locations)) locations[name] = gl.getUniformLocation(p, name);
+    }
     return { program: p, locations };
   }
 

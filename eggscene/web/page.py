@@ -11,13 +11,15 @@ and numbers are the command line's (`tests/web` checks both in a real browser).
 
 from __future__ import annotations
 
+import dataclasses
 import html
 import json
+from collections.abc import Callable
 from functools import cache
 from pathlib import Path
 
 from eggscene.scene import Scene
-from eggscene.web import adapter, glsl_es
+from eggscene.web import adapter, function, glsl_es
 
 SCRIPT = Path(__file__).with_name("page.js")
 SIZE_LIMIT = 2 * 1024 * 1024
@@ -39,12 +41,24 @@ def _script() -> str:
     return SCRIPT.read_text(encoding="utf-8")
 
 
-def programs(scene: Scene) -> dict:
+def programs(scene: Scene, check: Callable[[adapter.ShaderSource], None] | None = None) -> dict:
     """The page's programs: 'scene', the desktop's for the scene's key, and 'values', the
     same with every term a colour or number can switch on (`adapter.with_every_value_term`),
     which the page uses once a `?set=` has changed a light or a material. Each has its
-    GLSL ES stages, the uniforms it must have and the light table it is uploaded by."""
+    GLSL ES stages, the uniforms it must have (and may have: with the student's function,
+    the driver drops what it leaves unread) and the light table it is uploaded by.
+
+    With `lighting.function`, `check` compiles a GLSL ES stage (raising a located
+    `ShaderError`) and decides the student's text (`function.page_key`); without one, the
+    text with its integer literals as floats is taken unchecked (`function.float_literals`).
+    """
     key = adapter.program_key(scene)
+    if key.function is not None:
+        if check is not None:
+            key = function.page_key(key, check, glsl_es.FLAT_VERTEX)
+        else:
+            name, text = key.function
+            key = dataclasses.replace(key, function=(name, function.float_literals(text)))
     out = {}
     for name, k in (("scene", key), ("values", adapter.with_every_value_term(key, scene))):
         stages = adapter.stage_sources(k, glsl_es.FLAT_VERTEX)
@@ -52,17 +66,19 @@ def programs(scene: Scene) -> dict:
             "vertex": glsl_es.to_es(stages["vertex"]),
             "fragment": glsl_es.to_es(stages["fragment"]),
             "uniforms": list(k.uniforms()),
+            "optional_uniforms": list(k.optional_uniforms()),
             "lights": adapter.light_table(k),
             "key": adapter.key_fields(k),
         }
     return out
 
 
-def document(scene: Scene) -> dict:
-    """Everything the page's script reads: the scene, its programs and the shared numbers."""
+def document(scene: Scene, check: Callable[[adapter.ShaderSource], None] | None = None) -> dict:
+    """Everything the page's script reads: the scene, its programs and the shared numbers
+    (`check`: see `programs`)."""
     return {
         "scene": adapter.scene_document(scene),
-        "programs": programs(scene),
+        "programs": programs(scene, check),
         "numbers": adapter.numbers(),
         "sphere": adapter.sphere(scene),
         "material_uniforms": [list(pair) for pair in adapter.MATERIAL_UNIFORMS],
@@ -75,8 +91,10 @@ def _json_in_script(data: dict) -> str:
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
-def page_html(scene: Scene) -> str:
-    """The page for `scene`: one HTML document with everything inline (see the module)."""
+def page_html(scene: Scene, check: Callable[[adapter.ShaderSource], None] | None = None) -> str:
+    """The page for `scene`: one HTML document with everything inline (see the module);
+    `check` compiles the student's function's GLSL ES stages at export (see `programs`)."""
+    data = _json_in_script(document(scene, check))
     return f"""<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -96,7 +114,7 @@ script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data:">
 <div id="panel"></div>
 <div id="error"></div>
 <pre id="explain-json"></pre>
-<script type="application/json" id="eggscene-data">{_json_in_script(document(scene))}</script>
+<script type="application/json" id="eggscene-data">{data}</script>
 <script>
 {_script()}
 </script>

@@ -111,13 +111,3 @@ def test_check_reports_a_file_that_cannot_be_the_function(tmp_path: Path, text, 
     (tmp_path / "mine.glsl").write_text(text)
     with pytest.raises(SceneError, match=says):
         load_scene_text(YAML % "mine.glsl", source=tmp_path / "s.yaml")
-
-
-def test_the_web_page_refuses_a_scene_with_a_function(tmp_path: Path, capsys) -> None:
-    from eggscene.cli import main
-
-    (tmp_path / "mine.glsl").write_text(TERM)
-    (tmp_path / "s.yaml").write_text(YAML % "mine.glsl")
-    assert main(["export", str(tmp_path / "s.yaml"), "-o", str(tmp_path / "p.html")]) == 1
-    assert "cannot draw lighting.function" in capsys.readouterr().err
-    assert not (tmp_path / "p.html").exists()

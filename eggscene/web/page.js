@@ -664,6 +664,7 @@
     hud.style.display = state.hud === "off" ? "none" : "block";
     if (state.hud === "off") return;
     const lines = [scene.title];
+    if (scene.lighting.function) lines.push(`per-light term: the student's light_term (${scene.lighting.function})`);
     const bound = scene.lights.filter((l) => l.control && l.orbit);
     for (const l of bound) {
       const el = deg(l.orbit.elevation), shown = el > 180 ? el - 360 : el;
@@ -940,6 +941,9 @@
     out.encoding = scene.output.encoding;
     out.encoded = encode(out.color);
     out.gpu_rgb8 = [px[0], px[1], px[2]];
+    // as explain --json: the terms are the built-in formula's, the pixel the student's
+    // light_term's (the page names the file only, not the exporter's folders)
+    if (scene.lighting.function) out.function = scene.lighting.function;
     out.difference = out.gpu_rgb8.map((g, i) => g - out.rgb8[i]);
     return out;
   }
@@ -975,6 +979,10 @@
     if (!e.lights.length) lines.push("no enabled light");
     lines.push(`ke = ${v4(e.emission)}  ka*Ga = ${v4(e.global_ambient)}`);
     lines.push(`I = ${v4(e.sum)}  clamped ${v4(e.color)}  8-bit (${e.rgb8.join(", ")})`);
+    if (e.function) {  // commands/explain.py's line for a scene with lighting.function
+      lines.push(`the terms above are the built-in formula's; student's light_term (${e.function}) ` +
+                 `on the GPU: (${e.gpu_rgb8.join(", ")}), student - reference = (${e.difference.join(", ")}) levels`);
+    }
     lines.push("Esc or a click on the background clears");
     return lines;
   }

@@ -171,6 +171,51 @@ def test_pick_gives_explain_json_numbers(tmp_path, opened, case):
             assert max(abs(d) for d in got[0]["difference"]) <= 3
 
 
+LIGHT_TERMS = ROOT / "tests" / "data" / "light_term" / "correct"
+
+
+def export_function(tmp_path: Path, glsl: str, sets: tuple[str, ...] = ()):
+    """three_light_types (a point, a directional and a spot light) with a correct student's
+    light_term, exported as `eggscene export` does: its ES stages compiled by Mesa."""
+    from eggscene.gl.program import check_compiles
+
+    scene = load(SCENES / "three_light_types.yaml", (
+        f"window.size=[{SIZE}, {SIZE}]", f"lighting.function={LIGHT_TERMS / glsl}", *sets))
+    path = tmp_path / "function.html"
+    path.write_text(page_html(scene, check_compiles), encoding="utf-8")
+    return scene, path
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])
+@pytest.mark.parametrize("glsl", ["reference.glsl", "plain.glsl", "compact.glsl"])
+def test_a_function_s_page_draws_what_render_draws(tmp_path, opened, glsl, shading):
+    scene, path = export_function(tmp_path, glsl, (f"lighting.shading={shading}",))
+    page = opened(web_browser.url(path, hud=0, t=TIME))
+    assert page.state()["errors"] == []
+    shown = page.pixels()
+    a = agreement.agreement(shown, eggscene.render(scene, time=TIME), agreement.compared(
+        scene, time=TIME, subpixel_bits=page.subpixel_bits()))
+    assert a.pixels > 500 and a.met, a
+    # not vacuous: the student's term is what draws (the built-in program's black would not)
+    assert shown.max() > 200
+
+
+def test_a_function_s_explained_pixel_is_explain_json_s(tmp_path, opened):
+    scene, path = export_function(tmp_path, "plain.glsl")
+    inside = np.argwhere(reference.render_frame(scene, time=TIME).interior)
+    y, x = (int(v) for v in inside[len(inside) // 2])
+    (want,) = [to_json(e, scene, None) for e in explain(scene, [(x, y)], None, TIME)]
+    assert want["function"] == str(LIGHT_TERMS / "plain.glsl")
+    want["function"] = "plain.glsl"  # the page names the file, not the exporter's folders
+    page = opened(web_browser.url(path, t=TIME, pick=f"{x},{y}"))
+    (got,) = json.loads(page.page.inner_text("#explain-json"))
+    _numbers_agree(want, got)
+    assert max(abs(d) for d in got["difference"]) <= 1
+    panel = page.page.inner_text("#panel")
+    assert "student's light_term (plain.glsl) on the GPU: (" in panel
+    assert "light_term (plain.glsl)" in page.page.inner_text("#hud")
+
+
 def test_url_set_takes_angles_camera_colours_and_numbers(tmp_path, opened):
     sets = ("lights.yellow.orbit.azimuth=120", "lights.blue.orbit.elevation=-30",
             "camera.eye=[4, 3, 18]", "camera.fov_y=60", "lights.blue.color=[1, 0.5, 0]",

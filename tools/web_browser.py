@@ -92,14 +92,17 @@ def url(path: str | Path, sets: tuple[str, ...] = (), **params: object) -> str:
 
 
 def open_page(browser: object, address: str, size: tuple[int, int] = (800, 800),
-              scale: float = 1.0) -> Opened:  # fmt: skip
+              scale: float = 1.0, init_script: str | None = None) -> Opened:  # fmt: skip
     """A new page (its own context, a viewport of `size` CSS pixels at device scale
-    `scale`) at `address`, its first frame drawn; every request it makes is logged."""
+    `scale`) at `address`, its first frame drawn; every request it makes is logged.
+    `init_script` runs in the page before its own (a benchmark's counters)."""
     # bypass_csp: the page's own policy forbids eval, which the driver's waits use; and
     # without it a request the script made would still show in the log below, not be
     # blocked before it is made
     context = browser.new_context(viewport={"width": size[0], "height": size[1]},
                                   device_scale_factor=scale, bypass_csp=True)  # fmt: skip
+    if init_script is not None:
+        context.add_init_script(init_script)
     page = context.new_page()
     opened = Opened(page, address)
     page.on("request", lambda request: opened.requests.append(request.url))

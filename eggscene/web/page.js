@@ -568,6 +568,10 @@
 
   let draws = null;
   const frameTimes = [];
+  // when each of the last frames was drawn and how many motion events it took in (what a
+  // driver measures a real drag's frame time from: window.eggscene.frameLog)
+  const frameLog = [];
+  let motions = 0;
   function draw() {
     const start = performance.now();
     const [w, h] = size();
@@ -622,6 +626,9 @@
     frameTimes.push(performance.now() - start);
     if (frameTimes.length > 120) frameTimes.shift();
     drawOverlay(view);
+    frameLog.push({ start, end: performance.now(), motions });
+    if (frameLog.length > 2000) frameLog.shift();
+    motions = 0;
     document.body.dataset.frame = String(Number(document.body.dataset.frame) + 1);
   }
 
@@ -845,14 +852,26 @@
     return Math.abs(x % 1) === 0.5 ? 2 * Math.round(x / 2) : r;
   };
   const rgb8 = (c) => clamp01(encode(c)).map((x) => roundHalfEven(x * 255));
+  // What covers the pixels around a picked one depends on the camera, the objects (the
+  // animation time) and the size, not on the lights: a light's drag explains the point again
+  // each motion event with the fragments rasterised once (every vertex moved into eye space
+  // and every triangle tested, tens of ms of the frame for the shipped egg's 32,256).
+  let rasterMemo = null;
+  function rasterCached(view, proj, items, box) {
+    const key = JSON.stringify([view, proj, state.time, box, size()]);
+    if (rasterMemo === null || rasterMemo.key !== key) {
+      rasterMemo = { key, frags: rasterAround(view, proj, items, box) };
+    }
+    return rasterMemo.frags;
+  }
   // explain.explain for one pixel (x, y: image pixels, top-left origin) of the live scene
-  function explain(x, y) {
+  function explain(x, y, read = true) {
     const [width, height] = size();
     const view = viewMatrix(), proj = projection(), items = drawItems(state.time);
     const reach = NUM.INTERIOR_REACH, margin = reach + 1, row = height - 1 - y;
     const box = [Math.max(x - margin, 0), Math.max(row - margin, 0),
                  Math.min(x + margin + 1, width), Math.min(row + margin + 1, height)];
-    const frags = rasterAround(view, proj, items, box);
+    const frags = rasterCached(view, proj, items, box);
     const bw = box[2] - box[0];
     const at = (px, py) => frags[(py - box[1]) * bw + (px - box[0])];
     const background = scene.window.background.slice();
@@ -861,7 +880,7 @@
     if (!f) {
       Object.assign(out, { object: null, point: null, normal: null, view: null, lights: [],
                            background, color: background, rgb8: rgb8(background) });
-      return finish(out);
+      return finish(out, read);
     }
     // reference.interior_mask at this pixel, inside the box (edge padding at its border)
     const inBox = (px, py) => px >= box[0] && px < box[2] && py >= box[1] && py < box[3];
@@ -933,13 +952,21 @@
     out.color = sample.clamped;
     out.rgb8 = rgb8(sample.clamped);
     out._material = material;
-    return finish(out);
+    return finish(out, read);
   }
-  function finish(out) {  // the page's own pixel, as `explain` gives the GPU's beside it
-    const px = new Uint8Array(4);
-    gl.readPixels(out.pixel[0], size()[1] - 1 - out.pixel[1], 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  // the page's own pixel, as `explain` gives the GPU's beside it; without `read` (a drag's
+  // refresh of a panel that does not show it) null, as explain --json without a GPU: a
+  // read-back per motion event would wait for the GPU to finish the last frame each time
+  function finish(out, read) {
     out.encoding = scene.output.encoding;
     out.encoded = encode(out.color);
+    if (!read) {
+      out.gpu_rgb8 = null; out.difference = null;
+      if (scene.lighting.function) out.function = scene.lighting.function;
+      return out;
+    }
+    const px = new Uint8Array(4);
+    gl.readPixels(out.pixel[0], size()[1] - 1 - out.pixel[1], 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
     out.gpu_rgb8 = [px[0], px[1], px[2]];
     // as explain --json: the terms are the built-in formula's, the pixel the student's
     // light_term's (the page names the file only, not the exporter's folders)
@@ -979,15 +1006,15 @@
     if (!e.lights.length) lines.push("no enabled light");
     lines.push(`ke = ${v4(e.emission)}  ka*Ga = ${v4(e.global_ambient)}`);
     lines.push(`I = ${v4(e.sum)}  clamped ${v4(e.color)}  8-bit (${e.rgb8.join(", ")})`);
-    if (e.function) {  // commands/explain.py's line for a scene with lighting.function
+    if (e.function && e.gpu_rgb8) {  // commands/explain.py's line for a scene with lighting.function
       lines.push(`the terms above are the built-in formula's; student's light_term (${e.function}) ` +
                  `on the GPU: (${e.gpu_rgb8.join(", ")}), student - reference = (${e.difference.join(", ")}) levels`);
     }
     lines.push("Esc or a click on the background clears");
     return lines;
   }
-  function pick(x, y) {
-    const e = explain(x, y);
+  function pick(x, y, read = true) {
+    const e = explain(x, y, read);
     document.getElementById("explain-json").textContent = JSON.stringify([publicJson(e)], null, 2);
     state.picked = e.object === null ? null : e;
     panel.textContent = state.picked ? panelLines(e).join("\n") : "";
@@ -995,7 +1022,8 @@
     return publicJson(e);
   }
   function refreshPick() {  // the picked pixel explained again after a drag, as the window's panel
-    if (state.picked) pick(...state.picked.pixel);
+    // the student's value is the panel's line of a function scene: read there only
+    if (state.picked) pick(...state.picked.pixel, Boolean(scene.lighting.function));
   }
 
   // ---- the frame loop and the events ---------------------------------------------------------
@@ -1043,6 +1071,7 @@
   });
   canvas.addEventListener("pointermove", (event) => {
     if (pointer === null) return;
+    motions += 1;
     const [x, y] = devicePoint(event);
     const dx = x - pointer[0], dy = -(y - pointer[1]);  // y up, as pyglet's
     pointer = [x, y];
@@ -1119,22 +1148,40 @@
       return btoa(text);
     },
     explain(x, y) { return pick(x, y); },
+    frameLog() { return frameLog.slice(); },
     // The drag benchmark: `events` motion events of (dx, dy) on `button`, each followed by
-    // a frame, timed to the frame's end (a one-pixel read waits for the GPU, as glFinish).
-    benchDrag(button, events, dx, dy) {
+    // a frame, timed to the frame's end (a one-pixel read waits for the GPU, as glFinish):
+    // per event, ms, {move: the controller, draw: draw()'s JavaScript and GL calls, frame:
+    // from the move to the frame's end}. `still`: the same frames with nothing moved.
+    benchDrag(button, events, dx, dy, still = false) {
       held.clear(); held.add(button);
       const binding = bindings[button];
       if (binding && binding.light) orient(binding.light.orbit, viewMatrix());
-      const out = [];
+      const out = { move: [], draw: [], frame: [] };
       const px = new Uint8Array(4);
       for (let i = 0; i < events; i++) {
         const start = performance.now();
-        moveBy(dx, i % 2 ? dy : -dy, false);
+        if (!still) moveBy(dx, i % 2 ? dy : -dy, false);
+        const moved = performance.now();
         draw();
+        const drawn = performance.now();
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+        const end = performance.now();
+        out.move.push(moved - start); out.draw.push(drawn - moved); out.frame.push(end - moved);
+      }
+      held.clear();
+      return out;
+    },
+    // The baseline: `frames` empty frames (the clear of draw(), the same one-pixel read).
+    benchEmpty(frames) {
+      const out = [], px = new Uint8Array(4), [w, h] = size();
+      for (let i = 0; i < frames; i++) {
+        const start = performance.now();
+        gl.viewport(0, 0, w, h);
+        gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
         gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
         out.push(performance.now() - start);
       }
-      held.clear();
       return out;
     },
   };

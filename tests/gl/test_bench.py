@@ -57,6 +57,10 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         "16 small scenes 200x200: default --jobs",
         "16 small scenes 200x200: --jobs 2",
         "4 animations 400x400 x 8 frames: default --jobs",
+        "drag: page's frame, its own loop (two_lights, 800x800, SwiftShader)",
+        "drag: page's frame through Playwright's mouse (frame interval)",
+        "drag: page's frame with a picked point explained at each event",
+        "drag: page's own loop, the egg's 32,256 triangles",
     }
     assert expected <= names, expected - names
     for row in data["results"]:
@@ -75,6 +79,9 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
     # counted on every glBufferData / glBufferSubData, not by the renderer itself
     assert drag["extra"]["all_buffer_uploads_hud_off"] == 0, "with the HUD off, nothing at all"
     assert drag["met"]
+    page = by_name["drag: page's frame through Playwright's mouse (frame interval)"]
+    assert page["extra"]["webgl_calls_during_drag"] == {}, "no upload, compile or read-back"
+    assert page["met"]
     assert by_name["eggscene check two_lights (cold process)"]["met"], "check imported pyglet"
     assert "ratio = this figure's median / its baseline's median" in result.stdout
     assert "bench: mesh done in" in result.stderr, "progress goes to stderr"

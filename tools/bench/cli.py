@@ -14,9 +14,11 @@ building (egg and teapot against per-vertex Python loops, the egg also against a
 floor), interaction (1000 drag events through the app's own window, headless, with every
 buffer upload counted), start-up (cold processes), the window (a cold `eggscene run` until
 its first frame is on an Xvfb screen, against a bare pyglet window's), live reload,
-explaining one pixel (against a GPU frame and the CPU reference's frame) and a batch of
-scenes (2 jobs against 1). Timings are wall clock; no figure here is a pass/fail test, the
-goals are printed beside them. The machine, the versions, the GL renderer and the commit are
+explaining one pixel (against a GPU frame and the CPU reference's frame), a batch of
+scenes (2 jobs against 1) and the exported page (a drag in headless Chromium against the
+window's drag frame in the same run, every WebGL upload, compile and read-back counted).
+Timings are wall clock; no figure here is a pass/fail test, the goals are printed beside
+them. The machine, the versions, the GL renderer and the commit are
 printed at the top.
 """
 
@@ -37,11 +39,13 @@ from tools.bench.guards import bench_guards
 from tools.bench.interaction import bench_interaction
 from tools.bench.machine import machine
 from tools.bench.mesh import bench_meshes
+from tools.bench.page import bench_page
 from tools.bench.reload import bench_reload
 from tools.bench.report import format_table, ms, to_json
 from tools.bench.scaling import bench_scaling, format_scaling
 from tools.bench.startup import bench_startup
 from tools.bench.window import bench_window
+from tools.web_browser import BrowserUnavailable
 from tools.xscreen import XScreenError
 
 SECTIONS = {
@@ -54,8 +58,9 @@ SECTIONS = {
     "reload": bench_reload,
     "explain": bench_explain,
     "batch": bench_batch,
+    "page": bench_page,
 }
-GL_SECTIONS = {"frames", "guards", "interaction", "reload", "explain"}
+GL_SECTIONS = {"frames", "guards", "interaction", "reload", "explain", "page"}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -133,6 +138,9 @@ def main(argv: list[str] | None = None) -> int:
             try:
                 section = SECTIONS[name](args.quick)
             except XScreenError as error:  # the window section, without Xvfb or xdotool
+                skipped[name] = str(error)
+                continue
+            except BrowserUnavailable as error:  # the page section, without Chromium
                 skipped[name] = str(error)
                 continue
         results += section

@@ -34,6 +34,39 @@ ANGLE_ARC = 1.0  # the angle arcs' radius, as a fraction of the orbit's: on its 
 ANGLE_LABEL = 1.1  # where the angles are written, as a fraction of the orbit's radius
 SPHERE_DIM = 0.35  # the sphere's lines, as a fraction of the light's colour
 
+SHADE_FLOOR = 0.4  # a cone's or an arrow's face seen edge-on, as a fraction of the colour
+
+# The markers' program (`eggscene.gl.overlays` compiles it; the exported page as GLSL ES).
+MARKER_VERTEX = """#version 330 core
+layout(location = 0) in vec3 a_position;  // marker space, in marker radii: +z the light's way
+uniform mat4 u_view_projection;  // world -> clip space
+uniform vec3 u_center;  // world space
+uniform mat3 u_frame;   // marker -> world rotation
+uniform float u_size;   // world units
+out vec3 v_world;       // world space
+void main() {
+    v_world = u_center + u_size * (u_frame * a_position);
+    gl_Position = u_view_projection * vec4(v_world, 1.0);
+}
+"""
+MARKER_FRAGMENT = """#version 330 core
+// Flat in the light's colour; a cone or an arrow darkened where its faces turn away from the
+// eye (by the face's own normal, from the derivatives), so that its shape reads.
+in vec3 v_world;  // world space
+uniform vec3 u_color;
+uniform vec3 u_eye;       // world space
+uniform float u_shading;  // 0: flat (a point light's octahedron), 1: shaded
+out vec4 color;
+void main() {
+    // Drawn as lines (the hidden part's outline) the derivatives span no face: no shading.
+    vec3 n = cross(dFdx(v_world), dFdy(v_world));  // world space
+    float facing = dot(n, n) > 0.0 ? abs(dot(normalize(n), normalize(u_eye - v_world))) : 1.0;
+    color = vec4(u_color * mix(1.0, SHADE_FLOOR + (1.0 - SHADE_FLOOR) * facing, u_shading), 1.0);
+}
+""".replace("SHADE_FLOOR", f"{SHADE_FLOOR:.3f}")
+
+INSET = 0.08  # a light out of the picture: its marker this far (of the half-width) inside
+
 Arc = tuple[np.ndarray, float, np.ndarray, np.ndarray, float, float]
 """(centre, radius, x, y, start, sweep): see the module."""
 Orbit = tuple[Sequence[float], float, float, float, tuple[float, ...]]
@@ -161,7 +194,7 @@ def placement(
 
 
 def in_view(center: np.ndarray, view: np.ndarray, projection: np.ndarray,
-            inset: float = 0.08) -> np.ndarray:
+            inset: float = INSET) -> np.ndarray:
     """`center` (world space) if the camera sees it, else the point at its depth moved in,
     towards the middle of the view, to `inset` (of the half-width) inside the view's edge: a
     light out of the picture still shows its marker, at the edge on its side. Behind the

@@ -29,6 +29,8 @@ from eggscene.geometry.mesh import Mesh
 from eggscene.gl.buffers import GpuMesh
 from eggscene.gl.overlay_shapes import (
     ARROW_LENGTH,
+    MARKER_FRAGMENT,
+    MARKER_VERTEX,
     NORMAL_LENGTH,
     SPHERE_DIM,
     Orbit,
@@ -51,35 +53,6 @@ from eggscene.gl.renderer import Renderer
 from eggscene.gl.state import SavedState
 from eggscene.scene import Light, Scene
 
-SHADE_FLOOR = 0.4  # a cone's or an arrow's face seen edge-on, as a fraction of the colour
-
-_MARKER_VERTEX = """#version 330 core
-layout(location = 0) in vec3 a_position;  // marker space, in marker radii: +z the light's way
-uniform mat4 u_view_projection;  // world -> clip space
-uniform vec3 u_center;  // world space
-uniform mat3 u_frame;   // marker -> world rotation
-uniform float u_size;   // world units
-out vec3 v_world;       // world space
-void main() {
-    v_world = u_center + u_size * (u_frame * a_position);
-    gl_Position = u_view_projection * vec4(v_world, 1.0);
-}
-"""
-_MARKER_FRAGMENT = """#version 330 core
-// Flat in the light's colour; a cone or an arrow darkened where its faces turn away from the
-// eye (by the face's own normal, from the derivatives), so that its shape reads.
-in vec3 v_world;  // world space
-uniform vec3 u_color;
-uniform vec3 u_eye;       // world space
-uniform float u_shading;  // 0: flat (a point light's octahedron), 1: shaded
-out vec4 color;
-void main() {
-    // Drawn as lines (the hidden part's outline) the derivatives span no face: no shading.
-    vec3 n = cross(dFdx(v_world), dFdy(v_world));  // world space
-    float facing = dot(n, n) > 0.0 ? abs(dot(normalize(n), normalize(u_eye - v_world))) : 1.0;
-    color = vec4(u_color * mix(1.0, SHADE_FLOOR + (1.0 - SHADE_FLOOR) * facing, u_shading), 1.0);
-}
-"""
 _MARKER_UNIFORMS = (
     "u_view_projection", "u_center", "u_frame", "u_size", "u_color", "u_eye", "u_shading"
 )  # fmt: skip
@@ -187,11 +160,11 @@ class Overlays:
     def __init__(self) -> None:
         self._markers = Program(
             (
-                inline_source("marker_vertex", "vertex", _MARKER_VERTEX),
+                inline_source("marker_vertex", "vertex", MARKER_VERTEX),
                 inline_source(
                     "marker_fragment",
                     "fragment",
-                    _MARKER_FRAGMENT.replace("SHADE_FLOOR", f"{SHADE_FLOOR:.3f}"),
+                    MARKER_FRAGMENT,
                 ),
             ),
             _MARKER_UNIFORMS,

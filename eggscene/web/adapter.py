@@ -20,7 +20,9 @@ from eggscene import geometry
 from eggscene.config.loader import load_scene
 from eggscene.cpu.explain import INTERIOR_REACH
 from eggscene.geometry.bounds import scene_sphere
+from eggscene.geometry.mesh import Mesh
 from eggscene.geometry.transform import MAX_FOCAL
+from eggscene.gl import overlay_shapes
 from eggscene.scene import Light, Material, Node, Scene, Shape
 from eggscene.scene.output import SRGB_LINEAR_LIMIT, SRGB_SLOPE
 from eggscene.shading import constants, lights, materials
@@ -194,3 +196,29 @@ def numbers() -> dict:
         "SRGB_LINEAR_LIMIT": SRGB_LINEAR_LIMIT,
         "SRGB_SLOPE": SRGB_SLOPE,
     }
+
+
+def markers() -> dict:
+    """The lights' markers as the window draws them (`gl.overlays`, `gl.overlay_shapes`,
+    numpy only): their program's GLSL 3.30 stages, each light type's shape (positions in
+    marker radii, triangles, and the edges the hidden part is outlined with: WebGL2 has no
+    polygon mode) and the numbers `overlay_shapes.placement` and `in_view` place them by."""
+
+    def shape(mesh: Mesh) -> dict:
+        triangles = mesh.triangles.astype(np.int64)
+        pairs = np.concatenate([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
+        edges = np.unique(np.sort(pairs, axis=1), axis=0)
+        return {"positions": mesh.positions.astype(float).ravel().tolist(),
+                "triangles": triangles.ravel().tolist(), "edges": edges.ravel().tolist()}
+
+    return {
+        "vertex": overlay_shapes.MARKER_VERTEX,
+        "fragment": overlay_shapes.MARKER_FRAGMENT,
+        "shapes": {"point": shape(overlay_shapes.octahedron()),
+                   "spot": shape(overlay_shapes.spot_marker()),
+                   "directional": shape(overlay_shapes.arrow())},
+        "size": overlay_shapes.MARKER_SIZE,
+        "arrow_length": overlay_shapes.ARROW_LENGTH,
+        "outside": overlay_shapes.OUTSIDE,
+        "inset": overlay_shapes.INSET,
+    }  # fmt: skip

@@ -566,6 +566,123 @@
     return [0, 1, 2].some((c) => eye[c] < lo[c] - margin || eye[c] > hi[c] + margin);
   }
 
+  // ---- the lights' markers, in 3-D as the window draws them (gl/overlays.py) ---------------
+  // Depth-tested against the scene: what the objects hide drawn first as the shape's edges
+  // only (WebGL2 has no polygon mode, so as lines), then the visible part filled over it.
+  const MARKERS = DATA.markers;
+  let markerGl = null;
+  function markerSetup() {
+    const p = gl.createProgram();
+    gl.attachShader(p, compile(gl.VERTEX_SHADER, MARKERS.vertex, "marker vertex"));
+    gl.attachShader(p, compile(gl.FRAGMENT_SHADER, MARKERS.fragment, "marker fragment"));
+    gl.linkProgram(p);
+    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) {
+      throw new Error(`the markers' program did not link:\n${gl.getProgramInfoLog(p)}`);
+    }
+    const locations = {};
+    for (const name of ["u_view_projection", "u_center", "u_frame", "u_size", "u_color", "u_eye", "u_shading"]) {
+      locations[name] = gl.getUniformLocation(p, name);
+    }
+    const shapes = {};
+    for (const [type, shape] of Object.entries(MARKERS.shapes)) {
+      const vao = gl.createVertexArray();
+      gl.bindVertexArray(vao);
+      gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ARRAY_BUFFER, new Float32Array(shape.positions), gl.STATIC_DRAW);
+      gl.enableVertexAttribArray(0);
+      gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
+      const triangles = gl.createBuffer(), edges = gl.createBuffer();
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, edges);
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint16Array(shape.edges), gl.STATIC_DRAW);
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, triangles);
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint16Array(shape.triangles), gl.STATIC_DRAW);
+      gl.bindVertexArray(null);
+      shapes[type] = { vao, triangles, edges, triangleCount: shape.triangles.length, edgeCount: shape.edges.length };
+    }
+    return { program: p, locations, shapes };
+  }
+  function markerFrame(z) {  // overlay_shapes.frame: rows of the marker -> world rotation
+    const [zx, zy, zz] = z;
+    let [xx, xy, xz] = Math.abs(zy) < 0.9 ? [zz, 0, -zx] : [0, -zz, zy];
+    const length = Math.sqrt(xx * xx + xy * xy + xz * xz);
+    xx /= length; xy /= length; xz /= length;
+    const [yx, yy, yz] = [zy * xz - zz * xy, zz * xx - zx * xz, zx * xy - zy * xx];
+    return [[xx, yx, zx], [xy, yy, zy], [xz, yz, zz]];
+  }
+  const I3 = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+  function placement(light, eye, scale) {  // overlay_shapes.placement
+    if (light.type === "point") {
+      const center = worldPosition(light, state.time);
+      return [center, I3, scale * Math.max(norm(sub(center, eye)), 1e-6)];
+    }
+    const direction = travelDirection(light, null, state.time);  // world space, unit
+    if (light.type === "directional" && !light.orbit) {
+      if (!DATA.sphere) return null;
+      const tip = sub(DATA.sphere.center, mul(direction, DATA.sphere.radius * MARKERS.outside));
+      const size = scale * Math.max(norm(sub(tip, eye)), 1e-6);
+      return [sub(tip, mul(direction, MARKERS.arrow_length * size)), markerFrame(direction), size];
+    }
+    const center = worldPosition(light, state.time);
+    return [center, markerFrame(direction), scale * Math.max(norm(sub(center, eye)), 1e-6)];
+  }
+  function inView(center, view, proj) {  // overlay_shapes.in_view
+    let [x, y, z] = point4(view, center);
+    const depth = Math.max(Math.abs(z), 1e-6);
+    let reach = Math.max(Math.abs(proj[0] * x), Math.abs(proj[5] * y)) / depth;
+    if (z < 0 && reach <= 1 - MARKERS.inset) return center;
+    if (reach === 0) { x = 0; y = depth / proj[5]; reach = 1; }
+    const k = (1 - MARKERS.inset) / reach;
+    const [r, eye] = worldOf(view);
+    return add(apply3(r, [x * k, y * k, -depth]), eye);
+  }
+  function markerColor(light) {  // overlay_shapes.marker_color
+    let c = light.diffuse.slice();
+    const top = Math.max(...c);
+    c = top <= 0 ? [0.5, 0.5, 0.5] : c.map((v) => Math.min(Math.max(v / top, 0), 1));
+    return light.enabled ? c : c.map((v) => v / 3);
+  }
+  function drawMarkers(view, proj) {  // overlays.draw_markers
+    const [, eye] = worldOf(view);
+    const scale = MARKERS.size * 2 * Math.tan(scene.camera.fov_y / 2);
+    const placed = [];
+    for (const light of scene.lights) {
+      const at = placement(light, eye, scale);
+      if (at === null) continue;
+      const seen = inView(at[0], view, proj);
+      const size = at[2] * norm(sub(seen, eye)) / Math.max(norm(sub(at[0], eye)), 1e-9);
+      placed.push([light, seen, at[1], size]);
+    }
+    const m = markerGl, loc = m.locations;
+    gl.useProgram(m.program);
+    gl.disable(gl.CULL_FACE);
+    gl.enable(gl.DEPTH_TEST);
+    gl.uniformMatrix4fv(loc.u_view_projection, false, columns4(mat4mul(proj, view)));
+    gl.uniform3fv(loc.u_eye, f32(eye));
+    const each = (fill) => {
+      for (const [light, center, rotation, size] of placed) {
+        const shape = m.shapes[light.type];
+        gl.uniform3fv(loc.u_center, f32(center));
+        gl.uniformMatrix3fv(loc.u_frame, false, columns3(rotation));
+        gl.uniform1f(loc.u_size, size);
+        gl.uniform3fv(loc.u_color, f32(markerColor(light)));
+        gl.uniform1f(loc.u_shading, light.type === "point" ? 0 : 1);
+        gl.bindVertexArray(shape.vao);
+        if (fill) gl.drawElements(gl.TRIANGLES, shape.triangleCount, gl.UNSIGNED_SHORT, 0);
+        else {
+          gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, shape.edges);
+          gl.drawElements(gl.LINES, shape.edgeCount, gl.UNSIGNED_SHORT, 0);
+          gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, shape.triangles);
+        }
+      }
+    };
+    gl.depthMask(false); gl.depthFunc(gl.GREATER);  // the hidden parts, as edges
+    each(false);
+    gl.depthMask(true); gl.depthFunc(gl.LEQUAL);    // the visible parts, filled
+    each(true);
+    gl.bindVertexArray(null);
+    gl.depthFunc(gl.LESS);
+  }
+
   let draws = null;
   const frameTimes = [];
   // when each of the last frames was drawn and how many motion events it took in (what a
@@ -623,6 +740,7 @@
       }
       draws[item.node.mesh]();
     }
+    if (state.markers) drawMarkers(view, p);
     frameTimes.push(performance.now() - start);
     if (frameTimes.length > 120) frameTimes.shift();
     drawOverlay(view);
@@ -632,7 +750,7 @@
     document.body.dataset.frame = String(Number(document.body.dataset.frame) + 1);
   }
 
-  // ---- the HUD and the markers (HTML and a 2-D canvas over the scene's, never in it) -------
+  // ---- the HUD and the pick's cross (HTML and a 2-D canvas over the scene's, never in it) ----
   function project(world, view) {
     const [w, h] = size();
     const e = point4(view, world);
@@ -641,24 +759,10 @@
     if (cw <= 0) return null;
     return [(p[0] * e[0] / cw + 1) * w / 2, (1 - p[5] * e[1] / cw) * h / 2];
   }
-  const css = (c) => `rgb(${c.map((x) => Math.round(255 * Math.min(1, Math.max(0.25, x)))).join(",")})`;
   function drawOverlay(view) {
     const ctx = overlay.getContext("2d");
     ctx.clearRect(0, 0, overlay.width, overlay.height);
     if (state.markers) {
-      ctx.font = `${12 * dpr}px monospace`;
-      for (const light of enabledLights()) {
-        if (light.type === "directional" && !light.orbit) continue;
-        const at = project(worldPosition(light, state.time), view);
-        if (at === null) continue;
-        ctx.beginPath();
-        ctx.arc(at[0], at[1], 6 * dpr, 0, TAU);
-        ctx.fillStyle = css(light.diffuse);
-        ctx.fill();
-        ctx.strokeStyle = "#fff";
-        ctx.stroke();
-        ctx.fillText(light.name, at[0] + 9 * dpr, at[1] - 6 * dpr);
-      }
       if (state.picked) {
         const [x, y] = state.picked.pixel;
         ctx.strokeStyle = "#fff";
@@ -1190,6 +1294,7 @@
     if (!gl) throw new Error("this browser gives no WebGL2 context");
     lit = link();
     draws = meshes.map(upload);
+    markerGl = markerSetup();
   } catch (error) {
     state.error.push(error.message);
     showErrors();

@@ -82,7 +82,15 @@ def document(scene: Scene, check: Callable[[adapter.ShaderSource], None] | None 
         "numbers": adapter.numbers(),
         "sphere": adapter.sphere(scene),
         "material_uniforms": [list(pair) for pair in adapter.MATERIAL_UNIFORMS],
+        "markers": _markers(),
     }
+
+
+def _markers() -> dict:
+    """`adapter.markers` with its program as GLSL ES 3.00."""
+    out = adapter.markers()
+    out["vertex"], out["fragment"] = glsl_es.to_es(out["vertex"]), glsl_es.to_es(out["fragment"])
+    return out
 
 
 def _json_in_script(data: dict) -> str:

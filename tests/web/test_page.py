@@ -254,6 +254,35 @@ def test_canvas_is_the_window_size_in_device_pixels_and_frames_are_counted(tmp_p
     assert page.frame() <= paused + 1 and page.state()["paused"]
 
 
+def _pixel_of(scene, world) -> tuple[int, int]:
+    """(x, y) image pixel (top-left origin) where `world` (world space) is drawn."""
+    w, h = scene.window.size
+    clip = scene.camera.projection_matrix(w / h) @ scene.camera.view_matrix() @ np.append(world, 1)
+    ndc = clip[:3] / clip[3]
+    return int((ndc[0] + 1) * w / 2), int((1 - ndc[1]) * h / 2)
+
+
+def test_markers_are_the_window_s_3d_shapes_outlined_where_the_egg_hides_them(tmp_path, opened):
+    """As gl/overlays.py draws them: a filled shape in the light's colour where it is seen,
+    only its edges where the egg is in front (the blue light straight behind it)."""
+    sets = ("lights.blue.orbit.azimuth=270", "lights.blue.orbit.elevation=0")
+    scene, path = export(tmp_path, "two_lights", sets, size=320)
+    lights = {light.name: light for light in scene.lights}
+    plain = opened(web_browser.url(path, hud=0), (320, 320)).pixels()  # no HUD, no markers
+    shown = opened(web_browser.url(path), (320, 320)).pixels()
+
+    def changed(name: str) -> tuple[int, np.ndarray]:
+        x, y = _pixel_of(scene, lights[name].world_position())
+        box = np.s_[y - 12:y + 13, x - 12:x + 13]
+        return int((np.abs(shown[box].astype(int) - plain[box]).max(axis=2) > 0).sum()), plain[y, x]
+
+    filled, background = changed("yellow")
+    outlined, egg = changed("blue")
+    assert background.max() == 0 and egg.max() > 0, "yellow before the sky, blue behind the egg"
+    assert filled >= 40, filled  # an octahedron 4 % of the view high, filled
+    assert 8 <= outlined < filled / 2, (outlined, filled)  # its edges only
+
+
 def test_the_page_fetches_nothing(tmp_path, opened):
     _, path = export(tmp_path, "teapot")
     page = opened(web_browser.url(path, t=0, pick="80,80"))

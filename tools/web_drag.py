@@ -7,7 +7,8 @@ Exports scenes/two_lights.yaml at the size, opens it in headless Chromium (WebGL
 SwiftShader, HUD and markers on as the page starts) and runs the page's own
 `eggscene.benchDrag`: each event moves the blue light by (3, +-1) pixels and draws a
 frame, finished by a one-pixel read (the GPU's work done, as the window's glFinish).
-Prints the median and quartiles in milliseconds.
+Prints the median and quartiles in milliseconds. `python -m tools.bench --only page` has
+it against the window's drag frame in the same run, with a drag through Playwright's mouse.
 """
 
 from __future__ import annotations
@@ -37,7 +38,8 @@ def main(argv: list[str] | None = None) -> int:
         path.write_text(page_html(scene), encoding="utf-8")
         opened = web_browser.open_page(browser, web_browser.url(path), (args.size, args.size))
         opened.page.evaluate("window.eggscene.benchDrag('left', 10, 3, 1)")  # warm
-        times = opened.page.evaluate(f"window.eggscene.benchDrag('left', {args.events}, 3, 1)")
+        times = opened.page.evaluate(
+            f"window.eggscene.benchDrag('left', {args.events}, 3, 1)")["frame"]
     q1, median, q3 = statistics.quantiles(times, n=4)
     print(f"page drag frame, {args.size}x{args.size}, {args.events} events (Chromium, "
           f"SwiftShader): median {median:.1f} ms (p25 {q1:.1f}, p75 {q3:.1f})")

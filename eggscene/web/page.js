@@ -759,11 +759,16 @@
     if (cw <= 0) return null;
     return [(p[0] * e[0] / cw + 1) * w / 2, (1 - p[5] * e[1] / cw) * h / 2];
   }
+  // The 2-D canvas and the HUD's text are touched only when what they show changes: a
+  // touched canvas or element is painted and composited again with the frame.
+  let crossShown = null, hudShown = null;
   function drawOverlay(view) {
-    const ctx = overlay.getContext("2d");
-    ctx.clearRect(0, 0, overlay.width, overlay.height);
-    if (state.markers) {
-      if (state.picked) {
+    const cross = state.markers && state.picked ? state.picked.pixel.join(",") : "";
+    if (cross !== crossShown) {
+      crossShown = cross;
+      const ctx = overlay.getContext("2d");
+      ctx.clearRect(0, 0, overlay.width, overlay.height);
+      if (cross) {
         const [x, y] = state.picked.pixel;
         ctx.strokeStyle = "#fff";
         ctx.beginPath();
@@ -792,7 +797,8 @@
       const mean = frameTimes.reduce((a, b) => a + b, 0) / Math.max(frameTimes.length, 1);
       lines.push(`${program.key.shading} shading, ${program.key.num_lights} lights; frame ${mean.toFixed(1)} ms (CPU side)`);
     }
-    hud.textContent = lines.join("\n");
+    const text = lines.join("\n");
+    if (text !== hudShown) { hud.textContent = text; hudShown = text; }
   }
 
   // ---- explain one pixel (cpu/raster.py, cpu/reference.py, cpu/explain.py) -----------------

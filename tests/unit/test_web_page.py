@@ -15,6 +15,7 @@ from eggscene.shading.program import ProgramKey
 from eggscene.web import adapter, glsl_es
 from eggscene.web.page import SIZE_LIMIT, page_html
 
+ROOT = Path(__file__).resolve().parents[2]
 SCENES = sorted((Path(__file__).resolve().parents[2] / "scenes").glob("*.yaml"))
 
 
@@ -74,3 +75,30 @@ def test_the_page_gets_every_material_value_of_the_materials_table():
         value = member.scene_value(m)
         assert data[member.source] == (list(value) if isinstance(value, tuple) else value)
     assert dict(adapter.MATERIAL_UNIFORMS)["ka"] == "ambient"
+
+
+def test_the_markers_are_the_window_s_shapes_and_program():
+    from eggscene.gl import overlay_shapes
+
+    markers = adapter.markers()
+    octahedron = markers["shapes"]["point"]
+    assert len(octahedron["positions"]) == 18 and len(octahedron["triangles"]) == 24
+    assert len(octahedron["edges"]) == 2 * 12  # each of its 12 edges once, for the outline
+    arrow = overlay_shapes.arrow()
+    assert markers["shapes"]["directional"]["triangles"] == arrow.triangles.ravel().tolist()
+    assert markers["vertex"] == overlay_shapes.MARKER_VERTEX  # the window's text, one copy
+    data = json.loads(re.search(r'id="eggscene-data">(.*?)</script>', page_html(
+        adapter.load(ROOT / "scenes" / "two_lights.yaml")), re.S).group(1))
+    assert data["markers"]["fragment"].startswith(glsl_es.ES_PREAMBLE)
+    assert "SHADE_FLOOR" not in data["markers"]["fragment"]
+
+
+def test_a_function_scene_s_page_names_the_file_only(tmp_path):
+    (tmp_path / "mine.glsl").write_text(
+        "vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)\n"
+        "{\n    return m.kd * max(dot(N, V), 0);\n}\n")
+    (tmp_path / "s.yaml").write_text((ROOT / "scenes" / "two_lights.yaml").read_text().replace(
+        "lighting:", "lighting:\n  function: mine.glsl", 1))
+    text = page_html(adapter.load(tmp_path / "s.yaml"))
+    assert str(tmp_path) not in text and '"function":"mine.glsl"' in text
+    assert "max(dot(N, V), 0.0)" in text  # unchecked here: the literals as floats

@@ -33,9 +33,9 @@ _TOKEN = re.compile(
     r"|(?P<op><<|>>|\S)",
     re.DOTALL,
 )
-INT_TYPES = frozenset({"int", "uint", "bool", "ivec2", "ivec3", "ivec4", "uvec2", "uvec3",
-                       "uvec4", "bvec2", "bvec3", "bvec4"})  # fmt: skip
-"""Types whose declarations and constructors take ints as they are."""
+INT_TYPES = frozenset({"int", "uint", "ivec2", "ivec3", "ivec4", "uvec2", "uvec3", "uvec4"})
+"""Types whose declarations and constructors take ints as they are (not bool: in a
+light_term its comparisons are of floats, `bool lit = nl > 0;`)."""
 QUALIFIERS = frozenset({"const", "highp", "mediump", "lowp", "in", "out", "inout"})
 INT_OPERATORS = frozenset({"%", "<<", ">>", "&", "|", "^", "~"})
 """Operators of ints only: a literal beside one stays an int."""

@@ -25,6 +25,7 @@ TERM = """vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)
     ("x = 1.5 + 2e3 + .5 + 1.f + 0x1F + 3u", "x = 1.5 + 2e3 + .5 + 1.f + 0x1F + 3u"),
     ("int k = 2; x = 3", "int k = 2; x = 3.0"),
     ("const int n = 4;", "const int n = 4;"),
+    ("bool lit = nl > 0;", "bool lit = nl > 0.0;"),
     ("float a[3]; a[1] = 1", "float a[3]; a[1] = 1.0"),
     ("for (int i = 0; i < 3; ++i) { x += 1; }", "for (int i = 0; i < 3; ++i) { x += 1.0; }"),
     ("x = 1 / 2 + 7 % 3 + (5 << 1)", "x = 1 / 2 + 7 % 3 + (5 << 1)"),  # ints, as 3.30 has them

@@ -478,7 +478,10 @@
       if (loc === null) throw new Error(`the program lacks the uniform ${name}`);
       locations[name] = loc;
     }
-    for (const name of ["u_back_shininess"]) locations[name] = gl.getUniformLocation(p, name);
+    // the student's function may leave any of these unread, and the driver drop it
+    for (const name of ["u_back_shininess", ...program.optional_uniforms]) {
+      if (!(name in locations)) locations[name] = gl.getUniformLocation(p, name);
+    }
     return { program: p, locations };
   }
 
@@ -566,8 +569,129 @@
     return [0, 1, 2].some((c) => eye[c] < lo[c] - margin || eye[c] > hi[c] + margin);
   }
 
+  // ---- the lights' markers, in 3-D as the window draws them (gl/overlays.py) ---------------
+  // Depth-tested against the scene: what the objects hide drawn first as the shape's edges
+  // only (WebGL2 has no polygon mode, so as lines), then the visible part filled over it.
+  const MARKERS = DATA.markers;
+  let markerGl = null;
+  function markerSetup() {
+    const p = gl.createProgram();
+    gl.attachShader(p, compile(gl.VERTEX_SHADER, MARKERS.vertex, "marker vertex"));
+    gl.attachShader(p, compile(gl.FRAGMENT_SHADER, MARKERS.fragment, "marker fragment"));
+    gl.linkProgram(p);
+    if (!gl.getProgramParameter(p, gl.LINK_STATUS)) {
+      throw new Error(`the markers' program did not link:\n${gl.getProgramInfoLog(p)}`);
+    }
+    const locations = {};
+    for (const name of ["u_view_projection", "u_center", "u_frame", "u_size", "u_color", "u_eye", "u_shading"]) {
+      locations[name] = gl.getUniformLocation(p, name);
+    }
+    const shapes = {};
+    for (const [type, shape] of Object.entries(MARKERS.shapes)) {
+      const vao = gl.createVertexArray();
+      gl.bindVertexArray(vao);
+      gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer());
+      gl.bufferData(gl.ARRAY_BUFFER, new Float32Array(shape.positions), gl.STATIC_DRAW);
+      gl.enableVertexAttribArray(0);
+      gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
+      const triangles = gl.createBuffer(), edges = gl.createBuffer();
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, edges);
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint16Array(shape.edges), gl.STATIC_DRAW);
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, triangles);
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, new Uint16Array(shape.triangles), gl.STATIC_DRAW);
+      gl.bindVertexArray(null);
+      shapes[type] = { vao, triangles, edges, triangleCount: shape.triangles.length, edgeCount: shape.edges.length };
+    }
+    return { program: p, locations, shapes };
+  }
+  function markerFrame(z) {  // overlay_shapes.frame: rows of the marker -> world rotation
+    const [zx, zy, zz] = z;
+    let [xx, xy, xz] = Math.abs(zy) < 0.9 ? [zz, 0, -zx] : [0, -zz, zy];
+    const length = Math.sqrt(xx * xx + xy * xy + xz * xz);
+    xx /= length; xy /= length; xz /= length;
+    const [yx, yy, yz] = [zy * xz - zz * xy, zz * xx - zx * xz, zx * xy - zy * xx];
+    return [[xx, yx, zx], [xy, yy, zy], [xz, yz, zz]];
+  }
+  const I3 = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+  function placement(light, eye, scale) {  // overlay_shapes.placement
+    if (light.type === "point") {
+      const center = worldPosition(light, state.time);
+      return [center, I3, scale * Math.max(norm(sub(center, eye)), 1e-6)];
+    }
+    const direction = travelDirection(light, null, state.time);  // world space, unit
+    if (light.type === "directional" && !light.orbit) {
+      if (!DATA.sphere) return null;
+      const tip = sub(DATA.sphere.center, mul(direction, DATA.sphere.radius * MARKERS.outside));
+      const size = scale * Math.max(norm(sub(tip, eye)), 1e-6);
+      return [sub(tip, mul(direction, MARKERS.arrow_length * size)), markerFrame(direction), size];
+    }
+    const center = worldPosition(light, state.time);
+    return [center, markerFrame(direction), scale * Math.max(norm(sub(center, eye)), 1e-6)];
+  }
+  function inView(center, view, proj) {  // overlay_shapes.in_view
+    let [x, y, z] = point4(view, center);
+    const depth = Math.max(Math.abs(z), 1e-6);
+    let reach = Math.max(Math.abs(proj[0] * x), Math.abs(proj[5] * y)) / depth;
+    if (z < 0 && reach <= 1 - MARKERS.inset) return center;
+    if (reach === 0) { x = 0; y = depth / proj[5]; reach = 1; }
+    const k = (1 - MARKERS.inset) / reach;
+    const [r, eye] = worldOf(view);
+    return add(apply3(r, [x * k, y * k, -depth]), eye);
+  }
+  function markerColor(light) {  // overlay_shapes.marker_color
+    let c = light.diffuse.slice();
+    const top = Math.max(...c);
+    c = top <= 0 ? [0.5, 0.5, 0.5] : c.map((v) => Math.min(Math.max(v / top, 0), 1));
+    return light.enabled ? c : c.map((v) => v / 3);
+  }
+  function drawMarkers(view, proj) {  // overlays.draw_markers
+    const [, eye] = worldOf(view);
+    const scale = MARKERS.size * 2 * Math.tan(scene.camera.fov_y / 2);
+    const placed = [];
+    for (const light of scene.lights) {
+      const at = placement(light, eye, scale);
+      if (at === null) continue;
+      const seen = inView(at[0], view, proj);
+      const size = at[2] * norm(sub(seen, eye)) / Math.max(norm(sub(at[0], eye)), 1e-9);
+      placed.push([light, seen, at[1], size]);
+    }
+    const m = markerGl, loc = m.locations;
+    gl.useProgram(m.program);
+    gl.disable(gl.CULL_FACE);
+    gl.enable(gl.DEPTH_TEST);
+    gl.uniformMatrix4fv(loc.u_view_projection, false, columns4(mat4mul(proj, view)));
+    gl.uniform3fv(loc.u_eye, f32(eye));
+    const each = (fill) => {
+      for (const [light, center, rotation, size] of placed) {
+        const shape = m.shapes[light.type];
+        gl.uniform3fv(loc.u_center, f32(center));
+        gl.uniformMatrix3fv(loc.u_frame, false, columns3(rotation));
+        gl.uniform1f(loc.u_size, size);
+        gl.uniform3fv(loc.u_color, f32(markerColor(light)));
+        gl.uniform1f(loc.u_shading, light.type === "point" ? 0 : 1);
+        gl.bindVertexArray(shape.vao);
+        if (fill) gl.drawElements(gl.TRIANGLES, shape.triangleCount, gl.UNSIGNED_SHORT, 0);
+        else {
+          gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, shape.edges);
+          gl.drawElements(gl.LINES, shape.edgeCount, gl.UNSIGNED_SHORT, 0);
+          gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, shape.triangles);
+        }
+      }
+    };
+    gl.depthMask(false); gl.depthFunc(gl.GREATER);  // the hidden parts, as edges
+    each(false);
+    gl.depthMask(true); gl.depthFunc(gl.LEQUAL);    // the visible parts, filled
+    each(true);
+    gl.bindVertexArray(null);
+    gl.depthFunc(gl.LESS);
+  }
+
   let draws = null;
   const frameTimes = [];
+  // when each of the last frames was drawn and how many motion events it took in (what a
+  // driver measures a real drag's frame time from: window.eggscene.frameLog)
+  const frameLog = [];
+  let motions = 0;
   function draw() {
     const start = performance.now();
     const [w, h] = size();
@@ -619,13 +743,17 @@
       }
       draws[item.node.mesh]();
     }
+    if (state.markers) drawMarkers(view, p);
     frameTimes.push(performance.now() - start);
     if (frameTimes.length > 120) frameTimes.shift();
     drawOverlay(view);
+    frameLog.push({ start, end: performance.now(), motions });
+    if (frameLog.length > 2000) frameLog.shift();
+    motions = 0;
     document.body.dataset.frame = String(Number(document.body.dataset.frame) + 1);
   }
 
-  // ---- the HUD and the markers (HTML and a 2-D canvas over the scene's, never in it) -------
+  // ---- the HUD and the pick's cross (HTML and a 2-D canvas over the scene's, never in it) ----
   function project(world, view) {
     const [w, h] = size();
     const e = point4(view, world);
@@ -634,25 +762,16 @@
     if (cw <= 0) return null;
     return [(p[0] * e[0] / cw + 1) * w / 2, (1 - p[5] * e[1] / cw) * h / 2];
   }
-  const css = (c) => `rgb(${c.map((x) => Math.round(255 * Math.min(1, Math.max(0.25, x)))).join(",")})`;
+  // The 2-D canvas and the HUD's text are touched only when what they show changes: a
+  // touched canvas or element is painted and composited again with the frame.
+  let crossShown = null, hudShown = null;
   function drawOverlay(view) {
-    const ctx = overlay.getContext("2d");
-    ctx.clearRect(0, 0, overlay.width, overlay.height);
-    if (state.markers) {
-      ctx.font = `${12 * dpr}px monospace`;
-      for (const light of enabledLights()) {
-        if (light.type === "directional" && !light.orbit) continue;
-        const at = project(worldPosition(light, state.time), view);
-        if (at === null) continue;
-        ctx.beginPath();
-        ctx.arc(at[0], at[1], 6 * dpr, 0, TAU);
-        ctx.fillStyle = css(light.diffuse);
-        ctx.fill();
-        ctx.strokeStyle = "#fff";
-        ctx.stroke();
-        ctx.fillText(light.name, at[0] + 9 * dpr, at[1] - 6 * dpr);
-      }
-      if (state.picked) {
+    const cross = state.markers && state.picked ? state.picked.pixel.join(",") : "";
+    if (cross !== crossShown) {
+      crossShown = cross;
+      const ctx = overlay.getContext("2d");
+      ctx.clearRect(0, 0, overlay.width, overlay.height);
+      if (cross) {
         const [x, y] = state.picked.pixel;
         ctx.strokeStyle = "#fff";
         ctx.beginPath();
@@ -664,6 +783,7 @@
     hud.style.display = state.hud === "off" ? "none" : "block";
     if (state.hud === "off") return;
     const lines = [scene.title];
+    if (scene.lighting.function) lines.push(`per-light term: the student's light_term (${scene.lighting.function})`);
     const bound = scene.lights.filter((l) => l.control && l.orbit);
     for (const l of bound) {
       const el = deg(l.orbit.elevation), shown = el > 180 ? el - 360 : el;
@@ -680,7 +800,8 @@
       const mean = frameTimes.reduce((a, b) => a + b, 0) / Math.max(frameTimes.length, 1);
       lines.push(`${program.key.shading} shading, ${program.key.num_lights} lights; frame ${mean.toFixed(1)} ms (CPU side)`);
     }
-    hud.textContent = lines.join("\n");
+    const text = lines.join("\n");
+    if (text !== hudShown) { hud.textContent = text; hudShown = text; }
   }
 
   // ---- explain one pixel (cpu/raster.py, cpu/reference.py, cpu/explain.py) -----------------
@@ -844,14 +965,26 @@
     return Math.abs(x % 1) === 0.5 ? 2 * Math.round(x / 2) : r;
   };
   const rgb8 = (c) => clamp01(encode(c)).map((x) => roundHalfEven(x * 255));
+  // What covers the pixels around a picked one depends on the camera, the objects (the
+  // animation time) and the size, not on the lights: a light's drag explains the point again
+  // each motion event with the fragments rasterised once (every vertex moved into eye space
+  // and every triangle tested, tens of ms of the frame for the shipped egg's 32,256).
+  let rasterMemo = null;
+  function rasterCached(view, proj, items, box) {
+    const key = JSON.stringify([view, proj, state.time, box, size()]);
+    if (rasterMemo === null || rasterMemo.key !== key) {
+      rasterMemo = { key, frags: rasterAround(view, proj, items, box) };
+    }
+    return rasterMemo.frags;
+  }
   // explain.explain for one pixel (x, y: image pixels, top-left origin) of the live scene
-  function explain(x, y) {
+  function explain(x, y, read = true) {
     const [width, height] = size();
     const view = viewMatrix(), proj = projection(), items = drawItems(state.time);
     const reach = NUM.INTERIOR_REACH, margin = reach + 1, row = height - 1 - y;
     const box = [Math.max(x - margin, 0), Math.max(row - margin, 0),
                  Math.min(x + margin + 1, width), Math.min(row + margin + 1, height)];
-    const frags = rasterAround(view, proj, items, box);
+    const frags = rasterCached(view, proj, items, box);
     const bw = box[2] - box[0];
     const at = (px, py) => frags[(py - box[1]) * bw + (px - box[0])];
     const background = scene.window.background.slice();
@@ -860,7 +993,7 @@
     if (!f) {
       Object.assign(out, { object: null, point: null, normal: null, view: null, lights: [],
                            background, color: background, rgb8: rgb8(background) });
-      return finish(out);
+      return finish(out, read);
     }
     // reference.interior_mask at this pixel, inside the box (edge padding at its border)
     const inBox = (px, py) => px >= box[0] && px < box[2] && py >= box[1] && py < box[3];
@@ -931,14 +1064,25 @@
     out.color = sample.clamped;
     out.rgb8 = rgb8(sample.clamped);
     out._material = material;
-    return finish(out);
+    return finish(out, read);
   }
-  function finish(out) {  // the page's own pixel, as `explain` gives the GPU's beside it
-    const px = new Uint8Array(4);
-    gl.readPixels(out.pixel[0], size()[1] - 1 - out.pixel[1], 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  // the page's own pixel, as `explain` gives the GPU's beside it; without `read` (a drag's
+  // refresh of a panel that does not show it) null, as explain --json without a GPU: a
+  // read-back per motion event would wait for the GPU to finish the last frame each time
+  function finish(out, read) {
     out.encoding = scene.output.encoding;
     out.encoded = encode(out.color);
+    if (!read) {
+      out.gpu_rgb8 = null; out.difference = null;
+      if (scene.lighting.function) out.function = scene.lighting.function;
+      return out;
+    }
+    const px = new Uint8Array(4);
+    gl.readPixels(out.pixel[0], size()[1] - 1 - out.pixel[1], 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
     out.gpu_rgb8 = [px[0], px[1], px[2]];
+    // as explain --json: the terms are the built-in formula's, the pixel the student's
+    // light_term's (the page names the file only, not the exporter's folders)
+    if (scene.lighting.function) out.function = scene.lighting.function;
     out.difference = out.gpu_rgb8.map((g, i) => g - out.rgb8[i]);
     return out;
   }
@@ -974,11 +1118,15 @@
     if (!e.lights.length) lines.push("no enabled light");
     lines.push(`ke = ${v4(e.emission)}  ka*Ga = ${v4(e.global_ambient)}`);
     lines.push(`I = ${v4(e.sum)}  clamped ${v4(e.color)}  8-bit (${e.rgb8.join(", ")})`);
+    if (e.function && e.gpu_rgb8) {  // commands/explain.py's line for a scene with lighting.function
+      lines.push(`the terms above are the built-in formula's; student's light_term (${e.function}) ` +
+                 `on the GPU: (${e.gpu_rgb8.join(", ")}), student - reference = (${e.difference.join(", ")}) levels`);
+    }
     lines.push("Esc or a click on the background clears");
     return lines;
   }
-  function pick(x, y) {
-    const e = explain(x, y);
+  function pick(x, y, read = true) {
+    const e = explain(x, y, read);
     document.getElementById("explain-json").textContent = JSON.stringify([publicJson(e)], null, 2);
     state.picked = e.object === null ? null : e;
     panel.textContent = state.picked ? panelLines(e).join("\n") : "";
@@ -986,7 +1134,8 @@
     return publicJson(e);
   }
   function refreshPick() {  // the picked pixel explained again after a drag, as the window's panel
-    if (state.picked) pick(...state.picked.pixel);
+    // the student's value is the panel's line of a function scene: read there only
+    if (state.picked) pick(...state.picked.pixel, Boolean(scene.lighting.function));
   }
 
   // ---- the frame loop and the events ---------------------------------------------------------
@@ -1034,6 +1183,7 @@
   });
   canvas.addEventListener("pointermove", (event) => {
     if (pointer === null) return;
+    motions += 1;
     const [x, y] = devicePoint(event);
     const dx = x - pointer[0], dy = -(y - pointer[1]);  // y up, as pyglet's
     pointer = [x, y];
@@ -1093,7 +1243,9 @@
                                         radius: l.orbit.radius };
       }
       return { time: state.time, paused: state.paused, lights, program: valuesProgram ? "values" : "scene",
-               camera: { eye: scene.camera.eye, target: scene.camera.target }, errors: state.error.slice() };
+               camera: { eye: scene.camera.eye, target: scene.camera.target }, errors: state.error.slice(),
+               // the rasteriser's vertex grid (1 / 2^bits pixel): web/agreement.snap_sensitive
+               subpixel_bits: gl.getParameter(gl.SUBPIXEL_BITS) };
     },
     pixels() {  // the frame as base64 RGB, top row first (what `eggscene render` writes)
       const [w, h] = size();
@@ -1108,22 +1260,40 @@
       return btoa(text);
     },
     explain(x, y) { return pick(x, y); },
+    frameLog() { return frameLog.slice(); },
     // The drag benchmark: `events` motion events of (dx, dy) on `button`, each followed by
-    // a frame, timed to the frame's end (a one-pixel read waits for the GPU, as glFinish).
-    benchDrag(button, events, dx, dy) {
+    // a frame, timed to the frame's end (a one-pixel read waits for the GPU, as glFinish):
+    // per event, ms, {move: the controller, draw: draw()'s JavaScript and GL calls, frame:
+    // from the move to the frame's end}. `still`: the same frames with nothing moved.
+    benchDrag(button, events, dx, dy, still = false) {
       held.clear(); held.add(button);
       const binding = bindings[button];
       if (binding && binding.light) orient(binding.light.orbit, viewMatrix());
-      const out = [];
+      const out = { move: [], draw: [], frame: [] };
       const px = new Uint8Array(4);
       for (let i = 0; i < events; i++) {
         const start = performance.now();
-        moveBy(dx, i % 2 ? dy : -dy, false);
+        if (!still) moveBy(dx, i % 2 ? dy : -dy, false);
+        const moved = performance.now();
         draw();
+        const drawn = performance.now();
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+        const end = performance.now();
+        out.move.push(moved - start); out.draw.push(drawn - moved); out.frame.push(end - moved);
+      }
+      held.clear();
+      return out;
+    },
+    // The baseline: `frames` empty frames (the clear of draw(), the same one-pixel read).
+    benchEmpty(frames) {
+      const out = [], px = new Uint8Array(4), [w, h] = size();
+      for (let i = 0; i < frames; i++) {
+        const start = performance.now();
+        gl.viewport(0, 0, w, h);
+        gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
         gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
         out.push(performance.now() - start);
       }
-      held.clear();
       return out;
     },
   };
@@ -1132,6 +1302,7 @@
     if (!gl) throw new Error("this browser gives no WebGL2 context");
     lit = link();
     draws = meshes.map(upload);
+    markerGl = markerSetup();
   } catch (error) {
     state.error.push(error.message);
     showErrors();

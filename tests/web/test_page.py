@@ -67,11 +67,33 @@ def test_the_page_draws_what_render_draws(tmp_path, opened, case):
     page = opened(web_browser.url(path, hud=0, t=TIME))
     assert page.state()["errors"] == []
     shown = page.pixels()
-    a = agreement.agreement(shown, eggscene.render(scene, time=TIME),
-                            agreement.compared(scene, time=TIME))
+    mask = agreement.compared(scene, time=TIME, subpixel_bits=page.subpixel_bits())
+    a = agreement.agreement(shown, eggscene.render(scene, time=TIME), mask)
     print(f"\n{case}: {a}")
     assert a.pixels > 500, f"{case}: only {a.pixels} pixels compared"
-    assert a.met_for(case), f"{a}: {agreement.JUMPS.get(case, 'the goal')}"
+    assert a.met, a
+
+
+@pytest.mark.parametrize("case", ["teapot", "shininess 0"])
+def test_the_reference_on_the_page_s_vertex_grid_draws_the_page(tmp_path, opened, case):
+    """Why `agreement.snap_sensitive` leaves pixels out: the pages that once missed "none
+    over 3" (the teapot's spout at 160 x 160, shininess 0's terminator) are the CPU
+    reference with its vertices on the page's 1/2^SUBPIXEL_BITS grid, and `render` is the
+    exact reference, on every interior pixel."""
+    name, sets = agreement.CASES[case]
+    scene, path = export(tmp_path, name, sets)
+    page = opened(web_browser.url(path, hud=0, t=TIME))
+    bits = page.subpixel_bits()
+    drawn = reference.draw(scene, time=TIME, subpixel_bits=bits)
+    snapped = np.round(reference.render_frame(scene, time=TIME, drawn=drawn).color * 255)
+    exact = reference.render_frame(scene, time=TIME)
+    interior = agreement.compared(scene, time=TIME)  # without the snap-sensitive pixels' cut
+    on_grid = agreement.agreement(page.pixels(), snapped.astype(np.uint8), interior)
+    assert on_grid.worst <= 1, on_grid
+    assert agreement.agreement(eggscene.render(scene, time=TIME),
+                               np.round(exact.color * 255).astype(np.uint8), interior).worst <= 1
+    # not vacuous: the grid moves pixels, and the page with them
+    assert agreement.agreement(page.pixels(), eggscene.render(scene, time=TIME), interior).worst > 3
 
 
 def test_a_drag_moves_the_bound_light_and_render_set_draws_the_same(tmp_path, opened):
@@ -98,7 +120,9 @@ def test_a_drag_moves_the_bound_light_and_render_set_draws_the_same(tmp_path, op
     moved = load(SCENES / "two_lights.yaml", (
         f"window.size=[{SIZE}, {SIZE}]", f"lights.blue.orbit.azimuth={blue['azimuth']!r}",
         f"lights.blue.orbit.elevation={blue['elevation']!r}"))
-    a = agreement.agreement(page.pixels(), eggscene.render(moved), agreement.compared(moved))
+    bits = page.subpixel_bits()
+    a = agreement.agreement(page.pixels(), eggscene.render(moved),
+                            agreement.compared(moved, subpixel_bits=bits))
     assert a.met, a
     # not vacuous: the file's picture differs from the dragged one
     unmoved = agreement.agreement(page.pixels(), eggscene.render(scene), agreement.compared(moved))
@@ -148,6 +172,51 @@ def test_pick_gives_explain_json_numbers(tmp_path, opened, case):
             assert max(abs(d) for d in got[0]["difference"]) <= 3
 
 
+LIGHT_TERMS = ROOT / "tests" / "data" / "light_term" / "correct"
+
+
+def export_function(tmp_path: Path, glsl: str, sets: tuple[str, ...] = ()):
+    """three_light_types (a point, a directional and a spot light) with a correct student's
+    light_term, exported as `eggscene export` does: its ES stages compiled by Mesa."""
+    from eggscene.gl.program import check_compiles
+
+    scene = load(SCENES / "three_light_types.yaml", (
+        f"window.size=[{SIZE}, {SIZE}]", f"lighting.function={LIGHT_TERMS / glsl}", *sets))
+    path = tmp_path / "function.html"
+    path.write_text(page_html(scene, check_compiles), encoding="utf-8")
+    return scene, path
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])
+@pytest.mark.parametrize("glsl", ["reference.glsl", "plain.glsl", "compact.glsl"])
+def test_a_function_s_page_draws_what_render_draws(tmp_path, opened, glsl, shading):
+    scene, path = export_function(tmp_path, glsl, (f"lighting.shading={shading}",))
+    page = opened(web_browser.url(path, hud=0, t=TIME))
+    assert page.state()["errors"] == []
+    shown = page.pixels()
+    a = agreement.agreement(shown, eggscene.render(scene, time=TIME), agreement.compared(
+        scene, time=TIME, subpixel_bits=page.subpixel_bits()))
+    assert a.pixels > 500 and a.met, a
+    # not vacuous: the student's term is what draws (the built-in program's black would not)
+    assert shown.max() > 200
+
+
+def test_a_function_s_explained_pixel_is_explain_json_s(tmp_path, opened):
+    scene, path = export_function(tmp_path, "plain.glsl")
+    inside = np.argwhere(reference.render_frame(scene, time=TIME).interior)
+    y, x = (int(v) for v in inside[len(inside) // 2])
+    (want,) = [to_json(e, scene, None) for e in explain(scene, [(x, y)], None, TIME)]
+    assert want["function"] == str(LIGHT_TERMS / "plain.glsl")
+    want["function"] = "plain.glsl"  # the page names the file, not the exporter's folders
+    page = opened(web_browser.url(path, t=TIME, pick=f"{x},{y}"))
+    (got,) = json.loads(page.page.inner_text("#explain-json"))
+    _numbers_agree(want, got)
+    assert max(abs(d) for d in got["difference"]) <= 1
+    panel = page.page.inner_text("#panel")
+    assert "student's light_term (plain.glsl) on the GPU: (" in panel
+    assert "light_term (plain.glsl)" in page.page.inner_text("#hud")
+
+
 def test_url_set_takes_angles_camera_colours_and_numbers(tmp_path, opened):
     sets = ("lights.yellow.orbit.azimuth=120", "lights.blue.orbit.elevation=-30",
             "camera.eye=[4, 3, 18]", "camera.fov_y=60", "lights.blue.color=[1, 0.5, 0]",
@@ -157,15 +226,16 @@ def test_url_set_takes_angles_camera_colours_and_numbers(tmp_path, opened):
     assert page.state()["errors"] == []
     assert page.state()["program"] == "values"
     expected = load(SCENES / "two_lights.yaml", (f"window.size=[{SIZE}, {SIZE}]", *sets))
-    a = agreement.agreement(page.pixels(), eggscene.render(expected), agreement.compared(expected))
+    a = agreement.agreement(page.pixels(), eggscene.render(expected),
+                            agreement.compared(expected, subpixel_bits=page.subpixel_bits()))
     assert a.met, a
     bad = opened(web_browser.url(path, ("lighting.shading=flat", "lights.blue.orbit.radius=-2"),
                                  hud=0))
     errors = bad.state()["errors"]
     assert len(errors) == 2 and "does not take this key" in errors[0] and "radius" in errors[1]
     # ... and the scene is drawn as the file has it
-    assert agreement.agreement(bad.pixels(), eggscene.render(scene),
-                               agreement.compared(scene)).met
+    assert agreement.agreement(bad.pixels(), eggscene.render(scene), agreement.compared(
+        scene, subpixel_bits=bad.subpixel_bits())).met
 
 
 def test_canvas_is_the_window_size_in_device_pixels_and_frames_are_counted(tmp_path, opened):
@@ -183,6 +253,35 @@ def test_canvas_is_the_window_size_in_device_pixels_and_frames_are_counted(tmp_p
     paused = page.frame()
     page.page.wait_for_timeout(300)
     assert page.frame() <= paused + 1 and page.state()["paused"]
+
+
+def _pixel_of(scene, world) -> tuple[int, int]:
+    """(x, y) image pixel (top-left origin) where `world` (world space) is drawn."""
+    w, h = scene.window.size
+    clip = scene.camera.projection_matrix(w / h) @ scene.camera.view_matrix() @ np.append(world, 1)
+    ndc = clip[:3] / clip[3]
+    return int((ndc[0] + 1) * w / 2), int((1 - ndc[1]) * h / 2)
+
+
+def test_markers_are_the_window_s_3d_shapes_outlined_where_the_egg_hides_them(tmp_path, opened):
+    """As gl/overlays.py draws them: a filled shape in the light's colour where it is seen,
+    only its edges where the egg is in front (the blue light straight behind it)."""
+    sets = ("lights.blue.orbit.azimuth=270", "lights.blue.orbit.elevation=0")
+    scene, path = export(tmp_path, "two_lights", sets, size=320)
+    lights = {light.name: light for light in scene.lights}
+    plain = opened(web_browser.url(path, hud=0), (320, 320)).pixels()  # no HUD, no markers
+    shown = opened(web_browser.url(path), (320, 320)).pixels()
+
+    def changed(name: str) -> tuple[int, np.ndarray]:
+        x, y = _pixel_of(scene, lights[name].world_position())
+        box = np.s_[y - 12:y + 13, x - 12:x + 13]
+        return int((np.abs(shown[box].astype(int) - plain[box]).max(axis=2) > 0).sum()), plain[y, x]
+
+    filled, background = changed("yellow")
+    outlined, egg = changed("blue")
+    assert background.max() == 0 and egg.max() > 0, "yellow before the sky, blue behind the egg"
+    assert filled >= 40, filled  # an octahedron 4 % of the view high, filled
+    assert 8 <= outlined < filled / 2, (outlined, filled)  # its edges only
 
 
 def test_the_page_fetches_nothing(tmp_path, opened):

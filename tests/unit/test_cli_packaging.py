@@ -86,3 +86,20 @@ def test_gitignore_keeps_the_committed_pictures(path):
 def test_no_committed_file_is_ignored():
     result = _git("ls-files", "--cached", "--ignored", "--exclude-standard")
     assert result.returncode == 0 and result.stdout == ""
+
+
+# The module each run-time dependency is imported as, where it differs from its name.
+IMPORTED_AS = {"pyyaml": "yaml", "pillow": "PIL"}
+
+
+def test_every_run_time_dependency_is_imported_by_eggscene():
+    """A dependency nothing imports is an install's cost for nothing (ruamel.yaml stayed after
+    save-back moved to editing the text in place, which keeps flow style and CRLF as a YAML
+    round trip would not)."""
+    sources = "\n".join(p.read_text() for p in (ROOT / "eggscene").rglob("*.py"))
+    for spec in PROJECT["dependencies"]:
+        name = re.match(r"[A-Za-z0-9_.-]+", spec).group(0).lower()
+        module = IMPORTED_AS.get(name, name.replace("-", "_"))
+        assert re.search(rf"^\s*(import|from) {re.escape(module)}\b", sources, re.MULTILINE), (
+            f"{spec!r} is a run-time dependency that no module of eggscene imports"
+        )

@@ -57,6 +57,8 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         "16 small scenes 200x200: default --jobs",
         "16 small scenes 200x200: --jobs 2",
         "4 animations 400x400 x 8 frames: default --jobs",
+        "check 20,000 objects, half unnamed: vs 2,000",
+        "check 3,000 near-miss material names: vs 300",
     }
     assert expected <= names, expected - names
     for row in data["results"]:

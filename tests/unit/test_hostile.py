@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import subprocess
@@ -10,6 +11,7 @@ import threading
 import time
 import tracemalloc
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -18,8 +20,10 @@ import pytest
 from eggscene.app.reload import FileWatcher, SceneReloader
 from eggscene.commands import common
 from eggscene.config.loader import load_scene, load_scene_text
+from eggscene.config.readers import SUGGESTION_BUDGET
 from eggscene.errors import SceneError
 from eggscene.geometry import transform
+from tools.bench.loading import near_miss_text, objects_text
 
 ROOT = Path(__file__).resolve().parents[2]
 GOOD = (ROOT / "scenes" / "two_lights.yaml").read_text()
@@ -128,19 +132,59 @@ def test_a_file_name_that_is_not_utf8_is_printed(tmp_path: Path):
 # 6. near-linear checking, bounded output, reloading off the UI thread ----------------------
 
 
-def test_many_unnamed_objects_and_near_miss_names_check_quickly():
-    unnamed = "".join("  - {shape: egg, resolution: 4}\n" for _ in range(10_000))
-    named = "".join(f"  - {{name: egg{i}, shape: egg, resolution: 4}}\n" for i in range(10_000))
-    start = time.perf_counter()
-    scene = load_scene_text(LIT + "objects:\n" + unnamed + named)
-    assert len(scene.objects) == 20_000
-    assert len({o.name for o in scene.objects}) == 20_000
-    materials = "".join(f"  mat_{i:05d}: {{}}\n" for i in range(3000))
-    objects = "".join(f"  - {{shape: egg, material: mat_{i:05d}x}}\n" for i in range(3000))
+def _lines_run(fn: Callable[[], object]) -> int:
+    """How many lines of eggscene's own code calling `fn` runs: a count of the work done that,
+    unlike a time, the machine's load does not change."""
+    package = str(ROOT / "eggscene")
+    count = 0
+
+    def local(frame, event, arg):  # noqa: ANN001, ANN202 - sys.settrace's signature
+        nonlocal count
+        if event == "line":
+            count += 1
+        return local
+
+    def calls(frame, event, arg):  # noqa: ANN001, ANN202
+        return local if frame.f_code.co_filename.startswith(package) else None
+
+    before = sys.gettrace()
+    sys.settrace(calls)
+    try:
+        fn()
+    finally:
+        sys.settrace(before)
+    return count
+
+
+def test_numbering_unnamed_objects_costs_linear_work():
+    """Automatic names were found by counting from 0 for every unnamed object (quadratic:
+    minutes for 20,000 objects). The lines run for twice the objects must be about twice as
+    many (quadratic numbering gives 2.7x at these sizes and tends to 4x); the time itself is
+    tools.bench's (`--only loading`)."""
+    small, large = (_lines_run(lambda n=n: load_scene_text(objects_text(n))) for n in (600, 1200))
+    assert 1.8 < large / small < 2.3, (small, large)
+    scene = load_scene_text(objects_text(2000))
+    assert len({o.name for o in scene.objects}) == 2000
+
+
+def test_near_miss_names_are_compared_within_the_budget(monkeypatch: pytest.MonkeyPatch):
+    """3,000 names that miss by a letter against 3,000 defined ones would be 9 million difflib
+    comparisons (minutes): past SUGGESTION_BUDGET, hints stop suggesting. Counted where difflib
+    takes each candidate (`SequenceMatcher.set_seq1`), and the report stays bounded."""
+    compared = 0
+    set_seq1 = difflib.SequenceMatcher.set_seq1
+
+    def counting(self: difflib.SequenceMatcher, a: str) -> None:
+        nonlocal compared
+        compared += 1
+        set_seq1(self, a)
+
+    monkeypatch.setattr(difflib.SequenceMatcher, "set_seq1", counting)
     with pytest.raises(SceneError) as caught:
-        load_scene_text(LIT + "materials:\n" + materials + "objects:\n" + objects)
-    assert time.perf_counter() - start < 20  # minutes before
+        load_scene_text(near_miss_text(3000))
+    assert 0 < compared <= SUGGESTION_BUDGET <= 200_000  # a fraction of a second of difflib
     text = str(caught.value)
+    assert "did you mean 'mat_00000'?" in text  # the first ones still get their hint
     assert len(text.splitlines()) == 51 and "and 2,950 more problems (3,000 in all)" in text
     assert len(text) < 20_000
     assert max(len(line) for line in text.splitlines()) < 400  # "defined: ..." is bounded

@@ -15,7 +15,8 @@ floor), interaction (1000 drag events through the app's own window, headless, wi
 buffer upload counted), start-up (cold processes), the window (a cold `eggscene run` until
 its first frame is on an Xvfb screen, against a bare pyglet window's), live reload,
 explaining one pixel (against a GPU frame and the CPU reference's frame) and a batch of
-scenes (2 jobs against 1). Timings are wall clock; no figure here is a pass/fail test, the
+scenes (2 jobs against 1), and loading hostile scenes (20,000 objects, 3,000 near-miss
+names, against a tenth of each). Timings are wall clock; no figure here is a pass/fail test, the
 goals are printed beside them. The machine, the versions, the GL renderer and the commit are
 printed at the top.
 """
@@ -35,6 +36,7 @@ from tools.bench.figures import Result
 from tools.bench.frames import bench_frames
 from tools.bench.guards import bench_guards
 from tools.bench.interaction import bench_interaction
+from tools.bench.loading import bench_loading
 from tools.bench.machine import machine
 from tools.bench.mesh import bench_meshes
 from tools.bench.reload import bench_reload
@@ -54,6 +56,7 @@ SECTIONS = {
     "reload": bench_reload,
     "explain": bench_explain,
     "batch": bench_batch,
+    "loading": bench_loading,
 }
 GL_SECTIONS = {"frames", "guards", "interaction", "reload", "explain"}
 

@@ -41,7 +41,10 @@ Tolerances (radians), `TOLERANCE_ULPS` ulps of float64, from the method:
   1e4 below the best finite difference;
 - meshes: the vertex normal must lie within the cone of its faces (its angle to their mean
   no more than the largest angle of a face to that mean, + 1e-9): a smooth normal is never
-  "exact" for a polygon mesh, but one outside its faces is wrong.
+  "exact" for a polygon mesh, but one outside its faces is wrong. The cone is widened by the
+  largest angle between neighbouring faces about the vertex (a smooth normal where its tilt
+  is at an extreme lies past every face by about that much); on an open edge, where the
+  mesh does not say how the surface goes on, it must only be in front of each of its faces.
 """
 
 from __future__ import annotations
@@ -314,13 +317,47 @@ def check_mesh(name: str, kind: str, normals: str, mesh: Mesh) -> Check:
     spread = np.zeros(len(p))
     for k in range(3):
         np.maximum.at(spread, tri[:, k], angle_between(faces, mean[tri[:, k]]))
+    # A smooth surface's normal at a vertex may lie past the cone of its faces by as much as
+    # the faces turn from one to the next (where the normal's tilt is at its extreme, as the
+    # teapot's foot, the exported teapot read back as a mesh): the cone is widened by the
+    # largest angle between neighbouring faces around the vertex.
+    curvature, edge = _turning(tri, faces, len(p))
+    tolerance = spread + curvature + 1e-9
+    # On an open edge the surface's continuation is not in the mesh: a smooth normal there
+    # (the teapot's lid and rim rows) turns past its faces towards the open side, so only
+    # its side is judged: in front of every one of its faces.
+    tolerance[edge] = np.maximum(tolerance[edge], math.pi / 2 - spread[edge])
     reference = Reference(mean, np.zeros_like(mean), np.zeros(len(p), dtype=bool))
     nan = np.full(len(p), np.nan)
     at = [f"vertex {k} ({x:.4g}, {y:.4g}, {z:.4g})" for k, (x, y, z) in enumerate(p)]
     check = Check(name, kind, normals, nan, nan, at, mesh.normals.astype(np.float64),
-                  reference, spread + 1e-9)  # fmt: skip
+                  reference, tolerance)  # fmt: skip
     check.mesh = mesh
     return check
+
+
+def _turning(tri: np.ndarray, faces: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per vertex of the (T, 3) triangles `tri` with unit normals `faces` (T, 3): the largest
+    angle between the two triangles of an edge through it, (count,) radians; and whether it
+    is on an open edge (one that only one triangle has: the vertices as drawn, so that a
+    file's seam of split normals is one)."""
+    t = np.arange(len(tri))
+    edges = np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1)
+    owner = np.concatenate([t, t, t])
+    unique, where, seen = np.unique(edges, axis=0, return_inverse=True, return_counts=True)
+    where = where.reshape(-1)
+    order = np.argsort(where, kind="stable")
+    first = np.searchsorted(where[order], np.arange(len(unique)))
+    a = owner[order[first]]
+    b = owner[order[np.minimum(first + 1, len(order) - 1)]]
+    shared = seen >= 2  # (an edge of three or more triangles: its first two)
+    dihedral = np.where(shared, angle_between(faces[a], faces[b]), 0.0)
+    turning = np.zeros(count)
+    for k in range(2):  # the edges through the vertex
+        np.maximum.at(turning, unique[:, k], dihedral)
+    open_edge = np.zeros(count, dtype=bool)
+    open_edge[unique[seen == 1].reshape(-1)] = True
+    return turning, open_edge
 
 
 # ------------------------------------------------------------------------------ the scene

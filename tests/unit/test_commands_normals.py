@@ -3,6 +3,7 @@ scenes; the teapot's apexes taken as limits; few points left to mpmath; the bar 
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 from pathlib import Path
@@ -160,3 +161,45 @@ def test_the_progress_bar_is_drawn_on_a_terminal_only():
     assert "[" + "#" * 15 + "." * 15 + "] 1/2 teapot" in terminal.getvalue()
     assert terminal.getvalue().endswith("\r\x1b[K")  # cleared: the report starts clean
     assert log.getvalue() == ""
+
+
+TEAPOT_SCENE = "lights: [{position: [0, 0, 10]}]\nobjects:\n  - {name: pot, shape: %s}\n"
+
+
+@pytest.mark.parametrize("resolution", [8, 16])
+def test_an_exported_teapot_read_back_as_a_mesh_passes(tmp_path: Path, capsys, resolution: int):
+    """The file's normals are the teapot's exact ones (read back bit for bit, the triangles
+    as written: the reader merges nothing with normals: file). They failed the faces' cone
+    where the exact normal lies past every face: the foot's row, whose tilt is at its extreme
+    (the cone now widens by the turn between neighbouring faces), and the lid's and the rim's
+    open rows (judged by their side only)."""
+    pytest.importorskip("trimesh")
+    (tmp_path / "pot.yaml").write_text(TEAPOT_SCENE % "teapot")
+    glb = tmp_path / "pot.glb"
+    override = f"objects.pot.resolution={resolution}"
+    assert cli.main(["export", str(tmp_path / "pot.yaml"), "--set", override, "-o", str(glb)]) == 0
+    (tmp_path / "back.yaml").write_text(TEAPOT_SCENE % "mesh, file: pot.glb")
+    capsys.readouterr()
+    code, data = _run(capsys, str(tmp_path / "back.yaml"))
+    (pot,) = data["objects"]
+    assert code == 0 and pot["ok"] and pot["normals"] == "file", pot
+
+
+def test_a_mesh_normal_turned_past_its_faces_still_fails():
+    """The widened cone still catches a wrong normal: one interior vertex of the teapot's
+    mesh turned by 1 rad (past its faces and their turn) and one flipped (inward)."""
+    from eggscene.geometry import teapot
+
+    mesh = teapot.mesh(8, dtype=np.float64)
+    normals = mesh.normals.copy()
+    first = check.check_mesh("pot", "mesh", "file", mesh)
+    assert not first.failed.any() and (first.angles <= first.tolerance).all()
+    inner = np.flatnonzero(first.tolerance < 0.5)[:2]
+    a, b = inner
+    axis = np.cross(normals[a], [0.0, 1.0, 0.0] if abs(normals[a][1]) < 0.9 else [1.0, 0, 0])
+    axis /= np.linalg.norm(axis)
+    normals[a] = normals[a] * np.cos(1.0) + np.cross(axis, normals[a]) * np.sin(1.0)
+    normals[b] = -normals[b]
+    bent = check.check_mesh("pot", "mesh", "file", dataclasses.replace(mesh, normals=normals))
+    assert set(np.flatnonzero(bent.failed)) == {b}  # inward
+    assert set(np.flatnonzero(~(bent.angles <= bent.tolerance))) == {a, b}

@@ -17,8 +17,10 @@ import multiprocessing
 import os
 import signal
 import sys
+from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from multiprocessing import resource_tracker
 
 from eggscene.commands.common import load_or_report, one_line
 from eggscene.commands.draw import PROG, render_scene
@@ -70,6 +72,12 @@ def run_job(job: Job) -> Done:
         except Exception as error:  # a bug, not a scene error: say it, go on with the rest
             print(f"{PROG}: {job.scene}: {one_line(error)}", file=sys.stderr)
             status = 1
+        except SystemExit as stop:
+            if not _in_worker:
+                raise
+            # The parent's SIGTERM (`_exit_now`), the write in progress cleaned up by now: the
+            # pool's worker loop would catch it as the job's error and take the next job.
+            os._exit(stop.code if isinstance(stop.code, int) else 1)
     return Done(status, out.getvalue(), err.getvalue())
 
 
@@ -87,9 +95,14 @@ def _pixels(job: Job) -> int:
     return width * height * (job.frames or 1)
 
 
+_in_worker = False  # set in the pool's workers: SIGTERM ends them (`run_job`)
+
+
 def _worker_start() -> None:
     """In each worker, before its first context: one llvmpipe thread (the workers are the
     parallelism), then the signals (`_worker_signals`)."""
+    global _in_worker
+    _in_worker = True
     os.environ["LP_NUM_THREADS"] = "1"
     _worker_signals()
 
@@ -98,9 +111,37 @@ def _worker_signals() -> None:
     """In each worker: Ctrl+C is the parent's to handle (the terminal sends it to the whole
     process group, and a worker's KeyboardInterrupt would print a traceback); the parent's
     SIGTERM ends the worker through SystemExit, so that a write in progress removes its
-    temporary file (`files.write_atomically`) instead of leaving it."""
+    temporary file (`files.write_atomically`) instead of leaving it. The worker was born with
+    SIGINT blocked (`_held_sigint`): ignored now, a Ctrl+C pending since its bootstrap is
+    dropped as it is unblocked."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _exit_now)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+@contextlib.contextmanager
+def _held_sigint() -> Iterator[None]:
+    """SIGINT blocked, not ignored, while the pool spawns its workers: they inherit the mask
+    (as multiprocessing's resource tracker is started), so that a Ctrl+C cannot reach one in
+    its bootstrap, before `_worker_signals`, and print its traceback; and this process keeps
+    it, to raise KeyboardInterrupt as the block ends (ignored, it was lost: the batch went on
+    to its end). A Ctrl+C that gets through meanwhile is kept by a handler the same way."""
+    if not hasattr(signal, "pthread_sigmask"):  # not POSIX: no such window to close
+        yield
+        return
+    # Started first: starting it unblocks SIGINT when done, which would end the block early.
+    resource_tracker.ensure_running()
+    interrupted = []
+    handler = signal.signal(signal.SIGINT, lambda signum, frame: interrupted.append(signum))
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)  # a pending one is kept now
+        signal.signal(signal.SIGINT, handler)
+    if interrupted:
+        raise KeyboardInterrupt
 
 
 def _exit_now(signum: int, frame: object) -> None:
@@ -119,35 +160,42 @@ def run_batch(jobs: list[Job], workers: int | None) -> int:
     if workers <= 1 or len(jobs) == 1:
         results = map(run_job, jobs)
         return _report(results, len(jobs), PROG)
-    context = multiprocessing.get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=context,
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=_context(),
                                initializer=_worker_start)  # fmt: skip
-    # The workers are started by map (spawn: a new interpreter each): with SIGINT ignored
-    # meanwhile they are born ignoring it, so an early Ctrl+C cannot reach one still in its
-    # bootstrap, before `_worker_signals` runs, and print its traceback.
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        results = pool.map(run_job, jobs)
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    try:
-        status = _report(results, len(jobs), PROG)
-    except KeyboardInterrupt:
+        # Submitting spawns the workers (a new interpreter each); the executor's manager
+        # thread, started there too, keeps the blocked mask. Not `pool.map`: its results
+        # cancel the jobs not started when Ctrl+C stops the loop, and a cancelled job that the
+        # ended workers then break is a traceback from the manager thread (InvalidStateError).
+        with _held_sigint():
+            futures = [pool.submit(run_job, job) for job in jobs]
+        status = _report((f.result() for f in futures), len(jobs), PROG)
+    except KeyboardInterrupt:  # from the first moment: while spawning, waiting or printing
         _stop(pool)
         raise
     pool.shutdown()
     return status
 
 
+def _context() -> multiprocessing.context.BaseContext:
+    """The workers' start method: spawn, so that each makes an EGL context of its own."""
+    return multiprocessing.get_context("spawn")
+
+
 def _stop(pool: ProcessPoolExecutor) -> None:
-    """End the workers now (SIGTERM: see `_worker_signals`) and drop the jobs not started."""
-    processes = list(getattr(pool, "_processes", {}).values())  # the executor's own record
-    pool.shutdown(wait=False, cancel_futures=True)
+    """End the workers now (SIGTERM: see `_worker_signals`; SIGKILL for one that does not
+    end) and start no more jobs: the pool, its workers gone, fails the jobs left."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # the executor's
     for process in processes:
         with contextlib.suppress(OSError, ValueError):
             process.terminate()
+    pool.shutdown(wait=False)
     for process in processes:
         process.join(timeout=5)
+        if process.is_alive():
+            with contextlib.suppress(OSError, ValueError):
+                process.kill()
+            process.join(timeout=5)
 
 
 def _report(results: object, total: int, prog: str) -> int:

@@ -94,10 +94,9 @@ class FileWatcher:
 
 
 def mesh_files(scene: Scene) -> list[str]:
-    """The files the scene's shapes are built from (`Shape.files`: a `shape: mesh`'s file),
-    and the student's lighting function (`Lighting.files`)."""
-    shapes = {item.node.shape for item in scene.draw_items()}
-    return sorted({file for s in shapes for file in s.files()} | {*scene.lighting.files()})
+    """The files the scene reads besides its own (`Scene.files`: meshes, the student's
+    lighting function), which are watched with it."""
+    return scene.files()
 
 
 @dataclass(frozen=True)

@@ -13,11 +13,12 @@ import subprocess
 import sys
 import tempfile
 import threading
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import TYPE_CHECKING, TextIO
 
 from eggscene.commands.common import IMAGE_FORMATS, image_format, shown
 from eggscene.files import Unwritable, new_mode, write_atomically
+from eggscene.files import check_output as check_writable
 
 if TYPE_CHECKING:
     import numpy as np
@@ -160,15 +161,18 @@ class Progress:
 
 
 def write_animation(frames: Iterable[np.ndarray], count: int, path: str, fps: float,
-                    progress: Progress | None = None) -> tuple[int, int]:  # fmt: skip
+                    progress: Progress | None = None,
+                    inputs: Sequence[str] = ()) -> tuple[int, int]:  # fmt: skip
     """Write `count` frames ((H, W, 3) uint8 each, drawn as they are consumed) to `path` at
-    `fps` frames per second, in the format `check_output` accepts; (width, height)."""
+    `fps` frames per second, in the format `check_output` accepts; (width, height). No file
+    written is one of `inputs` (the files the command read: `files.check_output`)."""
     if progress is not None:
         frames = progress.counted(frames)
     if is_pattern(path):
-        return _write_pattern(frames, path)
+        return _write_pattern(frames, path, inputs)
     suffix = os.path.splitext(path)[1].lower()
     if suffix in VIDEOS:
+        check_writable(path, inputs)  # ffmpeg writes it (through a temporary, renamed)
         return _write_video(frames, path, fps, VIDEOS[suffix])
     from PIL import Image
 
@@ -180,11 +184,12 @@ def write_animation(frames: Iterable[np.ndarray], count: int, path: str, fps: fl
                    "duration": 1000.0 / fps}  # fmt: skip
     if format_ == "PNG" and len(images) > 1:
         options["default_image"] = False  # every frame is a frame (and the still one)
-    write_atomically(path, lambda f: images[0].save(f, format=format_, **options))
+    write_atomically(path, lambda f: images[0].save(f, format=format_, **options), inputs)
     return images[0].size
 
 
-def _write_pattern(frames: Iterable[np.ndarray], pattern: str) -> tuple[int, int]:
+def _write_pattern(frames: Iterable[np.ndarray], pattern: str,
+                   inputs: Sequence[str] = ()) -> tuple[int, int]:  # fmt: skip
     from PIL import Image
 
     format_, options = IMAGE_FORMATS[os.path.splitext(pattern)[1].lower()]
@@ -193,7 +198,8 @@ def _write_pattern(frames: Iterable[np.ndarray], pattern: str) -> tuple[int, int
         path = pattern % k
         os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
         image = Image.fromarray(frame)
-        write_atomically(path, lambda f, im=image: im.save(f, format=format_, **options))
+        write_atomically(path, lambda f, im=image: im.save(f, format=format_, **options),
+                         inputs)  # fmt: skip
         size = image.size
     return size
 

@@ -22,8 +22,9 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from multiprocessing import resource_tracker
 
-from eggscene.commands.common import load_or_report, one_line
+from eggscene.commands.common import inputs, load_or_report, one_line, shown
 from eggscene.commands.draw import PROG, render_scene
+from eggscene.files import Unwritable, check_output, same_file
 from eggscene.scene.window import Window
 
 WORKER_WORK = 40_000_000
@@ -45,6 +46,7 @@ class Job:
     start: float
     frames: int | None
     fps: float
+    outputs: tuple[str, ...] = ()  # the whole batch's: none may be a file this scene reads
 
 
 @dataclass(frozen=True)
@@ -67,8 +69,10 @@ def run_job(job: Job) -> Done:
             scene = load_or_report(job.scene, list(job.overrides))
             status = 1
             if scene is not None:
-                status = render_scene(scene, job.output, job.size, job.start, job.frames,
-                                      job.fps, progress=False)  # fmt: skip
+                read = inputs(scene, job.scene)
+                status = 2 if _refused(job, read) else render_scene(
+                    scene, job.output, job.size, job.start, job.frames, job.fps,
+                    progress=False, inputs=read)  # fmt: skip
         except Exception as error:  # a bug, not a scene error: say it, go on with the rest
             print(f"{PROG}: {job.scene}: {one_line(error)}", file=sys.stderr)
             status = 1
@@ -79,6 +83,26 @@ def run_job(job: Job) -> Done:
             # pool's worker loop would catch it as the job's error and take the next job.
             os._exit(stop.code if isinstance(stop.code, int) else 1)
     return Done(status, out.getvalue(), err.getvalue())
+
+
+def _refused(job: Job, read: list[str]) -> bool:
+    """Whether `job` must not be drawn (said on stderr): its output is one of the files its
+    scene reads (`read`: the scene file, meshes, lighting function; the one rule,
+    `files.check_output`), or one of those files is where another scene of the batch
+    writes."""
+    try:
+        check_output(job.output, read)
+    except Unwritable as error:
+        print(f"{PROG}: {error.message}", file=sys.stderr)
+        return True
+    for source in read:
+        for output in job.outputs:
+            if output != job.output and same_file(source, output):
+                print(f"{PROG}: {shown(source)}, which {shown(job.scene)} reads, is where the "
+                      f"batch writes {shown(output)}; write the batch elsewhere",
+                      file=sys.stderr)  # fmt: skip
+                return True
+    return False
 
 
 def auto_workers(jobs: list[Job], cpus: int | None = None) -> int:

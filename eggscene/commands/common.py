@@ -7,8 +7,8 @@ import math
 import os
 import re
 import sys
-from collections.abc import Callable
-from typing import TextIO
+from collections.abc import Callable, Sequence
+from typing import BinaryIO, TextIO
 
 from eggscene.config.loader import load_scene, shown
 from eggscene.errors import BuildError, Problem, SceneError
@@ -69,10 +69,11 @@ def load_or_report(path: str, overrides: list[str]) -> Scene | None:
 
 
 def inputs(scene: Scene, path: str | None = None) -> list[str]:
-    """The files a command read for `scene` (the scene file at `path`, its mesh files): what
-    no output may replace (`eggscene.files.check_output`)."""
+    """The files a command read for `scene` (the scene file at `path`, its mesh files, its
+    lighting function: `Scene.files`): what no output may replace
+    (`eggscene.files.check_output`)."""
     found = [str(scene.source)] if scene.source is not None else ([path] if path else [])
-    return found + sorted({file for shape in scene.shapes() for file in shape.files()})
+    return found + scene.files()
 
 
 def refuse_output(prog: str, output: str, scene: Scene, path: str | None = None,
@@ -181,12 +182,14 @@ def output_image(text: str) -> str:
     return text
 
 
-def save_image(image: object, path: str, prog: str, srgb: bool = False) -> int:
+def save_image(image: object, path: str, prog: str, srgb: bool = False,
+               inputs: Sequence[str] = ()) -> int:  # fmt: skip
     """Write `image` ((H, W, 3) uint8) to `path` in the format of its extension and say so on
     stdout; on failure say why on stderr. The exit status: 0; 2 for an extension that names no
     format we write; 1 when the file could not be written. `srgb`: the values are sRGB-encoded
     (`output.encoding: srgb`), which a PNG says with its sRGB chunk (rendering intent 0,
-    perceptual), so that a viewer that manages colour shows them as they are."""
+    perceptual), so that a viewer that manages colour shows them as they are. `inputs`: the
+    files the command read, which it refuses to replace (`files.check_output`)."""
     from PIL import Image, PngImagePlugin
 
     try:
@@ -200,8 +203,10 @@ def save_image(image: object, path: str, prog: str, srgb: bool = False) -> int:
         info.add(b"sRGB", b"\x00")
         options = {**options, "pnginfo": info}
     try:
-        write_atomically(path, lambda f: Image.fromarray(image).save(f, format=format_,
-                                                                     **options))  # fmt: skip
+        def write(file: BinaryIO) -> None:
+            Image.fromarray(image).save(file, format=format_, **options)
+
+        write_atomically(path, write, inputs)
     except Unwritable as error:  # its inputs were refused before the work (status 2)
         print(f"{prog}: cannot write {shown(path)}: {error.message}", file=sys.stderr)
         return 1

@@ -12,6 +12,7 @@ import argparse
 import os
 import sys
 
+from eggscene import files
 from eggscene.commands import animation
 from eggscene.commands.common import (
     accept_negative_numbers,
@@ -19,6 +20,7 @@ from eggscene.commands.common import (
     add_set_argument,
     finite_float,
     image_format,
+    inputs,
     load_or_report,
     parse_size,
     refuse_output,
@@ -194,7 +196,9 @@ def run(args: argparse.Namespace) -> int:
     if problem is not None:  # the frames the scene's own size would hold
         print(f"{PROG}: {problem}", file=sys.stderr)
         return 2
-    return render_scene(scene, args.output, args.size, args.time, frames, fps, right=right)
+    read = inputs(scene, args.scene) + (inputs(right) if right is not None else [])
+    return render_scene(scene, args.output, args.size, args.time, frames, fps, right=right,
+                        inputs=read)  # checked again as each file is written
 
 
 def _load_stdin(overrides: list[str]) -> object | None:
@@ -247,8 +251,14 @@ def run_batch(args: argparse.Namespace, frames: int | None) -> int:
         args.usage_error(f"argument -o/--output: two scenes would write {', '.join(clashes)}")
     if os.path.exists(args.output) and not os.path.isdir(args.output):
         args.usage_error(f"argument -o/--output: {shown(args.output)} is not a directory")
+    for output in outputs:  # a scene file (of this batch) as an output: before any work
+        try:
+            files.check_output(output, args.scenes, new_folder=True)
+        except files.Unwritable as error:
+            print(f"{PROG}: {error.message}", file=sys.stderr)
+            return 2
     os.makedirs(args.output, exist_ok=True)
     pairs = zip(args.scenes, outputs, strict=True)
     jobs = [batch.Job(scene, output, tuple(args.overrides), args.size, args.time, frames,
-                      args.fps) for scene, output in pairs]  # fmt: skip
+                      args.fps, tuple(outputs)) for scene, output in pairs]  # fmt: skip
     return batch.run_batch(jobs, args.jobs)

@@ -90,6 +90,12 @@ class Scene:
         """The distinct shapes the scene draws (what the renderer must build)."""
         return {item.node.shape for item in self.draw_items()}
 
+    def files(self) -> list[str]:
+        """Every file the scene reads besides its own (a `shape: mesh`'s file, the student's
+        `lighting.function`), sorted: what live reload watches and no output may replace."""
+        shapes = self.shapes()
+        return sorted({file for s in shapes for file in s.files()} | {*self.lighting.files()})
+
 
 NEEDS = "a scene needs at least 'objects' and 'lights'; see docs/scene-format.md"
 

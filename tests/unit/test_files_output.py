@@ -159,3 +159,76 @@ def test_a_missing_matplotlib_is_one_line_before_any_work(mesh_scene, capsys, mo
     assert status == 2 and captured.out == "" and not out.exists()
     (line,) = captured.err.strip().splitlines()
     assert "needs matplotlib" in line and "eggscene[plot]" in line
+
+
+GLSL = (ROOT / "tests" / "data" / "light_term" / "correct").glob("*.glsl")
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_a_batch_never_writes_over_a_file_its_scenes_read(tmp_path, capsys, jobs):
+    """Each scene of a batch writes DIR/<stem>.png; here a's mesh file and b's lighting
+    function are links to exactly those outputs (the links' names are the formats the
+    scenes use): both scenes are refused before they are drawn, in this process (--jobs 1)
+    or in workers, and the files they read are as they were."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "a.png").write_text(TRIANGLE)
+    (tmp_path / "tri.obj").symlink_to(out / "a.png")
+    (tmp_path / "a.yaml").write_text(MESH_SCENE)
+    glsl = next(iter(GLSL)).read_text()
+    (out / "b.png").write_text(glsl)
+    (tmp_path / "term.glsl").symlink_to(out / "b.png")
+    (tmp_path / "b.yaml").write_text("lighting: {function: term.glsl}\nobjects: [{shape: egg}]\n"
+                                     "lights: [{position: [0, 0, 10]}]\n")  # fmt: skip
+    assert main(["check", str(tmp_path / "b.yaml")]) == 0  # a scene that would draw
+    capsys.readouterr()
+    status = main(["render", str(tmp_path / "a.yaml"), str(tmp_path / "b.yaml"),
+                   "-o", f"{out}/", "--jobs", jobs])  # fmt: skip
+    err = capsys.readouterr().err
+    assert status == 1 and err.count("is an input") == 2, err
+    assert "2 of 2 scenes failed" in err and "Traceback" not in err
+    assert (out / "a.png").read_text() == TRIANGLE and (out / "b.png").read_text() == glsl
+    assert sorted(p.name for p in out.iterdir()) == ["a.png", "b.png"]
+
+
+def test_a_batch_refuses_a_scene_that_reads_another_scenes_output(tmp_path, capsys):
+    """c's mesh is where the batch writes d's picture: c is refused before it is drawn (the
+    scene that writes there, d, is another job: see the report of issue 24 for why d is not
+    stopped too)."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "d.png").write_text(TRIANGLE)
+    (tmp_path / "tri.obj").symlink_to(out / "d.png")
+    (tmp_path / "c.yaml").write_text(MESH_SCENE)
+    (tmp_path / "d.yaml").write_text("camera: {fov_y: 400}\n")  # not drawn: no GL here
+    status = main(["render", str(tmp_path / "c.yaml"), str(tmp_path / "d.yaml"),
+                   "-o", f"{out}/", "--jobs", "1"])  # fmt: skip
+    err = capsys.readouterr().err
+    assert status == 1 and "which" in err and "is where the batch writes" in err, err
+
+
+def test_a_batch_refuses_an_output_that_is_one_of_its_scene_files(tmp_path, capsys):
+    """`render x.png y.yaml -o DIR/`: x.png is a scene (YAML, whatever its name), and DIR/x.png
+    its output: refused before any work, the scene file whole."""
+    scene = tmp_path / "x.png"
+    scene.write_text(MESH_SCENE)
+    (tmp_path / "tri.obj").write_text(TRIANGLE)
+    (tmp_path / "y.yaml").write_text(MESH_SCENE)
+    status = main(["render", str(scene), str(tmp_path / "y.yaml"), "-o", f"{tmp_path}/"])
+    assert status == 2 and "is an input" in capsys.readouterr().err
+    assert scene.read_text() == MESH_SCENE and not (tmp_path / "y.png").exists()
+
+
+def test_render_and_export_refuse_to_write_over_the_lighting_function(tmp_path, capsys):
+    """The student's lighting.function is an input like the scene and its meshes
+    (`Scene.files`): an output named as an image or a mesh but linked to it is refused."""
+    glsl = next(iter(GLSL)).read_text()
+    (tmp_path / "term.glsl").write_text(glsl)
+    scene = tmp_path / "s.yaml"
+    scene.write_text("lighting: {function: term.glsl}\nobjects: [{shape: egg}]\n"
+                     "lights: [{position: [0, 0, 10]}]\n")  # fmt: skip
+    for command, name in (("render", "x.png"), ("export", "x.obj")):
+        (tmp_path / name).symlink_to(tmp_path / "term.glsl")
+        assert main([command, str(scene), "-o", str(tmp_path / name)]) == 2
+        assert "is an input" in capsys.readouterr().err
+    assert (tmp_path / "term.glsl").read_text() == glsl

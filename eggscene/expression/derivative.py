@@ -61,15 +61,15 @@ def _derivative(node: Node, var: str, memo: dict) -> Node:  # noqa: C901, PLR091
             terms.append(_prod([node, Node("log", (base,), offset=at), de], [1, 1, 1], at))
         return _sum(terms, [1] * len(terms), at)
     x = a[0]
+    if op in _BOUNDED:  # in terms of the node itself: bounded, so no 0 * inf further on
+        return _prod([_BOUNDED[op](node, at), d[0]], [1, 1], at) if not _is_zero(d[0]) else ZERO
     f = _DERIVATIVES.get(op)
     if f is not None:
         return _prod([f(x, at), d[0]], [1, 1], at) if not _is_zero(d[0]) else ZERO
-    if op == "atan2":  # (x y' - y x') / (x^2 + y^2) for atan2(y, x)
-        y, xx = a
-        dy, dx = d
-        top = _sum([_prod([xx, dy], [1, 1], at), _prod([y, dx], [1, 1], at)], [1, -1], at)
-        bottom = _sum([_prod([xx, xx], [1, 1], at), _prod([y, y], [1, 1], at)], [1, 1], at)
-        return _prod([top, bottom], [1, -1], at)
+    if op == "atan2":
+        return _atan2(*a, *d, at)
+    if op == "atan":  # x' / (1 + x^2), as atan2(x, 1)'s: 1 + x^2 overflows past 1e154
+        return _atan2(x, ONE, d[0], ZERO, at)
     if op in ("min", "max"):
         first, second = (d[0], d[1]) if op == "min" else (d[1], d[0])
         return Node("select", (a[0], a[1], first, second), offset=at)
@@ -90,15 +90,31 @@ _DERIVATIVES: dict[str, Callable[[Node, int], Node]] = {
     "tan": lambda x, at: _prod([_call("cos", x, at=at)] * 2, [-1, -1], at),
     "asin": lambda x, at: _prod([_call("sqrt", _one_minus_sq(x, at), at=at)], [-1], at),
     "acos": lambda x, at: _neg(_prod([_call("sqrt", _one_minus_sq(x, at), at=at)], [-1], at)),
-    "atan": lambda x, at: _prod([_sum([ONE, _prod([x, x], [1, 1], at)], [1, 1], at)], [-1], at),
     "sinh": lambda x, at: _call("cosh", x, at=at),
     "cosh": lambda x, at: _call("sinh", x, at=at),
-    "tanh": lambda x, at: _prod([_call("cosh", x, at=at)] * 2, [-1, -1], at),
     "exp": lambda x, at: _call("exp", x, at=at),
     "log": lambda x, at: _prod([x], [-1], at),
     "sqrt": lambda x, at: _prod([num(2.0), _call("sqrt", x, at=at)], [-1, -1], at),
     "abs": lambda x, at: _call("sign", x, at=at),
 }
+
+
+# tanh' written with tanh itself: 1 / cosh(x)^2 is 1 / inf = 0 past |x| = 710, and the next
+# derivative's cosh^-3 sinh then 0 * inf = NaN; 1 - tanh^2 stays within [0, 1].
+_BOUNDED: dict[str, Callable[[Node, int], Node]] = {
+    "tanh": lambda t, at: _sum([ONE, _prod([t, t], [1, 1], at)], [1, -1], at),
+}
+
+
+def _atan2(y: Node, x: Node, dy: Node, dx: Node, at: int) -> Node:
+    """d atan2(y, x) = (x y' - y x') / (x^2 + y^2), with x and y first divided by
+    s = max(|x|, |y|), so that no square overflows (atan2(u, 1e300): 1e600) or underflows
+    (atan2(1e-300 u, 1e-300 v): 0 / 0): (x/s y' - y/s x') / s / ((x/s)^2 + (y/s)^2)."""
+    s = Node("max", (_call("abs", x, at=at), _call("abs", y, at=at)), offset=at)
+    xs, ys = _prod([x, s], [1, -1], at), _prod([y, s], [1, -1], at)
+    top = _sum([_prod([xs, dy], [1, 1], at), _prod([ys, dx], [1, 1], at)], [1, -1], at)
+    square = _sum([_prod([xs, xs], [1, 1], at), _prod([ys, ys], [1, 1], at)], [1, 1], at)
+    return _prod([top, s, square], [1, -1, -1], at)  # in this order: each step bounded
 
 
 def _one_minus_sq(x: Node, at: int) -> Node:

@@ -58,9 +58,12 @@ def numpy_backend() -> Backend:
 
     def _np_atan2(y, x):  # noqa: ANN001, ANN202
         if np.iscomplexobj(y) or np.iscomplexobj(x):  # analytic continuation, for the complex step
-            base = np.arctan2(np.real(y), np.real(x))
-            return base + (np.real(x) * np.imag(y) - np.real(y) * np.imag(x)) / (
-                np.real(x) ** 2 + np.real(y) ** 2) * 1j
+            a, b = np.real(y), np.real(x)
+            # scaled by max(|x|, |y|) as the symbolic derivative is: no square overflows
+            s = np.maximum(np.abs(a), np.abs(b))
+            xs, ys = b / s, a / s
+            step = (xs * np.imag(y) - ys * np.imag(x)) / s / (xs * xs + ys * ys)
+            return np.arctan2(a, b) + step * 1j
         return np.arctan2(y, x)
 
 

@@ -189,9 +189,26 @@ def test_a_surface_that_collapses_numerically_is_one_line_not_a_traceback(tmp_pa
     assert "Traceback" not in err and not (tmp_path / "out.obj").exists()
 
 
-def test_a_derivative_whose_constants_overflow_is_a_located_error_not_a_traceback():
-    # d/du atan2(u, c) = c / (u^2 + c^2): c * c folds to inf for c = 1e300 (found by the fuzzer)
+def test_a_derivative_whose_constants_overflow_is_a_located_error_not_a_traceback(
+    monkeypatch: pytest.MonkeyPatch,
+):
+    """A derivative's constant that folds to inf is reported at the part it comes from. The
+    fuzzer's case, d/du atan2(u, c) = c / (u^2 + c^2) with c = 1e300, no longer overflows
+    (the derivative is scaled: tests/unit/test_expression_derivative_extremes.py), so the
+    folding is made to fail here to keep the report's path tested."""
+    import importlib
+
+    from eggscene.expression.tree import ExpressionError
+
+    module = importlib.import_module("eggscene.expression.derivative")  # not the function
+
     text = 'objects: [{shape: parametric, x: u, y: "atan2(u, 1e300)", z: v}]\n'
+    load_scene_text(text, "s.yaml")  # loads now
+
+    def overflowing(*args: object) -> object:  # at the atan2's character, as a fold would be
+        raise ExpressionError("this constant part overflows or is undefined", args[-1])
+
+    monkeypatch.setattr(module, "_atan2", overflowing)
     with pytest.raises(SceneError) as error:
         load_scene_text(text, "s.yaml")
     assert "s.yaml:1:41: objects[0].y: its derivative: this constant part overflows" in str(

@@ -33,12 +33,14 @@ def act(window: SceneWindow, action: str | None) -> None:
         window.controls.camera.reset()
     elif action == "hud":
         window._set_view(hud=hud.next_hud(window.state.hud))
+    # From what the keys asked for last (`wanted`), which may still be building: presses
+    # while it builds add up, and the newest is what gets built (`builds.BuildQueue`).
     elif action == "shading":
-        window._set_live(window.live.next_shading(file_scene))
+        window._set_live(window.wanted.next_shading(file_scene))
     elif action == "model":
-        window._set_live(window.live.other_model(file_scene))
+        window._set_live(window.wanted.other_model(file_scene))
     elif action in ("finer", "coarser"):
-        window._set_live(window.live.resolution(file_scene, 2 if action == "finer" else -2))
+        window._set_live(window.wanted.resolution(file_scene, 2 if action == "finer" else -2))
     elif action == "save":
         window._save_file()
     elif action == "markers":
@@ -46,8 +48,8 @@ def act(window: SceneWindow, action: str | None) -> None:
     elif action == "normals":
         window._set_view(normals=not window.state.normals)
     elif action == "no_normals":
-        window._set_live(window.live.other_normals())
-        window.say("lit with normals: none (Fig. 3)" if window.live.no_normals
+        window._set_live(window.wanted.other_normals())
+        window.say("lit with normals: none (Fig. 3)" if window.wanted.no_normals
                  else "lit with the scene's normals")  # fmt: skip
     elif action in ("line", "point", "fill"):
         window._set_view(polygon_mode=action)

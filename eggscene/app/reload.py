@@ -219,8 +219,6 @@ class SceneReloader:
 def build_meshes(scene: Scene) -> dict[Shape, Mesh]:
     """The float32 meshes of `scene`'s shapes, as the renderer would build them (`prepare`
     for the window's reloader: built in its thread, uploaded by the UI thread)."""
-    import numpy as np
+    from eggscene.app.builds import build_mesh  # the keys' builds make theirs the same way
 
-    from eggscene import geometry
-
-    return {shape: geometry.build(shape, np.float32) for shape in scene.shapes()}
+    return {shape: build_mesh(shape) for shape in scene.shapes()}

@@ -30,6 +30,7 @@ import pyglet.text
 from pyglet.window import key, mouse
 
 from eggscene.app import actions, compare_sides, figures, hud, layout, picking, save
+from eggscene.app.builds import BuildFailed, BuildQueue, Built, Progress, Request, over_budget
 from eggscene.app.compare import TOGGLE_KEY, CompareView
 from eggscene.app.controllers import SceneControls
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, SHIFT_ACTIONS, InputMap
@@ -95,6 +96,11 @@ class SceneWindow(pyglet.window.Window):
         k = hud.text_scale(self.scale)
         self.font_size, self.margin = FONT_SIZE * k, round(MARGIN * k)
         self.live = Live()  # the keys' changes to the file's scene (shading, model, resolution)
+        # What the keys asked for last: `live` until the meshes it needs are built, off this
+        # thread (`builds`), so that a heavy resolution never stops the frames.
+        self.wanted = self.live
+        self.builds = BuildQueue()
+        self._progress_shown = 0.0
         self.renderer = Renderer(scene)
         # --compare: the right side, drawn with the same controls (camera, lights) as the left
         self._overrides = tuple(overrides)
@@ -172,6 +178,28 @@ class SceneWindow(pyglet.window.Window):
             self._reloaded(result.scene, result.meshes)
         elif isinstance(result, Failed):
             self._failed(result, "did not load")
+        self._take_build()
+
+    def _take_build(self) -> None:
+        """Draw what the keys asked for once its meshes are built; meanwhile show the
+        progress in the message box."""
+        done = self.builds.poll()
+        if isinstance(done, Built):
+            request = done.request
+            if request.file_scene is not self.reloader.scene:  # the file reloaded meanwhile
+                self.wanted = self.live
+                self._set_live(request.live)
+            elif self._show_live(request.live, request.scene, done.meshes):
+                self.say(_live_text(request.live, self.reloader.scene))
+        elif isinstance(done, BuildFailed):
+            self.wanted = self.live
+            self.say(f"{done.message}; still drawing the last scene")
+        elif self.builds.busy:
+            now = time.perf_counter()
+            progress = self.builds.progress()
+            if progress is not None and now - self._progress_shown >= HUD_REFRESH:
+                self._progress_shown = now
+                self._show_message(progress.text())
 
     def _reloaded(self, file_scene: Scene, built: Mapping[Shape, Mesh] | None = None) -> None:
         old = self.scene
@@ -201,26 +229,52 @@ class SceneWindow(pyglet.window.Window):
         self._set_errors(f"The scene {what}; showing the last good one:\n{failure}")
 
     def _set_live(self, live: Live) -> None:
-        """Draw the file's scene with the keys' changes `live` from now on; a change that does
-        not draw (a mesh too big for the GPU, say) is refused with a message."""
-        if live == self.live:
+        """Draw the file's scene with the keys' changes `live` from now on: at once when its
+        meshes are uploaded already, else once they are built off this thread (`builds`;
+        the last scene drawn meanwhile). A change over the load's budget of vertices, or
+        that does not draw (a mesh too big for the GPU, say), is refused with a message."""
+        if live == self.wanted:
             return
-        scene = live.apply(self.reloader.scene)
+        file_scene = self.reloader.scene
+        scene = live.apply(file_scene)
+        problem = over_budget(scene)
+        if problem is not None:
+            self.say(f"not drawn: {problem}")
+            return
+        self.wanted = live
+        missing = tuple(s for s in scene.shapes() if not self.renderer.has_mesh(s))
+        if not missing:
+            self.builds.cancel()
+            self._show_live(live, scene, {})
+            return
+        request = Request(live, file_scene, scene, missing)
+        self.builds.submit(request)
+        self.say(Progress(request, 0, 0.0).text())  # then refreshed while it builds
+        self._progress_shown = time.perf_counter()
+
+    def _show_live(self, live: Live, scene: Scene, built: Mapping[Shape, Mesh]) -> bool:
+        """Draw `scene` (`live` on the file's), its new meshes in `built`; False if it does
+        not draw, said in the message box."""
         try:
-            self.renderer.set_scene(scene)
+            self.renderer.set_scene(scene, built)
         except Exception as error:
             self.renderer.set_scene(self.scene)
+            self.wanted = self.live
             self.say(f"cannot draw that: {type(error).__name__}: {error}")
-            return
-        self.live = live
+            return False
+        self.live = self.wanted = live
         self._set_controls(self.controls.reloaded(scene))
+        return True
 
     def say(self, text: str, shown: str | None = None) -> None:
         """Show `text` (or its short form `shown`) at the bottom of the window for a few
         seconds, and print `text` on stdout."""
         print(text, file=self.out, flush=True)
-        shown = text if shown is None else shown
-        self.message.set_text(hud.wrap(shown, self._columns()))
+        self._show_message(text if shown is None else shown)
+
+    def _show_message(self, text: str) -> None:
+        """`text` in the message box for a few seconds (not printed: a build's progress)."""
+        self.message.set_text(hud.wrap(text, self._columns()))
         self._message_until = time.perf_counter() + MESSAGE_SECONDS
 
     def _set_errors(self, text: str) -> None:
@@ -301,6 +355,7 @@ class SceneWindow(pyglet.window.Window):
             self._layout_errors()
 
     def on_close(self) -> None:
+        self.builds.close()
         self.reloader.close()
         super().on_close()
         pyglet.app.exit()
@@ -308,6 +363,7 @@ class SceneWindow(pyglet.window.Window):
     def close(self) -> None:
         # Closed by the program, not the user (on_close is not called then): the reload
         # thread must stop too, or it polls the file for the rest of the process.
+        self.builds.close()
         self.reloader.close()
         super().close()
 
@@ -426,6 +482,15 @@ class SceneWindow(pyglet.window.Window):
         path = save_screenshot(pixels, self.path, self.err)
         if path is not None:
             self.say(f"screenshot saved: {path}")
+
+
+def _live_text(live: Live, file_scene: Scene) -> str:
+    """What a key's change now drawn is, for the message box: the resolutions after `+` or
+    `-`, else that it is drawn."""
+    from eggscene.app.live import resolutions
+
+    shown = resolutions(live.apply(file_scene))
+    return "resolution: " + ", ".join(shown) if shown else "drawn"
 
 
 def _screen_size() -> tuple[int, int] | None:

@@ -187,6 +187,10 @@ class Renderer:
         and shared, so that the overlays draw the same vertices."""
         return self._meshes[shape]
 
+    def has_mesh(self, shape: Shape) -> bool:
+        """Whether `shape`'s mesh is uploaded already (`set_scene` would not build it)."""
+        return shape in self._meshes or shape in self._given_meshes
+
     def set_scene(self, scene: Scene, built: Mapping[Shape, Mesh] | None = None) -> None:
         """Draw `scene` from now on (live reload): reuses cached programs and meshes, uploads
         the shapes that are new (from `built` where it has them: meshes built off this

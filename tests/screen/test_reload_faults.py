@@ -170,3 +170,53 @@ def test_a_costly_surface_saved_over_the_scene_does_not_stop_the_frames(
     app.wait_for(lambda image: app.stdout().count("reloaded") > reloads, "the reload",
                  timeout=90, settled=False)  # fmt: skip
     app.alive()
+
+
+# 80 teapots of distinct sizes (each its own mesh) far off to the side: + takes them from
+# resolution 16 to 32, 80 meshes of 32,768 vertices (seconds of numpy), within the budget
+# of vertices; a second + (64: 10.5 M vertices) is over it.
+TEAPOTS = "".join(f"  - {{shape: teapot, resolution: 16, size: {1 + k / 100}, "
+                  f"position: [{60 + k}, 0, 0]}}\n" for k in range(80))  # fmt: skip
+
+
+def test_plus_on_a_heavy_scene_builds_off_the_ui_thread_and_esc_still_quits(
+    start_app: Callable[..., App], scene_copy: Path
+):
+    """A real + on a scene whose meshes take seconds to build: the frames keep coming (a drag
+    moves the light on screen meanwhile, while the message box shows the build), the new
+    resolution is drawn once built, a + over the budget of vertices is refused with a
+    message, and Esc quits while a build is under way."""
+    good = scene_copy.read_text()
+    marker = "\nlights:\n"
+    assert good.count(marker) == 1
+    scene_copy.write_text(good.replace(marker, "\n" + TEAPOTS + marker))
+    app = start_app()
+    start = app.grab()
+    app.key("plus")
+    app.drag(1, 120, 0)
+    moved = app.wait_for(lambda image: not np.array_equal(image, start), "the drag while building",
+                         timeout=5, settled=False)  # fmt: skip
+    assert "building teapot 32" in app.stdout()
+    assert "resolution: " not in app.stdout(), "the meshes were built too fast to tell"
+    assert _message_pixels(moved) > 50, "the build's progress is not in the message box"
+    app.wait_for(lambda image: "resolution: " in app.stdout(), "the build done", timeout=120,
+                 settled=False)  # fmt: skip
+    assert "teapot 32 (2-256)" in app.stdout()
+    # 64: over the budget, refused at once (the keypad's +: after Shift-plus, xdotool's next
+    # "plus" reaches pyglet as a bare Shift, as test_app_xvfb's resolution test found)
+    app.key("KP_Add")
+    app.wait_for(lambda image: "not drawn: the meshes would have" in app.stdout(),
+                 "the refusal", timeout=10, settled=False)  # fmt: skip
+    app.key("minus")  # back to 16: uploaded already, drawn at once
+    app.key("minus")  # 8: a new build, under way when Esc comes
+    app.wait_for(lambda image: app.stdout().count("building teapot 8") == 1, "the next build",
+                 timeout=10, settled=False)  # fmt: skip
+    app.key("Escape")
+    assert app.process.wait(20) == 0, app.stderr()
+    assert "Traceback" not in app.stderr()
+
+
+def _message_pixels(image: np.ndarray) -> int:
+    """White text (the message box's) in the bottom quarter of the window."""
+    bottom = image[-image.shape[0] // 4 :]
+    return int(((bottom.min(axis=2) > 200)).sum())

@@ -79,9 +79,11 @@ def test_at_500x400_the_panel_and_the_labels_stay_inside_the_window(run_lab):
     while "end of panel" not in app.stdout():
         assert time.monotonic() < deadline, f"no panel; stderr:\n{app.stderr()}"
         time.sleep(0.1)
-    image = app.steady()
+    # the panel's frame, not any steady one: on a loaded machine two grabs before the frame
+    # that draws it are equal too
+    image = app.wait_for(lambda image: _text(image)[200:, 250:].sum() > 500,
+                         "the panel, bottom right")  # fmt: skip
     text = _text(image)
-    assert text[200:, 250:].sum() > 500, "the panel is up, bottom right"
     # Nothing is cut at the window's edges: text keeps a margin from each of them.
     assert not text[:, -4:].any() and not text[-4:, :].any() and not text[:4, :].any()
     # The HUD's two lines, then rows free of text before what follows: nothing covers them.

@@ -192,6 +192,7 @@ def test_plus_on_a_heavy_scene_builds_off_the_ui_thread_and_esc_still_quits(
     scene_copy.write_text(good.replace(marker, "\n" + TEAPOTS + marker))
     app = start_app()
     start = app.grab()
+    assert _message_pixels(start) == 0, "white in the bottom quarter before any message"
     app.key("plus")
     app.drag(1, 120, 0)
     moved = app.wait_for(lambda image: not np.array_equal(image, start), "the drag while building",

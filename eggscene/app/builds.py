@@ -61,12 +61,16 @@ def describe(shapes: tuple[Shape, ...]) -> str:
 @dataclass(frozen=True, eq=False)
 class Request:
     """Draw `scene` (`live` applied to `file_scene`, the reloader's scene it was made from)
-    once the meshes of `shapes` (those the renderer does not have) are built."""
+    once the meshes of `shapes` (those the renderer does not have) are built. `reloading`:
+    the file just reloaded, its other meshes (`carried`) built by the reload thread for
+    the keys' changes as they were then."""
 
     live: Live
     file_scene: Scene
     scene: Scene
     shapes: tuple[Shape, ...]
+    carried: Mapping[Shape, Mesh] = field(default_factory=dict)
+    reloading: bool = False
 
 
 @dataclass(frozen=True)

@@ -100,6 +100,8 @@ class SceneWindow(pyglet.window.Window):
         # thread (`builds`), so that a heavy resolution never stops the frames.
         self.wanted = self.live
         self.builds = BuildQueue()
+        # the meshes of a reload waiting for the build queue (`_reloaded`), or None
+        self._reload_pending: dict[Shape, Mesh] | None = None
         self._progress_shown = 0.0
         self.renderer = Renderer(scene)
         # --compare: the right side, drawn with the same controls (camera, lights) as the left
@@ -184,7 +186,9 @@ class SceneWindow(pyglet.window.Window):
         """Draw what the keys asked for once its meshes are built; meanwhile show the
         progress in the message box."""
         done = self.builds.poll()
-        if isinstance(done, Built):
+        if done is not None and done.request.reloading:
+            self._finish_reload(done)
+        elif isinstance(done, Built):
             request = done.request
             if request.file_scene is not self.reloader.scene:  # the file reloaded meanwhile
                 self.wanted = self.live
@@ -201,9 +205,34 @@ class SceneWindow(pyglet.window.Window):
                 self._progress_shown = now
                 self._show_message(progress.text())
 
+    def _finish_reload(self, done: Built | BuildFailed) -> None:
+        """The reload `_reloaded` left to the build queue, with its meshes built now; then
+        what the keys asked for meanwhile (its request was replaced by this one)."""
+        request = done.request
+        if request.file_scene is not self.reloader.scene:
+            return  # the file changed again: its own reload follows
+        self._reload_pending = None
+        if isinstance(done, BuildFailed):
+            self.wanted = self.live
+            self._failed(self.reloader.reject(done.message), "cannot draw")
+            return
+        self.live = request.live  # the keys' changes it was built for
+        self._reloaded(request.file_scene, {**request.carried, **done.meshes})
+        if self.wanted != self.live:
+            wanted, self.wanted = self.wanted, self.live
+            self._set_live(wanted)
+
     def _reloaded(self, file_scene: Scene, built: Mapping[Shape, Mesh] | None = None) -> None:
         old = self.scene
         scene = self.live.apply(file_scene)
+        built = dict(built or {})
+        missing = tuple(s for s in scene.shapes() if s not in built
+                        and not self.renderer.has_mesh(s))  # fmt: skip
+        if missing:  # a key changed them while the reload thread built: the rest built off
+            self._reload_pending = built  # this thread too, the reload finished when they are
+            self.builds.submit(Request(self.live, file_scene, scene, missing, built, True))
+            return
+        self._reload_pending = None
         try:
             self.renderer.set_scene(scene, built)
         except Exception as error:  # a shader or a mesh that fails must not end the app
@@ -242,14 +271,17 @@ class SceneWindow(pyglet.window.Window):
             self.say(f"not drawn: {problem}")
             return
         self.wanted = live
-        missing = tuple(s for s in scene.shapes() if not self.renderer.has_mesh(s))
-        if not missing:
+        carried = self._reload_pending  # a reload waits for its meshes: it goes with them
+        missing = tuple(s for s in scene.shapes() if not self.renderer.has_mesh(s)
+                        and s not in (carried or {}))  # fmt: skip
+        if not missing and carried is None:
             self.builds.cancel()
             self._show_live(live, scene, {})
             return
-        request = Request(live, file_scene, scene, missing)
+        request = Request(live, file_scene, scene, missing, carried or {}, carried is not None)
         self.builds.submit(request)
-        self.say(Progress(request, 0, 0.0).text())  # then refreshed while it builds
+        if missing:
+            self.say(Progress(request, 0, 0.0).text())  # then refreshed while it builds
         self._progress_shown = time.perf_counter()
 
     def _show_live(self, live: Live, scene: Scene, built: Mapping[Shape, Mesh]) -> bool:

@@ -310,3 +310,69 @@ def test_the_panel_is_printed_on_a_pick_and_at_a_drags_end(window: object):
     (_, (header, lines)) = _printed_panels(window.out.getvalue())
     assert "blue azimuth 35 elevation 20" in header
     assert lines == [label.text for label in window.panel_text.labels]
+
+
+@pytest.fixture
+def builds_on_the_ui_thread(monkeypatch: pytest.MonkeyPatch) -> list[object]:
+    """The shapes whose meshes are built on this (the UI) thread from now on."""
+    import threading
+
+    from eggscene import geometry
+
+    found: list[object] = []
+    build = geometry.build
+
+    def recording(shape: object, dtype: object) -> object:
+        if threading.current_thread() is threading.main_thread():
+            found.append(shape)
+        return build(shape, dtype)
+
+    monkeypatch.setattr(geometry, "build", recording)
+    return found
+
+
+def test_plus_builds_its_meshes_off_the_ui_thread(window: object, builds_on_the_ui_thread):
+    """+ asks for the egg at twice its resolution; the window draws the old one until the
+    thread has built it, then the new one; - back (the old mesh was freed) the same way; the
+    UI thread builds nothing. G (shading: no new mesh) is drawn at once."""
+    from eggscene.app import actions
+    from eggscene.app.live import Live
+    from eggscene.scene.shapes.egg import Egg
+
+    (egg,) = window.scene.shapes()
+    actions.act(window, "finer")
+    assert window.live == Live() and window.wanted == Live(steps=1)
+    assert window.scene.shapes() == {egg}  # still drawn meanwhile
+    _update_until(window, lambda: window.live == Live(steps=1), timeout=30)
+    finer = Egg(egg.resolution * 2, egg.normals)
+    assert window.scene.shapes() == {finer} and window.renderer.has_mesh(finer)
+    assert f"resolution: egg {finer.resolution}" in window.out.getvalue()
+    window.on_draw()
+    actions.act(window, "coarser")
+    _update_until(window, lambda: window.live == Live(), timeout=30)
+    assert window.scene.shapes() == {egg}
+    actions.act(window, "shading")
+    assert window.live.shading == "gouraud"  # at once
+    window.on_draw()
+    assert builds_on_the_ui_thread == []
+
+
+def test_a_reload_whose_meshes_are_not_built_for_the_keys_finishes_off_the_ui_thread(
+    window: object, builds_on_the_ui_thread
+):
+    """The reload thread built the file's meshes for the keys' changes as they were; the keys
+    changed since (here: + drawn meanwhile), so the reload's new shapes are built by the
+    queue, and the reload is finished (said, drawn) once they are."""
+    from eggscene.app.live import Live
+
+    window.live = window.wanted = Live(steps=1)  # as if + was drawn while the thread built
+    path: Path = window.path
+    path.write_text(path.read_text().replace("    color: [1, 1, 0]", "    color: [1, 0.5, 0]"))
+    reloads = window.out.getvalue().count("reloaded")
+    file_scene = load_scene(path)
+    window.reloader.scene = file_scene  # what the reloader holds once it has loaded it
+    window._reloaded(file_scene, {})  # the thread's meshes were for Live(): none of these
+    assert window.out.getvalue().count("reloaded") == reloads  # waits for its meshes
+    _update_until(window, lambda: window.out.getvalue().count("reloaded") > reloads, timeout=30)
+    assert window.scene.shapes() == Live(steps=1).apply(file_scene).shapes()
+    assert builds_on_the_ui_thread == []

@@ -9,7 +9,8 @@ problems, in the window and on stderr, until the file is fixed.
 
 Its steps live beside it, as functions of the window: what each key does (`actions`), the
 picked point and its panel (`picking`), Fig. 2 and Fig. 5 over the picture (`figures`), the
-`--compare` sides (`compare_sides`) and the screenshots (`screenshot`); only this module
+`--compare` sides (`compare_sides`), the keys' changes built off the UI thread
+(`live_builds`) and the screenshots (`screenshot`); only this module
 imports pyglet (the rest of the GL is in `eggscene.gl`).
 
 Importing this module opens the display (pyglet.window does), so `commands.run` checks for
@@ -29,8 +30,8 @@ import pyglet
 import pyglet.text
 from pyglet.window import key, mouse
 
-from eggscene.app import actions, compare_sides, figures, hud, layout, picking, save
-from eggscene.app.builds import BuildFailed, BuildQueue, Built, Progress, Request, over_budget
+from eggscene.app import actions, compare_sides, figures, hud, layout, live_builds, picking, save
+from eggscene.app.builds import BuildQueue, Request
 from eggscene.app.compare import TOGGLE_KEY, CompareView
 from eggscene.app.controllers import SceneControls
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, SHIFT_ACTIONS, InputMap
@@ -180,47 +181,7 @@ class SceneWindow(pyglet.window.Window):
             self._reloaded(result.scene, result.meshes)
         elif isinstance(result, Failed):
             self._failed(result, "did not load")
-        self._take_build()
-
-    def _take_build(self) -> None:
-        """Draw what the keys asked for once its meshes are built; meanwhile show the
-        progress in the message box."""
-        done = self.builds.poll()
-        if done is not None and done.request.reloading:
-            self._finish_reload(done)
-        elif isinstance(done, Built):
-            request = done.request
-            if request.file_scene is not self.reloader.scene:  # the file reloaded meanwhile
-                self.wanted = self.live
-                self._set_live(request.live)
-            elif self._show_live(request.live, request.scene, done.meshes):
-                self.say(_live_text(request.live, self.reloader.scene))
-        elif isinstance(done, BuildFailed):
-            self.wanted = self.live
-            self.say(f"{done.message}; still drawing the last scene")
-        elif self.builds.busy:
-            now = time.perf_counter()
-            progress = self.builds.progress()
-            if progress is not None and now - self._progress_shown >= HUD_REFRESH:
-                self._progress_shown = now
-                self._show_message(progress.text())
-
-    def _finish_reload(self, done: Built | BuildFailed) -> None:
-        """The reload `_reloaded` left to the build queue, with its meshes built now; then
-        what the keys asked for meanwhile (its request was replaced by this one)."""
-        request = done.request
-        if request.file_scene is not self.reloader.scene:
-            return  # the file changed again: its own reload follows
-        self._reload_pending = None
-        if isinstance(done, BuildFailed):
-            self.wanted = self.live
-            self._failed(self.reloader.reject(done.message), "cannot draw")
-            return
-        self.live = request.live  # the keys' changes it was built for
-        self._reloaded(request.file_scene, {**request.carried, **done.meshes})
-        if self.wanted != self.live:
-            wanted, self.wanted = self.wanted, self.live
-            self._set_live(wanted)
+        live_builds.take_build(self)
 
     def _reloaded(self, file_scene: Scene, built: Mapping[Shape, Mesh] | None = None) -> None:
         old = self.scene
@@ -258,45 +219,9 @@ class SceneWindow(pyglet.window.Window):
         self._set_errors(f"The scene {what}; showing the last good one:\n{failure}")
 
     def _set_live(self, live: Live) -> None:
-        """Draw the file's scene with the keys' changes `live` from now on: at once when its
-        meshes are uploaded already, else once they are built off this thread (`builds`;
-        the last scene drawn meanwhile). A change over the load's budget of vertices, or
-        that does not draw (a mesh too big for the GPU, say), is refused with a message."""
-        if live == self.wanted:
-            return
-        file_scene = self.reloader.scene
-        scene = live.apply(file_scene)
-        problem = over_budget(scene)
-        if problem is not None:
-            self.say(f"not drawn: {problem}")
-            return
-        self.wanted = live
-        carried = self._reload_pending  # a reload waits for its meshes: it goes with them
-        missing = tuple(s for s in scene.shapes() if not self.renderer.has_mesh(s)
-                        and s not in (carried or {}))  # fmt: skip
-        if not missing and carried is None:
-            self.builds.cancel()
-            self._show_live(live, scene, {})
-            return
-        request = Request(live, file_scene, scene, missing, carried or {}, carried is not None)
-        self.builds.submit(request)
-        if missing:
-            self.say(Progress(request, 0, 0.0).text())  # then refreshed while it builds
-        self._progress_shown = time.perf_counter()
-
-    def _show_live(self, live: Live, scene: Scene, built: Mapping[Shape, Mesh]) -> bool:
-        """Draw `scene` (`live` on the file's), its new meshes in `built`; False if it does
-        not draw, said in the message box."""
-        try:
-            self.renderer.set_scene(scene, built)
-        except Exception as error:
-            self.renderer.set_scene(self.scene)
-            self.wanted = self.live
-            self.say(f"cannot draw that: {type(error).__name__}: {error}")
-            return False
-        self.live = self.wanted = live
-        self._set_controls(self.controls.reloaded(scene))
-        return True
+        """Draw the file's scene with the keys' changes `live` from now on: at once, or once
+        its meshes are built off this thread (`live_builds.set_live`)."""
+        live_builds.set_live(self, live)
 
     def say(self, text: str, shown: str | None = None) -> None:
         """Show `text` (or its short form `shown`) at the bottom of the window for a few
@@ -514,15 +439,6 @@ class SceneWindow(pyglet.window.Window):
         path = save_screenshot(pixels, self.path, self.err)
         if path is not None:
             self.say(f"screenshot saved: {path}")
-
-
-def _live_text(live: Live, file_scene: Scene) -> str:
-    """What a key's change now drawn is, for the message box: the resolutions after `+` or
-    `-`, else that it is drawn."""
-    from eggscene.app.live import resolutions
-
-    shown = resolutions(live.apply(file_scene))
-    return "resolution: " + ", ".join(shown) if shown else "drawn"
 
 
 def _screen_size() -> tuple[int, int] | None:

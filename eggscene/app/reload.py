@@ -94,10 +94,9 @@ class FileWatcher:
 
 
 def mesh_files(scene: Scene) -> list[str]:
-    """The files the scene's shapes are built from (`Shape.files`: a `shape: mesh`'s file),
-    and the student's lighting function (`Lighting.files`)."""
-    shapes = {item.node.shape for item in scene.draw_items()}
-    return sorted({file for s in shapes for file in s.files()} | {*scene.lighting.files()})
+    """The files the scene reads besides its own (`Scene.files`: meshes, the student's
+    lighting function), which are watched with it."""
+    return scene.files()
 
 
 class Refused(Exception):
@@ -227,8 +226,6 @@ class SceneReloader:
 def build_meshes(scene: Scene) -> dict[Shape, Mesh]:
     """The float32 meshes of `scene`'s shapes, as the renderer would build them (`prepare`
     for the window's reloader: built in its thread, uploaded by the UI thread)."""
-    import numpy as np
+    from eggscene.app.builds import build_mesh  # the keys' builds make theirs the same way
 
-    from eggscene import geometry
-
-    return {shape: geometry.build(shape, np.float32) for shape in scene.shapes()}
+    return {shape: build_mesh(shape) for shape in scene.shapes()}

@@ -9,7 +9,8 @@ problems, in the window and on stderr, until the file is fixed.
 
 Its steps live beside it, as functions of the window: what each key does (`actions`), the
 picked point and its panel (`picking`), Fig. 2 and Fig. 5 over the picture (`figures`), the
-`--compare` sides (`compare_sides`) and the screenshots (`screenshot`); only this module
+`--compare` sides (`compare_sides`), the keys' changes built off the UI thread
+(`live_builds`) and the screenshots (`screenshot`); only this module
 imports pyglet (the rest of the GL is in `eggscene.gl`).
 
 Importing this module opens the display (pyglet.window does), so `commands.run` checks for
@@ -29,7 +30,8 @@ import pyglet
 import pyglet.text
 from pyglet.window import key, mouse
 
-from eggscene.app import actions, compare_sides, figures, hud, layout, picking, save
+from eggscene.app import actions, compare_sides, figures, hud, layout, live_builds, picking, save
+from eggscene.app.builds import BuildQueue, Request
 from eggscene.app.compare import TOGGLE_KEY, CompareView
 from eggscene.app.controllers import SceneControls
 from eggscene.app.input import ACTIONS, CTRL_ACTIONS, SHIFT_ACTIONS, InputMap
@@ -112,6 +114,13 @@ class SceneWindow(pyglet.window.Window):
         k = hud.text_scale(self.scale)
         self.font_size, self.margin = FONT_SIZE * k, round(MARGIN * k)
         self.live = Live()  # the keys' changes to the file's scene (shading, model, resolution)
+        # What the keys asked for last: `live` until the meshes it needs are built, off this
+        # thread (`builds`), so that a heavy resolution never stops the frames.
+        self.wanted = self.live
+        self.builds = BuildQueue()
+        # the meshes of a reload waiting for the build queue (`_reloaded`), or None
+        self._reload_pending: dict[Shape, Mesh] | None = None
+        self._progress_shown = 0.0
         self.renderer = Renderer(scene)
         # --compare: the right side, drawn with the same controls (camera, lights) as the left
         self._overrides = tuple(overrides)
@@ -206,10 +215,19 @@ class SceneWindow(pyglet.window.Window):
             self._reloaded(result.scene, result.meshes)
         elif isinstance(result, Failed):
             self._failed(result, "did not load")
+        live_builds.take_build(self)
 
     def _reloaded(self, file_scene: Scene, built: Mapping[Shape, Mesh] | None = None) -> None:
         old = self.scene
         scene = self.live.apply(file_scene)
+        built = dict(built or {})
+        missing = tuple(s for s in scene.shapes() if s not in built
+                        and not self.renderer.has_mesh(s))  # fmt: skip
+        if missing:  # a key changed them while the reload thread built: the rest built off
+            self._reload_pending = built  # this thread too, the reload finished when they are
+            self.builds.submit(Request(self.live, file_scene, scene, missing, built, True))
+            return
+        self._reload_pending = None
         try:
             self.renderer.set_scene(scene, built)
         except Exception as error:  # a shader or a mesh that fails must not end the app
@@ -237,26 +255,19 @@ class SceneWindow(pyglet.window.Window):
                          f"{brief_compile_error(str(failure), errors=1)}")
 
     def _set_live(self, live: Live) -> None:
-        """Draw the file's scene with the keys' changes `live` from now on; a change that does
-        not draw (a mesh too big for the GPU, say) is refused with a message."""
-        if live == self.live:
-            return
-        scene = live.apply(self.reloader.scene)
-        try:
-            self.renderer.set_scene(scene)
-        except Exception as error:
-            self.renderer.set_scene(self.scene)
-            self.say(f"cannot draw that: {type(error).__name__}: {error}")
-            return
-        self.live = live
-        self._set_controls(self.controls.reloaded(scene))
+        """Draw the file's scene with the keys' changes `live` from now on: at once, or once
+        its meshes are built off this thread (`live_builds.set_live`)."""
+        live_builds.set_live(self, live)
 
     def say(self, text: str, shown: str | None = None) -> None:
         """Show `text` (or its short form `shown`) at the bottom of the window for a few
         seconds, and print `text` on stdout."""
         print(text, file=self.out, flush=True)
-        shown = text if shown is None else shown
-        self.message.set_text(hud.wrap(shown, self._columns()))
+        self._show_message(text if shown is None else shown)
+
+    def _show_message(self, text: str) -> None:
+        """`text` in the message box for a few seconds (not printed: a build's progress)."""
+        self.message.set_text(hud.wrap(text, self._columns()))
         self._message_until = time.perf_counter() + MESSAGE_SECONDS
 
     def _set_errors(self, text: str) -> None:
@@ -337,6 +348,7 @@ class SceneWindow(pyglet.window.Window):
             self._layout_errors()
 
     def on_close(self) -> None:
+        self.builds.close()
         self.reloader.close()
         super().on_close()
         pyglet.app.exit()
@@ -344,6 +356,7 @@ class SceneWindow(pyglet.window.Window):
     def close(self) -> None:
         # Closed by the program, not the user (on_close is not called then): the reload
         # thread must stop too, or it polls the file for the rest of the process.
+        self.builds.close()
         self.reloader.close()
         super().close()
 

@@ -61,6 +61,8 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         "drag: page's frame through Playwright's mouse (frame interval)",
         "drag: page's frame with a picked point explained at each event",
         "drag: page's own loop, the egg's 32,256 triangles",
+        "check 20,000 objects, half unnamed: vs 2,000",
+        "check 3,000 near-miss material names: vs 300",
     }
     assert expected <= names, expected - names
     for row in data["results"]:

@@ -15,8 +15,9 @@ floor), interaction (1000 drag events through the app's own window, headless, wi
 buffer upload counted), start-up (cold processes), the window (a cold `eggscene run` until
 its first frame is on an Xvfb screen, against a bare pyglet window's), live reload,
 explaining one pixel (against a GPU frame and the CPU reference's frame), a batch of
-scenes (2 jobs against 1) and the exported page (a drag in headless Chromium against the
-window's drag frame in the same run, every WebGL upload, compile and read-back counted).
+scenes (2 jobs against 1), the exported page (a drag in headless Chromium against the
+window's drag frame in the same run, every WebGL upload, compile and read-back counted) and
+loading hostile scenes (20,000 objects, 3,000 near-miss names, against a tenth of each).
 Timings are wall clock; no figure here is a pass/fail test, the goals are printed beside
 them. The machine, the versions, the GL renderer and the commit are
 printed at the top.
@@ -37,6 +38,7 @@ from tools.bench.figures import Result
 from tools.bench.frames import bench_frames
 from tools.bench.guards import bench_guards
 from tools.bench.interaction import bench_interaction
+from tools.bench.loading import bench_loading
 from tools.bench.machine import machine
 from tools.bench.mesh import bench_meshes
 from tools.bench.page import bench_page
@@ -59,6 +61,7 @@ SECTIONS = {
     "explain": bench_explain,
     "batch": bench_batch,
     "page": bench_page,
+    "loading": bench_loading,
 }
 GL_SECTIONS = {"frames", "guards", "interaction", "reload", "explain", "page"}
 

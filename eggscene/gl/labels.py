@@ -1,21 +1,30 @@
-"""The window's text: lines of single-line labels (the HUD, the pick's panel, the names at
+"""The window's text: lines of single-line text (the HUD, the pick's panel, the names at
 Fig. 2's tips and Fig. 5's angles) and a wrapped text box along the bottom (the scene's
 problems, a message), each on an optional dark backing.
 
-Laying out a label is what text costs, and assigning a label's text, width or position lays
-it out again even to the same value; so each setter here touches only what changed, and a
-backing rectangle is moved only when its box changes (each assignment re-uploads its
-vertices).
+Laying out a pyglet `Label` is what text cost (some 0.3 to 0.7 ms a label on llvmpipe's
+machine, the whole document flowed and its vertex list made anew, even for one changed
+digit), and a drag changes several lines every frame. So `LabelLines` does not use labels:
+each `TextLine` turns its text into glyph quads from a per-font table when its text changes
+(numpy, some microseconds a line), and a `LabelLines` draws all its lines, its shadow's
+first, with one upload and one draw (a draw per glyph texture), through pyglet's own text
+program with the very attribute values a `Label` would give it, so that the pixels are a
+Label's, byte for byte (tests/gl/test_labels.py holds them to it). A backing rectangle is
+moved only when its box changes (each assignment re-uploads its vertices).
 """
 
 from __future__ import annotations
 
+import ctypes
 from collections.abc import Sequence
 
+import numpy as np
+import pyglet.font
 import pyglet.shapes
 import pyglet.text
-
-from eggscene.gl.screen import Batch
+from pyglet import gl
+from pyglet.graphics.vertexarray import VertexArray
+from pyglet.graphics.vertexbuffer import BufferObject
 
 Color = tuple[int, int, int, int]
 Box = tuple[float, float, float, float]  # x, y (bottom-left), width, height; window pixels
@@ -42,9 +51,126 @@ class Backing:
         self.rectangle.draw()
 
 
+# The attributes of pyglet's text program (pyglet.text.layout's `layout_vertex_source`),
+# as (name, first float, floats) in the one float32 row per vertex; its `colors` are 4
+# normalized bytes in a buffer of their own, as a Label's.
+_ATTRIBUTES = (("position", 0, 3), ("tex_coords", 3, 3), ("translation", 6, 3),
+               ("view_translation", 9, 3), ("anchor", 12, 2), ("rotation", 14, 1),
+               ("visible", 15, 1))  # fmt: skip
+_FLOATS = 16  # per vertex
+_QUAD = np.array([0, 1, 2, 0, 2, 3], dtype=np.uint32)  # a glyph's two triangles, as a Label's
+
+
+class _GlyphTable:
+    """A font's glyphs as arrays, for laying out a line with numpy: each glyph's quad
+    corners relative to its pen position, its texture coordinates and its advance."""
+
+    def __init__(self, font: pyglet.font.base.Font) -> None:
+        self.font = font
+        self.ascent = font.ascent
+        self._index: dict[int, int] = {}
+        self._glyphs: list[object] = []  # kept: the index is by id
+        self.corners = np.zeros((0, 4, 5), np.float64)  # x, y, u, v, w of each corner
+        self.advance = np.zeros(0, np.float64)
+
+    def indices(self, glyphs: Sequence[pyglet.font.base.Glyph]) -> np.ndarray:
+        index = self._index
+        new = [g for g in glyphs if id(g) not in index]
+        if new:
+            rows = []
+            for glyph in new:
+                if id(glyph) in index:  # twice in one line
+                    continue
+                index[id(glyph)] = len(self._glyphs)
+                self._glyphs.append(glyph)
+                x0, y0, x1, y1 = glyph.vertices
+                t = glyph.tex_coords
+                rows.append(([x0, y0, *t[0:3]], [x1, y0, *t[3:6]], [x1, y1, *t[6:9]],
+                             [x0, y1, *t[9:12]]))  # fmt: skip
+            self.corners = np.concatenate([self.corners, np.array(rows, np.float64)])
+            self.advance = np.concatenate(
+                [self.advance, [g.advance for g in self._glyphs[len(self.advance):]]])
+        return np.fromiter((index[id(g)] for g in glyphs), np.intp, len(glyphs))
+
+    def layout(self, text: str) -> tuple[np.ndarray, list[tuple[object, int]], int]:
+        """`text` as one line, laid out as pyglet's `TextLayout` lays out a single-line,
+        left-anchored, top-anchored label (`_GlyphBox.place`): (vertex rows (4 n, _FLOATS)
+        float32 without the translation, [(texture, glyphs)] runs in order, the width in
+        pixels, the label's `content_width`)."""
+        glyphs, offsets = self.font.get_glyphs(text)
+        n = len(glyphs)
+        if n == 0:
+            return np.zeros((0, _FLOATS), np.float32), [], 0
+        index = self.indices(glyphs)
+        corners = self.corners[index]
+        shift = np.array([(p.x_offset, p.y_offset, p.x_advance) for p in offsets], np.float64)
+        step = np.round(self.advance[index] + shift[:, 2])  # rounded, as pyglet's advance
+        pen = np.concatenate([[0.0], np.cumsum(step)[:-1]])  # along the line, pixels
+        # A new box (a run of one texture) starts its pen at 0 and carries where it starts
+        # in `anchor` (the sum of the rounded advances before it: an integer, exact).
+        runs: list[tuple[object, int]] = []
+        box = np.zeros(n, np.float64)
+        start = 0.0
+        for i, glyph in enumerate(glyphs):
+            if not runs or glyph.owner is not runs[-1][0]:
+                start = pen[i]
+                runs.append((glyph.owner, 0))
+            runs[-1] = (glyph.owner, runs[-1][1] + 1)
+            box[i] = start
+        rows = np.zeros((n, 4, _FLOATS), np.float64)
+        gx = pen - box + np.round(shift[:, 0])
+        gy = round(-self.ascent) + np.round(shift[:, 1])
+        rows[:, :, 0] = corners[:, :, 0] + gx[:, None]
+        rows[:, :, 1] = corners[:, :, 1] + gy[:, None]
+        rows[:, :, 3:6] = corners[:, :, 2:5]
+        rows[:, :, 12] = box[:, None]
+        rows[:, :, 15] = 1.0  # visible
+        return rows.reshape(4 * n, _FLOATS).astype(np.float32), runs, int(step.sum())
+
+
+_tables: dict[tuple[tuple[str, ...], float], _GlyphTable] = {}
+
+
+def _table(font: Sequence[str], font_size: float) -> _GlyphTable:
+    """The glyph table of a font as a Label with that `font_name` and `font_size` loads it
+    (pyglet keeps the font, and its glyph textures, for the process)."""
+    key = (tuple(font), font_size)
+    if key not in _tables:
+        _tables[key] = _GlyphTable(pyglet.font.load(list(font), font_size))
+    return _tables[key]
+
+
+class TextLine:
+    """One line of text at (x, y), its top-left corner in window pixels: what a
+    `pyglet.text.Label(text, x=x, y=y, anchor_y="top")` shows. Assigning `text` lays it out
+    (only when it changes); moving it changes only its translation."""
+
+    def __init__(self, lines: LabelLines, text: str, x: float, y: float) -> None:
+        self._lines = lines
+        self._text: str | None = None
+        self.x, self.y = x, y
+        self.text = text
+
+    @property
+    def text(self) -> str:
+        return self._text or ""
+
+    @text.setter
+    def text(self, value: str) -> None:
+        self._text = value
+        self.rows, self.runs, self.content_width = self._lines.glyphs.layout(value)
+        self._lines.dirty = True
+
+    def move(self, x: float, y: float) -> None:
+        if (self.x, self.y) != (x, y):
+            self.x, self.y = x, y
+            self._lines.dirty = True
+
+
 class LabelLines:
-    """Lines of text, one single-line label each, drawn as one batch: when one line changes
-    (a dragged light's), only its label is laid out again."""
+    """Lines of text, a `TextLine` each, drawn together: when one line changes (a dragged
+    light's), only its glyphs are laid out again, and the frame uploads the lines once and
+    draws them with one call."""
 
     def __init__(self, font: Sequence[str], font_size: float, line_height: float,
                  shadow: Color | None = None,
@@ -53,10 +179,12 @@ class LabelLines:
         which keeps it readable over any picture without a backing darkening the picture."""
         self.font, self.font_size, self.line_height = list(font), font_size, line_height
         self.color = color
-        self.batch = Batch()
-        self.labels: list[pyglet.text.Label] = []
+        self.glyphs = _table(font, font_size)
+        self.labels: list[TextLine] = []
+        self.dirty = False
         self.shadow = None if shadow is None else LabelLines(font, font_size, line_height,
                                                               color=shadow)  # fmt: skip
+        self._gl: _TextBuffers | None = None  # made at the first draw, in its context
 
     @property
     def texts(self) -> list[str]:
@@ -67,48 +195,144 @@ class LabelLines:
         return max((label.content_width for label in self.labels), default=0)
 
     def show(self, lines: Sequence[str], x: float, top: float) -> None:
-        """Show `lines` from `top` down at `x` (window pixels), touching only the labels
-        that change."""
+        """Show `lines` from `top` down at `x` (window pixels), laying out only the lines
+        whose text changes."""
         if self.shadow is not None:
             self.shadow.show(lines, x + 1, top - 1)
         labels = self.labels
-        while len(labels) > len(lines):
-            labels.pop().delete()
+        if len(labels) > len(lines):
+            del labels[len(lines):]
+            self.dirty = True
         for i, line in enumerate(lines):
             y = top - i * self.line_height
             if i == len(labels):
-                labels.append(pyglet.text.Label(
-                    line, x=x, y=y, font_name=self.font, font_size=self.font_size,
-                    anchor_y="top", batch=self.batch, color=self.color,
-                ))  # fmt: skip
+                labels.append(TextLine(self, line, x, y))
                 continue
             label = labels[i]
             if label.text != line:
                 label.text = line
-            if (label.x, label.y) != (x, y):
-                label.position = (x, y, 0)
+            label.move(x, y)
 
     def place(self, texts: Sequence[tuple[str, tuple[float, float]]]) -> None:
         """Show each (text, (x, y)) with its top-left corner at that window point, rounded
         to the pixel."""
         self.show([text for text, _ in texts], 0, 0)
         for label, (_, (x, y)) in zip(self.labels, texts, strict=True):
-            if (label.x, label.y) != (round(x), round(y)):
-                label.position = (round(x), round(y), 0)
+            label.move(round(x), round(y))
         if self.shadow is not None:
             self.shadow.place([(text, (x + 1, y - 1)) for text, (x, y) in texts])
 
     def placed_texts(self) -> list[tuple[str, tuple[float, float]]]:
-        """(text, (x, y) its top left) of each label shown."""
+        """(text, (x, y) its top left) of each line shown."""
         return [(label.text, (label.x, label.y)) for label in self.labels]
 
     def clear(self) -> None:
         self.show([], 0, 0)
 
+    def _vertices(self) -> tuple[np.ndarray, np.ndarray, list[tuple[object, int]]]:
+        """The vertex rows, colours and texture runs of the shadow's lines, then these."""
+        parts = ([] if self.shadow is None else [self.shadow]) + [self]
+        rows, colors, runs = [], [], []
+        for part in parts:
+            for label in part.labels:
+                if not len(label.rows):
+                    continue
+                block = label.rows.copy()
+                block[:, 6] = label.x
+                block[:, 7] = label.y
+                rows.append(block)
+                colors.append(np.broadcast_to(np.array(part.color, np.uint8), (len(block), 4)))
+                for texture, count in label.runs:
+                    if runs and runs[-1][0] is texture:
+                        runs[-1] = (texture, runs[-1][1] + count)
+                    else:
+                        runs.append((texture, count))
+        if not rows:
+            return np.zeros((0, _FLOATS), np.float32), np.zeros((0, 4), np.uint8), []
+        return np.concatenate(rows), np.concatenate(colors), runs
+
     def draw(self) -> None:
-        if self.shadow is not None:
-            self.shadow.draw()
-        self.batch.draw()
+        """Draw the shadow's lines, then these, in the bound framebuffer."""
+        if self._gl is None:
+            self._gl = _TextBuffers()
+        if self.dirty or (self.shadow is not None and self.shadow.dirty):
+            self._gl.upload(*self._vertices())
+            self.dirty = False
+            if self.shadow is not None:
+                self.shadow.dirty = False
+        self._gl.draw()
+
+
+class _TextBuffers:
+    """The vertex array, buffers and runs that a `LabelLines` draws with pyglet's text
+    program, in the current context."""
+
+    def __init__(self) -> None:
+        from pyglet.text.layout import get_default_layout_shader
+
+        self.program = get_default_layout_shader()
+        self.vao = VertexArray()
+        self.floats = BufferObject(4)
+        self.colors = BufferObject(4)
+        self.indices = BufferObject(4)
+        self.capacity = 0  # glyphs the index buffer holds
+        self.runs: list[tuple[object, int]] = []
+        attributes = self.program.attributes
+        self.vao.bind()
+        self.floats.bind()
+        for name, first, count in _ATTRIBUTES:
+            location = attributes[name]["location"]
+            gl.glEnableVertexAttribArray(location)
+            gl.glVertexAttribPointer(location, count, gl.GL_FLOAT, gl.GL_FALSE, _FLOATS * 4,
+                                     first * 4)  # fmt: skip
+        self.colors.bind()
+        location = attributes["colors"]["location"]
+        gl.glEnableVertexAttribArray(location)
+        gl.glVertexAttribPointer(location, 4, gl.GL_UNSIGNED_BYTE, gl.GL_TRUE, 4, 0)
+        self.indices.bind_to_index_buffer()
+        self.vao.unbind()
+
+    def upload(self, rows: np.ndarray, colors: np.ndarray,
+               runs: list[tuple[object, int]]) -> None:  # fmt: skip
+        self.runs = runs
+        glyphs = len(rows) // 4
+        if not glyphs:
+            return
+        if glyphs > self.capacity:
+            self.capacity = max(glyphs, 2 * self.capacity, 256)
+            quads = (_QUAD[None, :] + 4 * np.arange(self.capacity, dtype=np.uint32)[:, None])
+            quads = np.ascontiguousarray(quads, np.uint32)
+            self.vao.bind()  # the index buffer's binding is the vertex array's
+            _set_data(self.indices, quads, gl.GL_ELEMENT_ARRAY_BUFFER)
+            self.vao.unbind()
+        _set_data(self.floats, np.ascontiguousarray(rows, np.float32), gl.GL_ARRAY_BUFFER)
+        _set_data(self.colors, np.ascontiguousarray(colors, np.uint8), gl.GL_ARRAY_BUFFER)
+
+    def draw(self) -> None:
+        if not self.runs:
+            return
+        # The state a Label's group sets (pyglet's TextLayoutGroup) and unsets after it.
+        self.program.use()
+        self.program["scissor"] = False
+        gl.glActiveTexture(gl.GL_TEXTURE0)
+        gl.glEnable(gl.GL_BLEND)
+        gl.glBlendFunc(gl.GL_SRC_ALPHA, gl.GL_ONE_MINUS_SRC_ALPHA)
+        self.vao.bind()
+        first = 0
+        for texture, count in self.runs:
+            gl.glBindTexture(texture.target, texture.id)
+            gl.glDrawElements(gl.GL_TRIANGLES, 6 * count, gl.GL_UNSIGNED_INT, 6 * 4 * first)
+            first += count
+        self.vao.unbind()
+        gl.glDisable(gl.GL_BLEND)
+        self.program.stop()
+
+
+def _set_data(buffer: BufferObject, data: np.ndarray, target: int) -> None:
+    """Replace `buffer`'s store with `data` (a new size allowed)."""
+    buffer.size = data.nbytes
+    gl.glBindBuffer(target, buffer.id)
+    gl.glBufferData(target, data.nbytes, data.ctypes.data_as(ctypes.c_void_p), buffer.usage)
 
 
 class TextBox:

@@ -26,6 +26,8 @@ from pyglet import gl
 from pyglet.graphics.vertexarray import VertexArray
 from pyglet.graphics.vertexbuffer import BufferObject
 
+from eggscene.gl.raw import check, raw
+
 Color = tuple[int, int, int, int]
 Box = tuple[float, float, float, float]  # x, y (bottom-left), width, height; window pixels
 
@@ -58,39 +60,57 @@ _ATTRIBUTES = (("position", 0, 3), ("tex_coords", 3, 3), ("translation", 6, 3),
                ("view_translation", 9, 3), ("anchor", 12, 2), ("rotation", 14, 1),
                ("visible", 15, 1))  # fmt: skip
 _FLOATS = 16  # per vertex
+_USE_PROGRAM = raw(gl.glUseProgram)
+_UNIFORM_1I = raw(gl.glUniform1i)
+_ACTIVE_TEXTURE = raw(gl.glActiveTexture)
+_ENABLE, _DISABLE = raw(gl.glEnable), raw(gl.glDisable)
+_BLEND_FUNC = raw(gl.glBlendFunc)
+_BIND_VERTEX_ARRAY = raw(gl.glBindVertexArray)
+_BIND_TEXTURE = raw(gl.glBindTexture)
+_DRAW_ELEMENTS = raw(gl.glDrawElements)
 _QUAD = np.array([0, 1, 2, 0, 2, 3], dtype=np.uint32)  # a glyph's two triangles, as a Label's
 
 
 class _GlyphTable:
-    """A font's glyphs as arrays, for laying out a line with numpy: each glyph's quad
-    corners relative to its pen position, its texture coordinates and its advance."""
+    """A font's glyphs as arrays, for laying out a line with numpy: each glyph's vertex rows
+    relative to its pen position (corners, texture coordinates), its texture and its
+    advance, rounded as pyglet rounds it."""
 
     def __init__(self, font: pyglet.font.base.Font) -> None:
         self.font = font
         self.ascent = font.ascent
         self._index: dict[int, int] = {}
-        self._glyphs: list[object] = []  # kept: the index is by id
-        self.corners = np.zeros((0, 4, 5), np.float64)  # x, y, u, v, w of each corner
+        self._glyphs: list[pyglet.font.base.Glyph] = []  # kept: the index is by id
+        self.blocks = np.zeros((0, 4, _FLOATS), np.float32)  # (G, 4 corners, _FLOATS)
         self.advance = np.zeros(0, np.float64)
+        self.owner = np.zeros(0, np.intp)  # the index of each glyph's texture in `textures`
+        self.textures: list[object] = []
 
     def indices(self, glyphs: Sequence[pyglet.font.base.Glyph]) -> np.ndarray:
         index = self._index
-        new = [g for g in glyphs if id(g) not in index]
-        if new:
-            rows = []
-            for glyph in new:
-                if id(glyph) in index:  # twice in one line
-                    continue
+        try:
+            return np.array([index[id(g)] for g in glyphs], np.intp)
+        except KeyError:
+            pass
+        added = []
+        for glyph in glyphs:
+            if id(glyph) not in index:
                 index[id(glyph)] = len(self._glyphs)
                 self._glyphs.append(glyph)
-                x0, y0, x1, y1 = glyph.vertices
-                t = glyph.tex_coords
-                rows.append(([x0, y0, *t[0:3]], [x1, y0, *t[3:6]], [x1, y1, *t[6:9]],
-                             [x0, y1, *t[9:12]]))  # fmt: skip
-            self.corners = np.concatenate([self.corners, np.array(rows, np.float64)])
-            self.advance = np.concatenate(
-                [self.advance, [g.advance for g in self._glyphs[len(self.advance):]]])
-        return np.fromiter((index[id(g)] for g in glyphs), np.intp, len(glyphs))
+                added.append(glyph)
+                if not any(glyph.owner is t for t in self.textures):
+                    self.textures.append(glyph.owner)
+        blocks = np.zeros((len(added), 4, _FLOATS), np.float32)
+        for row, glyph in zip(blocks, added, strict=True):
+            x0, y0, x1, y1 = glyph.vertices
+            row[:, 0:2] = ((x0, y0), (x1, y0), (x1, y1), (x0, y1))  # as _GlyphBox.place
+            row[:, 3:6] = np.reshape(glyph.tex_coords, (4, 3))
+            row[:, 15] = 1.0  # visible
+        owners = [next(i for i, t in enumerate(self.textures) if g.owner is t) for g in added]
+        self.blocks = np.concatenate([self.blocks, blocks])
+        self.advance = np.concatenate([self.advance, [g.advance for g in added]])
+        self.owner = np.concatenate([self.owner, np.array(owners, np.intp)])
+        return np.array([index[id(g)] for g in glyphs], np.intp)
 
     def layout(self, text: str) -> tuple[np.ndarray, list[tuple[object, int]], int]:
         """`text` as one line, laid out as pyglet's `TextLayout` lays out a single-line,
@@ -102,30 +122,31 @@ class _GlyphTable:
         if n == 0:
             return np.zeros((0, _FLOATS), np.float32), [], 0
         index = self.indices(glyphs)
-        corners = self.corners[index]
-        shift = np.array([(p.x_offset, p.y_offset, p.x_advance) for p in offsets], np.float64)
-        step = np.round(self.advance[index] + shift[:, 2])  # rounded, as pyglet's advance
-        pen = np.concatenate([[0.0], np.cumsum(step)[:-1]])  # along the line, pixels
-        # A new box (a run of one texture) starts its pen at 0 and carries where it starts
-        # in `anchor` (the sum of the rounded advances before it: an integer, exact).
-        runs: list[tuple[object, int]] = []
-        box = np.zeros(n, np.float64)
-        start = 0.0
-        for i, glyph in enumerate(glyphs):
-            if not runs or glyph.owner is not runs[-1][0]:
-                start = pen[i]
-                runs.append((glyph.owner, 0))
-            runs[-1] = (glyph.owner, runs[-1][1] + 1)
-            box[i] = start
-        rows = np.zeros((n, 4, _FLOATS), np.float64)
-        gx = pen - box + np.round(shift[:, 0])
-        gy = round(-self.ascent) + np.round(shift[:, 1])
-        rows[:, :, 0] = corners[:, :, 0] + gx[:, None]
-        rows[:, :, 1] = corners[:, :, 1] + gy[:, None]
-        rows[:, :, 3:6] = corners[:, :, 2:5]
-        rows[:, :, 12] = box[:, None]
-        rows[:, :, 15] = 1.0  # visible
-        return rows.reshape(4 * n, _FLOATS).astype(np.float32), runs, int(step.sum())
+        zero = offsets[0]
+        if all(p is zero for p in offsets) and not (zero.x_offset or zero.y_offset
+                                                     or zero.x_advance):  # fmt: skip
+            x_offset = y_offset = 0.0  # pyglet's own shaping: one zero position for all
+            step = np.round(self.advance[index])  # rounded, as pyglet's advance
+        else:  # harfbuzz's: each glyph its own
+            shift = np.array([(p.x_offset, p.y_offset, p.x_advance) for p in offsets], np.float64)
+            x_offset, y_offset = np.round(shift[:, 0]), np.round(shift[:, 1])
+            step = np.round(self.advance[index] + shift[:, 2])
+        pen = np.cumsum(step) - step  # along the line, pixels: integers
+        rows = self.blocks[index]
+        if len(self.textures) == 1:
+            runs, box = [(self.textures[0], n)], 0.0
+        else:
+            # A new box (a run of one texture) starts its pen at 0 and carries where it
+            # starts in `anchor` (the sum of the rounded advances before it: exact).
+            owner = self.owner[index]
+            first = np.flatnonzero(np.diff(owner, prepend=-1))
+            counts = np.diff(np.append(first, n))
+            runs = [(self.textures[owner[i]], int(c)) for i, c in zip(first, counts, strict=True)]
+            box = np.repeat(pen[first], counts)
+            rows[:, :, 12] = box[:, None]
+        rows[:, :, 0] += (pen - box + x_offset)[:, None]
+        rows[:, :, 1] += (round(-self.ascent) + y_offset) * np.ones((n, 1))
+        return rows.reshape(4 * n, _FLOATS), runs, int(step.sum())
 
 
 _tables: dict[tuple[tuple[str, ...], float], _GlyphTable] = {}
@@ -159,12 +180,22 @@ class TextLine:
     def text(self, value: str) -> None:
         self._text = value
         self.rows, self.runs, self.content_width = self._lines.glyphs.layout(value)
+        self._placed: np.ndarray | None = None
         self._lines.dirty = True
 
     def move(self, x: float, y: float) -> None:
         if (self.x, self.y) != (x, y):
             self.x, self.y = x, y
+            self._placed = None
             self._lines.dirty = True
+
+    def placed(self) -> np.ndarray:
+        """Its vertex rows with its translation, (4 glyphs, _FLOATS) float32."""
+        if self._placed is None:
+            self._placed = self.rows.copy()
+            self._placed[:, 6] = self.x
+            self._placed[:, 7] = self.y
+        return self._placed
 
 
 class LabelLines:
@@ -232,24 +263,26 @@ class LabelLines:
     def _vertices(self) -> tuple[np.ndarray, np.ndarray, list[tuple[object, int]]]:
         """The vertex rows, colours and texture runs of the shadow's lines, then these."""
         parts = ([] if self.shadow is None else [self.shadow]) + [self]
-        rows, colors, runs = [], [], []
+        blocks, colors, counts, runs = [], [], [], []
         for part in parts:
+            count = 0
             for label in part.labels:
-                if not len(label.rows):
+                block = label.placed()
+                if not len(block):
                     continue
-                block = label.rows.copy()
-                block[:, 6] = label.x
-                block[:, 7] = label.y
-                rows.append(block)
-                colors.append(np.broadcast_to(np.array(part.color, np.uint8), (len(block), 4)))
-                for texture, count in label.runs:
+                blocks.append(block)
+                count += len(block)
+                for texture, glyphs in label.runs:
                     if runs and runs[-1][0] is texture:
-                        runs[-1] = (texture, runs[-1][1] + count)
+                        runs[-1] = (texture, runs[-1][1] + glyphs)
                     else:
-                        runs.append((texture, count))
-        if not rows:
+                        runs.append((texture, glyphs))
+            colors.append(part.color)
+            counts.append(count)
+        if not blocks:
             return np.zeros((0, _FLOATS), np.float32), np.zeros((0, 4), np.uint8), []
-        return np.concatenate(rows), np.concatenate(colors), runs
+        return (np.concatenate(blocks), np.repeat(np.array(colors, np.uint8), counts, axis=0),
+                runs)  # fmt: skip
 
     def draw(self) -> None:
         """Draw the shadow's lines, then these, in the bound framebuffer."""
@@ -276,6 +309,7 @@ class _TextBuffers:
         self.colors = BufferObject(4)
         self.indices = BufferObject(4)
         self.capacity = 0  # glyphs the index buffer holds
+        self.scissor = self.program.uniforms["scissor"]["location"]
         self.runs: list[tuple[object, int]] = []
         attributes = self.program.attributes
         self.vao.bind()
@@ -311,21 +345,23 @@ class _TextBuffers:
     def draw(self) -> None:
         if not self.runs:
             return
-        # The state a Label's group sets (pyglet's TextLayoutGroup) and unsets after it.
-        self.program.use()
-        self.program["scissor"] = False
-        gl.glActiveTexture(gl.GL_TEXTURE0)
-        gl.glEnable(gl.GL_BLEND)
-        gl.glBlendFunc(gl.GL_SRC_ALPHA, gl.GL_ONE_MINUS_SRC_ALPHA)
-        self.vao.bind()
+        # The state a Label's group sets (pyglet's TextLayoutGroup) and unsets after it;
+        # every frame, so without pyglet's per-call error check (one check after).
+        _USE_PROGRAM(self.program.id)
+        _UNIFORM_1I(self.scissor, 0)
+        _ACTIVE_TEXTURE(gl.GL_TEXTURE0)
+        _ENABLE(gl.GL_BLEND)
+        _BLEND_FUNC(gl.GL_SRC_ALPHA, gl.GL_ONE_MINUS_SRC_ALPHA)
+        _BIND_VERTEX_ARRAY(self.vao.id)
         first = 0
         for texture, count in self.runs:
-            gl.glBindTexture(texture.target, texture.id)
-            gl.glDrawElements(gl.GL_TRIANGLES, 6 * count, gl.GL_UNSIGNED_INT, 6 * 4 * first)
+            _BIND_TEXTURE(texture.target, texture.id)
+            _DRAW_ELEMENTS(gl.GL_TRIANGLES, 6 * count, gl.GL_UNSIGNED_INT, 6 * 4 * first)
             first += count
-        self.vao.unbind()
-        gl.glDisable(gl.GL_BLEND)
-        self.program.stop()
+        _BIND_VERTEX_ARRAY(0)
+        _DISABLE(gl.GL_BLEND)
+        _USE_PROGRAM(0)
+        check("drawing text")
 
 
 def _set_data(buffer: BufferObject, data: np.ndarray, target: int) -> None:

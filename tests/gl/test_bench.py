@@ -45,6 +45,7 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         "drag: Python per motion event, app window (100 events)",
         "drag: Python per frame (on_draw, HUD on), lights moving",
         "drag: frame with moved lights, 800x800 (on_draw + glFinish)",
+        "drag: frame with the HUD and markers, 800x800 (on_draw + glFinish)",
         "drag: frame with a pick's live panel, 800x800 (on_draw + glFinish)",
         "eggscene check two_lights (cold process)",
         "eggscene render two_lights 800x800 (cold process)",

@@ -163,3 +163,24 @@ def test_placed_text_draws_the_pixels_of_labels_at_its_points(labels, framebuffe
                               anchor_y="top", batch=batch) for t, (x, y) in texts]  # fmt: skip
     theirs = framebuffer(batch.draw)
     assert keep and np.array_equal(ours, theirs)
+
+
+def test_glyphs_on_several_textures_draw_as_labels_do(labels, framebuffer):
+    import pyglet
+
+    # At 150 pt a font's glyphs fill more than one of pyglet's atlas textures (512 x 512):
+    # a line then holds runs of each, one draw a run, as a Label's boxes.
+    lines = labels.LabelLines(FONT, 150, 70)
+    lines.show(["ABCDEFGHIJKLMNOPQRSTUVWXYZ", "abcdefghijklmnopqrstuvwxyz0123456789"], 2, 238)
+    # One line across both textures (lines that overlap, as these would at 150 pt, are
+    # drawn line by line here and texture by texture in a batch: the window's never do).
+    text = ["Azy9B"]
+    lines.show(text, 2, 238)
+    assert len(lines.glyphs.textures) > 1
+    assert len(lines.labels[0].runs) > 1
+    ours = framebuffer(lines.draw)
+    batch = pyglet.graphics.Batch()
+    keep = [pyglet.text.Label(t, x=2, y=238 - 70 * i, font_name=FONT, font_size=150,
+                              anchor_y="top", batch=batch) for i, t in enumerate(text)]  # fmt: skip
+    theirs = framebuffer(batch.draw)
+    assert keep and np.array_equal(ours, theirs)

@@ -49,7 +49,9 @@ def bench_interaction(quick: bool) -> list[Result]:
     """A drag of 1000 motion events through the app's own window (`app.SceneWindow`, on an
     EGL pbuffer in headless mode, HUD on as it starts), a frame drawn after each, every
     buffer upload counted. Baselines: the bare orbit arithmetic per event, the same window
-    drawing with nothing moving per frame, an empty frame for the whole frame."""
+    drawing with nothing moving per frame, an empty frame for the whole frame; and the
+    drag's frame with the HUD and markers against both off, and with a picked point's panel
+    against without, each pair in alternating rounds."""
     import io
 
     import pyglet
@@ -72,12 +74,13 @@ def bench_interaction(quick: bool) -> list[Result]:
         window.on_draw()
     gl.glFinish()
 
-    def drawn(still: bool) -> tuple[list[float], list[float], list[float], int, int]:
+    def drawn(still: bool, count: int = events
+              ) -> tuple[list[float], list[float], list[float], int, int]:  # fmt: skip
         events_s, python_s, frame_s = [], [], []
         counter = UploadCounter()
         meshes = window.renderer.upload_count
         try:
-            for i in range(events):
+            for i in range(count):
                 buttons = mouse.LEFT if i % 4 < 2 else mouse.RIGHT
                 start = time.perf_counter()
                 if not still:
@@ -98,20 +101,60 @@ def bench_interaction(quick: bool) -> list[Result]:
     event_s, python_s, frame_s, uploads, mesh_uploads = drawn(still=False)
     window.show_hud = False  # the HUD's text is the only thing that changes besides uniforms
     *_, bare_uploads, _ = drawn(still=False)
-    # The same drag with a picked point, its panel (and Fig. 2) explained again for
-    # that one point at each event, against the same drag without, measured back to back.
-    window.show_hud = True
-    *_, unpicked_s, _, _ = drawn(still=False)
-    window.on_mouse_press(400, 500, mouse.LEFT, pyglet.window.key.MOD_CTRL)  # on the egg
-    window.on_mouse_release(400, 500, mouse.LEFT, pyglet.window.key.MOD_CTRL)
-    window.on_draw()
-    assert window.picked.kept is not None, "the pick missed the egg"
-    updates = window.picked.updates
-    *_, picked_s, _, _ = drawn(still=False)
-    panel_updates = window.picked.updates - updates
+
     window.clear_pick()
     window.close()
+
+    # The drag's frame in three states, each in a window of its own, the windows taking
+    # turns frame by frame (the machine is shared: its load changes within seconds, so only
+    # frames drawn side by side compare): the HUD and the light markers off, both on (as
+    # the window opens), and both on with a picked point, its panel and Fig. 2 (explained
+    # again for that one point at each event).
+    states = ("off", "on", "picked")
+    windows = {}
+    for name in states:
+        w = SceneWindow(path, scene, out=io.StringIO(), err=io.StringIO())
+        pyglet.clock.unschedule(w.update)
+        w.show_hud = name != "off"
+        w._set_view(markers=name != "off")
+        w.on_draw()
+        if name == "picked":
+            w.on_mouse_press(400, 500, mouse.LEFT, pyglet.window.key.MOD_CTRL)  # on the egg
+            w.on_mouse_release(400, 500, mouse.LEFT, pyglet.window.key.MOD_CTRL)
+            w.on_draw()
+            assert w.picked.kept is not None, "the pick missed the egg"
+        windows[name] = w
+    rounds, per_round = (3, 20) if quick else (10, 60)
+    samples: dict[str, list[float]] = {name: [] for name in states}
+    medians: dict[str, list[float]] = {name: [] for name in states}
+    updates = windows["picked"].picked.updates
+    for r in range(rounds):
+        frames: dict[str, list[float]] = {name: [] for name in states}
+        for i in range(per_round):
+            buttons = mouse.LEFT if i % 4 < 2 else mouse.RIGHT
+            k = (r * per_round + i) % len(states)  # each state first in turn
+            for name in states[k:] + states[:k]:
+                w = windows[name]
+                w.switch_to()
+                w.on_mouse_drag(400, 400, 3, 1 if i % 2 else -1, buttons, 0)
+                start = time.perf_counter()
+                w.on_draw()
+                gl.glFinish()
+                frames[name].append(time.perf_counter() - start)
+        for name in states:
+            samples[name] += frames[name]
+            medians[name].append(statistics.median(frames[name]))
+    panel_updates = (windows["picked"].picked.updates - updates) / (rounds * per_round)
+    for w in windows.values():
+        w.clear_pick()
+        w.close()
     shared.set_current()  # back to the headless context for the later sections
+
+    def ratios(name: str, baseline: str) -> dict[str, float]:
+        """The range of the per-round ratios of the medians."""
+        per_round = [a / b for a, b in zip(medians[name], medians[baseline], strict=True)]
+        return {"round_ratio_min": min(per_round), "round_ratio_max": max(per_round),
+                "round_ratio_median": statistics.median(per_round)}  # fmt: skip
 
     orbit = OrbitController(10.0, 0.5, 0.3, math.radians(0.5))
 
@@ -163,12 +206,24 @@ def bench_interaction(quick: bool) -> list[Result]:
         ),
         Result(
             "interaction",
+            "drag: frame with the HUD and markers, 800x800 (on_draw + glFinish)",
+            timing_of(samples["on"]),
+            "the same drag, HUD and markers off",
+            timing_of(samples["off"]),
+            goal="within 20 % of the drag's frame without them",
+            met=statistics.median(samples["on"]) <= 1.20 * statistics.median(samples["off"]),
+            extra={"rounds": rounds, "frames_per_round": per_round, **ratios("on", "off")},
+        ),
+        Result(
+            "interaction",
             "drag: frame with a pick's live panel, 800x800 (on_draw + glFinish)",
-            timing_of(picked_s),
+            timing_of(samples["picked"]),
             "the same drag, nothing picked",
-            timing_of(unpicked_s),
+            timing_of(samples["on"]),
             goal="within 10 % of the drag's frame without the panel",
-            met=statistics.median(picked_s) <= 1.10 * statistics.median(unpicked_s),
-            extra={"panel_updates_per_event": panel_updates / events},
+            met=statistics.median(samples["picked"]) <= 1.10 * statistics.median(samples["on"]),
+            extra={"panel_updates_per_event": panel_updates,
+                   "rounds": rounds, "frames_per_round": per_round,
+                   **ratios("picked", "on")},  # fmt: skip
         ),
     ]

@@ -12,6 +12,7 @@ from eggscene.gl.raw import raw
 
 _BIND_VERTEX_ARRAY = raw(gl.glBindVertexArray)
 _DRAW_ELEMENTS = raw(gl.glDrawElements)
+_DRAW_ELEMENTS_INSTANCED = raw(gl.glDrawElementsInstanced)
 
 POSITION, NORMAL = 0, 1
 """The attribute locations of every program that draws a `GpuMesh` (`lit_vertex.glsl`,
@@ -74,6 +75,13 @@ class GpuMesh:
         """Draw its triangles (with the program in use)."""
         _BIND_VERTEX_ARRAY(self.vao)  # each frame: unchecked (Renderer.draw checks once)
         _DRAW_ELEMENTS(gl.GL_TRIANGLES, self.index_count, gl.GL_UNSIGNED_INT, 0)
+
+    def draw_instanced(self, count: int) -> None:
+        """Draw its triangles `count` times, `gl_InstanceID` 0 to count - 1 (with the
+        program in use)."""
+        _BIND_VERTEX_ARRAY(self.vao)  # each frame: unchecked (the caller checks once)
+        _DRAW_ELEMENTS_INSTANCED(gl.GL_TRIANGLES, self.index_count, gl.GL_UNSIGNED_INT, 0,
+                                 count)  # fmt: skip
 
     def draw_points(self) -> None:
         """Draw each vertex once, as a point (with the program in use; the normals overlay

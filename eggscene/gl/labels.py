@@ -85,6 +85,7 @@ class _GlyphTable:
         self.advance = np.zeros(0, np.float64)
         self.owner = np.zeros(0, np.intp)  # the index of each glyph's texture in `textures`
         self.textures: list[object] = []
+        self.space = int(self.indices(font.get_glyphs(" ")[0])[0])  # drawn as nothing
 
     def indices(self, glyphs: Sequence[pyglet.font.base.Glyph]) -> np.ndarray:
         index = self._index
@@ -133,20 +134,25 @@ class _GlyphTable:
             step = np.round(self.advance[index] + shift[:, 2])
         pen = np.cumsum(step) - step  # along the line, pixels: integers
         rows = self.blocks[index]
-        if len(self.textures) == 1:
-            runs, box = [(self.textures[0], n)], 0.0
-        else:
+        box: float | np.ndarray = 0.0
+        if len(self.textures) > 1:
             # A new box (a run of one texture) starts its pen at 0 and carries where it
             # starts in `anchor` (the sum of the rounded advances before it: exact).
             owner = self.owner[index]
             first = np.flatnonzero(np.diff(owner, prepend=-1))
-            counts = np.diff(np.append(first, n))
-            runs = [(self.textures[owner[i]], int(c)) for i, c in zip(first, counts, strict=True)]
-            box = np.repeat(pen[first], counts)
+            box = np.repeat(pen[first], np.diff(np.append(first, n)))
             rows[:, :, 12] = box[:, None]
         rows[:, :, 0] += (pen - box + x_offset)[:, None]
         rows[:, :, 1] += (round(-self.ascent) + y_offset) * np.ones((n, 1))
-        return rows.reshape(4 * n, _FLOATS), runs, int(step.sum())
+        # A space's quad is one transparent pixel: blended, it leaves every pixel as it was,
+        # and drawn it costs llvmpipe a triangle pair's setup (a quarter of the HUD's glyphs).
+        kept = index != self.space
+        rows, index = rows[kept], index[kept]
+        owner = self.owner[index]
+        first = np.flatnonzero(np.diff(owner, prepend=-1))  # where each run begins
+        counts = np.diff(np.append(first, len(index)))
+        runs = [(self.textures[owner[i]], int(c)) for i, c in zip(first, counts, strict=True)]
+        return rows.reshape(4 * len(index), _FLOATS), runs, int(step.sum())
 
 
 _tables: dict[tuple[tuple[str, ...], float], _GlyphTable] = {}

@@ -49,40 +49,46 @@ from eggscene.gl.overlay_shapes import (
 from eggscene.gl.program import Program, inline_source
 from eggscene.gl.renderer import Renderer
 from eggscene.gl.state import SavedState
-from eggscene.scene import Light, Scene
+from eggscene.scene import Scene
 
 SHADE_FLOOR = 0.4  # a cone's or an arrow's face seen edge-on, as a fraction of the colour
 
 _MARKER_VERTEX = """#version 330 core
+// A marker or one of Fig. 2's arrows a instance: one draw for a run of the same shape.
+#define MAX_MARKERS %d
 layout(location = 0) in vec3 a_position;  // marker space, in marker radii: +z the light's way
-uniform mat4 u_view_projection;  // world -> clip space
-uniform vec3 u_center;  // world space
-uniform mat3 u_frame;   // marker -> world rotation
-uniform float u_size;   // world units
-out vec3 v_world;       // world space
+uniform mat4 u_view_projection;          // world -> clip space
+uniform vec4 u_center[MAX_MARKERS];      // xyz: world space; w: the size, world units
+uniform mat3 u_frame[MAX_MARKERS];       // marker -> world rotation
+uniform vec4 u_color[MAX_MARKERS];       // rgb: the colour; a: 0 flat, 1 shaded
+out vec3 v_world;                        // world space
+flat out vec4 v_color;
 void main() {
-    v_world = u_center + u_size * (u_frame * a_position);
+    vec4 c = u_center[gl_InstanceID];
+    v_world = c.xyz + c.w * (u_frame[gl_InstanceID] * a_position);
     gl_Position = u_view_projection * vec4(v_world, 1.0);
+    v_color = u_color[gl_InstanceID];
 }
 """
 _MARKER_FRAGMENT = """#version 330 core
 // Flat in the light's colour; a cone or an arrow darkened where its faces turn away from the
 // eye (by the face's own normal, from the derivatives), so that its shape reads.
 in vec3 v_world;  // world space
-uniform vec3 u_color;
+flat in vec4 v_color;  // rgb: the colour; a (the shading): 0 flat (a point light), 1 shaded
 uniform vec3 u_eye;       // world space
-uniform float u_shading;  // 0: flat (a point light's octahedron), 1: shaded
 out vec4 color;
 void main() {
     // Drawn as lines (the hidden part's outline) the derivatives span no face: no shading.
     vec3 n = cross(dFdx(v_world), dFdy(v_world));  // world space
     float facing = dot(n, n) > 0.0 ? abs(dot(normalize(n), normalize(u_eye - v_world))) : 1.0;
-    color = vec4(u_color * mix(1.0, SHADE_FLOOR + (1.0 - SHADE_FLOOR) * facing, u_shading), 1.0);
+    color = vec4(v_color.rgb * mix(1.0, SHADE_FLOOR + (1.0 - SHADE_FLOOR) * facing, v_color.a),
+                 1.0);
 }
 """
-_MARKER_UNIFORMS = (
-    "u_view_projection", "u_center", "u_frame", "u_size", "u_color", "u_eye", "u_shading"
-)  # fmt: skip
+_MARKER_UNIFORMS = ("u_view_projection", "u_center", "u_frame", "u_color", "u_eye")
+MAX_MARKERS = 32
+"""Markers (or arrows) per instanced draw: a vec4, a mat3 (3 vectors) and a vec4 each, 164
+uniform vectors with the matrix, inside the 256 that every OpenGL 3.3 vertex stage has."""
 
 _ARC_VERTEX = """#version 330 core
 // Fig. 5: one static strip of parameters t in [0, 1], drawn once per arc (instanced): arc i
@@ -187,7 +193,7 @@ class Overlays:
     def __init__(self) -> None:
         self._markers = Program(
             (
-                inline_source("marker_vertex", "vertex", _MARKER_VERTEX),
+                inline_source("marker_vertex", "vertex", _MARKER_VERTEX % MAX_MARKERS),
                 inline_source(
                     "marker_fragment",
                     "fragment",
@@ -242,6 +248,12 @@ class Overlays:
             size *= float(np.linalg.norm(seen - eye)) / max(float(np.linalg.norm(center - eye)),
                                                             1e-9)  # fmt: skip
             placed.append((light, (seen, rotation, size)))
+        shapes = [(self._shapes[light.type],
+                   (*seen, size), rotation,
+                   (*marker_color(light.diffuse, light.enabled),
+                    0.0 if light.type == "point" else 1.0))
+                  for light, (seen, rotation, size) in placed]  # fmt: skip
+        runs = _instances(shapes)
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
@@ -250,54 +262,42 @@ class Overlays:
             # writing depth: a light behind the egg reads as behind it, not as gone or dimmed.
             # Then the visible part, filled, over it.
             with _hidden_parts(outline=True):
-                self._draw_placed(placed)
-            self._draw_placed(placed)
+                self._draw_instances(runs)
+            self._draw_instances(runs)
 
-    def _draw_placed(
-        self, placed: list[tuple[Light, tuple[np.ndarray, np.ndarray, float]]]
-    ) -> None:
+    def _draw_instances(self, runs: list[tuple[GpuMesh, tuple[np.ndarray, ...]]]) -> None:
+        """Each run of `_instances`: its shape drawn once per instance, one draw a run (of at
+        most MAX_MARKERS)."""
         program = self._markers
-        for light, (center, rotation, size) in placed:
-            program.vec3("u_center", _f32(center))
-            program.matrix("u_frame", _f32(rotation))
-            program.float("u_size", float(size))
-            program.vec3("u_color", _f32(marker_color(light.diffuse, light.enabled)))
-            program.float("u_shading", 0.0 if light.type == "point" else 1.0)
-            self._shapes[light.type].draw()
+        for mesh, (centers, frames, colors) in runs:
+            program.set("u_center", "vec4", centers)
+            program.matrix("u_frame", frames)
+            program.set("u_color", "vec4", colors)
+            mesh.draw_instanced(len(centers))
 
     def draw_fig2(
         self, point: np.ndarray, arrows: list, fov_y: float, view: np.ndarray,
         projection: np.ndarray,
     ) -> None:  # fmt: skip
         """Fig. 2's `arrows` (`fig2_arrows`) from `point` (world space): uniforms only, the
-        arrow uploaded once. Depth-tested as the markers are (what the scene hides is
-        outlined), the filled pass pulled towards the eye by a polygon offset so that the
-        surface they stand on never covers their feet."""
+        arrow uploaded once, all arrows one instanced draw a pass. Depth-tested as the
+        markers are (what the scene hides is outlined), the filled pass pulled towards the
+        eye by a polygon offset so that the surface they stand on never covers their feet."""
         eye = np.linalg.inv(view)[:3, 3]  # world space
         size = fig2_length(point, eye, fov_y) / ARROW_LENGTH
         program = self._markers
+        runs = _instances([(self._fig2, (*point, size), frame(direction), (*color, 1.0))
+                           for _, direction, color in arrows])  # fmt: skip
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
             program.vec3("u_eye", _f32(eye))
-            program.vec3("u_center", _f32(point))
-            program.float("u_size", float(size))
-            program.float("u_shading", 1.0)
-            placed = [(_f32(frame(direction)), _f32(color)) for _, direction, color in arrows]
             with _hidden_parts(outline=True):
-                self._draw_arrows(placed)
+                self._draw_instances(runs)
             gl.glEnable(gl.GL_POLYGON_OFFSET_FILL)
             gl.glPolygonOffset(-2.0, -64.0)
-            self._draw_arrows(placed)
+            self._draw_instances(runs)
             gl.glDisable(gl.GL_POLYGON_OFFSET_FILL)
-
-    def _draw_arrows(self, placed: list[tuple[np.ndarray, np.ndarray]]) -> None:
-        """Each arrow by its (frame (3, 3), colour (3,)), float32, computed once per frame for
-        both passes."""
-        for rotation, color in placed:
-            self._markers.matrix("u_frame", rotation)
-            self._markers.vec3("u_color", color)
-            self._fig2.draw()
 
     def draw_fig5(self, orbits: list[Orbit], view: np.ndarray, projection: np.ndarray) -> None:
         """The exercise's Fig. 5 for each of `orbits`, (centre (3,) world space, radius,
@@ -387,6 +387,23 @@ class Overlays:
 
 def _f32(values: object) -> np.ndarray:
     return np.ascontiguousarray(values, dtype=np.float32)
+
+
+def _instances(
+    shapes: list[tuple[GpuMesh, tuple[float, ...], np.ndarray, tuple[float, ...]]],
+) -> list[tuple[GpuMesh, tuple[np.ndarray, np.ndarray, np.ndarray]]]:
+    """(mesh, centre and size (4,), frame (3, 3), colour and shading (4,)) of each marker,
+    in drawing order, as runs of consecutive instances of one mesh, each at most
+    MAX_MARKERS long, with their uniforms as float32 arrays: (mesh, (centres (N, 4),
+    frames (N, 3, 3), colours (N, 4))). Drawn in that order, as one draw each did before."""
+    runs: list[tuple[GpuMesh, list]] = []
+    for mesh, center, rotation, color in shapes:
+        if not runs or runs[-1][0] is not mesh or len(runs[-1][1]) == MAX_MARKERS:
+            runs.append((mesh, []))
+        runs[-1][1].append((center, rotation, color))
+    return [(mesh, (_f32([c for c, _, _ in part]), _f32([r for _, r, _ in part]),
+                    _f32([k for _, _, k in part])))
+            for mesh, part in runs]  # fmt: skip
 
 
 class _depth_tested(SavedState):  # noqa: N801 - used as a statement: `with _depth_tested():`

@@ -170,13 +170,13 @@ class Program:
             _UNIFORM_1I(location, value)
 
     def matrix(self, name: str, m: np.ndarray) -> None:
-        """Set a mat3 or mat4 uniform from a row-major (3, 3) or (4, 4) float32 array
-        (skipped as `set`)."""
+        """Set a mat3 or mat4 uniform from a row-major (3, 3) or (4, 4) float32 array, or
+        an array of them from (N, 3, 3) or (N, 4, 4) (skipped as `set`)."""
         location = self.locations.get(name)
         if location is None or self._unchanged(location, (m.shape, m.tobytes())):
             return
-        setter = _MATRIX_4 if m.shape == (4, 4) else _MATRIX_3
-        setter(location, 1, gl.GL_TRUE, m.ctypes.data_as(_FLOAT_P))
+        setter, size = (_MATRIX_4, 16) if m.shape[-2:] == (4, 4) else (_MATRIX_3, 9)
+        setter(location, m.size // size, gl.GL_TRUE, m.ctypes.data_as(_FLOAT_P))
 
     def delete(self) -> None:
         self.program.delete()

@@ -299,3 +299,35 @@ def test_fig5_draws_the_same_in_any_number_of_instanced_draws(drawn, monkeypatch
     monkeypatch.setattr(overlays, "MAX_ARCS", 48)
     target.draw(renderer)
     assert not np.array_equal(target.read(), whole), "Fig. 5 drew something"
+
+
+def test_markers_and_fig2_draw_the_same_instanced_as_one_draw_each(drawn, monkeypatch):
+    # A run of markers of one shape, and Fig. 2's arrows, are one instanced draw a pass;
+    # with MAX_MARKERS 1 each is a draw of its own, as before instancing: the same pixels.
+    from eggscene.gl.overlay_shapes import FIG2_N, FIG2_V
+
+    renderer, layer, target, view, projection = drawn
+    s = lights_scene(
+        Light("a", diffuse=GREEN, position=(1.0, 3.0, 0.0)),
+        Light("b", diffuse=(1.0, 0.0, 1.0), position=(-4.0, 2.0, 5.0)),
+        Light("lamp", diffuse=GREEN, position=None, orbit=Orbit(radius=8.0), type="spot"),
+        Light("c", diffuse=(0.0, 0.0, 1.0), position=(0.0, -3.0, 7.0)),
+        objects=(EGG,),
+    )
+    arrows = [("N", np.array([0.0, 0.0, 1.0]), FIG2_N), ("V", np.array([0.0, 0.6, 0.8]), FIG2_V),
+              ("L a", np.array([0.6, 0.0, 0.8]), (1.0, 0.5, 0.0))]
+
+    def picture() -> np.ndarray:
+        target.draw(renderer)
+        from pyglet import gl
+
+        gl.glBindFramebuffer(gl.GL_FRAMEBUFFER, target.fbo)
+        layer.draw_markers(s, {}, view, projection)
+        layer.draw_fig2(np.array([0.0, 0.0, 5.0]), arrows, s.camera.fov_y, view, projection)
+        return target.read()
+
+    whole = picture()
+    monkeypatch.setattr(overlays, "MAX_MARKERS", 1)
+    assert np.array_equal(picture(), whole)
+    target.draw(renderer)
+    assert not np.array_equal(target.read(), whole), "the markers and arrows drew something"

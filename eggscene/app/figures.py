@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from eggscene.app import compare_sides, layout, panel
+from eggscene.app import compare_sides, layout
 from eggscene.geometry.transform import angle_at
 from eggscene.gl.overlay_shapes import fig2_length, fig5_labels, marker_color
 
@@ -27,7 +27,7 @@ def draw_fig2(window: SceneWindow, view: np.ndarray, projection: np.ndarray) -> 
     eye = np.linalg.inv(view)[:3, 3]
     length = fig2_length(sample.point, eye, fov)
     size = compare_sides.overlay_size(window)
-    tips = [panel.window_point(sample.point + 1.08 * length * d, view, projection, size)
+    tips = [layout.window_point(sample.point + 1.08 * length * d, view, projection, size)
             for _, d, _ in arrows]  # fmt: skip
     window.tips.place(place_texts(window, [(label, tip) for (label, _, _), tip
                                   in zip(arrows, tips, strict=True) if tip is not None]))
@@ -68,7 +68,7 @@ def draw_fig5(window: SceneWindow, view: np.ndarray, projection: np.ndarray) -> 
         return
     window.overlays.draw_fig5(orbits, view, projection)
     size = compare_sides.overlay_size(window)
-    placed = [(t, panel.window_point(p, view, projection, size)) for t, p in texts]
+    placed = [(t, layout.window_point(p, view, projection, size)) for t, p in texts]
     tips = [(*p, len(t) * window._char_width, window._line_height)
             for t, p in window.tips.placed_texts()] if window.picked.arrows else []
     taken = taken_boxes(window) + [(x, y - h, w, h) for x, y, w, h in tips]

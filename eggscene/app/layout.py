@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
+
 from eggscene.app import hud
 
 Box = tuple[float, float, float, float]
@@ -79,3 +81,15 @@ def fit_screen(size: tuple[int, int], screen: tuple[int, int] | None) -> tuple[i
         return size
     k = min(1.0, SCREEN_SHARE * screen[0] / size[0], SCREEN_SHARE * screen[1] / size[1])
     return (max(1, math.floor(size[0] * k)), max(1, math.floor(size[1] * k)))
+
+
+def window_point(
+    world: np.ndarray, view: np.ndarray, projection: np.ndarray, size: tuple[int, int]
+) -> tuple[float, float] | None:
+    """Where world point `world` (3,) is drawn in a window of `size`: (x, y) pixels,
+    bottom-left origin (pyglet's); None behind the eye."""
+    clip = projection @ view @ np.append(np.asarray(world, dtype=np.float64), 1.0)
+    if clip[3] <= 0:
+        return None
+    width, height = size
+    return (clip[0] / clip[3] + 1) * width / 2, (clip[1] / clip[3] + 1) * height / 2

@@ -8,8 +8,7 @@ off the same table (`cpu.formula.TERMS`, `UNLIT`), so the two agree.
 
 from __future__ import annotations
 
-import numpy as np
-
+from eggscene.app.layout import window_point as window_point  # its old home, kept
 from eggscene.cpu.explain import LightPart, PixelExplanation, number, vector
 from eggscene.cpu.formula import TERMS, UNLIT
 from eggscene.scene import Scene
@@ -65,13 +64,3 @@ def _pairs(part: LightPart, kind: str, model: str) -> list[str]:
     return out
 
 
-def window_point(
-    world: np.ndarray, view: np.ndarray, projection: np.ndarray, size: tuple[int, int]
-) -> tuple[float, float] | None:
-    """Where world point `world` (3,) is drawn in a window of `size`: (x, y) pixels,
-    bottom-left origin (pyglet's); None behind the eye."""
-    clip = projection @ view @ np.append(np.asarray(world, dtype=np.float64), 1.0)
-    if clip[3] <= 0:
-        return None
-    width, height = size
-    return (clip[0] / clip[3] + 1) * width / 2, (clip[1] / clip[3] + 1) * height / 2

@@ -10,12 +10,15 @@ whole frame.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from eggscene.cpu import explain
 from eggscene.gl.overlay_shapes import fig2_arrows
 from eggscene.scene import Scene
+
+if TYPE_CHECKING:  # imported when a point is first picked: not on the window's first frame
+    from eggscene.cpu import explain
 
 # Seconds between re-layouts of the panel's text during a drag: laying out its labels is
 # most of a drag frame's extra cost; the numbers and Fig. 2 stay live every frame, and the
@@ -72,6 +75,8 @@ class PickSession:
         """Pick `pixel` (top-left origin) of `scene` drawn at `size`: its explanation, kept
         and followed from now on; None (and nothing kept) where the CPU reference sees the
         background (a silhouette pixel the rasterisers split)."""
+        from eggscene.cpu import explain
+
         e, kept = explain.pick(scene, pixel, size, time)
         if kept is None or e.sample is None:
             self.clear()
@@ -103,6 +108,8 @@ class PickSession:
         if self.kept.item >= len(items):
             self.clear()
             return False
+        from eggscene.cpu import explain
+
         drawn = live()
         self.explanation = explain.explain_kept(drawn, self.kept, time)
         self.updates += 1

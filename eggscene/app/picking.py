@@ -14,10 +14,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from eggscene.app import compare_sides, layout, panel
+from eggscene.app import compare_sides, layout
 from eggscene.app.compare import right_live, two_columns
 from eggscene.app.controllers import live_scene
-from eggscene.cpu.explain import explain_kept
 from eggscene.gl import pick as gl_pick
 
 if TYPE_CHECKING:  # annotations only: the window imports this module
@@ -31,6 +30,7 @@ def pick(window: SceneWindow, x: int, y: int, view: np.ndarray, projection: np.n
     """Pick what is drawn at window point (x, y) (bottom-left origin, pyglet's): the
     depth buffer says whether anything is and where (unprojected, world space); the CPU
     reference, on the scene as drawn, says what and why, as `eggscene explain` does."""
+    from eggscene.app import panel  # the CPU reference: imported at the first pick, not before
     width, height = window.get_framebuffer_size()
     fx = min(int(x * width / max(window.width, 1)), width - 1)  # HiDPI: framebuffer pixels
     fy = min(int(y * height / max(window.height, 1)), height - 1)
@@ -92,6 +92,9 @@ def panel_lines(window: SceneWindow, columns: int | None = None) -> list[str]:
     """The panel: the picked point explained; with `--compare` on both sides, in two
     columns (the right explained at the same surface point, with the same lights), each
     wrapped to half of `columns` characters (default: the window's)."""
+    from eggscene.app import panel
+    from eggscene.cpu.explain import explain_kept
+
     lines = panel.panel_lines(window.picked.explanation, window.picked.scene)
     if window.compare is None or window.right is None or window.picked.kept is None:
         return lines

@@ -202,31 +202,50 @@ class Overlays:
             ),
             _MARKER_UNIFORMS,
         )
-        self._normals = Program(
-            (
-                inline_source("normal_vertex", "vertex", _NORMAL_VERTEX),
-                inline_source("normal_geometry", "geometry", _NORMAL_GEOMETRY),
-                inline_source("normal_fragment", "fragment", _NORMAL_FRAGMENT),
-            ),
-            _NORMAL_UNIFORMS,
-        )
         self._shapes = {
             "point": GpuMesh(octahedron()),
             "spot": GpuMesh(spot_marker()),
             "directional": GpuMesh(arrow()),
         }
         self._fig2 = GpuMesh(thin_arrow())
-        self._arcs = Program(
-            (
-                inline_source("arc_vertex", "vertex", _ARC_VERTEX % MAX_ARCS),
-                inline_source("arc_fragment", "fragment", _ARC_FRAGMENT),
-            ),
-            _ARC_UNIFORMS,
-        )
-        t = np.linspace(0.0, 1.0, ARC_STEPS + 1, dtype=np.float32)
-        strip = np.column_stack([t, np.zeros_like(t), np.zeros_like(t)])
-        self._strip = GpuMesh(Mesh(strip, strip.copy(), np.array([[0, 1, 2]], np.uint32)))
         self._spheres: dict[int, tuple[Scene, tuple[np.ndarray, float]]] = {}
+        # Compiled at their first use: the first frame (markers only) waits for neither.
+        self._normal_program: Program | None = None
+        self._arc_program: Program | None = None
+        self._arc_strip: GpuMesh | None = None
+
+    @property
+    def _normals(self) -> Program:
+        if self._normal_program is None:
+            self._normal_program = Program(
+                (
+                    inline_source("normal_vertex", "vertex", _NORMAL_VERTEX),
+                    inline_source("normal_geometry", "geometry", _NORMAL_GEOMETRY),
+                    inline_source("normal_fragment", "fragment", _NORMAL_FRAGMENT),
+                ),
+                _NORMAL_UNIFORMS,
+            )
+        return self._normal_program
+
+    @property
+    def _arcs(self) -> Program:
+        if self._arc_program is None:
+            self._arc_program = Program(
+                (
+                    inline_source("arc_vertex", "vertex", _ARC_VERTEX % MAX_ARCS),
+                    inline_source("arc_fragment", "fragment", _ARC_FRAGMENT),
+                ),
+                _ARC_UNIFORMS,
+            )
+            t = np.linspace(0.0, 1.0, ARC_STEPS + 1, dtype=np.float32)
+            strip = np.column_stack([t, np.zeros_like(t), np.zeros_like(t)])
+            self._arc_strip = GpuMesh(Mesh(strip, strip.copy(), np.array([[0, 1, 2]], np.uint32)))
+        return self._arc_program
+
+    @property
+    def _strip(self) -> GpuMesh:
+        self._arcs  # noqa: B018 - made with the program
+        return self._arc_strip
 
     def draw_markers(
         self,
@@ -377,12 +396,12 @@ class Overlays:
     def delete(self) -> None:
         """Free the programs and the markers' buffers (in this context)."""
         self._markers.delete()
-        self._normals.delete()
         for mesh in self._shapes.values():
             mesh.delete()
         self._fig2.delete()
-        self._arcs.delete()
-        self._strip.delete()
+        for made in (self._normal_program, self._arc_program, self._arc_strip):
+            if made is not None:
+                made.delete()
 
 
 def _f32(values: object) -> np.ndarray:

@@ -1,11 +1,15 @@
 """Scene graphs at scale (in --scaling): N equal nodes of a resolution-2 teapot against the
 same triangles merged into one mesh and drawn as one node, the floor a scene graph can
 reach, in the same run; also the nodes drawn one call each (the renderer without
-instancing) and the instanced frame while the camera moves (the per-node work each frame)."""
+instancing), the instanced frame while the camera moves (the per-node work each frame) and,
+when installed, a moderngl peer drawing the same nodes as one instanced draw (per-instance
+model-view and normal matrices: `tools/peers/moderngl_peer.py`)."""
 
 from __future__ import annotations
 
 import math
+import statistics
+import sys
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -91,10 +95,14 @@ def merged_scene(scene: object) -> tuple[object, dict]:
     return replace(scene, objects=(node,)), {shape: merged}
 
 
-def bench_nodes(quick: bool) -> list[Result]:
+def bench_nodes(quick: bool, moderngl_python: str = sys.executable) -> list[Result]:
     """Per node count: the instanced frame (drawn and read back at NODE_FRAME) against the
-    merged mesh's, alternating rounds; the per-node and the moving-camera frames as extras."""
+    merged mesh's, alternating rounds; the per-node and the moving-camera frames, and the
+    moderngl instanced peer's (a child process, after them: not alternated), as extras."""
     from eggscene.gl import headless
+    from tools import peers
+
+    peer_missing = peers.available("moderngl", moderngl_python)
 
     headless.ensure_context()
     from eggscene.gl.renderer import Renderer
@@ -119,6 +127,20 @@ def bench_nodes(quick: bool) -> list[Result]:
                 slow = name == "per node" and count >= 10000  # seconds a frame
                 samples[name] += _samples(frame, 1 if slow else runs)
         calls = renderers["instanced"].draw_calls, renderers["per node"].draw_calls
+        target.draw(renderers["instanced"])
+        ours_image = target.read()
+        peer: dict = {"moderngl_instanced_ms": peer_missing or "not installed"}
+        if peer_missing is None:
+            got = peers.run("moderngl", moderngl_python, scene, NODE_FRAME, 3 if quick else 15,
+                            peers.node_arrays(scene, NODE_FRAME))  # fmt: skip
+            if isinstance(got, str):
+                peer["moderngl_instanced_ms"] = got
+            elif not peers.lit(ours_image, got.image)[0]:
+                peer["moderngl_instanced_ms"] = "invalid: its picture is not lit"
+            else:
+                peer["moderngl_instanced_ms"] = statistics.median(got.samples) * 1e3
+                peer["moderngl_max_difference"] = int(
+                    np.abs(got.image.astype(int) - ours_image.astype(int)).max())
         for renderer in renderers.values():
             renderer.delete()
         ours, base = timing_of(samples["instanced"]), timing_of(samples["merged"])
@@ -130,7 +152,8 @@ def bench_nodes(quick: bool) -> list[Result]:
             {"axis": "nodes", "value": count, "draw_calls": calls[0],
              "per_node_draw_calls": calls[1],
              "per_node_ms": timing_of(samples["per node"]).median * 1e3,
-             "moving_camera_ms": timing_of(samples["instanced, camera moving"]).median * 1e3},
+             "moving_camera_ms": timing_of(samples["instanced, camera moving"]).median * 1e3,
+             **peer},
         ))  # fmt: skip
     target.close()
     return results
@@ -168,13 +191,22 @@ def format_nodes(results: list[Result]) -> str:
     lines = ["", f"frame time against nodes (resolution-2 teapots, {NODE_FRAME[0]}x"
              f"{NODE_FRAME[1]}, 2 lights; ratio to the merged mesh in the same run)",
              "| nodes | merged mesh | instanced | per node (no instancing) | instanced, camera "
-             "moving | draw calls |", "|---|---|---|---|---|---|"]  # fmt: skip
+             "moving | moderngl instanced | draw calls |",
+             "|---|---|---|---|---|---|---|"]  # fmt: skip
     for r in rows:
         base = r.baseline_timing.median * 1e3
         cells = [f"{base:.2f} ms", f"{r.timing.median * 1e3:.2f} ms ({r.ratio:.2f}x)",
                  f"{r.extra['per_node_ms']:.2f} ms ({r.extra['per_node_ms'] / base:.2f}x)",
                  f"{r.extra['moving_camera_ms']:.2f} ms "
                  f"({r.extra['moving_camera_ms'] / base:.2f}x)",
+                 _peer_cell(r.extra.get("moderngl_instanced_ms"), base),
                  f"{r.extra['draw_calls']} (per node {r.extra['per_node_draw_calls']})"]
         lines.append(f"| {r.extra['value']} | " + " | ".join(cells) + " |")  # fmt: skip
     return "\n".join(lines)
+
+
+def _peer_cell(value: object, base: float) -> str:
+    """The peer's ms and ratio to the merged mesh, or why it has none."""
+    if isinstance(value, float):
+        return f"{value:.2f} ms ({value / base:.2f}x)"
+    return str(value or "skipped")

@@ -51,7 +51,7 @@ def bench_scaling(
                 extra[f"{peer}_ms"] = (statistics.median(got.samples) * 1e3
                                        if not isinstance(got, str) else got)  # fmt: skip
             results.append(Result("scaling", f"{axis} {value}", ours, extra=extra))
-    return results + bench_nodes(quick)
+    return results + bench_nodes(quick, moderngl_python)
 
 
 def format_scaling(results: list[Result]) -> str:

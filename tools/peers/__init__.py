@@ -94,6 +94,18 @@ def scene_arrays(scene: object, size: tuple[int, int]) -> dict[str, np.ndarray]:
     }
 
 
+def node_arrays(scene: object, size: tuple[int, int]) -> dict[str, np.ndarray]:
+    """`scene_arrays` of a scene graph whose nodes all draw one mesh (the nodes bench's),
+    with each node's model-view (N, 4, 4) and normal matrix (N, 3, 3), eye space, for the
+    moderngl peer's instanced draw."""
+    arrays = scene_arrays(scene, size)
+    view = scene.camera.view_matrix()
+    model_views = np.array([view @ item.model_matrix for item in scene.draw_items()])
+    arrays["instance_model_views"] = model_views
+    arrays["instance_normal_matrices"] = np.linalg.inv(model_views[:, :3, :3]).transpose(0, 2, 1)
+    return arrays
+
+
 def available(peer: str, python: str) -> str | None:
     """None when `python` can import `peer`, else why not."""
     probe = subprocess.run([python, "-c", IMPORTS[peer]], capture_output=True, text=True)
@@ -102,12 +114,14 @@ def available(peer: str, python: str) -> str | None:
     return None
 
 
-def run(peer: str, python: str, scene: object, size: tuple[int, int], runs: int) -> PeerRun | str:
-    """`runs` frames of `scene` drawn and read back by `peer` in a child process of `python`;
-    a reason string when it failed."""
+def run(peer: str, python: str, scene: object, size: tuple[int, int], runs: int,
+        arrays: dict[str, np.ndarray] | None = None) -> PeerRun | str:  # fmt: skip
+    """`runs` frames of `scene` drawn and read back by `peer` in a child process of `python`
+    (`arrays`: what it is given, `scene_arrays` of the scene unless said); a reason string
+    when it failed."""
     with tempfile.TemporaryDirectory() as tmp:
         data, image = Path(tmp) / "scene.npz", Path(tmp) / "image.npy"
-        np.savez(data, **scene_arrays(scene, size))
+        np.savez(data, **(scene_arrays(scene, size) if arrays is None else arrays))
         command = [python, str(SCRIPTS[peer]), str(data), str(size[0]), str(size[1]),
                    str(runs), str(image)]  # fmt: skip
         out = subprocess.run(command, capture_output=True, text=True)

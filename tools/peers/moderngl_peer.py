@@ -4,6 +4,10 @@ moderngl; it never imports eggscene).
 
     python moderngl_peer.py SCENE.npz WIDTH HEIGHT RUNS IMAGE.npy
 
+With `instance_model_views` in SCENE.npz (a scene graph's N nodes of one mesh, `node_arrays`),
+the mesh is drawn once per node in one instanced draw, each instance with its own model-view
+and normal matrices as per-instance attributes: what a game engine does with such a graph.
+
 The exercise's formula (SCENE_FORMAT.md) for point lights with attenuation, per fragment,
 with none of eggscene's guards (normalize and pow as GLSL has them, no caps); the same mesh,
 lights, back-face culling, depth test, RGBA8 target and RGB read-back as eggscene's headless
@@ -73,6 +77,25 @@ void main()
 """
 
 
+INSTANCED_VERTEX = """
+#version 330 core
+layout(location = 0) in vec3 a_position;  // object space
+layout(location = 1) in vec3 a_normal;    // object space
+layout(location = 2) in mat4 a_model_view;     // per instance: object -> eye space
+layout(location = 6) in mat3 a_normal_matrix;  // per instance
+uniform mat4 u_projection;
+out vec3 v_position;  // eye space
+out vec3 v_normal;    // eye space
+void main()
+{
+    vec4 p = a_model_view * vec4(a_position, 1.0);
+    v_position = p.xyz;
+    v_normal = a_normal_matrix * a_normal;
+    gl_Position = u_projection * p;
+}
+"""
+
+
 def _matrix(m: np.ndarray) -> bytes:
     return np.ascontiguousarray(np.asarray(m, dtype="f4").T).tobytes()  # column-major
 
@@ -82,10 +105,13 @@ def main() -> None:
     w, h, runs, image_path = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
     ctx = moderngl.create_standalone_context(backend="egl")
     count = len(data["light_positions"])
-    program = ctx.program(vertex_shader=VERTEX, fragment_shader=FRAGMENT % count)
-    program["u_model_view"].write(_matrix(data["model_view"]))
+    instanced = "instance_model_views" in data.files
+    program = ctx.program(vertex_shader=INSTANCED_VERTEX if instanced else VERTEX,
+                          fragment_shader=FRAGMENT % count)  # fmt: skip
     program["u_projection"].write(_matrix(data["projection"]))
-    program["u_normal_matrix"].write(_matrix(data["normal_matrix"]))
+    if not instanced:
+        program["u_model_view"].write(_matrix(data["model_view"]))
+        program["u_normal_matrix"].write(_matrix(data["normal_matrix"]))
     for name in ("ka", "kd", "ks", "global_ambient"):
         program[f"u_{name}"].value = tuple(float(x) for x in data[name])
     program["u_shininess"].value = float(data["shininess"])
@@ -94,7 +120,17 @@ def main() -> None:
     vertices = np.hstack([data["positions"], data["normals"]]).astype("f4")
     vbo = ctx.buffer(vertices.tobytes())
     ibo = ctx.buffer(np.asarray(data["triangles"], dtype="u4").tobytes())
-    vao = ctx.vertex_array(program, [(vbo, "3f 3f", "a_position", "a_normal")], ibo, 4)
+    layout = [(vbo, "3f 3f", "a_position", "a_normal")]
+    instances = 1
+    if instanced:  # column-major per instance, as GLSL reads a matrix attribute
+        model_views = np.asarray(data["instance_model_views"], dtype="f4").transpose(0, 2, 1)
+        normals = np.asarray(data["instance_normal_matrices"], dtype="f4").transpose(0, 2, 1)
+        instances = len(model_views)
+        per_instance = np.hstack([model_views.reshape(instances, 16),
+                                  normals.reshape(instances, 9)])  # fmt: skip
+        layout.append((ctx.buffer(np.ascontiguousarray(per_instance).tobytes()), "16f 9f/i",
+                       "a_model_view", "a_normal_matrix"))  # fmt: skip
+    vao = ctx.vertex_array(program, layout, ibo, 4)
     fbo = ctx.framebuffer(ctx.renderbuffer((w, h), 4), ctx.depth_renderbuffer((w, h)))
     ctx.enable(moderngl.DEPTH_TEST)
     if bool(data["closed"]):
@@ -105,7 +141,7 @@ def main() -> None:
     def frame() -> np.ndarray:
         fbo.use()
         fbo.clear(*background, 1.0, depth=1.0)
-        vao.render(moderngl.TRIANGLES)
+        vao.render(moderngl.TRIANGLES, instances=instances)
         fbo.read_into(pixels, components=3, alignment=1)
         return np.frombuffer(pixels, dtype=np.uint8).reshape(h, w, 3)[::-1].copy()
 

@@ -17,10 +17,10 @@ from __future__ import annotations
 
 import ctypes
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pyglet.font
-import pyglet.shapes
 import pyglet.text
 from pyglet import gl
 from pyglet.graphics.vertexarray import VertexArray
@@ -28,22 +28,36 @@ from pyglet.graphics.vertexbuffer import BufferObject
 
 from eggscene.gl.raw import check, raw
 
+if TYPE_CHECKING:
+    import pyglet.shapes
+
 Color = tuple[int, int, int, int]
 Box = tuple[float, float, float, float]  # x, y (bottom-left), width, height; window pixels
 
 
 class Backing:
-    """A dark rectangle behind some text, moved only when its box changes."""
+    """A dark rectangle behind some text, moved only when its box changes; made at its first
+    draw (pyglet.shapes, its module and its program, wait until a window shows one)."""
 
     def __init__(self, color: Color) -> None:
-        self.rectangle = pyglet.shapes.Rectangle(0, 0, 1, 1, color=color)
+        self.color = color
         self.box: Box = (0, 0, 1, 1)
+        self._rectangle: pyglet.shapes.Rectangle | None = None
+
+    @property
+    def rectangle(self) -> pyglet.shapes.Rectangle:
+        if self._rectangle is None:
+            import pyglet.shapes
+
+            self._rectangle = pyglet.shapes.Rectangle(*self.box, color=self.color)
+        return self._rectangle
 
     def place(self, box: Box) -> None:
         if box != self.box:
             self.box = box
-            self.rectangle.position = box[:2]
-            self.rectangle.width, self.rectangle.height = box[2:]
+            if self._rectangle is not None:
+                self._rectangle.position = box[:2]
+                self._rectangle.width, self._rectangle.height = box[2:]
 
     @property
     def top(self) -> float:

@@ -82,6 +82,7 @@ _BLEND_FUNC = raw(gl.glBlendFunc)
 _BIND_VERTEX_ARRAY = raw(gl.glBindVertexArray)
 _BIND_TEXTURE = raw(gl.glBindTexture)
 _DRAW_ELEMENTS = raw(gl.glDrawElements)
+LAYOUTS = 512  # laid-out lines a font keeps (a few hundred kB at most)
 _QUAD = np.array([0, 1, 2, 0, 2, 3], dtype=np.uint32)  # a glyph's two triangles, as a Label's
 
 
@@ -100,6 +101,7 @@ class _GlyphTable:
         self.owner = np.zeros(0, np.intp)  # the index of each glyph's texture in `textures`
         self.textures: list[object] = []
         self.space = int(self.indices(font.get_glyphs(" ")[0])[0])  # drawn as nothing
+        self._laid: dict[str, tuple[np.ndarray, list[tuple[object, int]], int]] = {}
 
     def indices(self, glyphs: Sequence[pyglet.font.base.Glyph]) -> np.ndarray:
         index = self._index
@@ -131,7 +133,19 @@ class _GlyphTable:
         """`text` as one line, laid out as pyglet's `TextLayout` lays out a single-line,
         left-anchored, top-anchored label (`_GlyphBox.place`): (vertex rows (4 n, _FLOATS)
         float32 without the translation, [(texture, glyphs)] runs in order, the width in
-        pixels, the label's `content_width`)."""
+        pixels, the label's `content_width`). The rows are shared: copy before changing.
+
+        The last LAYOUTS texts are kept: a shadow lays out its text's very line again, and a
+        dragged value comes back to the numbers it showed."""
+        laid = self._laid.pop(text, None)
+        if laid is None:
+            laid = self._layout(text)
+            if len(self._laid) >= LAYOUTS:
+                del self._laid[next(iter(self._laid))]  # the least recently used
+        self._laid[text] = laid
+        return laid
+
+    def _layout(self, text: str) -> tuple[np.ndarray, list[tuple[object, int]], int]:
         glyphs, offsets = self.font.get_glyphs(text)
         n = len(glyphs)
         if n == 0:

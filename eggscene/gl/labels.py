@@ -264,24 +264,26 @@ class LabelLines:
         whose text changes."""
         if self.shadow is not None:
             self.shadow.show(lines, x + 1, top - 1)
+        self._set_texts(lines)
+        for i, label in enumerate(self.labels):
+            label.move(x, top - i * self.line_height)
+
+    def _set_texts(self, lines: Sequence[str]) -> None:
+        """These lines' texts (not their shadow's), new lines at (0, 0)."""
         labels = self.labels
         if len(labels) > len(lines):
             del labels[len(lines):]
             self.dirty = True
         for i, line in enumerate(lines):
-            y = top - i * self.line_height
             if i == len(labels):
-                labels.append(TextLine(self, line, x, y))
-                continue
-            label = labels[i]
-            if label.text != line:
-                label.text = line
-            label.move(x, y)
+                labels.append(TextLine(self, line, 0, 0))
+            elif labels[i].text != line:
+                labels[i].text = line
 
     def place(self, texts: Sequence[tuple[str, tuple[float, float]]]) -> None:
         """Show each (text, (x, y)) with its top-left corner at that window point, rounded
         to the pixel."""
-        self.show([text for text, _ in texts], 0, 0)
+        self._set_texts([text for text, _ in texts])
         for label, (_, (x, y)) in zip(self.labels, texts, strict=True):
             label.move(round(x), round(y))
         if self.shadow is not None:
@@ -294,8 +296,9 @@ class LabelLines:
     def clear(self) -> None:
         self.show([], 0, 0)
 
-    def _vertices(self) -> tuple[np.ndarray, np.ndarray, list[tuple[object, int]]]:
-        """The vertex rows, colours and texture runs of the shadow's lines, then these."""
+    def _vertices(self) -> tuple[np.ndarray, tuple, list[tuple[object, int]]]:
+        """The vertex rows, the colours (each part's colour and vertex count) and the
+        texture runs of the shadow's lines, then these."""
         parts = ([] if self.shadow is None else [self.shadow]) + [self]
         blocks, colors, counts, runs = [], [], [], []
         for part in parts:
@@ -314,9 +317,8 @@ class LabelLines:
             colors.append(part.color)
             counts.append(count)
         if not blocks:
-            return np.zeros((0, _FLOATS), np.float32), np.zeros((0, 4), np.uint8), []
-        return (np.concatenate(blocks), np.repeat(np.array(colors, np.uint8), counts, axis=0),
-                runs)  # fmt: skip
+            return np.zeros((0, _FLOATS), np.float32), (), []
+        return np.concatenate(blocks), (tuple(colors), tuple(counts)), runs
 
     def draw(self) -> None:
         """Draw the shadow's lines, then these, in the bound framebuffer."""
@@ -345,6 +347,7 @@ class _TextBuffers:
         self.capacity = 0  # glyphs the index buffer holds
         self.scissor = self.program.uniforms["scissor"]["location"]
         self.runs: list[tuple[object, int]] = []
+        self._colors: tuple = ()  # what the colour buffer holds (see `upload`)
         attributes = self.program.attributes
         self.vao.bind()
         self.floats.bind()
@@ -360,8 +363,10 @@ class _TextBuffers:
         self.indices.bind_to_index_buffer()
         self.vao.unbind()
 
-    def upload(self, rows: np.ndarray, colors: np.ndarray,
+    def upload(self, rows: np.ndarray, colors: tuple,
                runs: list[tuple[object, int]]) -> None:  # fmt: skip
+        """`rows` (vertices, _FLOATS float32 each), `colors` (each part's colour and vertex
+        count: its buffer is uploaded again only when they change) and the texture runs."""
         self.runs = runs
         glyphs = len(rows) // 4
         if not glyphs:
@@ -374,7 +379,10 @@ class _TextBuffers:
             _set_data(self.indices, quads, gl.GL_ELEMENT_ARRAY_BUFFER)
             self.vao.unbind()
         _set_data(self.floats, np.ascontiguousarray(rows, np.float32), gl.GL_ARRAY_BUFFER)
-        _set_data(self.colors, np.ascontiguousarray(colors, np.uint8), gl.GL_ARRAY_BUFFER)
+        if colors != self._colors:
+            self._colors = colors
+            per_vertex = np.repeat(np.array(colors[0], np.uint8), colors[1], axis=0)
+            _set_data(self.colors, np.ascontiguousarray(per_vertex), gl.GL_ARRAY_BUFFER)
 
     def draw(self) -> None:
         if not self.runs:

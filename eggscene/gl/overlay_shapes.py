@@ -37,33 +37,44 @@ SPHERE_DIM = 0.35  # the sphere's lines, as a fraction of the light's colour
 SHADE_FLOOR = 0.4  # a cone's or an arrow's face seen edge-on, as a fraction of the colour
 
 # The markers' program (`eggscene.gl.overlays` compiles it; the exported page as GLSL ES).
+MAX_MARKERS = 32
+"""Markers (or arrows) per instanced draw: a vec4, a mat3 (3 vectors) and a vec4 each, 160
+uniform vectors, inside the 256 that every OpenGL 3.3 vertex stage (and WebGL2's) has."""
+
 MARKER_VERTEX = """#version 330 core
+// A marker or one of Fig. 2's arrows an instance: one draw for a run of the same shape.
+#define MAX_MARKERS MAX_MARKERS_VALUE
 layout(location = 0) in vec3 a_position;  // marker space, in marker radii: +z the light's way
-uniform mat4 u_view_projection;  // world -> clip space
-uniform vec3 u_center;  // world space
-uniform mat3 u_frame;   // marker -> world rotation
-uniform float u_size;   // world units
-out vec3 v_world;       // world space
+uniform mat4 u_view_projection;          // world -> clip space
+uniform vec4 u_center[MAX_MARKERS];      // xyz: world space; w: the size, world units
+uniform mat3 u_frame[MAX_MARKERS];       // marker -> world rotation
+uniform vec4 u_color[MAX_MARKERS];       // rgb: the colour; a: 0 flat, 1 shaded
+out vec3 v_world;                        // world space
+flat out vec4 v_color;
 void main() {
-    v_world = u_center + u_size * (u_frame * a_position);
+    vec4 c = u_center[gl_InstanceID];
+    v_world = c.xyz + c.w * (u_frame[gl_InstanceID] * a_position);
     gl_Position = u_view_projection * vec4(v_world, 1.0);
+    v_color = u_color[gl_InstanceID];
 }
-"""
+""".replace("MAX_MARKERS_VALUE", str(MAX_MARKERS))
 MARKER_FRAGMENT = """#version 330 core
 // Flat in the light's colour; a cone or an arrow darkened where its faces turn away from the
 // eye (by the face's own normal, from the derivatives), so that its shape reads.
 in vec3 v_world;  // world space
-uniform vec3 u_color;
+flat in vec4 v_color;  // rgb: the colour; a (the shading): 0 flat (a point light), 1 shaded
 uniform vec3 u_eye;       // world space
-uniform float u_shading;  // 0: flat (a point light's octahedron), 1: shaded
 out vec4 color;
 void main() {
     // Drawn as lines (the hidden part's outline) the derivatives span no face: no shading.
     vec3 n = cross(dFdx(v_world), dFdy(v_world));  // world space
     float facing = dot(n, n) > 0.0 ? abs(dot(normalize(n), normalize(u_eye - v_world))) : 1.0;
-    color = vec4(u_color * mix(1.0, SHADE_FLOOR + (1.0 - SHADE_FLOOR) * facing, u_shading), 1.0);
+    color = vec4(v_color.rgb * mix(1.0, SHADE_FLOOR + (1.0 - SHADE_FLOOR) * facing, v_color.a),
+                 1.0);
 }
 """.replace("SHADE_FLOOR", f"{SHADE_FLOOR:.3f}")
+MARKER_UNIFORMS = ("u_view_projection", "u_center", "u_frame", "u_color", "u_eye")
+"""The uniforms the marker program has: the window's `Overlays` and the page set them."""
 
 INSET = 0.08  # a light out of the picture: its marker this far (of the half-width) inside
 

@@ -30,7 +30,9 @@ from eggscene.gl.buffers import GpuMesh
 from eggscene.gl.overlay_shapes import (
     ARROW_LENGTH,
     MARKER_FRAGMENT,
+    MARKER_UNIFORMS,
     MARKER_VERTEX,
+    MAX_MARKERS,
     NORMAL_LENGTH,
     SPHERE_DIM,
     Orbit,
@@ -51,11 +53,7 @@ from eggscene.gl.overlay_shapes import (
 from eggscene.gl.program import Program, inline_source
 from eggscene.gl.renderer import Renderer
 from eggscene.gl.state import SavedState
-from eggscene.scene import Light, Scene
-
-_MARKER_UNIFORMS = (
-    "u_view_projection", "u_center", "u_frame", "u_size", "u_color", "u_eye", "u_shading"
-)  # fmt: skip
+from eggscene.scene import Scene
 
 _ARC_VERTEX = """#version 330 core
 // Fig. 5: one static strip of parameters t in [0, 1], drawn once per arc (instanced): arc i
@@ -167,15 +165,7 @@ class Overlays:
                     MARKER_FRAGMENT,
                 ),
             ),
-            _MARKER_UNIFORMS,
-        )
-        self._normals = Program(
-            (
-                inline_source("normal_vertex", "vertex", _NORMAL_VERTEX),
-                inline_source("normal_geometry", "geometry", _NORMAL_GEOMETRY),
-                inline_source("normal_fragment", "fragment", _NORMAL_FRAGMENT),
-            ),
-            _NORMAL_UNIFORMS,
+            MARKER_UNIFORMS,
         )
         self._shapes = {
             "point": GpuMesh(octahedron()),
@@ -183,17 +173,44 @@ class Overlays:
             "directional": GpuMesh(arrow()),
         }
         self._fig2 = GpuMesh(thin_arrow())
-        self._arcs = Program(
-            (
-                inline_source("arc_vertex", "vertex", _ARC_VERTEX % MAX_ARCS),
-                inline_source("arc_fragment", "fragment", _ARC_FRAGMENT),
-            ),
-            _ARC_UNIFORMS,
-        )
-        t = np.linspace(0.0, 1.0, ARC_STEPS + 1, dtype=np.float32)
-        strip = np.column_stack([t, np.zeros_like(t), np.zeros_like(t)])
-        self._strip = GpuMesh(Mesh(strip, strip.copy(), np.array([[0, 1, 2]], np.uint32)))
         self._spheres: dict[int, tuple[Scene, tuple[np.ndarray, float]]] = {}
+        # Compiled at their first use: the first frame (markers only) waits for neither.
+        self._normal_program: Program | None = None
+        self._arc_program: Program | None = None
+        self._arc_strip: GpuMesh | None = None
+
+    @property
+    def _normals(self) -> Program:
+        if self._normal_program is None:
+            self._normal_program = Program(
+                (
+                    inline_source("normal_vertex", "vertex", _NORMAL_VERTEX),
+                    inline_source("normal_geometry", "geometry", _NORMAL_GEOMETRY),
+                    inline_source("normal_fragment", "fragment", _NORMAL_FRAGMENT),
+                ),
+                _NORMAL_UNIFORMS,
+            )
+        return self._normal_program
+
+    @property
+    def _arcs(self) -> Program:
+        if self._arc_program is None:
+            self._arc_program = Program(
+                (
+                    inline_source("arc_vertex", "vertex", _ARC_VERTEX % MAX_ARCS),
+                    inline_source("arc_fragment", "fragment", _ARC_FRAGMENT),
+                ),
+                _ARC_UNIFORMS,
+            )
+            t = np.linspace(0.0, 1.0, ARC_STEPS + 1, dtype=np.float32)
+            strip = np.column_stack([t, np.zeros_like(t), np.zeros_like(t)])
+            self._arc_strip = GpuMesh(Mesh(strip, strip.copy(), np.array([[0, 1, 2]], np.uint32)))
+        return self._arc_program
+
+    @property
+    def _strip(self) -> GpuMesh:
+        self._arcs  # noqa: B018 - made with the program
+        return self._arc_strip
 
     def draw_markers(
         self,
@@ -215,6 +232,12 @@ class Overlays:
             size *= float(np.linalg.norm(seen - eye)) / max(float(np.linalg.norm(center - eye)),
                                                             1e-9)  # fmt: skip
             placed.append((light, (seen, rotation, size)))
+        shapes = [(self._shapes[light.type],
+                   (*seen, size), rotation,
+                   (*marker_color(light.diffuse, light.enabled),
+                    0.0 if light.type == "point" else 1.0))
+                  for light, (seen, rotation, size) in placed]  # fmt: skip
+        runs = _instances(shapes)
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
@@ -223,54 +246,42 @@ class Overlays:
             # writing depth: a light behind the egg reads as behind it, not as gone or dimmed.
             # Then the visible part, filled, over it.
             with _hidden_parts(outline=True):
-                self._draw_placed(placed)
-            self._draw_placed(placed)
+                self._draw_instances(runs)
+            self._draw_instances(runs)
 
-    def _draw_placed(
-        self, placed: list[tuple[Light, tuple[np.ndarray, np.ndarray, float]]]
-    ) -> None:
+    def _draw_instances(self, runs: list[tuple[GpuMesh, tuple[np.ndarray, ...]]]) -> None:
+        """Each run of `_instances`: its shape drawn once per instance, one draw a run (of at
+        most MAX_MARKERS)."""
         program = self._markers
-        for light, (center, rotation, size) in placed:
-            program.vec3("u_center", _f32(center))
-            program.matrix("u_frame", _f32(rotation))
-            program.float("u_size", float(size))
-            program.vec3("u_color", _f32(marker_color(light.diffuse, light.enabled)))
-            program.float("u_shading", 0.0 if light.type == "point" else 1.0)
-            self._shapes[light.type].draw()
+        for mesh, (centers, frames, colors) in runs:
+            program.set("u_center", "vec4", centers)
+            program.matrix("u_frame", frames)
+            program.set("u_color", "vec4", colors)
+            mesh.draw_instanced(len(centers))
 
     def draw_fig2(
         self, point: np.ndarray, arrows: list, fov_y: float, view: np.ndarray,
         projection: np.ndarray,
     ) -> None:  # fmt: skip
         """Fig. 2's `arrows` (`fig2_arrows`) from `point` (world space): uniforms only, the
-        arrow uploaded once. Depth-tested as the markers are (what the scene hides is
-        outlined), the filled pass pulled towards the eye by a polygon offset so that the
-        surface they stand on never covers their feet."""
+        arrow uploaded once, all arrows one instanced draw a pass. Depth-tested as the
+        markers are (what the scene hides is outlined), the filled pass pulled towards the
+        eye by a polygon offset so that the surface they stand on never covers their feet."""
         eye = np.linalg.inv(view)[:3, 3]  # world space
         size = fig2_length(point, eye, fov_y) / ARROW_LENGTH
         program = self._markers
+        runs = _instances([(self._fig2, (*point, size), frame(direction), (*color, 1.0))
+                           for _, direction, color in arrows])  # fmt: skip
         with _depth_tested():
             program.use()
             program.matrix("u_view_projection", _f32(projection @ view))
             program.vec3("u_eye", _f32(eye))
-            program.vec3("u_center", _f32(point))
-            program.float("u_size", float(size))
-            program.float("u_shading", 1.0)
-            placed = [(_f32(frame(direction)), _f32(color)) for _, direction, color in arrows]
             with _hidden_parts(outline=True):
-                self._draw_arrows(placed)
+                self._draw_instances(runs)
             gl.glEnable(gl.GL_POLYGON_OFFSET_FILL)
             gl.glPolygonOffset(-2.0, -64.0)
-            self._draw_arrows(placed)
+            self._draw_instances(runs)
             gl.glDisable(gl.GL_POLYGON_OFFSET_FILL)
-
-    def _draw_arrows(self, placed: list[tuple[np.ndarray, np.ndarray]]) -> None:
-        """Each arrow by its (frame (3, 3), colour (3,)), float32, computed once per frame for
-        both passes."""
-        for rotation, color in placed:
-            self._markers.matrix("u_frame", rotation)
-            self._markers.vec3("u_color", color)
-            self._fig2.draw()
 
     def draw_fig5(self, orbits: list[Orbit], view: np.ndarray, projection: np.ndarray) -> None:
         """The exercise's Fig. 5 for each of `orbits`, (centre (3,) world space, radius,
@@ -350,16 +361,33 @@ class Overlays:
     def delete(self) -> None:
         """Free the programs and the markers' buffers (in this context)."""
         self._markers.delete()
-        self._normals.delete()
         for mesh in self._shapes.values():
             mesh.delete()
         self._fig2.delete()
-        self._arcs.delete()
-        self._strip.delete()
+        for made in (self._normal_program, self._arc_program, self._arc_strip):
+            if made is not None:
+                made.delete()
 
 
 def _f32(values: object) -> np.ndarray:
     return np.ascontiguousarray(values, dtype=np.float32)
+
+
+def _instances(
+    shapes: list[tuple[GpuMesh, tuple[float, ...], np.ndarray, tuple[float, ...]]],
+) -> list[tuple[GpuMesh, tuple[np.ndarray, np.ndarray, np.ndarray]]]:
+    """(mesh, centre and size (4,), frame (3, 3), colour and shading (4,)) of each marker,
+    in drawing order, as runs of consecutive instances of one mesh, each at most
+    MAX_MARKERS long, with their uniforms as float32 arrays: (mesh, (centres (N, 4),
+    frames (N, 3, 3), colours (N, 4))). Drawn in that order, as one draw each did before."""
+    runs: list[tuple[GpuMesh, list]] = []
+    for mesh, center, rotation, color in shapes:
+        if not runs or runs[-1][0] is not mesh or len(runs[-1][1]) == MAX_MARKERS:
+            runs.append((mesh, []))
+        runs[-1][1].append((center, rotation, color))
+    return [(mesh, (_f32([c for c, _, _ in part]), _f32([r for _, r, _ in part]),
+                    _f32([k for _, _, k in part])))
+            for mesh, part in runs]  # fmt: skip
 
 
 class _depth_tested(SavedState):  # noqa: N801 - used as a statement: `with _depth_tested():`

@@ -214,6 +214,7 @@ def markers() -> dict:
     return {
         "vertex": overlay_shapes.MARKER_VERTEX,
         "fragment": overlay_shapes.MARKER_FRAGMENT,
+        "uniforms": list(overlay_shapes.MARKER_UNIFORMS),
         "shapes": {"point": shape(overlay_shapes.octahedron()),
                    "spot": shape(overlay_shapes.spot_marker()),
                    "directional": shape(overlay_shapes.arrow())},

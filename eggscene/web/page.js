@@ -583,7 +583,7 @@
       throw new Error(`the markers' program did not link:\n${gl.getProgramInfoLog(p)}`);
     }
     const locations = {};
-    for (const name of ["u_view_projection", "u_center", "u_frame", "u_size", "u_color", "u_eye", "u_shading"]) {
+    for (const name of MARKERS.uniforms) {  // arrays' first elements: one marker a draw
       locations[name] = gl.getUniformLocation(p, name);
     }
     const shapes = {};
@@ -664,11 +664,10 @@
     const each = (fill) => {
       for (const [light, center, rotation, size] of placed) {
         const shape = m.shapes[light.type];
-        gl.uniform3fv(loc.u_center, f32(center));
+        // instance 0 of the window's instanced program: (centre, size), frame, (colour, shading)
+        gl.uniform4fv(loc.u_center, f32([...center, size]));
         gl.uniformMatrix3fv(loc.u_frame, false, columns3(rotation));
-        gl.uniform1f(loc.u_size, size);
-        gl.uniform3fv(loc.u_color, f32(markerColor(light)));
-        gl.uniform1f(loc.u_shading, light.type === "point" ? 0 : 1);
+        gl.uniform4fv(loc.u_color, f32([...markerColor(light), light.type === "point" ? 0 : 1]));
         gl.bindVertexArray(shape.vao);
         if (fill) gl.drawElements(gl.TRIANGLES, shape.triangleCount, gl.UNSIGNED_SHORT, 0);
         else {

@@ -104,10 +104,8 @@ def _finish_reload(window: SceneWindow, done: Built | BuildFailed) -> None:
         window._failed(window.reloader.reject(done.message), "cannot draw")
         return
     window.live = request.live  # the keys' changes it was built for
+    # then what the keys asked for meanwhile (`_reloaded` draws it on this scene)
     window._reloaded(request.file_scene, {**request.carried, **done.meshes})
-    if window.wanted != window.live:
-        wanted, window.wanted = window.wanted, window.live
-        set_live(window, wanted)
 
 
 def _drawn_text(live: Live, file_scene: Scene) -> str:

@@ -120,6 +120,9 @@ class SceneWindow(pyglet.window.Window):
         self.builds = BuildQueue()
         # the meshes of a reload waiting for the build queue (`_reloaded`), or None
         self._reload_pending: dict[Shape, Mesh] | None = None
+        # the file's latest load failed: a reload that finishes later (one left to the build
+        # queue) is drawn, being the last good scene, but does not clear that error
+        self._load_failed = False
         self._progress_shown = 0.0
         self.renderer = Renderer(scene)
         # --compare: the right side, drawn with the same controls (camera, lights) as the left
@@ -212,6 +215,7 @@ class SceneWindow(pyglet.window.Window):
             self.time += dt
         result = self.reloader.poll()
         if isinstance(result, Reloaded):
+            self._load_failed = False
             self._reloaded(result.scene, result.meshes)
         elif isinstance(result, Failed):
             self._failed(result, "did not load")
@@ -241,13 +245,18 @@ class SceneWindow(pyglet.window.Window):
             self.set_caption(scene.title)
         if scene.window.size != old.window.size:
             self.set_size(*layout.fit_screen(scene.window.size, _screen_size()))
-        self._set_errors("")
+        if not self._load_failed:
+            self._set_errors("")
         self._loaded_text = _read_text(self.path)
         print(f"{self.path}: reloaded", file=self.out, flush=True)
         for warning in scene.warnings:  # as check, render and run print them
             print(warning.as_warning(), file=self.err, flush=True)
+        if self.wanted != self.live:  # keys pressed while a reload waited: on this one now
+            wanted, self.wanted = self.wanted, self.live
+            live_builds.set_live(self, wanted)
 
     def _failed(self, failure: Failed, what: str) -> None:
+        self._load_failed = True
         print(f"{self.path} {what}; still showing the last good scene:\n{failure}",
               file=self.err, flush=True)  # fmt: skip
         # the box shows the compiler's first messages only: all of them would fill the window

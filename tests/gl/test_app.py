@@ -376,3 +376,63 @@ def test_a_reload_whose_meshes_are_not_built_for_the_keys_finishes_off_the_ui_th
     _update_until(window, lambda: window.out.getvalue().count("reloaded") > reloads, timeout=30)
     assert window.scene.shapes() == Live(steps=1).apply(file_scene).shapes()
     assert builds_on_the_ui_thread == []
+
+
+def _reload_left_to_the_queue(window: object, old: str, new: str) -> object:
+    """The file changed (`old` to `new` in its text) and was loaded; its meshes were built
+    for no keys' changes while `+` is drawn, so `_reloaded` leaves it to the build queue."""
+    path: Path = window.path
+    path.write_text(path.read_text().replace(old, new))
+    scene = load_scene(path)
+    window.reloader.scene = scene  # what the reloader holds once it has loaded it
+    window._reloaded(scene, {})
+    assert window._reload_pending is not None
+    return scene
+
+
+def test_a_key_pressed_while_a_reload_waits_is_drawn_when_a_newer_reload_is(window: object):
+    """+ pressed while reload 1 waits for its meshes, then the file changes again and reload
+    2 (built for the keys as drawn) is drawn first: the + is drawn on reload 2, not lost."""
+    from eggscene.app import actions, live_builds
+    from eggscene.app.builds import BuildQueue
+    from eggscene.app.live import Live
+    from eggscene.app.reload import build_meshes
+
+    window.builds.close()
+    window.builds = BuildQueue(background=False)  # run_pending builds, on this thread
+    window.live = window.wanted = Live(steps=1)
+    _reload_left_to_the_queue(window, "    color: [1, 1, 0]", "    color: [1, 0.5, 0]")
+    actions.act(window, "finer")
+    assert window.wanted == Live(steps=2)
+    path: Path = window.path
+    path.write_text(path.read_text().replace("    color: [1, 0.5, 0]", "    color: [1, 0.25, 0]"))
+    second = load_scene(path)
+    window.reloader.scene = second
+    window._reloaded(second, build_meshes(window.live.apply(second)))
+    window.builds.run_pending()
+    for _ in range(3):
+        live_builds.take_build(window)
+    assert window.live == window.wanted == Live(steps=2)
+    assert window.scene.shapes() == Live(steps=2).apply(second).shapes()
+
+
+def test_a_reload_finished_after_the_file_broke_keeps_the_files_error(window: object):
+    """Reload 1 waits for its meshes; the file is then saved broken: when reload 1's meshes
+    are built it is drawn (the last good scene) and the broken file's error stays shown."""
+    from eggscene.app import live_builds
+    from eggscene.app.builds import BuildQueue
+    from eggscene.app.live import Live
+
+    window.builds.close()
+    window.builds = BuildQueue(background=False)
+    window.live = window.wanted = Live(steps=1)
+    first = _reload_left_to_the_queue(window, "    color: [1, 1, 0]", "    color: [1, 0.5, 0]")
+    path: Path = window.path
+    path.write_text(path.read_text().replace("    color: [1, 0.5, 0]", "    colr: [1, 0.5, 0]"))
+    _update_until(window, lambda: "did not load" in window.err.getvalue())
+    shown = window.errors.text
+    assert "colr" in shown
+    window.builds.run_pending()
+    live_builds.take_build(window)
+    assert window.scene.shapes() == Live(steps=1).apply(first).shapes()  # drawn
+    assert window.errors.text == shown  # and the broken file's error still said

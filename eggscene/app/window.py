@@ -49,7 +49,7 @@ from eggscene.app.screenshot import save_screenshot
 from eggscene.app.screenshot import screenshot_path as screenshot_path  # the old name, kept
 from eggscene.geometry.mesh import Mesh
 from eggscene.gl import screen
-from eggscene.gl.compile_check import compile_function
+from eggscene.gl.compile_check import WINDOW_COMPILE_LIMIT, compile_function
 from eggscene.gl.labels import Backing, LabelLines, TextBox
 from eggscene.gl.overlays import Overlays
 from eggscene.gl.renderer import Renderer
@@ -191,12 +191,14 @@ class SceneWindow(pyglet.window.Window):
 
     def _prepare(self, scene: Scene) -> dict[Shape, Mesh]:
         """In the reload thread: a student's function whose text changed is compiled first in
-        a worker process (`check`'s, with its time and memory limits), so that a file that
-        does not compile, or would take minutes or all the memory to, never reaches the UI
-        thread's compiler and the frames keep coming meanwhile; then the meshes are built."""
+        a worker process (`check`'s, with its memory limit and WINDOW_COMPILE_LIMIT seconds),
+        so that a file that does not compile, or would take long or all the memory to, never
+        reaches the UI thread's compiler and the frames keep coming meanwhile; then the
+        meshes are built."""
         source = scene.lighting.function_source
         if scene.lighting.function and source != self._vetted:
-            compiled = compile_function(str(self.path), self._overrides)
+            compiled = compile_function(str(self.path), self._overrides,
+                                        time_limit=WINDOW_COMPILE_LIMIT)
             if compiled.status == "error":
                 raise Refused(compiled.message)
             if compiled.status == "failed":

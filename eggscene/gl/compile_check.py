@@ -25,6 +25,13 @@ COMPILE_LIMIT = 60.0
 MEMORY_LIMIT = 3 << 30
 """Bytes of address space the worker may map (llvmpipe's compiler included)."""
 
+WINDOW_COMPILE_LIMIT = 15.0
+"""Seconds the window's reload thread lets a changed function compile: the UI thread then
+compiles it again, and the frames would stop that long (`check` allows COMPILE_LIMIT)."""
+
+CPU_MARGIN = 5.0
+"""Seconds of CPU past the time limit after which the worker is ended by its own limit."""
+
 OUTPUT_LIMIT = 1 << 20
 """Bytes of the worker's answer read back (a compile error is a few KB)."""
 
@@ -47,14 +54,15 @@ def compile_function(path: str, overrides: Sequence[str], text: str | None = Non
     request = json.dumps({"path": path, "overrides": list(overrides), "text": text})
     command = [sys.executable, "-m", "eggscene.gl.compile_check"]
     try:
+        limits = child_limits(MEMORY_LIMIT, cpu_seconds=time_limit + CPU_MARGIN)
         done = subprocess.run(command, input=request.encode("utf-8"), capture_output=True,
-                              timeout=time_limit, preexec_fn=child_limits(MEMORY_LIMIT),
-                              check=False)  # fmt: skip
+                              timeout=time_limit, preexec_fn=limits, check=False)  # fmt: skip
     except subprocess.TimeoutExpired:
         return Compiled("failed", f"stopped after {time_limit:g} s (the file takes too long to "
                         "compile)")
-    try:
-        answer = json.loads(done.stdout[:OUTPUT_LIMIT])
+    try:  # the answer is the last line: a library may have printed before it
+        lines = done.stdout[-OUTPUT_LIMIT:].decode("utf-8", "replace").strip().splitlines()
+        answer = json.loads(lines[-1] if lines else "")
         return Compiled(str(answer["status"]), str(answer["message"]))
     except (ValueError, KeyError, TypeError):
         last = done.stderr.decode("utf-8", "replace").strip().splitlines()[-1:] or [""]
@@ -97,8 +105,12 @@ def _compile(request: dict) -> Compiled:
 
 
 def main() -> int:
-    compiled = _compile(json.load(sys.stdin))
-    json.dump({"status": compiled.status, "message": compiled.message}, sys.stdout)
+    try:
+        compiled = _compile(json.load(sys.stdin))
+    except Exception as error:  # anything else (an OSError, the GL's own): said, not a crash
+        compiled = Compiled("failed", f"{type(error).__name__}: {error}".splitlines()[0])
+    print("\n" + json.dumps({"status": compiled.status, "message": compiled.message}),
+          flush=True)  # fmt: skip
     return 0
 
 

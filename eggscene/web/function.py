@@ -41,14 +41,25 @@ INT_OPERATORS = frozenset({"%", "<<", ">>", "&", "|", "^", "~"})
 """Operators of ints only: a literal beside one stays an int."""
 
 
+INT_GROUP_TOKENS = frozenset({"+", "-", "*", "/", "%", "(", ")"}) | INT_OPERATORS
+"""What an integer-only group in parentheses may hold besides int literals."""
+
+
 def float_literals(text: str) -> str:
     """`text` with each decimal integer literal that GLSL 3.30 would convert to a float
     written as one (`0` -> `0.0`): every one but those of an int declaration, an array
     index, a `for` or `switch` header, an int type's constructor, `case`, an int-only
     operator's operand, or an int / int division (which 3.30 divides as ints). Line
-    breaks, comments and preprocessor lines are kept, so its lines are the file's."""
+    breaks, comments and preprocessor lines are kept, so its lines are the file's.
+
+    Where floats would change a value, the text is returned as written (the page then
+    refuses it with the ES compiler's located error, never draws another number): an
+    integer division in or beside parentheses of ints only (`(1 + 2) / 2` is 1 in 3.30),
+    and an octal literal (`010` is 8)."""
     tokens = [(m.lastgroup, m.group(), m.start(), m.end()) for m in _TOKEN.finditer(text)]
     code = [t for t in tokens if t[0] != "skip"]
+    if _changes_a_value(code):
+        return text
     converted: list[int] = []  # where each literal to write as a float ends
     openers: list[bool] = []  # per open ( or [: whether ints inside it stay ints
     int_statement = False
@@ -80,6 +91,43 @@ def float_literals(text: str) -> str:
         out += [text[last:end], ".0"]
         last = end
     return "".join(out) + text[last:]
+
+
+def _changes_a_value(code: list[tuple[str | None, str, int, int]]) -> bool:
+    """Whether writing the literals of `code` (its tokens) as floats could change what it
+    computes, beyond what the token rules of `float_literals` see: an octal literal, or a
+    `/` or `%` inside or beside a parenthesised group of int literals only (not a call's)."""
+    if any(kind == "int" and len(value) > 1 and value.startswith("0")
+           for kind, value, _, _ in code):  # fmt: skip
+        return True
+    groups: list[tuple[int, bool]] = []  # open ( : (its index, ints only so far)
+    for i, (kind, value, _, _) in enumerate(code):
+        if value == "(":
+            call = i > 0 and code[i - 1][0] == "name"
+            groups.append((i, not call))
+        elif value == ")" and groups:
+            start, ints_only = groups.pop()
+            inside = {v for _, v, _, _ in code[start + 1 : i]}
+            if ints_only and (inside & {"/", "%"} or _int_division_beside(code, start, i)):
+                return True
+            if not ints_only and groups:  # a name or a float inside: so is the group around
+                groups[-1] = (groups[-1][0], False)
+        elif groups and not (kind == "int" or value in INT_GROUP_TOKENS):
+            groups[-1] = (groups[-1][0], False)
+    return False
+
+
+def _int_division_beside(code: list[tuple[str | None, str, int, int]], start: int,
+                         end: int) -> bool:  # fmt: skip
+    """Whether the int group code[start..end] is divided by, or divides, an int literal or
+    another parenthesised expression (`(1 + 2) / 2`, `6 / (1 + 2)`): 3.30 divides as ints."""
+    def value(i: int) -> tuple[str | None, str]:
+        return (code[i][0], code[i][1]) if 0 <= i < len(code) else (None, "")
+
+    after, other_after = value(end + 1), value(end + 2)
+    before, other_before = value(start - 1), value(start - 2)
+    return (after[1] in ("/", "%") and (other_after[0] == "int" or other_after[1] == "(")) or (
+        before[1] in ("/", "%") and (other_before[0] == "int" or other_before[1] == ")"))
 
 
 def es_source(source: ShaderSource) -> ShaderSource:

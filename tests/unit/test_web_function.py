@@ -37,6 +37,22 @@ def test_float_literals_writes_as_floats_the_ints_glsl_330_converts(written, as_
     assert function.float_literals(written) == as_es
 
 
+@pytest.mark.parametrize("written", [
+    "float x = y * ((1 + 2) / 2);",  # 3.30: y * 1; as floats it would be 1.5 * y
+    "x = (7 % 3) * y",
+    "x = (1 + 5) / 2 * y",  # 3.30: 3 * y
+    "x = 7 / (1 + 1) * y",  # 3.30: 3 * y
+    "float k = 010 * y;",  # octal 8, not 10.0
+])  # fmt: skip
+def test_float_literals_leaves_a_text_whose_value_floats_would_change_as_written(written):
+    assert function.float_literals(written) == written
+
+
+def test_an_int_group_without_division_and_a_calls_arguments_are_still_converted():
+    assert function.float_literals("x = y * (1 + 2) + max(d / 2, 0) + (1 - 4) / d") == (
+        "x = y * (1.0 + 2.0) + max(d / 2.0, 0.0) + (1.0 - 4.0) / d")
+
+
 def test_float_literals_keeps_every_line_where_it_was():
     out = function.float_literals(TERM)
     assert out.count("\n") == TERM.count("\n")

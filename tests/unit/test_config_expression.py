@@ -1,12 +1,11 @@
-"""The formula language: what it accepts, its exact derivatives, and hostile input refused fast,
-located and never run."""
+"""The formula language: what it accepts, its exact derivatives, and hostile input refused
+cheaply (counted in lines run and bytes allocated, not timed), located and never run."""
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
+from counted_work import lines_and_peak
 
 from eggscene import load_scene_text
 from eggscene.config import expression as ex
@@ -92,10 +91,18 @@ def test_hostile_formulas_are_refused_at_their_character(source, offset, message
 
     monkeypatch.setattr("builtins.eval", trap)
     monkeypatch.setattr("builtins.exec", trap)
-    start = time.perf_counter()
-    with pytest.raises(ex.ExpressionError) as caught:
-        ex.parse(source)
-    assert time.perf_counter() - start < 1.0
+    raised = []
+
+    def parse() -> None:
+        with pytest.raises(ex.ExpressionError) as error:
+            ex.parse(source)
+        raised.append(error)
+
+    lines, peak = lines_and_peak(parse, memory=True)
+    # measured at most 6,941 lines and 270 kB (500 minus signs); computing 9**9**9 would take
+    # about 150 MB, 'a'*10**9 a GB, and a walk that grew with its input far more lines
+    assert lines < 20_000 and peak < 2_000_000, (lines, peak)
+    (caught,) = raised
     assert message in caught.value.message
     assert caught.value.offset == offset
 

@@ -11,11 +11,11 @@ import threading
 import time
 import tracemalloc
 import warnings
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import pytest
+from counted_work import lines_run
 
 from eggscene.app.reload import FileWatcher, SceneReloader
 from eggscene.commands import common
@@ -78,7 +78,11 @@ def test_the_watcher_reads_no_more_than_the_loader(tmp_path: Path):
 
 
 @pytest.mark.parametrize("kind", ["fifo", "zero", "directory"])
-def test_only_regular_files_are_read_and_refused_at_once(tmp_path: Path, kind: str):
+def test_only_regular_files_are_read_and_refused_before_a_byte_is_read(
+    tmp_path: Path, kind: str, monkeypatch: pytest.MonkeyPatch
+):
+    """Opened without blocking and refused on its fstat: not one os.read (a FIFO's would wait
+    for a writer, /dev/zero's would go on to the size limit)."""
     path = tmp_path / "scene.yaml"
     if kind == "fifo":
         os.mkfifo(path)
@@ -86,14 +90,22 @@ def test_only_regular_files_are_read_and_refused_at_once(tmp_path: Path, kind: s
         path.symlink_to("/dev/zero")
     else:
         path.mkdir()
-    start = time.monotonic()
+    reads = []
+    read = os.read
+
+    def counting(fd: int, size: int) -> bytes:
+        reads.append(size)
+        return read(fd, size)
+
+    monkeypatch.setattr(os, "read", counting)
     with pytest.raises(SceneError, match="not a scene file") as caught:
         load_scene(path)
     assert caught.value.problems[0].file == str(path)
     watcher = FileWatcher(tmp_path / "other.yaml", interval=0)
     (tmp_path / "other.yaml").symlink_to(path)
     assert watcher.changed()  # seen as a change (the loader then says what it is)
-    assert time.monotonic() - start < 2
+    monkeypatch.undo()
+    assert reads == []
 
 
 def test_check_reads_standard_input_when_asked(tmp_path: Path):
@@ -132,36 +144,12 @@ def test_a_file_name_that_is_not_utf8_is_printed(tmp_path: Path):
 # 6. near-linear checking, bounded output, reloading off the UI thread ----------------------
 
 
-def _lines_run(fn: Callable[[], object]) -> int:
-    """How many lines of eggscene's own code calling `fn` runs: a count of the work done that,
-    unlike a time, the machine's load does not change."""
-    package = str(ROOT / "eggscene")
-    count = 0
-
-    def local(frame, event, arg):  # noqa: ANN001, ANN202 - sys.settrace's signature
-        nonlocal count
-        if event == "line":
-            count += 1
-        return local
-
-    def calls(frame, event, arg):  # noqa: ANN001, ANN202
-        return local if frame.f_code.co_filename.startswith(package) else None
-
-    before = sys.gettrace()
-    sys.settrace(calls)
-    try:
-        fn()
-    finally:
-        sys.settrace(before)
-    return count
-
-
 def test_numbering_unnamed_objects_costs_linear_work():
     """Automatic names were found by counting from 0 for every unnamed object (quadratic:
     minutes for 20,000 objects). The lines run for twice the objects must be about twice as
     many (quadratic numbering gives 2.7x at these sizes and tends to 4x); the time itself is
     tools.bench's (`--only loading`)."""
-    small, large = (_lines_run(lambda n=n: load_scene_text(objects_text(n))) for n in (600, 1200))
+    small, large = (lines_run(lambda n=n: load_scene_text(objects_text(n))) for n in (600, 1200))
     assert 1.8 < large / small < 2.3, (small, large)
     scene = load_scene_text(objects_text(2000))
     assert len({o.name for o in scene.objects}) == 2000
@@ -193,21 +181,28 @@ def test_near_miss_names_are_compared_within_the_budget(monkeypatch: pytest.Monk
 def test_reloading_does_not_block_the_caller(tmp_path: Path):
     path = tmp_path / "s.yaml"
     path.write_text(GOOD)
-    release = threading.Event()
+    release, started = threading.Event(), threading.Event()
+    loads: list[tuple[threading.Thread, bool]] = []  # (the loading thread, done)
 
     def slow(p: Path, overrides: list[str]):
-        release.wait(10)
+        loads.append((threading.current_thread(), False))
+        started.set()
+        release.wait(10)  # a guard against a hang only: the test releases it
+        loads[-1] = (loads[-1][0], True)
         return load_scene(p, overrides)
 
     reloader = SceneReloader(path, load_scene(path), watcher=FileWatcher(path, interval=0.01),
                              loader=slow, background=True)  # fmt: skip
     try:
         path.write_text(GOOD.replace("[0, 0, 1]", "[0, 1, 1]"))
-        start = time.monotonic()
         for _ in range(20):
             assert reloader.poll() is None  # the load waits; the poll does not
             time.sleep(0.01)
-        assert time.monotonic() - start < 2
+        assert started.wait(10)  # a guard against a hang only
+        assert reloader.poll() is None  # and once more, with the load surely waiting
+        # the polls came back while the load was still waiting, in a thread of its own
+        assert [done for _, done in loads] == [False], loads
+        assert loads[0][0] is not threading.current_thread()
         release.set()
         deadline = time.monotonic() + 10
         while (result := reloader.poll()) is None and time.monotonic() < deadline:

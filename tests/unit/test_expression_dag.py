@@ -4,15 +4,14 @@ after their last use, and the budget that refuses at `check` what would cost too
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
+from counted_work import lines_and_peak, lines_run
 
 from eggscene import load_scene_text
 from eggscene.config import expression as ex
 from eggscene.errors import SceneError
-from eggscene.geometry import parametric
+from eggscene.geometry import bounds, parametric
 from eggscene.scene import Parametric
 
 
@@ -55,14 +54,27 @@ def test_values_are_freed_after_their_last_use():
     assert code.width < code.size / 3, (code.size, code.width)
 
 
-def test_the_red_teams_nested_formula_checks_and_builds_in_a_second():
-    text = (f'objects:\n  - shape: parametric\n    x: "{nested(25)}"\n    y: v\n    z: u*v\n'
-            "    resolution: 256\nlights: []\n")
-    start = time.perf_counter()
-    scene = load_scene_text(text, "s.yaml")
-    mesh = parametric.mesh(scene.objects[0].shape)
-    assert time.perf_counter() - start < 5  # measured 0.6 s; exponential: never finishes
-    assert np.isfinite(mesh.normals).all()
+def _check_and_build(x: str, resolution: int) -> int:
+    """The lines of eggscene run loading a parametric surface whose x is `x` and building its
+    mesh, from cold caches."""
+
+    def run() -> None:
+        parametric.surface.cache_clear()
+        bounds.coarse_box.cache_clear()
+        text = (f'objects:\n  - shape: parametric\n    x: "{x}"\n    y: v\n    z: u*v\n'
+                f"    resolution: {resolution}\nlights: []\n")  # fmt: skip
+        mesh = parametric.mesh(load_scene_text(text, "s.yaml").objects[0].shape)
+        assert np.isfinite(mesh.normals).all()
+
+    return lines_run(run)
+
+
+def test_the_red_teams_nested_formula_checks_and_builds_in_linear_work():
+    """25 nested levels (the red team's formula) against 12: the lines run to check and build
+    it grow with the levels (measured 104,119 against 44,456: 2.3x), where derivatives as
+    trees would double with each level (8,192x). The time is not asserted (0.6 s measured)."""
+    small, large = (_check_and_build(nested(levels), 256) for levels in (12, 25))
+    assert large < 3 * small, (small, large)
 
 
 def test_normals_none_never_differentiates():
@@ -76,14 +88,28 @@ def test_a_costly_formula_is_refused_at_check_with_its_cost():
     f = "+".join(f"sin({k}*u+v)*cos(u*{k})" for k in range(60))  # 1,299 characters
     text = f'objects:\n  - shape: parametric\n    x: "{f}"\n    y: v\n    z: u\n' \
            "    resolution: 2048\nlights: []\n"  # fmt: skip
-    start = time.perf_counter()
-    with pytest.raises(SceneError) as caught:
-        load_scene_text(text, "s.yaml")
-    assert time.perf_counter() - start < 3
+    raised = []
+
+    def refused() -> None:
+        parametric.surface.cache_clear()
+        bounds.coarse_box.cache_clear()
+        with pytest.raises(SceneError) as caught:
+            load_scene_text(text, "s.yaml")
+        raised.append(caught)
+
+    lines, peak = lines_and_peak(refused, memory=True)
+    (caught,) = raised
     (problem,) = caught.value.problems
     assert problem.path == "objects[0].resolution"
     assert "operations a point" in problem.message and "over the budget" in problem.message
-    load_scene_text(text.replace("2048", "64"), "s.yaml")  # the same formula, coarser: fine
+    coarse = text.replace("2048", "64")  # the same formula, coarser: fine
+    parametric.surface.cache_clear()
+    bounds.coarse_box.cache_clear()
+    coarse_lines = lines_run(lambda: load_scene_text(coarse, "s.yaml"))
+    # refused before any work that grows with the grid: no more lines than checking the
+    # 64 x 64 one (measured 272,098 against 309,272), a MB where 2048 x 2048 points of x, y, z
+    # alone would be 100 MB
+    assert lines <= coarse_lines and peak < 10_000_000, (lines, coarse_lines, peak)
 
 
 def test_evaluation_memory_follows_blocks_not_the_grid():

@@ -1,19 +1,19 @@
-"""Random formulas within the language's limits: `check` stays bounded in time (and so in
-work), and a formula that loads builds a mesh without NaN: its proof of finiteness is sound.
-Each test is bounded (a few seconds: `max_examples` modest, `deadline` set) to keep CI short."""
+"""Random formulas within the language's limits: `check` stays bounded in work (lines run and
+memory, counted: no time is asserted, as a loaded machine would fail it), and a formula that
+loads builds a mesh without NaN: its proof of finiteness is sound. `max_examples` is modest to
+keep CI short; no per-example `deadline`, a timing assert by another name."""
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
+from counted_work import lines_and_peak
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from eggscene import SceneError, load_scene_text
 from eggscene.config import expression as ex
-from eggscene.geometry import parametric
+from eggscene.geometry import bounds, parametric
 
 # hypothesis warns that this recursive strategy's repr is large; it is never shown
 pytestmark = pytest.mark.filterwarnings("ignore::hypothesis.errors.HypothesisWarning")
@@ -50,17 +50,25 @@ def _parsed(source: str) -> ex.Node | None:
         return None
 
 
-@settings(max_examples=60, deadline=2000, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(formulas, formulas)
 def test_check_is_bounded_and_a_loaded_surface_has_no_nan(x, y):
-    start = time.perf_counter()
-    try:
-        scene = load_scene_text(_scene(x, y, 24), "fuzz.yaml")
-    except SceneError:
-        assert time.perf_counter() - start < 1.5
+    loaded = []
+
+    def check() -> None:
+        parametric.surface.cache_clear()  # each example counted from cold caches
+        bounds.coarse_box.cache_clear()
+        try:
+            loaded.append(load_scene_text(_scene(x, y, 24), "fuzz.yaml"))
+        except SceneError:
+            pass
+
+    lines, peak = lines_and_peak(check, memory=True)
+    # over 400 examples at most 22,311 lines and 115 kB were measured
+    assert lines < 200_000 and peak < 10_000_000, (lines, peak, x, y)
+    if not loaded:
         return
-    assert time.perf_counter() - start < 1.5
-    shape = scene.objects[0].shape
+    shape = loaded[0].objects[0].shape
     try:
         mesh = parametric.mesh(shape)
     except ex.ExpressionError:  # pragma: no cover - parsed at load
@@ -73,7 +81,7 @@ def test_check_is_bounded_and_a_loaded_surface_has_no_nan(x, y):
     assert np.abs(mesh.positions).max() <= 1e30
 
 
-@settings(max_examples=100, deadline=1000)
+@settings(max_examples=100, deadline=None)
 @given(formulas)
 def test_a_proven_bound_holds_on_the_grid(source):
     node = _parsed(source)
@@ -87,7 +95,7 @@ def test_a_proven_bound_holds_on_the_grid(source):
     assert np.isfinite(value).all() and np.abs(value).max() <= 1e30, source
 
 
-@settings(max_examples=60, deadline=1000)
+@settings(max_examples=60, deadline=None)
 @given(formulas)
 def test_derivatives_stay_linear_in_the_formula(source):
     node = _parsed(source)

@@ -11,10 +11,10 @@ from collections.abc import Callable
 from pathlib import Path
 
 
-def _folder(package: str) -> str:
+def _folder(package: str) -> str | None:
+    """Where `package` is installed; None if it is not (nothing of it can run)."""
     spec = importlib.util.find_spec(package)
-    assert spec is not None and spec.origin is not None, package
-    return str(Path(spec.origin).parent)
+    return None if spec is None or spec.origin is None else str(Path(spec.origin).parent)
 
 
 def lines_run(fn: Callable[[], object], packages: tuple[str, ...] = ("eggscene",)) -> int:
@@ -27,7 +27,7 @@ def lines_and_peak(
 ) -> tuple[int, int]:
     """(lines of `packages` run, peak bytes allocated, 0 unless `memory`) while `fn()` runs;
     `fn` catches what it expects (an exception out of it is a failure)."""
-    folders = tuple(_folder(p) for p in packages)
+    folders = tuple(f for f in map(_folder, packages) if f is not None)
     count = 0
 
     def local(frame, event, arg):  # noqa: ANN001, ANN202 - sys.settrace's signature

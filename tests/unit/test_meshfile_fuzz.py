@@ -1,17 +1,23 @@
 """Random mesh files (headers with random counts, bodies of random lines and bytes): the scene
-loads, or fails with a clean SceneError, in bounded time; a loaded mesh has finite vertices and
-valid indices. Each test a few seconds (`max_examples` modest, `deadline` set)."""
+loads, or fails with a clean SceneError, in bounded work (lines of eggscene and trimesh run,
+and memory, counted: no time is asserted); a loaded mesh has finite vertices and valid
+indices. Each test a few seconds (`max_examples` modest; no per-example `deadline`, a timing
+assert by another name)."""
 
 from __future__ import annotations
 
-import time
+import contextlib
 
 import numpy as np
+from counted_work import lines_and_peak
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from eggscene import SceneError, geometry
 from eggscene.config.loader import load_scene
+
+with contextlib.suppress(ImportError):  # imported before counting: the count is of reading
+    import trimesh  # noqa: F401
 
 FIXTURE = [HealthCheck.function_scoped_fixture]  # tmp_path is rewritten by each example
 numbers = st.one_of(st.integers(-3, 10).map(str), st.floats(allow_nan=True).map(repr),
@@ -34,31 +40,37 @@ def _load(tmp_path, name: str, data: bytes) -> None:
     (tmp_path / name).write_bytes(data)
     scene_file = tmp_path / "s.yaml"
     scene_file.write_text(f"lights: []\nobjects:\n  - shape: mesh\n    file: {name}\n")
-    start = time.perf_counter()
-    try:
-        scene = load_scene(scene_file)
-    except SceneError:
+    loaded = []
+
+    def read() -> None:
+        with contextlib.suppress(SceneError):
+            loaded.append(load_scene(scene_file))
+
+    lines, peak = lines_and_peak(read, ("eggscene", "trimesh"), memory=True)
+    # 900 examples measured at most 2,284 lines and 1.2 MB (the reader's 1 MB buffer): a
+    # declared count of 10**12 read or allocated before it is refused would be far more
+    assert lines < 20_000 and peak < 5_000_000, (lines, peak)
+    if not loaded:
         return
-    finally:
-        assert time.perf_counter() - start < 2
+    scene = loaded[0]
     mesh = geometry.build(scene.objects[0].shape)
     assert np.isfinite(mesh.positions).all()
     assert mesh.triangles.max() < len(mesh.positions)
 
 
-@settings(max_examples=80, deadline=3000, suppress_health_check=FIXTURE)
+@settings(max_examples=80, deadline=None, suppress_health_check=FIXTURE)
 @given(st.lists(obj_lines, max_size=12))
 def test_random_obj_files_load_or_fail_cleanly(tmp_path, lines):
     _load(tmp_path, "m.obj", "\n".join(lines).encode("utf-8", "surrogateescape"))
 
 
-@settings(max_examples=60, deadline=3000, suppress_health_check=FIXTURE)
+@settings(max_examples=60, deadline=None, suppress_health_check=FIXTURE)
 @given(ply_headers, st.binary(max_size=200))
 def test_random_ply_headers_and_bodies_load_or_fail_cleanly(tmp_path, header, body):
     _load(tmp_path, "m.ply", header.encode() + body)
 
 
-@settings(max_examples=40, deadline=3000, suppress_health_check=FIXTURE)
+@settings(max_examples=40, deadline=None, suppress_health_check=FIXTURE)
 @given(st.binary(min_size=0, max_size=300), st.integers(0, 10**9))
 def test_random_stl_files_load_or_fail_cleanly(tmp_path, body, count):
     _load(tmp_path, "m.stl", bytes(80) + count.to_bytes(4, "little") + body)

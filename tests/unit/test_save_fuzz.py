@@ -1,7 +1,7 @@
 """Random scene texts (CRLF or LF, flow or block orbits and points, comments, anchors that are
 shared or not) and random drags: Ctrl+S either writes a file that loads as exactly the dragged
 values with nothing else in its text changed but those numbers, or refuses and leaves the file
-as it was. Bounded: `max_examples` modest, `deadline` set."""
+as it was. Bounded by `max_examples`; no per-example `deadline` (a timing assert)."""
 
 from __future__ import annotations
 
@@ -55,7 +55,7 @@ drags = st.lists(st.tuples(st.sampled_from(["left", "right", "middle"]),
                            st.integers(-40, 40), st.integers(-40, 40)), min_size=1, max_size=3)
 
 
-@settings(max_examples=40, deadline=3000)
+@settings(max_examples=40, deadline=None)
 @given(scene_texts(), drags)
 def test_a_save_changes_exactly_the_dragged_numbers_or_nothing(text, moves):
     with tempfile.TemporaryDirectory() as folder:

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import time
 
 import numpy as np
 import pytest
+from counted_work import lines_run
 
 from eggscene.cpu import raster, reference
 from eggscene.cpu.reference import EyeLight, shade
@@ -341,15 +341,22 @@ def test_interpolation_is_perspective_correct():
     np.testing.assert_allclose(point[:, 1], -1.0, atol=1e-12)
 
 
-def test_render_is_vectorised_enough_for_8k_triangles():
-    mesh = uv_sphere(64, 64, 5.0)
-    assert mesh.triangle_count == 8192
-    lighting = Lighting(shading="phong")
-    start = time.perf_counter()
-    frame = one_point_scene(lighting, Material(), [Light("l")], mesh, size=128)
-    elapsed = time.perf_counter() - start
-    assert frame.covered.sum() > 1000
-    assert elapsed < 2.0, f"{elapsed:.2f} s for 8192 triangles at 128x128"
+def test_render_is_vectorised_its_python_lines_do_not_grow_with_the_triangles():
+    """8,192 triangles run no more lines of eggscene than 512 (measured 555 for both): no
+    Python loop per triangle or fragment (the time is not asserted: it was < 2 s)."""
+    frames = []
+
+    def draw(mesh: Mesh) -> None:
+        lighting = Lighting(shading="phong")
+        frames.append(one_point_scene(lighting, Material(), [Light("l")], mesh, size=128))
+
+    counts = []
+    for segments, triangles in ((16, 512), (64, 8192)):
+        mesh = uv_sphere(segments, segments, 5.0)
+        assert mesh.triangle_count == triangles
+        counts.append(lines_run(lambda mesh=mesh: draw(mesh)))
+    assert frames[-1].covered.sum() > 1000
+    assert counts[1] <= counts[0] * 1.1 + 20 and counts[1] < 8192 / 4, counts
 
 
 # --- rendering: shading modes and masks -----------------------------------------------------

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import threading
 import time
 from pathlib import Path
 
@@ -221,26 +222,39 @@ lights: []
 
 
 def test_a_costly_surface_is_built_in_the_thread_while_poll_returns_at_once(tmp_path: Path):
+    """The mesh is built by another thread than the poll's, and polls keep returning None
+    while it builds: counted, not timed (a poll took well under 50 ms)."""
     from eggscene.app.reload import build_meshes
+
+    builders: list[threading.Thread] = []
+    building = threading.Event()
+
+    def prepare(scene):  # noqa: ANN001, ANN202 - build_meshes's
+        builders.append(threading.current_thread())
+        building.set()
+        try:
+            return build_meshes(scene)
+        finally:
+            building.clear()
 
     path = tmp_path / "s.yaml"
     path.write_text(COSTLY.replace("1024", "4"))
     r = SceneReloader(path, load_scene(path), watcher=FileWatcher(path, interval=0.02),
-                      background=True, prepare=build_meshes)  # fmt: skip
+                      background=True, prepare=prepare)  # fmt: skip
     try:
         assert r.poll() is None
         path.write_text(COSTLY)  # about a second of building (1M vertices)
-        slowest, result = 0.0, None
-        deadline = time.monotonic() + 60
+        during, result = 0, None
+        deadline = time.monotonic() + 60  # a guard against a hang only
         while result is None and time.monotonic() < deadline:
-            start = time.perf_counter()
             result = r.poll()
-            slowest = max(slowest, time.perf_counter() - start)
+            during += result is None and building.is_set()
             time.sleep(0.01)
         assert isinstance(result, Reloaded)
         (shape,) = result.scene.shapes()
         assert result.meshes[shape].vertex_count == 1024 * 1024  # welded on u and v
-        assert slowest < 0.05, f"poll() took {slowest:.3f} s: the UI thread built the mesh"
+        assert len(builders) == 1 and builders[0] is not threading.current_thread(), builders
+        assert during >= 2, f"poll() waited for the mesh: {during} polls returned during it"
     finally:
         r.close()
 

@@ -5,8 +5,10 @@ from __future__ import annotations
 import os
 import re
 import shutil
+import subprocess
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -95,14 +97,24 @@ def test_a_bad_override_is_located_and_status_1(tmp_path: Path, capsys: pytest.C
     assert line.startswith("--set #1: camera.fov_y: -5 is out of range")
 
 
-def test_xvfb_that_never_answers_fails_within_its_timeout(tmp_path: Path, monkeypatch):
-    """-displayfd's pipe is read with a deadline: an Xvfb that hangs does not hang the tool."""
+def test_xvfb_that_never_answers_is_waited_for_no_longer_than_its_timeout(
+    tmp_path: Path, monkeypatch
+):
+    """-displayfd's pipe is read with a deadline: an Xvfb that hangs does not hang the tool.
+    The waits asked of select() are counted (they add up to at most the timeout), not timed."""
     _fake(tmp_path, monkeypatch, "Xvfb", "#!/bin/sh\necho waiting for nothing >&2\nexec sleep 60\n")
+    waits = []
+
+    def select(read: list, write: list, error: list, timeout: float) -> tuple:
+        waits.append(timeout)
+        return real.select(read, write, error, timeout)
+
+    real = xscreen.select
+    monkeypatch.setattr(xscreen, "select", SimpleNamespace(select=select))
     before = _descriptors()
-    start = time.monotonic()
     with pytest.raises(xscreen.XScreenError, match=r"\(no display in 1 s\):\nwaiting for nothing"):
         xscreen.start_xvfb(timeout=1)
-    assert time.monotonic() - start < 5
+    assert waits and sum(waits) <= 1, waits
     assert _descriptors() == before  # the pipe and the log closed
 
 
@@ -157,11 +169,20 @@ def test_a_failing_xdotool_is_an_xscreen_error_with_its_stderr(tmp_path: Path, m
 
 
 def test_an_xdotool_that_hangs_is_stopped_at_the_callers_deadline(tmp_path: Path, monkeypatch):
+    """Each xdotool run is given what is left of the caller's deadline: the timeouts passed to
+    subprocess.run add up to at most find_window's (counted, not timed)."""
     _fake(tmp_path, monkeypatch, "xdotool", "#!/bin/sh\nexec sleep 60\n")
-    start = time.monotonic()
+    timeouts = []
+    run = subprocess.run
+
+    def timed_run(*args: object, timeout: float, **kwargs: object) -> object:
+        timeouts.append(timeout)
+        return run(*args, timeout=timeout, **kwargs)
+
+    monkeypatch.setattr(xscreen.subprocess, "run", timed_run)
     with pytest.raises(xscreen.XScreenError, match=r"^xdotool search .* did not finish in"):
         xscreen.find_window(":4093", "a title", timeout=1)
-    assert time.monotonic() - start < 3
+    assert timeouts and sum(timeouts) <= 1, timeouts
 
 
 @NEEDS_XVFB
@@ -195,13 +216,25 @@ def _yellow(image: np.ndarray) -> int:
 
 
 @NEEDS_XVFB
-def test_a_spinning_scene_is_shot_as_it_is(tmp_path: Path, capsys: pytest.CaptureFixture):
+def test_a_spinning_scene_is_shot_as_it_is(
+    tmp_path: Path, capsys: pytest.CaptureFixture, monkeypatch: pytest.MonkeyPatch
+):
     """scenes/egg_yellow.yaml spins: at 400 x 400 it showed no two equal frames in a row in
-    20 s, which a shot once waited for. The shot is the window at a moment (3 s here)."""
+    20 s, which a shot once waited for. The shot is the window at a moment: the wait for a
+    steady frame is asked for STEADY s, once (what the waits are given is checked, not how
+    long the shot took)."""
     out = str(tmp_path / "spin.png")
-    start = time.monotonic()
+    steady_waits = []
+    wait_for_grab = xscreen.wait_for_grab
+
+    def counted(take, condition, timeout, settled=True, alive=lambda: None):  # noqa: ANN001, ANN202
+        if settled:
+            steady_waits.append(timeout)
+        return wait_for_grab(take, condition, timeout, settled=settled, alive=alive)
+
+    monkeypatch.setattr(xscreen, "wait_for_grab", counted)
     image = _shot([SPINNING, "-o", out, "--size", "400x400"], capsys)
-    assert time.monotonic() - start < 15
+    assert steady_waits == [window_shot.STEADY]
     assert image.shape == (400, 400, 3)
     assert window_shot.shows_a_frame(image)
     assert _yellow(image) > 2000  # the egg, lit yellow

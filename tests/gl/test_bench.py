@@ -64,6 +64,8 @@ def test_quick_bench_reports_every_figure(tmp_path: Path, gl_context):
         "drag: page's own loop, the egg's 32,256 triangles",
         "check 20,000 objects, half unnamed: vs 2,000",
         "check 3,000 near-miss material names: vs 300",
+        "check and build the 25-level nested formula at 256: vs 12 levels",
+        "refuse a formula over the budget at 2048: vs checking and building it at 64",
     }
     assert expected <= names, expected - names
     for row in data["results"]:

@@ -13,15 +13,7 @@ from eggscene.config import expression as ex
 from eggscene.errors import SceneError
 from eggscene.geometry import bounds, parametric
 from eggscene.scene import Parametric
-
-
-def nested(levels: int) -> str:
-    """A formula of `levels` nested products (the red team's kind: 25 levels in 164
-    characters), whose derivative as a tree doubles with every level."""
-    f = "u"
-    for k in range(levels):
-        f = f"({f})*v+u" if k % 2 else f"sin({f})*u"
-    return f
+from tools.bench.loading import COSTLY, nested, parametric_text
 
 
 def test_derivatives_of_nested_products_grow_linearly():
@@ -61,9 +53,7 @@ def _check_and_build(x: str, resolution: int) -> int:
     def run() -> None:
         parametric.surface.cache_clear()
         bounds.coarse_box.cache_clear()
-        text = (f'objects:\n  - shape: parametric\n    x: "{x}"\n    y: v\n    z: u*v\n'
-                f"    resolution: {resolution}\nlights: []\n")  # fmt: skip
-        mesh = parametric.mesh(load_scene_text(text, "s.yaml").objects[0].shape)
+        mesh = parametric.mesh(load_scene_text(parametric_text(x, resolution)).objects[0].shape)
         assert np.isfinite(mesh.normals).all()
 
     return lines_run(run)
@@ -72,7 +62,7 @@ def _check_and_build(x: str, resolution: int) -> int:
 def test_the_red_teams_nested_formula_checks_and_builds_in_linear_work():
     """25 nested levels (the red team's formula) against 12: the lines run to check and build
     it grow with the levels (measured 104,119 against 44,456: 2.3x), where derivatives as
-    trees would double with each level (8,192x). The time is not asserted (0.6 s measured)."""
+    trees would double with each level (8,192x). The time is tools.bench's (`--only loading`)."""
     small, large = (_check_and_build(nested(levels), 256) for levels in (12, 25))
     assert large < 3 * small, (small, large)
 
@@ -85,9 +75,7 @@ def test_normals_none_never_differentiates():
 
 
 def test_a_costly_formula_is_refused_at_check_with_its_cost():
-    f = "+".join(f"sin({k}*u+v)*cos(u*{k})" for k in range(60))  # 1,299 characters
-    text = f'objects:\n  - shape: parametric\n    x: "{f}"\n    y: v\n    z: u\n' \
-           "    resolution: 2048\nlights: []\n"  # fmt: skip
+    text = parametric_text(COSTLY, 2048)  # 1,299 characters of 60 sines and cosines
     raised = []
 
     def refused() -> None:
@@ -102,7 +90,7 @@ def test_a_costly_formula_is_refused_at_check_with_its_cost():
     (problem,) = caught.value.problems
     assert problem.path == "objects[0].resolution"
     assert "operations a point" in problem.message and "over the budget" in problem.message
-    coarse = text.replace("2048", "64")  # the same formula, coarser: fine
+    coarse = parametric_text(COSTLY, 64)  # the same formula, coarser: fine
     parametric.surface.cache_clear()
     bounds.coarse_box.cache_clear()
     coarse_lines = lines_run(lambda: load_scene_text(coarse, "s.yaml"))
@@ -110,6 +98,7 @@ def test_a_costly_formula_is_refused_at_check_with_its_cost():
     # 64 x 64 one (measured 272,098 against 309,272), a MB where 2048 x 2048 points of x, y, z
     # alone would be 100 MB
     assert lines <= coarse_lines and peak < 10_000_000, (lines, coarse_lines, peak)
+    # (the time of both is tools.bench's, `--only loading`)
 
 
 def test_evaluation_memory_follows_blocks_not_the_grid():

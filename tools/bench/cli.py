@@ -17,7 +17,9 @@ its first frame is on an Xvfb screen, against a bare pyglet window's), live relo
 explaining one pixel (against a GPU frame and the CPU reference's frame), a batch of
 scenes (2 jobs against 1), the exported page (a drag in headless Chromium against the
 window's drag frame in the same run, every WebGL upload, compile and read-back counted) and
-loading hostile scenes (20,000 objects, 3,000 near-miss names, against a tenth of each).
+loading hostile scenes (20,000 objects, 3,000 near-miss names, against a tenth of each;
+the red team's nested formula against half its levels, a formula over the budget refused
+at 2048 against the same at 64).
 Timings are wall clock; no figure here is a pass/fail test, the goals are printed beside
 them. The machine, the versions, the GL renderer and the commit are
 printed at the top.

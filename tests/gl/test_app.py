@@ -43,7 +43,9 @@ def window(gl_context, tmp_path: Path) -> Iterator[object]:
         shared.set_current()
 
 
-def _update_until(win: object, condition: object, timeout: float = 3.0) -> None:
+def _update_until(win: object, condition: object, timeout: float = 30) -> None:
+    """Update `win` until `condition()`; `timeout` s guards against a hang only (it was 3 s,
+    which a loaded machine's reload could take)."""
     deadline = time.monotonic() + timeout
     while not condition():
         assert time.monotonic() < deadline, "the window did not react to the file"

@@ -164,9 +164,12 @@ def test_a_costly_surface_saved_over_the_scene_does_not_stop_the_frames(
     _put(scene_copy, good.replace(marker, COSTLY_OBJECT + marker).encode())
     time.sleep(0.6)  # the reload thread has seen the change and is building
     app.drag(1, 120, 0)
+    # the drag is drawn before the build ends: an order, not a time (the wait's 60 s only
+    # guards against a hang; a UI thread busy building would draw it after the reload)
     app.wait_for(lambda image: not np.array_equal(image, start), "the drag while building",
-                 timeout=2)  # fmt: skip
-    assert app.stdout().count("reloaded") == reloads, "the mesh was built too fast to tell"
+                 timeout=60)  # fmt: skip
+    assert app.stdout().count("reloaded") == reloads, \
+        "the drag was drawn only once the mesh was built (or it was built too fast to tell)"
     app.wait_for(lambda image: app.stdout().count("reloaded") > reloads, "the reload",
                  timeout=90, settled=False)  # fmt: skip
     app.alive()
@@ -195,10 +198,12 @@ def test_plus_on_a_heavy_scene_builds_off_the_ui_thread_and_esc_still_quits(
     assert _message_pixels(start) == 0, "white in the bottom quarter before any message"
     app.key("plus")
     app.drag(1, 120, 0)
+    # drawn before the build ends: an order, not a time (60 s guards against a hang only)
     moved = app.wait_for(lambda image: not np.array_equal(image, start), "the drag while building",
-                         timeout=5, settled=False)  # fmt: skip
+                         timeout=60, settled=False)  # fmt: skip
     assert "building teapot 32" in app.stdout()
-    assert "resolution: " not in app.stdout(), "the meshes were built too fast to tell"
+    assert "resolution: " not in app.stdout(), \
+        "the drag was drawn only once the meshes were built (or they were built too fast to tell)"
     assert _message_pixels(moved) > 50, "the build's progress is not in the message box"
     app.wait_for(lambda image: "resolution: " in app.stdout(), "the build done", timeout=120,
                  settled=False)  # fmt: skip

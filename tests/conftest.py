@@ -7,6 +7,7 @@ import os
 from dataclasses import dataclass
 from typing import ClassVar
 
+import hypothesis
 import numpy as np
 import pytest
 
@@ -16,6 +17,11 @@ from eggscene.scene.shape import Shape
 
 # Before any test module imports pyglet.gl (eggscene.gl.renderer does): GL tests run headless.
 headless.select_headless()
+
+# No per-example deadline for the @given tests that set none (hypothesis's default is 200 ms):
+# a deadline is a timing assert, which a loaded machine fails; `max_examples` bounds a run.
+hypothesis.settings.register_profile("eggscene", deadline=None)
+hypothesis.settings.load_profile("eggscene")
 
 
 @pytest.hookimpl(hookwrapper=True)

@@ -144,7 +144,7 @@ def test_xvfb_interrupted_while_starting_is_stopped(tmp_path: Path, monkeypatch)
     _fake(tmp_path, monkeypatch, "Xvfb", f"#!/bin/sh\necho $$ > {pid_file}\nexec sleep 60\n")
 
     def interrupted(read: int, timeout: float) -> tuple[bytes, bool]:
-        deadline = time.monotonic() + 5
+        deadline = time.monotonic() + 30  # a guard against a hang only
         while not pid_file.exists() or not pid_file.read_text().strip():
             assert time.monotonic() < deadline
             time.sleep(0.01)

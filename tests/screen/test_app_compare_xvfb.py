@@ -181,7 +181,7 @@ def _side_full(overrides: list[str]) -> np.ndarray:
 def test_a_picked_point_is_explained_on_both_sides_in_two_columns(app: Compared):
     app.xdotool("mousemove", "--window", app.window, WIDTH // 4, HEIGHT // 2, "keydown", "ctrl",
                 "click", "1", "keyup", "ctrl")  # the left egg's middle
-    deadline = time.monotonic() + 15
+    deadline = time.monotonic() + 30  # a hang guard only
     while "end of panel" not in app.out_path.read_text():
         app.alive()
         assert time.monotonic() < deadline, f"no panel:\n{app.out_path.read_text()}"

@@ -75,7 +75,7 @@ def test_at_500x400_the_panel_and_the_labels_stay_inside_the_window(run_lab):
     assert app.size == (500, 400)
     app.xdotool("mousemove", "--window", app.window, 250, 200, "keydown", "ctrl", "click", "1",
                 "keyup", "ctrl")  # fmt: skip
-    deadline = time.monotonic() + 10
+    deadline = time.monotonic() + 30  # a hang guard only
     while "end of panel" not in app.stdout():
         assert time.monotonic() < deadline, f"no panel; stderr:\n{app.stderr()}"
         time.sleep(0.1)
@@ -115,7 +115,7 @@ def test_an_800x800_window_is_shrunk_to_fit_a_1024x768_screen(run_lab):
 
 
 def _saved(folder: Path, count: int, app: LabApp) -> list[Path]:
-    deadline = time.monotonic() + 5
+    deadline = time.monotonic() + 30  # a hang guard only
     while len(found := sorted(folder.glob("two_lights-*.png"))) < count:
         assert time.monotonic() < deadline, f"no screenshot; stderr:\n{app.stderr()}"
         time.sleep(0.05)

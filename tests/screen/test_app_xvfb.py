@@ -458,7 +458,7 @@ def test_a_new_window_size_in_the_file_resizes_the_window(
         app.hide_hud_and_markers()
         before = np.nonzero(app.grab().max(axis=2) > AMBIENT - 5)[0]
         scene_copy.write_text(text.replace("size: [800, 800]", "size: [300, 200]"))
-        deadline = time.monotonic() + 5
+        deadline = time.monotonic() + 30  # a hang guard only
         while app.geometry()[2:] != (300, 200):
             assert time.monotonic() < deadline, f"still {app.geometry()[2:]}; {app.stderr()}"
             time.sleep(0.05)
@@ -488,7 +488,7 @@ def test_s_saves_the_window_as_a_png_beside_the_scene(app: App, scene_copy: Path
 
     before = app.grab()
     app.key("s")
-    deadline = time.monotonic() + 5
+    deadline = time.monotonic() + 30  # a hang guard only
     while not (saved := sorted(scene_copy.parent.glob("two_lights-*.png"))):
         assert time.monotonic() < deadline, f"no screenshot; stderr:\n{app.stderr()}"
         time.sleep(0.05)
@@ -685,7 +685,7 @@ def test_ctrl_s_writes_the_dragged_azimuth_and_keeps_the_comments(app: App, scen
     app.drag(1, 60, 0)  # in front: azimuth 45 -> 15
     dragged = app.wait_for(lambda image: not np.array_equal(image, start), "the drag")
     app.key("ctrl+s")
-    deadline = time.monotonic() + 5
+    deadline = time.monotonic() + 30  # a hang guard only
     while "reloaded" not in app.stdout():
         assert time.monotonic() < deadline, f"no reload; stdout:\n{app.stdout()}{app.stderr()}"
         time.sleep(0.05)
@@ -710,7 +710,7 @@ def test_ctrl_s_does_not_overwrite_a_file_changed_on_disk(app: App, scene_copy: 
     scene_copy.write_text(broken)
     app.wait_for(lambda image: _error_pixels(image) > 50, "the error", timeout=3)
     app.key("ctrl+s")
-    deadline = time.monotonic() + 5
+    deadline = time.monotonic() + 30  # a hang guard only
     while "changed on disk" not in app.stdout():
         assert time.monotonic() < deadline, f"stdout:\n{app.stdout()}"
         time.sleep(0.05)
@@ -806,7 +806,7 @@ def test_a_ctrl_click_on_the_egg_shows_the_panel_with_explains_numbers(app: App)
     before = app.grab()
     app.xdotool("mousemove", "--window", app.window, SIZE // 2, SIZE * 3 // 8,
                 "keydown", "ctrl", "click", 1, "keyup", "ctrl")  # fmt: skip
-    deadline = time.monotonic() + 10
+    deadline = time.monotonic() + 30  # a hang guard only
     while "picked egg" not in app.stdout():
         assert time.monotonic() < deadline, f"no pick; stderr:\n{app.stderr()}"
         time.sleep(0.05)

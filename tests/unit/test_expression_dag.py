@@ -95,7 +95,7 @@ def test_a_costly_formula_is_refused_at_check_with_its_cost():
     bounds.coarse_box.cache_clear()
     coarse_lines = lines_run(lambda: load_scene_text(coarse, "s.yaml"))
     # refused before any work that grows with the grid: no more lines than checking the
-    # 64 x 64 one (measured 272,098 against 309,272), a MB where 2048 x 2048 points of x, y, z
+    # 64 x 64 one (measured 272,675 against 310,005), a MB where 2048 x 2048 points of x, y, z
     # alone would be 100 MB
     assert lines <= coarse_lines and peak < 10_000_000, (lines, coarse_lines, peak)
     # (the time of both is tools.bench's, `--only loading`)

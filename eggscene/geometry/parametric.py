@@ -359,9 +359,12 @@ def derived_normals(shape: Parametric, g: Grid) -> np.ndarray:
     for block in blocks(len(g.sample), width):  # the memory of a block, not of the mesh
         i, j = np.divmod(g.sample[block], nv1)
         u, v = g.u[i], g.v[j]
-        c = np.cross(vector(s.r_u, u, v), vector(s.r_v, u, v)) * g.flip[i, j][:, None]
-        n[block] = _unit(c)
-        bad[block] = ~np.isfinite(np.linalg.norm(c, axis=1))
+        # an infinite derivative (asin(u) at u = 1) makes inf * 0 = NaN here: such a point is
+        # marked bad just below and gets its faces' normal, so numpy need not warn of it
+        with np.errstate(over="ignore", invalid="ignore"):
+            c = np.cross(vector(s.r_u, u, v), vector(s.r_v, u, v)) * g.flip[i, j][:, None]
+            n[block] = _unit(c)
+            bad[block] = ~np.isfinite(np.linalg.norm(c, axis=1))
     for k in np.flatnonzero(g.poles):
         n[k] = _pole_normal(shape, g, k)
     bad |= ~np.isfinite(n).all(axis=1) | ~n.any(axis=1)

@@ -1,7 +1,7 @@
 """Writes the grader's corpus (tests/gl/test_grade_corpus.py): for each mistake id, the
-mistake put into each of three differently written correct functions (`BASES`), as
-`mistakes/<id>.<base>.glsl`; the correct rewrites are the `correct/*.glsl` files, kept by
-hand. Run it after changing a base or a mutation: `python tests/data/light_term/make_corpus.py`.
+mistake put into each of three differently written correct functions (`BASE_NAMES`, read
+from `correct/`), as `mistakes/<id>.<base>.glsl`; the correct rewrites are the
+`correct/*.glsl` files, kept by hand. Run it after changing a base or a mutation: `python tests/data/light_term/make_corpus.py`.
 """
 
 from __future__ import annotations
@@ -10,121 +10,17 @@ from pathlib import Path
 
 HERE = Path(__file__).parent
 
-BASES = {
-    # the formula written out, in one function
-    "plain": """\
-vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)
-{
-    vec3 L;
-    float att = 1.0;
-    if (light.position.w == 0.0) {
-        L = normalize(light.position.xyz);
-    } else {
-        vec3 to_light = light.position.xyz - P;
-        float d = length(to_light);
-        L = to_light / d;
-        att = 1.0 / (light.constant + light.linear * d + light.quadratic * d * d);
-    }
-    float spot = 1.0;
-    if (light.cos_cutoff >= 0.0) {
-        float c = dot(-L, light.spot_direction);
-        if (c < light.cos_cutoff) {
-            spot = 0.0;
-        } else if (light.exponent > 0.0) {
-            spot = pow(c, light.exponent);
-        }
-    }
-    vec3 ambient = m.ka * light.ambient * spot;
-    float nl = dot(N, L);
-    vec3 diffuse = m.kd * light.diffuse * max(nl, 0.0);
-    vec3 specular = vec3(0.0);
-    if (nl > 0.0) {
-        vec3 R = reflect(-L, N);
-        specular = m.ks * light.specular * pow(max(dot(R, V), 0.0), m.shininess);
-    }
-    return ambient + att * spot * (diffuse + specular);
-}
-""",
-    # helper functions, R by hand
-    "helpers": """\
-vec3 towards_light(Light light, vec3 P, out float d)
-{
-    if (light.position.w == 0.0) {
-        d = 0.0;
-        return light.position.xyz;
-    }
-    vec3 v = light.position.xyz - P;
-    d = length(v);
-    return normalize(v);
-}
+BASE_NAMES = ("plain", "helpers", "terms-first")
+"""The correct functions the mistakes are put into, each `correct/<name>.glsl` (the formula
+written out in one function; helper functions with R by hand; the terms first, the factors
+last and an early return). They are the corpus's source, kept by hand with the other
+correct rewrites."""
 
-float attenuation_at(Light light, float d)
-{
-    if (light.position.w == 0.0) {
-        return 1.0;
-    }
-    return 1.0 / (light.constant + d * (light.linear + d * light.quadratic));
-}
 
-float spot_at(Light light, vec3 L)
-{
-    if (light.cos_cutoff < 0.0) {
-        return 1.0;
-    }
-    float c = dot(-L, light.spot_direction);
-    if (c < light.cos_cutoff) {
-        return 0.0;
-    }
-    return light.exponent == 0.0 ? 1.0 : pow(c, light.exponent);
-}
+def bases(here: Path = HERE) -> dict[str, str]:
+    """Each base's text, read from `correct/`."""
+    return {name: (here / "correct" / f"{name}.glsl").read_text() for name in BASE_NAMES}
 
-vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)
-{
-    float d;
-    vec3 L = towards_light(light, P, d);
-    float att = attenuation_at(light, d);
-    float spot = spot_at(light, L);
-    float n_dot_l = dot(N, L);
-    vec3 lit = vec3(0.0);
-    if (n_dot_l > 0.0) {
-        vec3 R = 2.0 * n_dot_l * N - L;
-        float s = max(dot(R, V), 0.0);
-        lit = m.kd * light.diffuse * n_dot_l + m.ks * light.specular * pow(s, m.shininess);
-    }
-    return spot * (m.ka * light.ambient + att * lit);
-}
-""",
-    # another order: terms first, the factors last, an early return
-    "terms-first": """\
-vec3 light_term(Light light, Material m, vec3 P, vec3 N, vec3 V)
-{
-    bool directional = light.position.w < 0.5;
-    vec3 offset = light.position.xyz - P;
-    float dist = directional ? 0.0 : sqrt(dot(offset, offset));
-    vec3 L = directional ? light.position.xyz : offset / dist;
-    float k = light.cos_cutoff < 0.0 ? 1.0 : dot(light.spot_direction, -L);
-    float spot = 1.0;
-    if (light.cos_cutoff >= 0.0) {
-        spot = k >= light.cos_cutoff ? (light.exponent > 0.0 ? pow(k, light.exponent) : 1.0) : 0.0;
-    }
-    vec3 Ia = light.ambient * m.ka;
-    float cos_theta = dot(L, N);
-    if (cos_theta <= 0.0) {
-        return Ia * spot;
-    }
-    float f = 1.0;
-    if (!directional) {
-        f = light.constant + light.linear * dist + light.quadratic * dist * dist;
-        f = 1.0 / f;
-    }
-    vec3 R = reflect(-L, N);
-    float rv = clamp(dot(V, R), 0.0, 1.0);
-    vec3 Id = light.diffuse * m.kd * cos_theta;
-    vec3 Is = light.specular * m.ks * pow(rv, m.shininess);
-    return spot * Ia + spot * f * Id + spot * f * Is;
-}
-""",
-}
 
 # (id, base) -> [(old, new)]: the mistake as a student writes it into that base
 MUTATIONS = {
@@ -204,24 +100,29 @@ MUTATIONS = {
 }
 
 
+def mistakes(here: Path = HERE) -> dict[str, str]:
+    """Each mistake file's name and text: the mutation applied to its base."""
+    texts = bases(here)
+    out = {}
+    for (mistake, base), changes in MUTATIONS.items():
+        text = texts[base]
+        for before, after in changes:
+            if before not in text:
+                raise SystemExit(f"{mistake}.{base}: {before!r} not in the base")
+            text = text.replace(before, after, 1)
+        if text == texts[base]:
+            raise SystemExit(f"{mistake}.{base}: no change")
+        out[f"{mistake}.{base}.glsl"] = f"// mistake: {mistake}\n{text}"
+    return out
+
+
 def main() -> None:
     out = HERE / "mistakes"
     out.mkdir(exist_ok=True)
     for old in out.glob("*.glsl"):
         old.unlink()
-    for (mistake, base), changes in MUTATIONS.items():
-        text = BASES[base]
-        for before, after in changes:
-            if before not in text:
-                raise SystemExit(f"{mistake}.{base}: {before!r} not in the base")
-            text = text.replace(before, after, 1)
-        if text == BASES[base]:
-            raise SystemExit(f"{mistake}.{base}: no change")
-        (out / f"{mistake}.{base}.glsl").write_text(f"// mistake: {mistake}\n{text}")
-    correct = HERE / "correct"
-    correct.mkdir(exist_ok=True)
-    for base, text in BASES.items():
-        (correct / f"{base}.glsl").write_text(text)
+    for name, text in mistakes().items():
+        (out / name).write_text(text)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 """Writes the grader's corpus (tests/gl/test_grade_corpus.py): for each mistake id, the
 mistake put into each of three differently written correct functions (`BASE_NAMES`, read
 from `correct/`), as `mistakes/<id>.<base>.glsl`; the correct rewrites are the
-`correct/*.glsl` files, kept by hand. Run it after changing a base or a mutation: `python tests/data/light_term/make_corpus.py`.
+`correct/*.glsl` files, kept by hand. Run it after changing a base or a mutation:
+`python tests/data/light_term/make_corpus.py`.
 """
 
 from __future__ import annotations

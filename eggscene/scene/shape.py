@@ -27,7 +27,7 @@ class Shape(ABC):
 
     kind: ClassVar[str]
     resizable: ClassVar[bool] = False
-    """Whether the window's `+` / `-` double and halve its `resolution` (`resized`)."""
+    """Whether the window's `+` / `-` double and halve its `resolution`: a `Resizable`."""
 
     @abstractmethod
     def vertex_count(self) -> int:
@@ -48,14 +48,23 @@ class Shape(ABC):
         bounding sphere, `eggscene.geometry.bounds`): itself, unless the kind says better."""
         return self
 
-    def resized(self, steps: int) -> Shape:
-        """This shape at its resolution times 2 ** `steps`, within its limits (only for a
-        `resizable` kind)."""
-        return self
 
+
+@dataclass(frozen=True)
+class Resizable(Shape):
+    """A kind the window's `+` / `-` resize: its `resolution` doubled and halved within the
+    limits of its table."""
+
+    resizable: ClassVar[bool] = True
+    resolution: int
+
+    @abstractmethod
+    def resized(self, steps: int) -> Resizable:
+        """This shape at its resolution times 2 ** `steps`, within its limits."""
+
+    @abstractmethod
     def resolution_limits(self) -> tuple[int, int]:
-        """(lowest, highest) resolution its table allows (only for a `resizable` kind)."""
-        raise NotImplementedError
+        """(lowest, highest) resolution its table allows."""
 
 
 def limits(table: Table, key: str) -> tuple[int, int]:

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, ClassVar
 
 from eggscene.scene.fields import Checks, Field, Number, Table
-from eggscene.scene.shape import NORMALS, Shape, limits, scaled
+from eggscene.scene.shape import NORMALS, Resizable, limits, scaled
 
 if TYPE_CHECKING:
     from eggscene.geometry.mesh import Mesh
@@ -19,12 +19,11 @@ looks and the lights' orbits are centred by default."""
 
 
 @dataclass(frozen=True)
-class Egg(Shape):
+class Egg(Resizable):
     """The egg at `resolution` N (even) steps of u and v, with `normals` analytic, none or
     faceted."""
 
     kind: ClassVar[str] = "egg"
-    resizable: ClassVar[bool] = True
     resolution: int = 64
     normals: str = "analytic"
 

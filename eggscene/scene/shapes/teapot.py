@@ -6,19 +6,18 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, ClassVar
 
 from eggscene.scene.fields import Field, Number, Table
-from eggscene.scene.shape import EXTENT_LIMIT, NORMALS, Shape, limits, scaled
+from eggscene.scene.shape import EXTENT_LIMIT, NORMALS, Resizable, limits, scaled
 
 if TYPE_CHECKING:
     from eggscene.geometry.mesh import Mesh
 
 
 @dataclass(frozen=True)
-class Teapot(Shape):
+class Teapot(Resizable):
     """glutSolidTeapot(`size`) with `resolution` points per Bezier patch edge, `normals`
     analytic, none or faceted."""
 
     kind: ClassVar[str] = "teapot"
-    resizable: ClassVar[bool] = True
     resolution: int = 8
     normals: str = "analytic"
     size: float = 1.0

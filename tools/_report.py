@@ -9,12 +9,12 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import json
-import math
 import sys
 import time
 from pathlib import Path
 from typing import Any, TextIO
 
+from eggscene.commands.common import strict_json
 from eggscene.commands.table import fmt, table  # noqa: F401  (every tool prints with them)
 from eggscene.plotting import pyplot  # noqa: F401  (the tools' plots: _report.pyplot)
 
@@ -67,23 +67,13 @@ def save_figure(fig: Any, path: str, top: float = 1.0) -> None:
 
 def write_json(data: object, destination: str) -> None:
     """`data` as indented JSON to `destination` ('-' is stdout); NaN and inf become null."""
-    text = json.dumps(_jsonable(data), indent=2, allow_nan=False)
+    text = json.dumps(strict_json(data), indent=2, allow_nan=False)
     if destination == "-":
         sys.stdout.write(text + "\n")
     else:
         Path(destination).write_text(text + "\n")
 
 
-def _jsonable(value: object) -> object:
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if hasattr(value, "item"):  # numpy scalars
-        return _jsonable(value.item())
-    return value
 
 
 class Progress:

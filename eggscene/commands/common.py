@@ -242,3 +242,18 @@ def guarded_gl(prog: str, draw: Callable[[], object], hint: str = "") -> tuple[i
             raise
         print(f"{prog}: the driver refused a shader: {one_line(error)}", file=sys.stderr)
     return 1, None
+
+
+def strict_json(value: object) -> object:
+    """`value` as strict JSON's values: every non-finite number as null (JSON has no NaN or
+    Infinity; Python's json writes them and strict parsers refuse the document), numpy
+    scalars as Python numbers, keys as strings. Every `--json` output goes through it."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {str(k): strict_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [strict_json(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, str | bytes):  # numpy scalars
+        return strict_json(value.item())
+    return value

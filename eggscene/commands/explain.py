@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import math
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -28,6 +27,7 @@ from eggscene.commands.common import (
     output_image,
     parse_size,
     refuse_output,
+    strict_json,
 )
 from eggscene.commands.compare import add_compare_argument, differing, load_sides
 from eggscene.commands.explain_plot import plot_available
@@ -178,18 +178,6 @@ def _gpu(draw: GpuImage, scene, size: tuple[int, int], time: float) -> np.ndarra
 
 
 # --- the JSON form ----------------------------------------------------------------------------
-
-
-def strict_json(value: object) -> object:
-    """`value` with every non-finite number as null: JSON has no NaN or Infinity (Python's
-    json writes them, and strict parsers refuse the document)."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: strict_json(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [strict_json(v) for v in value]
-    return value
 
 
 def _list(a) -> list | None:

@@ -11,10 +11,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 
-from eggscene.commands.common import add_set_argument, load_or_report, shown, write_atomically
+from eggscene.commands.common import (
+    add_set_argument,
+    load_or_report,
+    shown,
+    strict_json,
+    write_atomically,
+)
 from eggscene.commands.progress import Bar
 from eggscene.commands.table import fmt, table
 
@@ -63,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     seconds = bar.done()
     data = check.report(checks)
     if args.json is not None:
-        text = json.dumps(_jsonable(data), indent=2, allow_nan=False) + "\n"
+        text = json.dumps(strict_json(data), indent=2, allow_nan=False) + "\n"
         if args.json == "-":
             sys.stdout.write(text)
         elif _write(args.json, lambda f: f.write(text.encode())):
@@ -92,17 +97,6 @@ def _write(path: str, write: object) -> bool:
     return False
 
 
-def _jsonable(value: object) -> object:
-    """JSON's values: NaN and infinities as null, numpy scalars as Python numbers."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if hasattr(value, "item"):
-        return _jsonable(value.item())
-    return value
 
 
 def print_report(data: dict) -> None:

@@ -82,7 +82,7 @@ def test_a_light_far_away_gives_finite_terms_and_strict_json(capsys):
 
 
 def test_strict_json_has_no_nan_or_infinity():
-    from eggscene.commands.explain import strict_json
+    from eggscene.commands.common import strict_json
 
     assert strict_json({"a": [float("nan"), 1.0, float("inf")], "b": (2.0,)}) == {
         "a": [None, 1.0, None], "b": [2.0]}

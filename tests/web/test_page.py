@@ -16,7 +16,8 @@ import numpy as np
 import pytest
 
 import eggscene
-from eggscene.commands.explain import strict_json, to_json
+from eggscene.commands.common import strict_json
+from eggscene.commands.explain import to_json
 from eggscene.cpu import reference
 from eggscene.cpu.explain import explain
 from eggscene.web import agreement
